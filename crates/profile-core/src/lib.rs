@@ -1,0 +1,21 @@
+//! # profile-core: road surface data
+//!
+//! The lowest layer of tyre-contact. It holds the two data types every other crate works on,
+//! and everything needed to get real measurements into them:
+//!
+//! - [`Profile`]: heights `z_r` (metres) at a uniform spacing `dx`, `r = 0..R-1`.
+//! - [`Surface`]: a grid `z[j][i]` (row `j` across the travel direction at spacing `dy`,
+//!   column `i` along it at spacing `dx`).
+//!
+//! Assumptions (METHOD.md section 0): heights are in metres, positive up; a profile is
+//! uniformly sampled once it leaves this crate (readers resample non-uniform data); dropouts
+//! are never kept as numbers.
+//!
+//! This crate knows nothing about envelopes or tyres.
+
+pub mod clean;
+mod error;
+mod profile;
+
+pub use error::{ProfileError, Result};
+pub use profile::{Profile, Surface};

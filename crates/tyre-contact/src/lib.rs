@@ -1,0 +1,6 @@
+//! # tyre-contact
+//! Facade over the layers of the workspace.
+pub use contact_mech;
+pub use envelope;
+pub use profile_core;
+pub use tyre_fd;

@@ -1,0 +1,2 @@
+//! # tyre-fd
+//! Finite-difference tyre belt (placeholder while the crate is built).

@@ -16,6 +16,12 @@
 pub mod clean;
 mod error;
 mod profile;
+pub mod read;
+pub mod spectrum;
+pub mod strip;
+pub mod synth;
+pub mod texture;
+pub mod write;
 
 pub use error::{ProfileError, Result};
 pub use profile::{Profile, Surface};

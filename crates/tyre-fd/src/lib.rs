@@ -1,2 +1,6 @@
-//! # tyre-fd
-//! Finite-difference tyre belt (placeholder while the crate is built).
+//! # tyre-fd: the rolling tyre (being built)
+//!
+//! Module ownership while the crate is built: `dynamics` (belt dynamics, eq. 23-24); the rest
+//! (static patch, eq. 16-19; long and short wavelength forces, eq. 20-22, 24b).
+
+pub mod dynamics;

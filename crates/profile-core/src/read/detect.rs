@@ -1,0 +1,1 @@
+//! Format detection by content (being built).

@@ -1,0 +1,1 @@
+//! ISO 25178-7 / BCR SDF reader (being built).

@@ -1,0 +1,1 @@
+//! ISO 5436-2 / X3P reader and writer (being built).

@@ -1,0 +1,1 @@
+//! One-third-octave band spectra (being built).

@@ -1,0 +1,1 @@
+//! ISO 13473-1 mean profile depth (being built).

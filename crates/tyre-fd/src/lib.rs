@@ -1,6 +1,8 @@
 //! # tyre-fd: the rolling tyre (being built)
 //!
-//! Module ownership while the crate is built: `dynamics` (belt dynamics, eq. 23-24); the rest
-//! (static patch, eq. 16-19; long and short wavelength forces, eq. 20-22, 24b).
+//! Module ownership while the crate is built: `dynamics` (belt dynamics, eq. 23-24);
+//! `penetration` (shared, eq. 22); the rest (static patch, eq. 16-19; long and short
+//! wavelength forces, eq. 20-22, 24b).
 
 pub mod dynamics;
+pub mod penetration;

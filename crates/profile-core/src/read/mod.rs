@@ -10,3 +10,5 @@ pub mod detect;
 pub mod grid;
 pub mod sdf;
 pub mod x3p;
+
+pub use detect::{Format, detect_format};

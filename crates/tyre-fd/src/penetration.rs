@@ -10,11 +10,11 @@
 /// profile, as the paper does for long runs. `out` must have the length of `w_s`.
 ///
 /// ```
-/// let w_nl = [-1.0, 0.5, -0.2, -3.0];
-/// let w_s = [0.0, 0.3, 0.3, 0.0];
+/// let w_nl = [-1.0, 0.5, -0.25, -3.0];
+/// let w_s = [0.0, 0.5, 0.5, 0.0];
 /// let mut wr = [0.0; 4];
 /// tyre_fd::penetration::penetration(&w_nl, 1, &w_s, &mut wr);
-/// assert_eq!(wr, [0.5, 0.1, 0.0, 0.0]);
+/// assert_eq!(wr, [0.5, 0.25, 0.0, 0.0]);
 /// ```
 pub fn penetration(w_nl: &[f64], start: usize, w_s: &[f64], out: &mut [f64]) {
     debug_assert_eq!(out.len(), w_s.len());

@@ -14,6 +14,23 @@ pub enum LevelSpec {
     Levels(usize),
 }
 
+/// The rule that registers a candidate peak at level `n >= 1`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PeakRule {
+    /// METHOD.md section 1 exactly: the candidate lies in the middle third of the gap between
+    /// its registered neighbours.
+    MiddleThird,
+    /// The middle-third rule, and the candidate must not stand above the previous envelope
+    /// `w_{n-1}` at its position. Adding a point on or below a chord keeps the new envelope on
+    /// or below the old one, so `w_n <= w_{n-1}` everywhere and every step `W_n >= 0` for
+    /// `n < N` (the paper's stated aim: "to ensure that the envelopes are correctly ordered").
+    /// The plain rule can register a peak above the chord and give a negative step, which
+    /// eq. 14 turns into a pressure that falls as the tyre settles further. The default.
+    #[default]
+    Ordered,
+}
+
 /// Parameters of [`decompose`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EnvelopeParams {
@@ -23,6 +40,8 @@ pub struct EnvelopeParams {
     pub detrend: bool,
     /// Keep every envelope `w_n` (levels x samples memory; default false).
     pub keep_envelopes: bool,
+    /// Registration rule (default: [`PeakRule::Ordered`]; METHOD.md's plain rule on request).
+    pub rule: PeakRule,
 }
 
 impl Default for EnvelopeParams {
@@ -31,6 +50,7 @@ impl Default for EnvelopeParams {
             levels: LevelSpec::Coarsest(0.2),
             detrend: true,
             keep_envelopes: false,
+            rule: PeakRule::default(),
         }
     }
 }
@@ -195,7 +215,10 @@ fn envelope_sum(z: &[f64], peaks: &[usize]) -> f64 {
 /// assert_eq!(d.levels[6].q, 1);
 /// assert!(d.levels[6].displacement >= d.levels[1].displacement);
 /// ```
-pub fn decompose(profile: &Profile, params: &EnvelopeParams) -> Result<Decomposition, EnvelopeError> {
+pub fn decompose(
+    profile: &Profile,
+    params: &EnvelopeParams,
+) -> Result<Decomposition, EnvelopeError> {
     let r_len = profile.z.len();
     if r_len < 3 {
         return Err(EnvelopeError::TooShort {
@@ -232,12 +255,7 @@ pub fn decompose(profile: &Profile, params: &EnvelopeParams) -> Result<Decomposi
             let mut start = 0usize;
             while start < r_len {
                 let end = (start + q).min(r_len);
-                let mut c = start;
-                for r in start + 1..end {
-                    if z[r] > z[c] {
-                        c = r;
-                    }
-                }
+                let c = start + window_argmax(&z[start..end]);
                 start = end;
                 if n == 0 {
                     added.push(c);
@@ -253,6 +271,17 @@ pub fn decompose(profile: &Profile, params: &EnvelopeParams) -> Result<Decomposi
                 let b = if j < peaks.len() { peaks[j] } else { r_len - 1 };
                 let (ca, ba) = (3 * (c - a), b - a);
                 if c > a && c < b && ca >= ba && ca <= 2 * ba {
+                    if params.rule == PeakRule::Ordered {
+                        // previous envelope at c: the chord a-b, or flat beyond the end peaks
+                        let w_prev = match (j > 0, j < peaks.len()) {
+                            (true, true) => z[a] + (z[b] - z[a]) * (c - a) as f64 / (b - a) as f64,
+                            (false, _) => z[b],
+                            (true, false) => z[a],
+                        };
+                        if z[c] > w_prev {
+                            continue;
+                        }
+                    }
                     added.push(c);
                 }
             }
@@ -316,19 +345,24 @@ pub fn decompose(profile: &Profile, params: &EnvelopeParams) -> Result<Decomposi
     })
 }
 
-/// Number of maximal runs with `z > level` and the number of samples in them.
+/// Index of the highest sample of a window, the lowest index on ties. The maximum is found
+/// by a branch-free fold (vectorised), then its first position: two passes over a window that
+/// sits in cache, cheaper than one branchy pass on rough data.
+#[inline]
+fn window_argmax(w: &[f64]) -> usize {
+    let max = w.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    w.iter().position(|&v| v == max).unwrap_or(0)
+}
+
+/// Number of maximal runs with `z > level` and the number of samples in them (branch-free).
 pub(crate) fn contact_runs(z: &[f64], level: f64) -> (usize, usize) {
-    let mut runs = 0;
-    let mut inside = 0;
+    let mut runs = 0usize;
+    let mut inside = 0usize;
     let mut prev = false;
     for &v in z {
         let c = v > level;
-        if c {
-            inside += 1;
-            if !prev {
-                runs += 1;
-            }
-        }
+        inside += c as usize;
+        runs += (c & !prev) as usize;
         prev = c;
     }
     (runs, inside)
@@ -343,6 +377,7 @@ mod tests {
             levels: LevelSpec::Levels(n),
             detrend: false,
             keep_envelopes: true,
+            rule: PeakRule::MiddleThird,
         }
     }
 
@@ -364,9 +399,7 @@ mod tests {
         let mean0 = w0.iter().sum::<f64>() / 13.0;
         assert!((d.levels[0].mean_envelope - mean0).abs() < 1e-12);
         assert!((d.levels[2].mean_envelope - z.iter().sum::<f64>() / 13.0).abs() < 1e-12);
-        assert!(
-            (d.levels[2].displacement - (d.levels[1].step + d.levels[2].step)).abs() < 1e-12
-        );
+        assert!((d.levels[2].displacement - (d.levels[1].step + d.levels[2].step)).abs() < 1e-12);
     }
 
     #[test]
@@ -374,5 +407,47 @@ mod tests {
         assert_eq!(contact_runs(&[0., 1., 1., 0., 1., 2.], 1.0), (1, 1));
         assert_eq!(contact_runs(&[0., 1., 1., 0., 1., 2.], 0.5), (2, 4));
         assert_eq!(contact_runs(&[0., 0.], 0.5), (0, 0));
+    }
+}
+
+#[cfg(test)]
+mod rule_tests {
+    use super::*;
+
+    /// Where the two rules differ. Level 0 (q = 8) registers 0 (z = 0) and 15 (z = 10). At
+    /// level 1 (q = 4) the candidate 9 (z = 9) lies in the middle third of (0, 15)
+    /// (3*9 = 27 in [15, 30]) but stands above the chord, which is 6 there. The plain rule
+    /// registers it and the mean envelope rises: a negative step (-1.40625, summed by hand:
+    /// wbar_0 = 80/16, wbar_1 = 102.5/16). The ordered rule refuses it.
+    #[test]
+    fn ordered_rule_refuses_a_peak_above_the_chord() {
+        let mut z = vec![-1.0; 16];
+        z[0] = 0.0;
+        z[9] = 9.0;
+        z[15] = 10.0;
+        let p = Profile::new(1.0, z).unwrap();
+        let run = |rule| {
+            decompose(
+                &p,
+                &EnvelopeParams {
+                    levels: LevelSpec::Levels(3),
+                    detrend: false,
+                    keep_envelopes: false,
+                    rule,
+                },
+            )
+            .unwrap()
+        };
+        let plain = run(PeakRule::MiddleThird);
+        let ordered = run(PeakRule::Ordered);
+        assert_eq!(plain.peaks(0), vec![0, 15]);
+        assert_eq!(plain.peaks(1), vec![0, 9, 15]);
+        assert_eq!(ordered.peaks(1), vec![0, 15]);
+        assert!((plain.levels[0].mean_envelope - 5.0).abs() < 1e-12);
+        assert!((plain.levels[1].step - (80.0 - 102.5) / 16.0).abs() < 1e-12);
+        assert_eq!(ordered.levels[1].step, 0.0);
+        for l in &ordered.levels[..ordered.finest()] {
+            assert!(l.step >= 0.0, "ordered step {} at level {}", l.step, l.n);
+        }
     }
 }

@@ -42,7 +42,7 @@ mod decompose;
 mod long_wave;
 mod segments;
 
-pub use decompose::{Decomposition, EnvelopeParams, Level, LevelSpec, decompose};
+pub use decompose::{Decomposition, EnvelopeParams, Level, LevelSpec, PeakRule, decompose};
 pub use long_wave::{LongWave, long_wave, natural_cubic_spline};
 pub use segments::{LevelSpread, SegmentSpec, SegmentedDecomposition, decompose_segmented};
 
@@ -51,7 +51,9 @@ pub use segments::{LevelSpread, SegmentSpec, SegmentedDecomposition, decompose_s
 #[non_exhaustive]
 pub enum EnvelopeError {
     /// The profile is too short to decompose.
-    #[error("profile too short for the envelope decomposition: {samples} samples, at least {needed} needed")]
+    #[error(
+        "profile too short for the envelope decomposition: {samples} samples, at least {needed} needed"
+    )]
     TooShort {
         /// Samples available.
         samples: usize,

@@ -133,9 +133,7 @@ fn summarise(segments: &[Decomposition]) -> (Vec<Level>, Vec<LevelSpread>) {
     let mut mean = Vec::with_capacity(levels);
     let mut spread = Vec::with_capacity(levels);
     for n in 0..levels {
-        let col = |f: fn(&Level) -> f64| {
-            mean_std(segments.iter().map(move |s| f(&s.levels[n])))
-        };
+        let col = |f: fn(&Level) -> f64| mean_std(segments.iter().map(move |s| f(&s.levels[n])));
         let (me, se) = col(|l| l.mean_envelope);
         let (ms, ss) = col(|l| l.step);
         let (md, sd) = col(|l| l.displacement);

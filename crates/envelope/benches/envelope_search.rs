@@ -1,0 +1,49 @@
+//! The envelope search against its floor, one streaming maximum over the same samples.
+//!
+//! `cargo bench -p envelope --bench envelope_search`
+
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use envelope::{EnvelopeParams, LevelSpec, decompose};
+use profile_core::Profile;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// A rough road-like profile at 0.1 mm: a random walk plus white roughness, seeded.
+fn profile(samples: usize) -> Profile {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut walk = 0.0f64;
+    let z = (0..samples)
+        .map(|_| {
+            walk = 0.995 * walk + rng.random_range(-1e-4..1e-4);
+            walk + rng.random_range(-5e-4..5e-4)
+        })
+        .collect();
+    Profile::new(1e-4, z).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let mut group = c.benchmark_group("envelope_search");
+    group.sample_size(10);
+    for samples in [100_000usize, 1_000_000, 10_000_000] {
+        let p = profile(samples);
+        group.throughput(Throughput::Elements(samples as u64));
+        // 0.2 m coarsest search at 0.1 mm: q_0 = 2048, 12 levels
+        let params = EnvelopeParams {
+            levels: LevelSpec::Coarsest(0.2),
+            detrend: false,
+            ..Default::default()
+        };
+        group.bench_with_input(BenchmarkId::new("decompose", samples), &p, |b, p| {
+            b.iter(|| decompose(black_box(p), &params).unwrap().levels.len())
+        });
+        group.bench_with_input(BenchmarkId::new("streaming_max", samples), &p, |b, p| {
+            b.iter(|| black_box(&p.z).iter().cloned().fold(f64::MIN, f64::max))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,4 @@
+//! Integration tests of the envelope decomposition.
+
+mod properties;
+mod real_profile;

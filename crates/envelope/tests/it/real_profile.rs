@@ -1,0 +1,1 @@
+//! (filled in once the CAPTIF reader lands)

@@ -19,15 +19,20 @@ pub enum LevelSpec {
 #[serde(rename_all = "snake_case")]
 pub enum PeakRule {
     /// METHOD.md section 1 exactly: the candidate lies in the middle third of the gap between
-    /// its registered neighbours.
+    /// its registered neighbours. The default.
+    #[default]
     MiddleThird,
     /// The middle-third rule, and the candidate must not stand above the previous envelope
     /// `w_{n-1}` at its position. Adding a point on or below a chord keeps the new envelope on
     /// or below the old one, so `w_n <= w_{n-1}` everywhere and every step `W_n >= 0` for
     /// `n < N` (the paper's stated aim: "to ensure that the envelopes are correctly ordered").
     /// The plain rule can register a peak above the chord and give a negative step, which
-    /// eq. 14 turns into a pressure that falls as the tyre settles further. The default.
-    #[default]
+    /// eq. 14 turns into a pressure that falls as the tyre settles further.
+    ///
+    /// Not the default: on a real road (the CAPTIF profile, `tests/it/real_profile.rs`) the
+    /// ordered envelopes cut through the texture between the refused peaks, fall below the
+    /// profile mean at the fine levels, and the last level (where every sample is registered)
+    /// then gives one large negative step. The plain rule gives non-negative steps there.
     Ordered,
 }
 
@@ -40,7 +45,7 @@ pub struct EnvelopeParams {
     pub detrend: bool,
     /// Keep every envelope `w_n` (levels x samples memory; default false).
     pub keep_envelopes: bool,
-    /// Registration rule (default: [`PeakRule::Ordered`]; METHOD.md's plain rule on request).
+    /// Registration rule (default: METHOD.md's [`PeakRule::MiddleThird`]).
     pub rule: PeakRule,
 }
 

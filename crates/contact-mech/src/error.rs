@@ -23,4 +23,83 @@ pub enum ContactError {
     /// The envelope decomposition failed.
     #[error(transparent)]
     Envelope(#[from] envelope::EnvelopeError),
+    /// An argument of a computation (not a tyre parameter) is out of range.
+    #[error("invalid argument {name} = {value}: {reason}")]
+    InvalidArgument {
+        /// Argument name (CLI flag or function argument).
+        name: &'static str,
+        /// Value given.
+        value: f64,
+        /// Why it is refused.
+        reason: &'static str,
+    },
+    /// The envelope result holds no level, or a level holds a non-finite number.
+    #[error("envelope levels unusable: {reason}")]
+    BadLevels {
+        /// What is wrong.
+        reason: String,
+    },
+    /// The operating pressure lies beyond the last level of the pressure-displacement curve.
+    #[error(
+        "pressure {pressure:.4e} Pa lies beyond the curve: the profile supports at most {max_pressure:.4e} Pa (its last level)"
+    )]
+    PressureBeyondCurve {
+        /// Pressure asked for (Pa).
+        pressure: f64,
+        /// Largest pressure of the curve (Pa).
+        max_pressure: f64,
+    },
+    /// The displacement lies beyond the last level of the curve.
+    #[error(
+        "displacement {displacement:.4e} m lies beyond the curve: its last level reaches {max_displacement:.4e} m"
+    )]
+    DisplacementBeyondCurve {
+        /// Displacement asked for (m).
+        displacement: f64,
+        /// Largest displacement of the curve (m).
+        max_displacement: f64,
+    },
+    /// The curve has no level with positive pressure and displacement.
+    #[error("the contact curve has no level with positive pressure and displacement (no contact)")]
+    EmptyCurve,
+    /// Too few usable levels for a fit.
+    #[error("fit of eq. {equation}: {points} usable level(s), at least {needed} needed ({reason})")]
+    FitTooFewPoints {
+        /// Paper equation number (13 or 15).
+        equation: u8,
+        /// Usable levels found.
+        points: usize,
+        /// Levels needed.
+        needed: usize,
+        /// Which levels count as usable.
+        reason: &'static str,
+    },
+    /// The fit did not converge to finite constants.
+    #[error("fit of eq. {equation} did not converge: {reason}")]
+    FitFailed {
+        /// Paper equation number (13 or 15).
+        equation: u8,
+        /// What went wrong.
+        reason: &'static str,
+    },
+    /// Inversion of a fitted law at or beyond saturation.
+    #[error(
+        "displacement {displacement:.4e} m is at or beyond the saturation displacement {w_sat:.4e} m of the eq. 15 fit: no finite pressure"
+    )]
+    BeyondSaturation {
+        /// Displacement asked for (m).
+        displacement: f64,
+        /// Saturation displacement (m).
+        w_sat: f64,
+    },
+    /// Strip curves with different level counts cannot be averaged.
+    #[error("strip {strip} has {levels} levels, strip 0 has {expected}: cannot average per level")]
+    LevelMismatch {
+        /// Index of the offending strip.
+        strip: usize,
+        /// Its level count.
+        levels: usize,
+        /// Level count of strip 0.
+        expected: usize,
+    },
 }

@@ -4,3 +4,6 @@ pub use contact_mech;
 pub use envelope;
 pub use profile_core;
 pub use tyre_fd;
+
+pub mod report;
+pub mod input;

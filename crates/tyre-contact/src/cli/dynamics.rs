@@ -1,5 +1,231 @@
-//! The `--dynamics` options of `tyre-contact rolling` (being built).
+//! The `--dynamics` options of `tyre-contact rolling`: the belt dynamics of eq. 23 and 24
+//! ([`tyre_fd::dynamics`]) driven by the rolling command's static solution and tracks.
+//!
+//! `rolling` flattens [`DynamicsArgs`] into its options and, after its own work, calls
+//! [`run`] with a [`DynamicsContext`]; the JSON value returned goes under `"dynamics"`.
+//! A progress bar is drawn on stderr (hidden when stderr is not a terminal) and Ctrl-C
+//! stops the integration, keeping the time series computed so far (`"completed": false`).
+// The rolling command calls into this module; until it does, parts are unused.
+#![allow(dead_code)]
+
+use std::path::Path;
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use anyhow::Context;
+use contact_mech::TyreParams;
+use serde_json::json;
+use tyre_fd::dynamics::{
+    DynamicsInput, DynamicsParams, DynamicsResult, DynamicsVariant, Track, run_dynamics,
+};
+use tyre_fd::static_patch::StaticSolution;
+use tyre_fd::tracks::Tracks;
+
+/// Which belt equation `--dynamics` integrates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum VariantArg {
+    /// Eq. 23: 1-D belt of unit width with the moving contact stiffness.
+    #[value(name = "1d")]
+    OneD,
+    /// Eq. 24a/b with the moving contact stiffness, one strip per track.
+    #[value(name = "2d")]
+    TwoD,
+    /// Eq. 24a: 2-D with the steady K_d(x) (constant matrix, factored once).
+    Linear,
+}
+
+impl From<VariantArg> for DynamicsVariant {
+    fn from(v: VariantArg) -> Self {
+        match v {
+            VariantArg::OneD => DynamicsVariant::OneD,
+            VariantArg::TwoD => DynamicsVariant::TwoD,
+            VariantArg::Linear => DynamicsVariant::Linear,
+        }
+    }
+}
 
 /// Belt-dynamics options flattened into `tyre-contact rolling`.
-#[derive(Debug, clap::Args)]
-pub struct DynamicsArgs {}
+#[derive(Debug, Clone, clap::Args)]
+pub struct DynamicsArgs {
+    /// Integrate the belt dynamics under the moving contact forces: 1d (eq. 23), 2d
+    /// (eq. 24 with the moving stiffness) or linear (eq. 24a with K_d). Absent: no dynamics.
+    #[arg(long, value_enum)]
+    pub dynamics: Option<VariantArg>,
+    /// Belt displacement probe, metres from the patch centre (+x = leading edge); repeatable.
+    #[arg(long = "probe", value_name = "X", allow_negative_numbers = true)]
+    pub probe: Vec<f64>,
+    /// Snapshot of w(x, y) at time T (s); repeatable.
+    #[arg(long = "snapshot", value_name = "T")]
+    pub snapshot: Vec<f64>,
+}
+
+/// What the rolling command passes: the tyre, its static solution, the tracks and the run.
+#[derive(Debug, Clone, Copy)]
+pub struct DynamicsContext<'a> {
+    /// Tyre parameters (M, N_x, N_y, K_w, E*, D, b).
+    pub tyre: &'a TyreParams,
+    /// Static solution: x, the static envelope w_s and K_d are used.
+    pub statics: &'a StaticSolution,
+    /// Tracks: the short-wavelength profile of each and its shift x_q (the road sample
+    /// under the patch centre at t = 0).
+    pub tracks: &'a Tracks,
+    /// Rolling speed (m/s).
+    pub speed: f64,
+    /// Time steps to run at dt = dx / c_r (the rolling command's planned steps).
+    pub steps: usize,
+    /// Output folder: when given, `dynamics.csv` (t, force, probes) is written there.
+    pub out_dir: Option<&'a Path>,
+}
+
+/// The process-wide cancel flag, set by Ctrl-C once [`install_ctrlc`] has run.
+pub fn cancel_flag() -> &'static AtomicBool {
+    static FLAG: AtomicBool = AtomicBool::new(false);
+    &FLAG
+}
+
+/// Installs the Ctrl-C handler that sets [`cancel_flag`] (once per process; if another
+/// handler is already installed, Ctrl-C keeps its default meaning).
+pub fn install_ctrlc() {
+    static INSTALLED: OnceLock<bool> = OnceLock::new();
+    INSTALLED
+        .get_or_init(|| ctrlc::set_handler(|| cancel_flag().store(true, Ordering::SeqCst)).is_ok());
+}
+
+/// Runs the belt dynamics if `--dynamics` was given; returns the JSON object for
+/// `"dynamics"`: `{"variant", "dt", "force", "displacement_probe": [{"x", "w"}],
+/// "third_octave": [{"centre_hz", "level_db"}], "snapshots": [{"time", "w"}], "x", "y",
+/// "mean", "rms", "steps", "completed"}` (forces in N over the tyre width, displacements in
+/// m). Prints a one-line summary on stderr.
+pub fn run(
+    args: &DynamicsArgs,
+    ctx: &DynamicsContext<'_>,
+) -> anyhow::Result<Option<serde_json::Value>> {
+    let Some(variant) = args.dynamics else {
+        return Ok(None);
+    };
+    let tr = ctx.tracks;
+    if tr.profile_of.len() != tr.shifts.len() || tr.profile_of.iter().any(|&p| p >= tr.w_nl.len()) {
+        anyhow::bail!("dynamics: the tracks are inconsistent (profile indices or shifts)");
+    }
+    if let Some(t) = args
+        .snapshot
+        .iter()
+        .find(|t| !(t.is_finite() && **t >= 0.0))
+    {
+        anyhow::bail!("--snapshot {t}: must be a non-negative time in seconds");
+    }
+    if let Some(x) = args.probe.iter().find(|x| !x.is_finite()) {
+        anyhow::bail!("--probe {x}: must be a finite position in metres");
+    }
+    let input = DynamicsInput {
+        tracks: tr
+            .profile_of
+            .iter()
+            .zip(&tr.shifts)
+            .map(|(&p, &s)| Track {
+                w_nl: &tr.w_nl[p],
+                start: s,
+            })
+            .collect(),
+        road_dx: tr.dx,
+        speed: ctx.speed,
+        static_x: &ctx.statics.x,
+        static_envelope: &ctx.statics.static_envelope,
+        k_dynamic: &ctx.statics.k_dynamic,
+        // Half a step more than the steps wanted, so rounding cannot drop the last one.
+        duration: (ctx.steps as f64 + 0.5) * tr.dx / ctx.speed,
+        probes: args.probe.clone(),
+        snapshots: args.snapshot.clone(),
+    };
+    install_ctrlc();
+    let cancel = cancel_flag();
+    cancel.store(false, Ordering::SeqCst);
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "belt dynamics {bar:40} {pos}/{len} steps ({eta} left, Ctrl-C stops and keeps the results)",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let params = DynamicsParams::default();
+    let result = run_dynamics(
+        variant.into(),
+        ctx.tyre,
+        &params,
+        &input,
+        cancel,
+        &mut |done, total| {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+        },
+    )
+    .context("belt dynamics")?;
+    bar.finish_and_clear();
+    let value = to_json(&result);
+    eprintln!(
+        "belt dynamics ({}): {} steps of {:.3e} s{}, force mean {:.1} N, RMS {:.1} N",
+        value["variant"].as_str().unwrap_or(""),
+        result.steps,
+        result.dt,
+        if result.completed {
+            ""
+        } else {
+            " (stopped by Ctrl-C)"
+        },
+        value["mean"].as_f64().unwrap_or(f64::NAN),
+        value["rms"].as_f64().unwrap_or(f64::NAN),
+    );
+    if let Some(dir) = ctx.out_dir {
+        write_csv(dir, &result)?;
+    }
+    Ok(Some(value))
+}
+
+/// The JSON object of a run (see [`run`]).
+pub fn to_json(r: &DynamicsResult) -> serde_json::Value {
+    let n = r.force.len().max(1) as f64;
+    let mean = r.force.iter().sum::<f64>() / n;
+    let rms = (r.force.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / n).sqrt();
+    let variant = match r.variant {
+        DynamicsVariant::OneD => "1d",
+        DynamicsVariant::TwoD => "2d",
+        DynamicsVariant::Linear => "linear",
+    };
+    json!({
+        "variant": variant,
+        "dt": r.dt,
+        "force": r.force,
+        "displacement_probe": r.probe_x.iter().zip(&r.displacement_probe)
+            .map(|(x, w)| json!({"x": x, "w": w})).collect::<Vec<_>>(),
+        "third_octave": r.third_octave.iter()
+            .map(|b| json!({"centre_hz": b.centre_hz, "level_db": b.level_db})).collect::<Vec<_>>(),
+        "snapshots": r.snapshots.iter()
+            .map(|s| json!({"time": s.time, "w": s.w})).collect::<Vec<_>>(),
+        "x": r.x,
+        "y": r.y,
+        "mean": mean,
+        "rms": rms,
+        "steps": r.steps,
+        "completed": r.completed,
+    })
+}
+
+fn write_csv(dir: &Path, r: &DynamicsResult) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let mut text = String::from("t_s,force_n");
+    for x in &r.probe_x {
+        let _ = write!(text, ",w_at_{x:.4}_m");
+    }
+    text.push('\n');
+    for (k, f) in r.force.iter().enumerate() {
+        let _ = write!(text, "{:.9e},{:.9e}", (k + 1) as f64 * r.dt, f);
+        for p in &r.displacement_probe {
+            let _ = write!(text, ",{:.9e}", p[k]);
+        }
+        text.push('\n');
+    }
+    let path = dir.join("dynamics.csv");
+    std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
+}

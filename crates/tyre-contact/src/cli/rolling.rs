@@ -1,10 +1,415 @@
-//! `tyre-contact rolling` (being built).
+//! `tyre-contact rolling`: the static contact patch and the time-varying contact forces of
+//! a rolling tyre (paper section 6, eq. 16-22 and 24b; library: `tyre_fd::rolling`).
+//!
+//! The road's contact law comes from the input itself: the pressure-displacement curve of
+//! its strip profiles (`contact_mech::curves_for_strips`, or `curve_for_profile` for a
+//! single profile), its secant stiffness at the operating pressure 2e5 Pa as `K_s0` (unless
+//! `--static-contact-stiffness` is given) and the eq. 15 / eq. 13 fits as the static envelope
+//! and dynamic stiffness.
+
+use std::fmt::Write as _;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use contact_mech::{ContactCurve, DEFAULT_OPERATING_PRESSURE, TyreParams};
+use indicatif::{ProgressBar, ProgressStyle};
+use profile_core::Profile;
+use profile_core::read::SurfaceData;
+use serde_json::json;
+use tyre_contact::input::InputArgs;
+use tyre_fd::road_law::FittedRoadLaw;
+use tyre_fd::rolling::{RollingParams, RollingResult, planned_steps, run_on_tracks};
+use tyre_fd::static_patch::{LoadCase, PatchModel, StaticParams, solve_static};
+use tyre_fd::tracks::{TrackSource, build_tracks};
 
 /// Options of `tyre-contact rolling`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    #[command(flatten)]
+    input: InputArgs,
+    /// Tyre parameter file, TOML (`.toml`) or JSON (`.json`); fields not named keep the
+    /// paper's defaults (contact_mech::TyreParams).
+    #[arg(long, value_name = "FILE")]
+    tyre: Option<PathBuf>,
+    /// Wheel load F (N); the approach is found so that b * integral(p dx) = F.
+    /// Default 2500 N (the paper's).
+    #[arg(long, value_name = "F", conflicts_with = "approach")]
+    load: Option<f64>,
+    /// Approach delta (m) of the undeformed tyre into the road, instead of a load.
+    #[arg(long, value_name = "DELTA")]
+    approach: Option<f64>,
+    /// Rolling speed in km/h (50 km/h = 13.89 m/s, the paper's case). Must stay below the
+    /// belt wave speed sqrt(N/M) (197 km/h with the defaults).
+    #[arg(long, value_name = "KM/H", default_value_t = 50.0)]
+    speed: f64,
+    /// Number of tracks across the tyre: for a surface, the central Q of its floor(b/D)
+    /// adjacent strip profiles; for a single profile, Q copies with seeded random shifts.
+    /// Default floor(b/D) (14 for b = 0.14 m, D = 0.01 m).
+    #[arg(long, value_name = "Q")]
+    tracks: Option<usize>,
+    /// Seed of the random track shifts (single-profile input).
+    #[arg(long, value_name = "SEED", default_value_t = 1)]
+    track_seed: u64,
+    /// Simulated time (s); default one pass over the profile (length / speed).
+    #[arg(long, value_name = "T")]
+    duration: Option<f64>,
+    /// The paper's fixed patch |x| <= Ls/2 instead of the contact patch found from the
+    /// pressure (the load case then sets Ls).
+    #[arg(long)]
+    fixed_patch: bool,
+    /// Static contact stiffness K_s0 (N/m^3) instead of the road curve's secant stiffness at
+    /// 2e5 Pa.
+    #[arg(long, value_name = "K")]
+    static_contact_stiffness: Option<f64>,
+    /// Static grid spacing (m) of the belt solution.
+    #[arg(long, value_name = "H", default_value_t = 2.5e-4)]
+    grid_spacing: f64,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    json: bool,
+    /// Folder for CSV files: static.csv (x, w, pressure, static envelope, K_s, K_d),
+    /// forces.csv (t, total, long wave, contacts, stiffness, per track), third_octave.csv.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    dynamics: super::dynamics::DynamicsArgs,
+}
+
+fn read_tyre(path: Option<&Path>) -> anyhow::Result<TyreParams> {
+    let Some(path) = path else {
+        return Ok(TyreParams::default());
+    };
+    let text = fs::read_to_string(path).with_context(|| format!("reading tyre file {}", path.display()))?;
+    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let tyre = if is_json {
+        TyreParams::from_json_str(&text)
+    } else {
+        TyreParams::from_toml_str(&text)
+    };
+    tyre.with_context(|| format!("tyre file {}", path.display()))
+}
 
 /// Runs the command.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("tyre-contact rolling is not built yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let tyre = read_tyre(args.tyre.as_deref())?;
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        anyhow::bail!("--speed {} km/h: must be positive and finite", args.speed);
+    }
+    let load = match (args.load, args.approach) {
+        (_, Some(d)) => LoadCase::Approach(d),
+        (Some(f), None) => LoadCase::Load(f),
+        (None, None) => LoadCase::Load(2500.0),
+    };
+    let mut statics = StaticParams {
+        tyre: tyre.clone(),
+        speed: args.speed / 3.6,
+        static_contact_stiffness: args.static_contact_stiffness.unwrap_or(4.25e8),
+        load,
+        patch: if args.fixed_patch {
+            PatchModel::Fixed
+        } else {
+            PatchModel::Contact
+        },
+        grid: tyre_fd::static_patch::Grid {
+            spacing: args.grid_spacing,
+            ..Default::default()
+        },
+        ..StaticParams::default()
+    };
+    // Refuse bad parameters (speed at or above the wave speed) before any heavy work.
+    statics.validate()?;
+
+    let input = args.input.load()?;
+    let variant = args.input.strip;
+    let strip_width = args.input.strip_width;
+    let strips: Vec<Profile> = input.strips(tyre.width, strip_width, variant)?;
+    let env = envelope::EnvelopeParams::default();
+    let curve: ContactCurve = match &input.data {
+        SurfaceData::Profile(_) => contact_mech::curve_for_profile(&strips[0], &env, &tyre),
+        SurfaceData::Surface(_) => contact_mech::curves_for_strips(&strips, &env, &tyre).map(|c| c.mean),
+    }
+    .with_context(|| format!("{}: contact curve", input.name))?;
+    let k_s0_source;
+    if let Some(k) = args.static_contact_stiffness {
+        statics.static_contact_stiffness = k;
+        k_s0_source = "given".to_string();
+    } else {
+        statics.static_contact_stiffness = curve
+            .secant_stiffness(DEFAULT_OPERATING_PRESSURE)
+            .with_context(|| format!("{}: secant stiffness at {DEFAULT_OPERATING_PRESSURE} Pa", input.name))?;
+        k_s0_source = format!("secant of the road curve at {DEFAULT_OPERATING_PRESSURE:.0} Pa");
+    }
+    let law = FittedRoadLaw::from_curve(&curve).with_context(|| format!("{}: fits of eq. 13/15", input.name))?;
+
+    let params = RollingParams {
+        statics,
+        duration: args.duration,
+        envelope: env.clone(),
+        parallel: true,
+    };
+    let solution = solve_static(&params.statics, &law)?;
+
+    let default_tracks = ((tyre.width / strip_width) + 1e-9).floor().max(1.0) as usize;
+    let q = args.tracks.unwrap_or(default_tracks);
+    if q == 0 {
+        anyhow::bail!("--tracks 0: at least one track is needed");
+    }
+    let (tracks, track_kind) = match &input.data {
+        SurfaceData::Surface(_) => {
+            if q > strips.len() {
+                anyhow::bail!(
+                    "--tracks {q}: the surface has only {} strips of {strip_width} m across {} m",
+                    strips.len(),
+                    tyre.width
+                );
+            }
+            let first = (strips.len() - q) / 2;
+            let sel = &strips[first..first + q];
+            (
+                build_tracks(TrackSource::Strips(sel), solution.contact_length, &env)?,
+                format!("{q} adjacent {variant} strip profiles"),
+            )
+        }
+        SurfaceData::Profile(_) => (
+            build_tracks(
+                TrackSource::Shifted {
+                    profile: &strips[0],
+                    tracks: q,
+                    seed: args.track_seed,
+                },
+                solution.contact_length,
+                &env,
+            )?,
+            format!("{q} copies of the profile, random shifts (seed {})", args.track_seed),
+        ),
+    };
+
+    // dynamics hook: when `--dynamics 1d|2d|linear` is given, the belt-dynamics entry point
+    // of `super::dynamics` is called here with `&args.dynamics`, `&params`, `&solution`,
+    // `&tracks` and `&law` (being built by the dynamics command; not yet wired).
+    let _ = &args.dynamics;
+
+    let steps = planned_steps(&params, tracks.dx, tracks.max_samples())?;
+    let patch_nodes = (solution.contact_length / tracks.dx).ceil() as u64;
+    let work = steps as u64 * tracks.len() as u64;
+    // About 1e9 node updates a second on one core: show a bar beyond a second of work.
+    let bar = if work * patch_nodes > 5e8 as u64 {
+        let b = ProgressBar::new(work);
+        b.set_style(
+            ProgressStyle::with_template("rolling {bar:40} {percent:>3}% eta {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let progress = |k: u64| {
+        if let Some(b) = &bar {
+            b.inc(k);
+        }
+    };
+    let result = run_on_tracks(&params, &law, solution, &tracks, &progress)?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+
+    if let Some(dir) = &args.out {
+        write_csv(dir, &result)?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string(&to_json(&params, &result))?);
+    } else {
+        print!(
+            "{}",
+            summary(&input.name, &input.describe(), &params, &result, &track_kind, &k_s0_source)
+        );
+        if let Some(dir) = &args.out {
+            println!("wrote {}/static.csv, forces.csv, third_octave.csv", dir.display());
+        }
+    }
+    Ok(())
+}
+
+fn to_json(params: &RollingParams, r: &RollingResult) -> serde_json::Value {
+    let s = &r.statics;
+    let t = &params.statics.tyre;
+    let f = &r.forces;
+    json!({
+        "static": {
+            "x": s.x,
+            "w": s.w,
+            "pressure": s.pressure,
+            "static_envelope": s.static_envelope,
+            "k_static": s.k_static,
+            "k_dynamic": s.k_dynamic,
+            "load": s.load,
+            "contact_length": s.contact_length,
+            "approach": s.approach,
+            "peak_pressure": s.peak_pressure,
+            "mean_pressure": s.mean_pressure,
+            "edges": [s.edges.0, s.edges.1],
+            "iterations": s.iterations,
+            "patch": match params.statics.patch { PatchModel::Contact => "contact", PatchModel::Fixed => "fixed" },
+            "params": {
+                "tension": t.tension,
+                "effective_tension": s.effective_tension,
+                "mass_per_area": t.mass_per_area,
+                "speed": params.statics.speed,
+                "wave_speed": t.wave_speed(),
+                "sidewall_stiffness": t.sidewall_stiffness,
+                "tread_stiffness": t.tread_stiffness(),
+                "static_contact_stiffness": params.statics.static_contact_stiffness,
+                "contact_stiffness_series": s.contact_stiffness,
+                "radius": t.radius,
+                "width": t.width,
+                "tyre_stiffness": t.tyre_stiffness,
+                "e_star": t.e_star(),
+            },
+        },
+        "forces": {
+            "dt": f.dt,
+            "total": f.total,
+            "long_wave": f.long_wave,
+            "contacts": f.contacts,
+            "stiffness": f.stiffness,
+            "per_track": f.per_track,
+            "mean": f.mean,
+            "rms": f.rms,
+            "long_wave_rms": f.long_wave_mean_rms.1,
+            "k_d0": r.k_d0,
+            "k_l": r.k_l,
+            "shifts": r.shifts,
+            "levels": r.levels,
+            "third_octave": f.third_octave.iter().map(|b| json!({
+                "centre_hz": b.centre,
+                "lower_hz": b.lower,
+                "upper_hz": b.upper,
+                "level_db": b.level_db,
+            })).collect::<Vec<_>>(),
+            "third_octave_reference": "1 N",
+        },
+    })
+}
+
+fn summary(
+    name: &str,
+    describe: &str,
+    params: &RollingParams,
+    r: &RollingResult,
+    track_kind: &str,
+    k_s0_source: &str,
+) -> String {
+    let s = &r.statics;
+    let t = &params.statics.tyre;
+    let f = &r.forces;
+    let mut o = String::new();
+    let _ = writeln!(o, "input: {name}: {describe}");
+    let _ = writeln!(
+        o,
+        "tyre: b = {} m, a = {} m, N = {:.3e} N/m, M = {} kg/m^2 (c = {:.1} m/s), K_w = {:.3e} N/m^3; speed {:.1} km/h ({:.2} m/s)",
+        t.width,
+        t.radius,
+        t.tension,
+        t.mass_per_area,
+        t.wave_speed(),
+        t.sidewall_stiffness,
+        params.statics.speed * 3.6,
+        params.statics.speed
+    );
+    let _ = writeln!(
+        o,
+        "road: K_s0 = {:.3e} N/m^3 ({k_s0_source}), tread K_tr = {:.3e}, in series K_t = {:.3e} N/m^3",
+        params.statics.static_contact_stiffness,
+        t.tread_stiffness(),
+        s.contact_stiffness
+    );
+    let _ = writeln!(
+        o,
+        "static ({} patch): load {:.1} N, approach {:.3} mm, contact length {:.1} mm, peak pressure {:.3e} Pa, mean pressure {:.3e} Pa",
+        match params.statics.patch {
+            PatchModel::Contact => "contact",
+            PatchModel::Fixed => "fixed",
+        },
+        s.load,
+        s.approach * 1e3,
+        s.contact_length * 1e3,
+        s.peak_pressure,
+        s.mean_pressure
+    );
+    let mean_contacts = f.contacts.iter().map(|&c| f64::from(c)).sum::<f64>() / f.contacts.len().max(1) as f64;
+    let _ = writeln!(o, "tracks: {track_kind}");
+    let _ = writeln!(
+        o,
+        "forces: {:.4} s in {} steps of {:.3e} s: short-wave mean {:.1} N ({:.2} x load), RMS {:.1} N; mean contacts {:.1}; long-wave F_L RMS {:.1} N (K_L = {:.3e} N/m)",
+        f.dt * f.total.len() as f64,
+        f.total.len(),
+        f.dt,
+        f.mean,
+        f.mean / s.load,
+        f.rms,
+        mean_contacts,
+        f.long_wave_mean_rms.1,
+        r.k_l
+    );
+    match f.dominant_band() {
+        Some(b) => {
+            let _ = writeln!(
+                o,
+                "dominant band: {:.0} Hz, {:.1} dB re 1 N",
+                b.centre, b.level_db
+            );
+        }
+        None => {
+            let _ = writeln!(o, "dominant band: none (record too short for a band)");
+        }
+    }
+    o
+}
+
+fn write_csv(dir: &Path, r: &RollingResult) -> anyhow::Result<()> {
+    fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let s = &r.statics;
+    let mut t = String::from("x_m,w_m,pressure_pa,static_envelope_m,k_static_n_m3,k_dynamic_n_m3\n");
+    for i in 0..s.x.len() {
+        let _ = writeln!(
+            t,
+            "{},{},{},{},{},{}",
+            s.x[i], s.w[i], s.pressure[i], s.static_envelope[i], s.k_static[i], s.k_dynamic[i]
+        );
+    }
+    let p = dir.join("static.csv");
+    fs::write(&p, t).with_context(|| format!("writing {}", p.display()))?;
+
+    let f = &r.forces;
+    let mut t = String::from("t_s,total_n,long_wave_n,contacts,stiffness_n_m");
+    for q in 0..f.per_track.len() {
+        let _ = write!(t, ",track_{q}_n");
+    }
+    t.push('\n');
+    for k in 0..f.total.len() {
+        let _ = write!(
+            t,
+            "{},{},{},{},{}",
+            k as f64 * f.dt,
+            f.total[k],
+            f.long_wave[k],
+            f.contacts[k],
+            f.stiffness[k]
+        );
+        for tr in &f.per_track {
+            let _ = write!(t, ",{}", tr[k]);
+        }
+        t.push('\n');
+    }
+    let p = dir.join("forces.csv");
+    fs::write(&p, t).with_context(|| format!("writing {}", p.display()))?;
+
+    let mut t = String::from("centre_hz,lower_hz,upper_hz,level_db_re_1n\n");
+    for b in &f.third_octave {
+        let _ = writeln!(t, "{},{},{},{}", b.centre, b.lower, b.upper, b.level_db);
+    }
+    let p = dir.join("third_octave.csv");
+    fs::write(&p, t).with_context(|| format!("writing {}", p.display()))?;
+    Ok(())
 }

@@ -1,1 +1,658 @@
-//! Belt dynamics under the moving contact forces, eq. 23 and 24 (being built).
+//! # Belt dynamics under the moving contact forces (eq. 23, 24a, 24b)
+//!
+//! ## Equations
+//!
+//! One-dimensional belt of unit width ([`DynamicsVariant::OneD`], eq. 23, with the sidewall
+//! foundation of METHOD.md section 4 and the damping below):
+//!
+//! $$ M w_{tt} + c\,[w_t] - N w_{xx} + K_w w + \frac{E^*}{D} w_{r0}(x,t)\, w
+//!    = \frac{E^*}{D} w_r(x,t), \qquad w_{r0} = \begin{cases}1 & w_r > 0\\ 0 & w_r = 0\end{cases} $$
+//!
+//! with the penetration $w_r(x,t) = \max(0, w_{NL}(x_r - c_r t) + w_s(x))$ of eq. 22
+//! ([`crate::penetration::penetration`]). Two-dimensional belt ([`DynamicsVariant::TwoD`],
+//! eq. 24a with the moving stiffness of eq. 23 kept):
+//!
+//! $$ M w_{tt} + c\,[w_t] - N_x w_{xx} - N_y w_{yy} + K_w w + \frac{E^*}{D} w_{r0,q}\, w
+//!    = E^* \sum_q w_{rq}(x,t)\, \delta(y - y_q), $$
+//!
+//! each strip $q$ of width $D$ reading its own track (eq. 24b: its own profile or the same
+//! profile from a shifted start $x_q$). The paper writes the right side of eq. 24a as
+//! $(E^*/D)\sum_q w_{rq}\,\delta(y - q\Delta)$; with the y grid spacing equal to the strip
+//! width, the discrete delta is $1/D$ on strip $q$'s cell, which is the load
+//! $(E^*/D)\,w_{rq}$ per area on that cell: the 1-D load of eq. 23 on each strip. (The
+//! extra $1/D$ of the paper's form would not have the units of pressure.) Linear variant
+//! ([`DynamicsVariant::Linear`], eq. 24a as printed): the moving stiffness
+//! $(E^*/D)\,w_{r0}$ is replaced by the steady $K_d(x)$ of the static solution on every
+//! contact strip, so the matrix is constant.
+//!
+//! The belt across: `tracks` strips of width $D$ (`TyreParams::strip_width`), so the belt is
+//! $n_q D$ wide, plus [`DynamicsParams::margin_strips`] free cells of width $D$ either side
+//! (default 0: the belt ends at the tread edges; the free edge has $N_y w_y = 0$). The 1-D
+//! belt carries the tyre width $b$ (`TyreParams::width`) and reads track 0.
+//!
+//! Sign: $w$ is positive into the tyre, as in the static solution; the road moves towards
+//! $-x$ (the node at $x_i = i\,\Delta x$ reads road sample `start_q + i + n` at step $n$,
+//! wrapping around), so the leading edge is at $+x$.
+//!
+//! ## Damping (an estimate)
+//!
+//! Rayleigh damping of the free belt, $c\,[w_t] = \alpha M w_t + \beta (K_0 w)_t$ with
+//! $K_0 = -N_x \partial_{xx} - N_y \partial_{yy} + K_w$, giving the modal damping ratio
+//! $\zeta(\omega) = \alpha/(2\omega) + \beta\omega/2$; $\alpha, \beta$ are set so that
+//! $\zeta = \zeta_0$ at both ends of [`DynamicsParams::damping_band_hz`]. The default
+//! $\zeta_0 = 0.03$ at 200 Hz and 2 kHz (so $1.7\,\% \le \zeta \le 3\,\%$ in between) follows
+//! the belt modal damping of a few percent of critical that experimental modal analyses of
+//! car tyres report (typically 1 % to 5 % for the belt modes up to a few hundred hertz,
+//! e.g. Kindt, Sas and Desmet, Optics and Lasers in Engineering 47, 2009, on rolling tyres);
+//! it is an estimate, not a fit. The tread rubber's loss is not modelled separately.
+//!
+//! ## Numerics
+//!
+//! Second-order central differences in space (belt spacing = the road's sample spacing
+//! $\Delta x$ along, the strip width $D$ across, cell-centred so that the free edges are
+//! exact and the operator symmetric), Newmark average acceleration in time
+//! ([`belt::Belt`], unconditionally stable, period error $O(\Delta t^2)$, no numerical
+//! damping). The road moves one sample per time step by default, $\Delta t = \Delta x / c_r$;
+//! any other [`DynamicsParams::time_step`] resamples the road by linear interpolation.
+//!
+//! The effective matrix $K_0(1 + 2\beta/\Delta t) + M(4/\Delta t^2 + 2(\alpha+\sigma)/\Delta t)
+//! + K_c$ is sparse (5-point stencil), symmetric positive definite, and is factored by faer's
+//! sparse Cholesky (AMD ordering, symbolic analysis once):
+//!
+//! - Linear variant: $K_c = K_d(x)$ is constant, the matrix is factored once and a step is
+//!   one pair of sparse triangular solves plus O(n) vector work.
+//! - Moving stiffness (1-D, 2-D): only the diagonal at the contact nodes changes. A step
+//!   rewrites the diagonal values and redoes the numeric factorization on the stored
+//!   symbolic structure (no re-analysis, no allocation of the pattern), then solves; a step
+//!   with an unchanged contact set skips the refactorization. This is exact (no iteration
+//!   tolerance); its cost is one numeric sparse Cholesky per step (measured below). A
+//!   low-rank Woodbury update would need as many solves as there are changed contact nodes
+//!   (hundreds per step in 2-D) and a CG iteration preconditioned by the linear factor
+//!   several solves per step to reach round-off, so the refactorization is the fast exact
+//!   choice here.
+//!
+//! ## Domain ends: absorbing sponge
+//!
+//! The belt is [`DynamicsParams::domain_length`] long (default 1 m, centred on the patch)
+//! with $w = 0$ beyond its ends, and the last [`DynamicsParams::sponge_length`] (default
+//! 0.25 m) at each end carries extra mass-proportional damping $\sigma(x) M w_t$,
+//! $\sigma = \sigma_{max} s^2$ rising from 0 to $\sigma_{max}$ over the sponge ($s$ the
+//! normalised depth into it). A wave crossing the sponge and back at speed $c$ is attenuated
+//! by $\exp(-\sigma_{max} L_{sp} / (3c))$; $\sigma_{max}$ is set from
+//! [`DynamicsParams::sponge_attenuation_db`] (default 80 dB) with the free wave speed
+//! $c = \sqrt{N_x/M}$, an upper bound of the group speed, so slower waves lose more. Tested:
+//! a pulse launched from the patch centre returns with less than 1 % of the energy it
+//! returns with on the same belt without the sponge (`tests/it/dynamics.rs`).
+//!
+//! ## Outputs
+//!
+//! [`DynamicsResult`]: the total contact force transmitted to the belt,
+//! $F(t) = \sum_{\text{nodes}} \Delta x\, \Delta y\, \bigl(\frac{E^*}{D} w_r - K_c w\bigr)$
+//! (N over the tyre width, $K_c$ the moving or linear contact stiffness), the displacement
+//! at probe points (mean over the contact strips at the node nearest the probe), snapshots
+//! of $w(x, y)$ and the one-third-octave spectrum of the force
+//! (`profile_core::spectrum::third_octave(force, dt, 1.0)`, dB re 1 N).
+//! The run starts from the static equilibrium of the first instant's loads (belt at rest),
+//! so there is no start-up transient from a suddenly applied load.
+//!
+//! ## Verification (`tests/it/dynamics.rs`, figures measured)
+//!
+//! - Free vibration: a standing wave $\sin(m\pi x/L)$ with fixed ends on the 1-D belt
+//!   (mode 3 on 0.5 m, 250 Hz, $\Delta t = \Delta x / 55$ m/s) runs at the frequency of
+//!   $\omega^2 = (N k^2 + K_w)/M$ to 7.3e-3, 1.85e-3, 4.64e-4, 1.16e-4 (relative) on 50, 100,
+//!   200, 400 intervals: the error falls by 3.96-4.00 per halving (second order, FD
+//!   dispersion plus Newmark's period error); asserted < 2e-4 on the finest grid, ratios in
+//!   [3.8, 4.2]. The simulated frequency equals the discrete prediction
+//!   $(2/\Delta t)\arctan(\omega_h \Delta t / 2)$ to 1e-9. The 2-D mode
+//!   $\sin(2\pi x/L)\cos(\pi y/W)$ with $N_y = 2\times10^4$ N/m: 1.08e-2, 2.73e-3, 6.85e-4.
+//! - Static limit: a uniform pressure held 0.6 s with the default damping settles to the
+//!   static FD solution of the same operator to 1.2e-10 of the peak, and that matches the
+//!   closed form $w = p_0/K_w\,(1 - e^{-ga}\cosh gx)$, $g = \sqrt{K_w/N}$, to 3e-5
+//!   ($w \approx p_0/K_w$ away from the ends).
+//! - Energy: undamped, unforced, with a fixed $K_d$ patch: Newmark's energy drifts by
+//!   3e-15 (relative) over 5000 steps; damped, it falls every step and the fall equals
+//!   $\tfrac{\Delta t}{4}(\dot w_n + \dot w_{n+1})^T C (\dot w_n + \dot w_{n+1})$ to 1e-15.
+//! - 2-D with identical tracks equals the 1-D belt (force, probes, every strip of the
+//!   snapshot) to 1e-9 relative.
+//! - Sponge: the energy a pulse from the patch centre sends back into the central 0.5 m
+//!   within 40 ms is 1.3e-5 of the pulse energy with the sponge, 0.24 with rigid ends.
+//!
+//! ## Performance
+//!
+//! Measured by `cargo bench -p tyre-fd --bench belt_dynamics` (1 mm grid over 1 m, 14
+//! strips, 14,000 unknowns, 50 km/h, $\Delta t = 72\,\mu s$, one core, faer sequential):
+//! see the bench file header for the figures.
+
+pub mod belt;
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use contact_mech::TyreParams;
+use serde::{Deserialize, Serialize};
+
+use crate::error::FdError;
+use crate::penetration::penetration;
+use belt::{Belt, BeltGrid, BeltPhysics};
+
+/// Which belt equation to integrate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DynamicsVariant {
+    /// Eq. 23: 1-D belt of unit width with the moving contact stiffness, track 0.
+    OneD,
+    /// Eq. 24a/24b with the moving contact stiffness of eq. 23 on every strip.
+    TwoD,
+    /// Eq. 24a as printed: 2-D, the steady K_d(x) in place of the moving stiffness.
+    Linear,
+}
+
+/// Numerical and damping parameters of the belt dynamics (the tyre itself is
+/// [`TyreParams`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DynamicsParams {
+    /// Belt length simulated, centred on the patch (m). Default 1.
+    pub domain_length: f64,
+    /// Length of the absorbing sponge at each end (m). Default 0.25.
+    pub sponge_length: f64,
+    /// Round-trip attenuation of the sponge at the free wave speed (dB). Default 80.
+    pub sponge_attenuation_db: f64,
+    /// Rayleigh modal damping ratio zeta_0 at both band ends. Default 0.03.
+    pub damping_ratio: f64,
+    /// Frequencies (Hz) where the damping ratio is zeta_0. Default [200, 2000].
+    pub damping_band_hz: [f64; 2],
+    /// Free cells of width D beyond the contact strips on each side (2-D). Default 0.
+    pub margin_strips: usize,
+    /// Time step (s); `None` = one road sample per step, dx / c_r (default).
+    pub time_step: Option<f64>,
+}
+
+impl Default for DynamicsParams {
+    fn default() -> Self {
+        Self {
+            domain_length: 1.0,
+            sponge_length: 0.25,
+            sponge_attenuation_db: 80.0,
+            damping_ratio: 0.03,
+            damping_band_hz: [200.0, 2000.0],
+            margin_strips: 0,
+            time_step: None,
+        }
+    }
+}
+
+impl DynamicsParams {
+    /// Rayleigh coefficients `(alpha, beta)` giving `damping_ratio` at both band ends.
+    pub fn rayleigh(&self) -> (f64, f64) {
+        let w1 = 2.0 * std::f64::consts::PI * self.damping_band_hz[0];
+        let w2 = 2.0 * std::f64::consts::PI * self.damping_band_hz[1];
+        let z = self.damping_ratio;
+        (2.0 * z * w1 * w2 / (w1 + w2), 2.0 * z / (w1 + w2))
+    }
+
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), FdError> {
+        let positive = [
+            ("domain_length", self.domain_length),
+            ("damping_band_hz[0]", self.damping_band_hz[0]),
+            ("damping_band_hz[1]", self.damping_band_hz[1]),
+        ];
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(FdError::InvalidParameter {
+                    name,
+                    value,
+                    reason: "must be positive and finite",
+                });
+            }
+        }
+        let non_negative = [
+            ("sponge_length", self.sponge_length),
+            ("sponge_attenuation_db", self.sponge_attenuation_db),
+            ("damping_ratio", self.damping_ratio),
+        ];
+        for (name, value) in non_negative {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(FdError::InvalidParameter {
+                    name,
+                    value,
+                    reason: "must be non-negative and finite",
+                });
+            }
+        }
+        if self.damping_band_hz[1] <= self.damping_band_hz[0] {
+            return Err(FdError::InvalidParameter {
+                name: "damping_band_hz[1]",
+                value: self.damping_band_hz[1],
+                reason: "must exceed damping_band_hz[0]",
+            });
+        }
+        if 2.0 * self.sponge_length >= self.domain_length {
+            return Err(FdError::InvalidParameter {
+                name: "sponge_length",
+                value: self.sponge_length,
+                reason: "the two sponges must leave part of the domain free",
+            });
+        }
+        if let Some(dt) = self.time_step {
+            if !(dt.is_finite() && dt > 0.0) {
+                return Err(FdError::InvalidParameter {
+                    name: "time_step",
+                    value: dt,
+                    reason: "must be positive and finite",
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One track read by one strip: its short-wavelength profile w_NL (m, <= 0 below the peak
+/// tips, on the road spacing) and the road sample under the patch centre (x = 0) at t = 0.
+#[derive(Debug, Clone, Copy)]
+pub struct Track<'a> {
+    /// Short-wavelength profile w_NL (m).
+    pub w_nl: &'a [f64],
+    /// Road sample under the patch centre x = 0 at t = 0 (the shift x_q of eq. 24b, in
+    /// samples); the profile wraps around.
+    pub start: usize,
+}
+
+/// What drives the belt: the tracks, the static solution and the run.
+#[derive(Debug, Clone)]
+pub struct DynamicsInput<'a> {
+    /// Tracks, one per strip across (the 1-D belt reads track 0).
+    pub tracks: Vec<Track<'a>>,
+    /// Road sample spacing (m); the belt grid along x uses it.
+    pub road_dx: f64,
+    /// Rolling speed c_r (m/s).
+    pub speed: f64,
+    /// Static solution grid x (m, ascending, uniform, patch centre at 0).
+    pub static_x: &'a [f64],
+    /// Static envelope w_s(x) on `static_x` (m; <= 0 means out of contact).
+    pub static_envelope: &'a [f64],
+    /// Steady dynamic contact stiffness K_d(x) on `static_x` (N/m^3), for the linear variant.
+    pub k_dynamic: &'a [f64],
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Probe positions (m from the patch centre).
+    pub probes: Vec<f64>,
+    /// Snapshot times (s).
+    pub snapshots: Vec<f64>,
+}
+
+/// The belt displacement w(x, y) at one instant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    /// Time of the step taken (s), the first step at or after the time asked for.
+    pub time: f64,
+    /// Displacement (m), `w[i * ny + j]` for x node `i` and y cell `j`.
+    pub w: Vec<f64>,
+}
+
+/// One-third-octave band of the force spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ForceBand {
+    /// Band centre frequency (Hz).
+    pub centre_hz: f64,
+    /// Band level (dB re 1 N).
+    pub level_db: f64,
+}
+
+/// Time series and snapshots of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DynamicsResult {
+    /// Variant run.
+    pub variant: DynamicsVariant,
+    /// Time step (s); sample `n` of the series is at `(n + 1) dt`.
+    pub dt: f64,
+    /// Belt x nodes (m).
+    pub x: Vec<f64>,
+    /// Belt y cell centres (m, 0 at the belt centre line).
+    pub y: Vec<f64>,
+    /// Total contact force transmitted to the belt, over the tyre width (N), per step.
+    pub force: Vec<f64>,
+    /// Probe positions used (m, the nodes nearest to those asked for).
+    pub probe_x: Vec<f64>,
+    /// Displacement at each probe (m), `displacement_probe[p][n]`.
+    pub displacement_probe: Vec<Vec<f64>>,
+    /// Snapshots of w(x, y).
+    pub snapshots: Vec<Snapshot>,
+    /// One-third-octave spectrum of the force (dB re 1 N).
+    pub third_octave: Vec<ForceBand>,
+    /// Steps done.
+    pub steps: usize,
+    /// False when the run was cancelled before `duration`.
+    pub completed: bool,
+    /// Numeric Cholesky factorizations done (1 for the linear variant).
+    pub factorizations: usize,
+}
+
+/// Linear interpolation on a uniform ascending grid, zero outside.
+fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let n = xs.len();
+    if n < 2 || x < xs[0] || x > xs[n - 1] {
+        return 0.0;
+    }
+    let h = (xs[n - 1] - xs[0]) / (n - 1) as f64;
+    let t = (x - xs[0]) / h;
+    let i = (t.floor().max(0.0) as usize).min(n - 2);
+    let f = t - i as f64;
+    ys[i] * (1.0 - f) + ys[i + 1] * f
+}
+
+/// Road value at fractional sample position `s` (wrapping), linear interpolation.
+fn road_at(w_nl: &[f64], s: f64) -> f64 {
+    let n = w_nl.len();
+    let i = s.floor();
+    let f = s - i;
+    let i0 = (i as usize) % n;
+    let i1 = (i0 + 1) % n;
+    w_nl[i0] * (1.0 - f) + w_nl[i1] * f
+}
+
+/// Sponge damping sigma(x) (1/s) at belt nodes `x` (m, patch centre at 0): zero inside
+/// `|x| <= domain_length/2 - sponge_length`, then `sigma_max s^2` with `s` the normalised
+/// depth into the sponge, `sigma_max = 3 c A / L_sp` for the round-trip attenuation `A`
+/// (nepers, from `sponge_attenuation_db`) at wave speed `c` (m/s).
+pub fn sponge_profile(x: &[f64], params: &DynamicsParams, wave_speed: f64) -> Vec<f64> {
+    let half = params.domain_length / 2.0 - params.sponge_length;
+    if params.sponge_length <= 0.0 {
+        return vec![0.0; x.len()];
+    }
+    let nepers = params.sponge_attenuation_db * std::f64::consts::LN_10 / 20.0;
+    let sigma_max = 3.0 * wave_speed * nepers / params.sponge_length;
+    x.iter()
+        .map(|&xi| {
+            let depth = xi.abs() - half;
+            if depth > 0.0 {
+                sigma_max * (depth / params.sponge_length).min(1.0).powi(2)
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// Integrates the belt under the moving contact forces (see the module docs).
+///
+/// `cancel` is polled every step: when set, the run stops and returns what it has, with
+/// `completed = false`. `progress(done, total)` is called every 64 steps and at the end.
+pub fn run_dynamics(
+    variant: DynamicsVariant,
+    tyre: &TyreParams,
+    params: &DynamicsParams,
+    input: &DynamicsInput<'_>,
+    cancel: &AtomicBool,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<DynamicsResult, FdError> {
+    tyre.validate()?;
+    params.validate()?;
+    let dx = input.road_dx;
+    for (name, value) in [
+        ("road_dx", dx),
+        ("speed", input.speed),
+        ("duration", input.duration),
+    ] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(FdError::InvalidParameter {
+                name,
+                value,
+                reason: "must be positive and finite",
+            });
+        }
+    }
+    if input.tracks.is_empty() {
+        return Err(FdError::InvalidParameter {
+            name: "tracks",
+            value: 0.0,
+            reason: "at least one track is needed",
+        });
+    }
+    let sx = input.static_x;
+    if sx.len() < 2 || input.static_envelope.len() != sx.len() {
+        return Err(FdError::InvalidParameter {
+            name: "static_envelope",
+            value: input.static_envelope.len() as f64,
+            reason: "needs at least 2 values, one per static x node",
+        });
+    }
+    if variant == DynamicsVariant::Linear && input.k_dynamic.len() != sx.len() {
+        return Err(FdError::InvalidParameter {
+            name: "k_dynamic",
+            value: input.k_dynamic.len() as f64,
+            reason: "needs one value per static x node",
+        });
+    }
+    for (what, s) in [
+        ("static x", sx),
+        ("static envelope", input.static_envelope),
+        ("k_dynamic", input.k_dynamic),
+    ] {
+        if let Some(index) = s.iter().position(|v| !v.is_finite()) {
+            return Err(FdError::NonFinite { what, index });
+        }
+    }
+    for (q, t) in input.tracks.iter().enumerate() {
+        if t.w_nl.len() < 2 {
+            return Err(FdError::TrackTooShort {
+                track: q,
+                samples: t.w_nl.len(),
+                needed: 2,
+                reason: "a track needs road samples",
+            });
+        }
+        if let Some(index) = t.w_nl.iter().position(|v| !v.is_finite()) {
+            return Err(FdError::NonFinite {
+                what: "track profile w_NL",
+                index,
+            });
+        }
+    }
+
+    // Grid.
+    let nx = ((params.domain_length / dx).round() as usize).max(3) | 1;
+    let x: Vec<f64> = (0..nx).map(|i| (i as f64 - (nx / 2) as f64) * dx).collect();
+    let d = tyre.strip_width;
+    let (nq, margin, dy) = match variant {
+        DynamicsVariant::OneD => (1, 0, tyre.width),
+        _ => (input.tracks.len(), params.margin_strips, d),
+    };
+    let ny = nq + 2 * margin;
+    let y: Vec<f64> = (0..ny)
+        .map(|j| (j as f64 + 0.5 - ny as f64 / 2.0) * dy)
+        .collect();
+    let grid = BeltGrid { nx, ny, dx, dy };
+
+    // Static envelope and the patch on the belt grid.
+    let ws: Vec<f64> = x
+        .iter()
+        .map(|&xi| interp(sx, input.static_envelope, xi))
+        .collect();
+    let in_patch: Vec<usize> = (0..nx).filter(|&i| ws[i] > 0.0).collect();
+    let (i0, i1) = match (in_patch.first(), in_patch.last()) {
+        (Some(&a), Some(&b)) => (a, b + 1),
+        _ => {
+            return Err(FdError::InvalidParameter {
+                name: "static_envelope",
+                value: 0.0,
+                reason: "no positive value on the belt grid: no contact patch",
+            });
+        }
+    };
+    let half = params.domain_length / 2.0 - params.sponge_length;
+    if x[i0].abs() >= half || x[i1 - 1].abs() >= half {
+        return Err(FdError::InvalidParameter {
+            name: "domain_length",
+            value: params.domain_length,
+            reason: "the contact patch reaches into the end sponges: lengthen the domain",
+        });
+    }
+
+    // Physics.
+    let (alpha, beta) = params.rayleigh();
+    let sponge = sponge_profile(&x, params, tyre.wave_speed());
+    let phys = BeltPhysics {
+        mass_per_area: tyre.mass_per_area,
+        tension_x: tyre.tension,
+        tension_y: tyre.tension_y,
+        sidewall_stiffness: tyre.sidewall_stiffness,
+        alpha,
+        beta,
+        sponge,
+    };
+    let dt = params.time_step.unwrap_or(dx / input.speed);
+    let shift = input.speed * dt / dx; // road samples per step
+    let integer_shift = (shift - 1.0).abs() < 1e-9;
+    let n_steps = (input.duration / dt).floor() as usize;
+    if n_steps == 0 {
+        return Err(FdError::InvalidParameter {
+            name: "duration",
+            value: input.duration,
+            reason: "shorter than one time step",
+        });
+    }
+
+    let kd_e = tyre.e_star() / d; // E*/D
+    let n = grid.len();
+    let kc_fixed: Option<Vec<f64>> = if variant == DynamicsVariant::Linear {
+        let mut k = vec![0.0; n];
+        for i in i0..i1 {
+            let kd = interp(sx, input.k_dynamic, x[i]);
+            for q in 0..nq {
+                k[i * ny + q + margin] = kd;
+            }
+        }
+        Some(k)
+    } else {
+        None
+    };
+    let moving = variant != DynamicsVariant::Linear;
+
+    // Loads at step `step` (time step * dt).
+    let np = i1 - i0;
+    let mut wr = vec![0.0; np];
+    let mut load = vec![0.0; n];
+    let mut kc_var = vec![0.0; n];
+    let ws_patch = &ws[i0..i1];
+    // Road sample under belt node 0 at t = 0, per track (node nx/2 is the patch centre).
+    let node0: Vec<usize> = input
+        .tracks
+        .iter()
+        .map(|t| {
+            let len = t.w_nl.len();
+            (t.start % len + len - (nx / 2) % len) % len
+        })
+        .collect();
+    let mut fill_loads = |step: usize, load: &mut [f64], kc_var: &mut [f64]| {
+        for q in 0..nq {
+            let t = &input.tracks[q];
+            if integer_shift {
+                penetration(t.w_nl, node0[q] + step + i0, ws_patch, &mut wr);
+            } else {
+                let base = node0[q] as f64 + step as f64 * shift + i0 as f64;
+                for (k, o) in wr.iter_mut().enumerate() {
+                    *o = (road_at(t.w_nl, base + k as f64) + ws_patch[k]).max(0.0);
+                }
+            }
+            for (k, &r) in wr.iter().enumerate() {
+                let node = (i0 + k) * ny + q + margin;
+                load[node] = kd_e * r;
+                if moving {
+                    kc_var[node] = if r > 0.0 { kd_e } else { 0.0 };
+                }
+            }
+        }
+    };
+
+    let mut belt = Belt::new(grid, phys.clone(), dt, kc_fixed.as_deref())?;
+    // Start from the static equilibrium of the loads at t = 0.
+    fill_loads(0, &mut load, &mut kc_var);
+    let kc_total0: Vec<f64> = (0..n)
+        .map(|k| kc_var[k] + kc_fixed.as_ref().map_or(0.0, |f| f[k]))
+        .collect();
+    let u0 = belt::static_displacement(&grid, &phys, &kc_total0, &load)?;
+    belt.set_state(
+        &u0,
+        &vec![0.0; n],
+        &load,
+        moving.then_some(kc_var.as_slice()),
+    )?;
+
+    let probe_idx: Vec<usize> = input
+        .probes
+        .iter()
+        .map(|&p| {
+            let i = (p / dx + (nx / 2) as f64).round();
+            i.clamp(0.0, (nx - 1) as f64) as usize
+        })
+        .collect();
+    let mut force = Vec::with_capacity(n_steps);
+    let mut probes: Vec<Vec<f64>> = vec![Vec::with_capacity(n_steps); probe_idx.len()];
+    let mut snap_times: Vec<f64> = input.snapshots.clone();
+    snap_times.sort_by(f64::total_cmp);
+    let mut snap_next = 0;
+    let mut snapshots = Vec::new();
+    let area = grid.cell_area();
+    let mut steps = 0;
+    let mut completed = true;
+    for step in 1..=n_steps {
+        if cancel.load(Ordering::Relaxed) {
+            completed = false;
+            break;
+        }
+        fill_loads(step, &mut load, &mut kc_var);
+        belt.step(&load, moving.then_some(kc_var.as_slice()))?;
+        let u = belt.displacement();
+        let mut f = 0.0;
+        for i in i0..i1 {
+            for q in 0..nq {
+                let k = i * ny + q + margin;
+                let kc = kc_var[k] + kc_fixed.as_ref().map_or(0.0, |f| f[k]);
+                f += load[k] - kc * u[k];
+            }
+        }
+        force.push(f * area);
+        for (p, &i) in probe_idx.iter().enumerate() {
+            let mean = (0..nq).map(|q| u[i * ny + q + margin]).sum::<f64>() / nq as f64;
+            probes[p].push(mean);
+        }
+        let t = step as f64 * dt;
+        while snap_next < snap_times.len() && snap_times[snap_next] <= t + 0.5 * dt {
+            snapshots.push(Snapshot {
+                time: t,
+                w: u.to_vec(),
+            });
+            snap_next += 1;
+        }
+        steps = step;
+        if step % 64 == 0 {
+            progress(step, n_steps);
+        }
+    }
+    progress(steps, n_steps);
+    let third_octave = profile_core::spectrum::third_octave(&force, dt, 1.0)
+        .into_iter()
+        .map(|b| ForceBand {
+            centre_hz: b.centre,
+            level_db: b.level_db,
+        })
+        .collect();
+    Ok(DynamicsResult {
+        variant,
+        dt,
+        x,
+        y,
+        force,
+        probe_x: probe_idx
+            .iter()
+            .map(|&i| (i as f64 - (nx / 2) as f64) * dx)
+            .collect(),
+        displacement_probe: probes,
+        snapshots,
+        third_octave,
+        steps,
+        completed,
+        factorizations: belt.refactorizations(),
+    })
+}

@@ -1,0 +1,904 @@
+//! Figures and a report of the whole chain (issue 6).
+//!
+//! [`generate`] runs, on a loaded surface or profile:
+//!
+//! 1. the strip profiles (single, triple and full of the centre strip of a surface; a profile
+//!    is analysed as it is, and the report says so), their envelope decomposition
+//!    (`envelope`, eq. 5-11);
+//! 2. the contact curve of each (eq. 9-14), the operating point at the operating pressure and
+//!    the fits of eq. 13 and eq. 15 (`contact-mech`);
+//! 3. the static belt solution under the wheel load with the road's fitted law and
+//!    `K_s0` the secant stiffness of the curve at the operating pressure (eq. 16-19,
+//!    `tyre-fd`);
+//! 4. the contact forces of one short pass (eq. 20-22, 24b): the adjacent strips of a surface
+//!    across the tyre width, or the one profile repeated on seeded shifted tracks;
+//! 5. the belt dynamics (eq. 24a, linear variant) driven by the same tracks, when asked;
+//!
+//! and writes into the output folder the figures ([`figures`], SVG and PNG) and `report.md`
+//! and `report.html` with the parameters, the per-level table, the operating point, the fit
+//! constants, the static solution, the force statistics and the comparison with the values
+//! the paper quotes. A stage that cannot run on the data (for example an operating pressure
+//! beyond what the profile supports) is reported, with its reason, in the report and in
+//! [`ReportSummary::missing`]; the figures that need it are left out.
+
+pub mod doc;
+pub mod figures;
+pub mod plot;
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+use anyhow::Context;
+use contact_mech::{ContactCurve, Eq13Fit, Eq15Fit, TyreParams, contact_curve};
+use envelope::{Decomposition, EnvelopeParams, decompose, long_wave};
+use profile_core::Profile;
+use profile_core::read::SurfaceData;
+use profile_core::spectrum::third_octave;
+use profile_core::strip::StripVariant;
+use tyre_fd::road_law::FittedRoadLaw;
+use tyre_fd::rolling::{RollingParams, RollingResult, run_on_tracks};
+use tyre_fd::static_patch::{LoadCase, StaticParams, StaticSolution, solve_static};
+use tyre_fd::tracks::{TrackSource, Tracks, build_tracks};
+
+use crate::input::LoadedInput;
+use doc::Doc;
+use figures::{EnvelopeLine, LevelStats, StaticData, StiffnessData};
+
+/// Options of [`generate`] (SI units). The defaults are the paper's load case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportOptions {
+    /// Tyre parameters (the paper's car tyre by default).
+    pub tyre: TyreParams,
+    /// Operating pressure `p_s0` (Pa). Default 2e5.
+    pub operating_pressure: f64,
+    /// Wheel load (N). Default 2500.
+    pub load: f64,
+    /// Rolling speed (m/s). Default 50 km/h.
+    pub speed: f64,
+    /// Simulated time of the force pass (s). Default 0.2.
+    pub duration: f64,
+    /// Tracks across the tyre for a single profile (seeded random shifts). Default
+    /// `floor(b/D)` = 14.
+    pub tracks: usize,
+    /// Seed of the track shifts. Default 1.
+    pub seed: u64,
+    /// The strip variant of a surface that feeds the static solution and the forces.
+    pub strip: StripVariant,
+    /// Envelope decomposition parameters.
+    pub envelope: EnvelopeParams,
+    /// Simulated time of the belt dynamics (s); `None` skips them. Default 0.05.
+    pub dynamics_duration: Option<f64>,
+}
+
+impl Default for ReportOptions {
+    fn default() -> Self {
+        let tyre = TyreParams::default();
+        let tracks = (tyre.width / tyre.strip_width + 1e-9).floor() as usize;
+        Self {
+            tyre,
+            operating_pressure: contact_mech::DEFAULT_OPERATING_PRESSURE,
+            load: 2500.0,
+            speed: 50.0 / 3.6,
+            duration: 0.2,
+            tracks,
+            seed: 1,
+            strip: StripVariant::Triple,
+            envelope: EnvelopeParams::default(),
+            dynamics_duration: Some(0.05),
+        }
+    }
+}
+
+/// What [`generate`] wrote and the headline numbers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportSummary {
+    /// The output folder.
+    pub out_dir: PathBuf,
+    /// Every file written (figures as SVG and PNG, `report.md`, `report.html`).
+    pub files: Vec<PathBuf>,
+    /// Figures or stages not produced, each with the reason.
+    pub missing: Vec<String>,
+    /// Displacement at the operating pressure of the main variant (m), if reached.
+    pub operating_displacement: Option<f64>,
+    /// Static solution's wheel load (N) and peak pressure (Pa), if solved.
+    pub static_load_peak: Option<(f64, f64)>,
+    /// Mean and RMS of the total short-wavelength contact force (N), if computed.
+    pub force_mean_rms: Option<(f64, f64)>,
+}
+
+/// One analysed profile: a strip variant of a surface, or the input profile.
+struct Variant {
+    name: String,
+    profile: Profile,
+    decomposition: Decomposition,
+    curve: Result<ContactCurve, String>,
+}
+
+impl Variant {
+    fn operating(&self, p: f64) -> Result<f64, String> {
+        match &self.curve {
+            Ok(c) => c.displacement_at_pressure(p).map_err(|e| e.to_string()),
+            Err(e) => Err(e.clone()),
+        }
+    }
+}
+
+struct Rolling {
+    statics: StaticSolution,
+    result: Option<RollingResult>,
+    tracks: Option<Tracks>,
+    rolling_error: Option<String>,
+    dynamics: Result<tyre_fd::dynamics::DynamicsResult, String>,
+}
+
+/// Runs the whole chain on `input` and writes the figures and the report into `out_dir`.
+///
+/// Errors: the output folder cannot be written, the input is too short to decompose, or a
+/// parameter in `opts` is not physical. A later stage that cannot run on these data is
+/// reported (see the module doc), not an error.
+pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> anyhow::Result<ReportSummary> {
+    opts.tyre.validate().context("tyre parameters")?;
+    for (name, v) in [
+        ("operating pressure", opts.operating_pressure),
+        ("load", opts.load),
+        ("speed", opts.speed),
+        ("duration", opts.duration),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            anyhow::bail!("report: {name} = {v} must be positive and finite");
+        }
+    }
+    std::fs::create_dir_all(out_dir).with_context(|| format!("creating {}", out_dir.display()))?;
+    let mut files = Vec::new();
+    let mut missing = Vec::new();
+    let d_strip = opts.tyre.strip_width;
+
+    // 1. strip variants and their decompositions.
+    let is_surface = matches!(input.data, SurfaceData::Surface(_));
+    let variant_list: Vec<StripVariant> = if is_surface {
+        vec![StripVariant::Single, StripVariant::Triple, StripVariant::Full]
+    } else {
+        vec![opts.strip]
+    };
+    let mut variants = Vec::new();
+    for v in &variant_list {
+        let profile = input.analysis_profile(*v, d_strip)?;
+        let decomposition = decompose(&profile, &opts.envelope)
+            .with_context(|| format!("{}: envelope decomposition", input.name))?;
+        let curve = contact_curve(&decomposition.levels, &opts.tyre).map_err(|e| e.to_string());
+        let name = if is_surface { v.to_string() } else { "profile".to_string() };
+        variants.push(Variant {
+            name,
+            profile,
+            decomposition,
+            curve,
+        });
+    }
+    let main_idx = if is_surface {
+        variant_list.iter().position(|v| *v == opts.strip).unwrap_or(1)
+    } else {
+        0
+    };
+    let main = &variants[main_idx];
+
+    // 2. fits and operating point of the main variant.
+    let fits: Result<(Eq13Fit, Eq15Fit), String> = match &main.curve {
+        Ok(c) => Eq13Fit::fit(c, None)
+            .and_then(|a| Eq15Fit::fit(c, None, None).map(|b| (a, b)))
+            .map_err(|e| e.to_string()),
+        Err(e) => Err(e.clone()),
+    };
+    let secant: Result<f64, String> = match &main.curve {
+        Ok(c) => c.secant_stiffness(opts.operating_pressure).map_err(|e| e.to_string()),
+        Err(e) => Err(e.clone()),
+    };
+
+    // 3-5. static solution, forces, dynamics.
+    let rolling = run_chain(input, opts, main, &fits, &secant);
+    if let Err(e) = &rolling {
+        missing.push(format!("static solution, forces and dynamics (fig11, fig13, force figures): {e}"));
+    }
+
+    // Figures.
+    let mut save = |r: Result<(PathBuf, PathBuf), plot::PlotError>, what: &str, missing: &mut Vec<String>| match r {
+        Ok((a, b)) => {
+            files.push(a);
+            files.push(b);
+        }
+        Err(e) => missing.push(format!("{what}: {e}")),
+    };
+    save(fig05(out_dir, main), "fig05", &mut missing);
+    save(fig06(out_dir, &variants), "fig06", &mut missing);
+    save(fig07(out_dir, &variants), "fig07", &mut missing);
+    match &main.curve {
+        Ok(c) => {
+            save(fig08(out_dir, c, &opts.tyre, fits.as_ref().ok().map(|f| &f.0)), "fig08", &mut missing);
+        }
+        Err(e) => missing.push(format!("fig08: contact curve: {e}")),
+    }
+    let curves: Vec<(String, Vec<f64>, Vec<f64>)> = variants
+        .iter()
+        .filter_map(|v| v.curve.as_ref().ok().map(|c| (v, c)))
+        .map(|(v, c)| {
+            (
+                format!("{} strip profile", v.name),
+                c.levels.iter().map(|l| l.displacement).collect(),
+                c.levels.iter().map(|l| l.pressure).collect(),
+            )
+        })
+        .collect();
+    if curves.is_empty() {
+        missing.push("fig09: no contact curve".into());
+    } else {
+        let fit15 = fits.as_ref().ok().map(|f| {
+            let pmax = f.1.p_sat;
+            let ps: Vec<f64> = (0..=80).map(|k| pmax * 10f64.powf(-4.0 + 4.0 * k as f64 / 80.0)).collect();
+            let ws: Vec<f64> = ps.iter().map(|&p| f.1.displacement(p)).collect();
+            (ws, ps)
+        });
+        save(
+            figures::fig09_pressure(
+                out_dir,
+                &curves,
+                opts.operating_pressure,
+                fit15.as_ref().map(|(w, p)| (w.as_slice(), p.as_slice())),
+            ), "fig09", &mut missing
+        );
+    }
+    let contact_length = rolling
+        .as_ref()
+        .map(|r| r.statics.contact_length)
+        .unwrap_or(opts.tyre.contact_length);
+    save(fig12(out_dir, main, contact_length), "fig12", &mut missing);
+    if let Ok(r) = &rolling {
+        let s = &r.statics;
+        save(
+            figures::fig11_static(
+                out_dir,
+                &StaticData {
+                    x: s.x.clone(),
+                    pressure: s.pressure.clone(),
+                    static_envelope: s.static_envelope.clone(),
+                    k_static: s.k_static.clone(),
+                    k_dynamic: s.k_dynamic.clone(),
+                    w: Some(s.w.clone()),
+                },
+            ), "fig11", &mut missing
+        );
+        match (&r.result, &r.tracks) {
+            (Some(res), Some(tr)) => {
+                save(fig13(out_dir, res, tr), "fig13", &mut missing);
+                let mut series = vec![
+                    ("total short-wave contact force".to_string(), res.forces.total.clone()),
+                    (
+                        "long-wave force F_L + mean".to_string(),
+                        res.forces.long_wave.iter().map(|f| f + res.forces.mean).collect(),
+                    ),
+                ];
+                if let Ok(d) = &r.dynamics {
+                    series.push(("belt dynamics (eq. 24a, linear)".to_string(), d.force.clone()));
+                }
+                save(
+                    figures::fig_force_time(out_dir, res.forces.dt, &series, Some(s.load)), "force-time figure", &mut missing
+                );
+                let mut spectra = vec![(
+                    "total short-wave contact force".to_string(),
+                    res.forces.third_octave.iter().map(|b| b.centre).collect(),
+                    res.forces.third_octave.iter().map(|b| b.level_db).collect(),
+                )];
+                let fl = third_octave(&res.forces.long_wave, res.forces.dt, 1.0);
+                if !fl.is_empty() {
+                    spectra.push((
+                        "long-wave force F_L".to_string(),
+                        fl.iter().map(|b| b.centre).collect(),
+                        fl.iter().map(|b| b.level_db).collect(),
+                    ));
+                }
+                if let Ok(d) = &r.dynamics {
+                    spectra.push((
+                        "belt dynamics (eq. 24a, linear)".to_string(),
+                        d.third_octave.iter().map(|b| b.centre_hz).collect(),
+                        d.third_octave.iter().map(|b| b.level_db).collect(),
+                    ));
+                }
+                save(figures::fig_force_spectrum(out_dir, &spectra, "1 N"), "force spectrum figure", &mut missing);
+            }
+            _ => missing.push(format!(
+                "fig13 and the force figures: {}",
+                r.rolling_error.clone().unwrap_or_else(|| "no rolling result".into())
+            )),
+        }
+        if let Err(e) = &r.dynamics {
+            missing.push(format!("belt dynamics: {e}"));
+        }
+    }
+
+    // Report.
+    let summary_numbers = (
+        main.operating(opts.operating_pressure).ok(),
+        rolling.as_ref().ok().map(|r| (r.statics.load, r.statics.peak_pressure)),
+        rolling
+            .as_ref()
+            .ok()
+            .and_then(|r| r.result.as_ref())
+            .map(|r| (r.forces.mean, r.forces.rms)),
+    );
+    let doc = write_report(input, opts, &variants, main_idx, &fits, &secant, &rolling, &files, &missing);
+    let md = out_dir.join("report.md");
+    std::fs::write(&md, doc.markdown()).with_context(|| format!("writing {}", md.display()))?;
+    let html = out_dir.join("report.html");
+    std::fs::write(&html, doc.html("tyre-contact report")).with_context(|| format!("writing {}", html.display()))?;
+    files.push(md);
+    files.push(html);
+    Ok(ReportSummary {
+        out_dir: out_dir.to_path_buf(),
+        files,
+        missing,
+        operating_displacement: summary_numbers.0,
+        static_load_peak: summary_numbers.1,
+        force_mean_rms: summary_numbers.2,
+    })
+}
+
+fn run_chain(
+    input: &LoadedInput,
+    opts: &ReportOptions,
+    main: &Variant,
+    fits: &Result<(Eq13Fit, Eq15Fit), String>,
+    secant: &Result<f64, String>,
+) -> Result<Rolling, String> {
+    let (f13, f15) = fits.as_ref().map_err(|e| format!("fits: {e}"))?;
+    let k_s0 = *secant.as_ref().map_err(|e| format!("operating point: {e}"))?;
+    let law = FittedRoadLaw { eq15: *f15, eq13: *f13 };
+    let statics_params = StaticParams {
+        tyre: opts.tyre.clone(),
+        speed: opts.speed,
+        static_contact_stiffness: k_s0,
+        load: LoadCase::Load(opts.load),
+        ..StaticParams::default()
+    };
+    let statics = solve_static(&statics_params, &law).map_err(|e| e.to_string())?;
+    let params = RollingParams {
+        statics: statics_params,
+        duration: Some(opts.duration),
+        envelope: opts.envelope.clone(),
+        parallel: true,
+    };
+    let strips = match &input.data {
+        SurfaceData::Surface(_) => input
+            .strips(opts.tyre.width, opts.tyre.strip_width, opts.strip)
+            .map_err(|e| format!("{e:#}"))?,
+        SurfaceData::Profile(_) => Vec::new(),
+    };
+    let source = if strips.is_empty() {
+        TrackSource::Shifted {
+            profile: &main.profile,
+            tracks: opts.tracks.max(1),
+            seed: opts.seed,
+        }
+    } else {
+        TrackSource::Strips(&strips)
+    };
+    let mut out = Rolling {
+        statics: statics.clone(),
+        result: None,
+        tracks: None,
+        rolling_error: None,
+        dynamics: Err("not run".into()),
+    };
+    let tracks = match build_tracks(source, statics.contact_length, &opts.envelope) {
+        Ok(t) => t,
+        Err(e) => {
+            out.rolling_error = Some(e.to_string());
+            return Ok(out);
+        }
+    };
+    match run_on_tracks(&params, &law, statics.clone(), &tracks, &|_| {}) {
+        Ok(r) => out.result = Some(r),
+        Err(e) => out.rolling_error = Some(e.to_string()),
+    }
+    out.dynamics = match opts.dynamics_duration {
+        None => Err("not asked for".into()),
+        Some(duration) => {
+            let input = tyre_fd::dynamics::DynamicsInput {
+                tracks: tracks
+                    .profile_of
+                    .iter()
+                    .zip(&tracks.shifts)
+                    .map(|(&p, &s)| tyre_fd::dynamics::Track {
+                        w_nl: &tracks.w_nl[p],
+                        start: s,
+                    })
+                    .collect(),
+                road_dx: tracks.dx,
+                speed: opts.speed,
+                static_x: &statics.x,
+                static_envelope: &statics.static_envelope,
+                k_dynamic: &statics.k_dynamic,
+                duration,
+                probes: vec![0.0],
+                snapshots: Vec::new(),
+            };
+            let cancel = AtomicBool::new(false);
+            tyre_fd::dynamics::run_dynamics(
+                tyre_fd::dynamics::DynamicsVariant::Linear,
+                &opts.tyre,
+                &tyre_fd::dynamics::DynamicsParams::default(),
+                &input,
+                &cancel,
+                &mut |_, _| {},
+            )
+            .map_err(|e| e.to_string())
+        }
+    };
+    out.tracks = Some(tracks);
+    Ok(out)
+}
+
+/// Levels of fig. 5: those whose search length is nearest 51.2, 12.8, 3.2 and 0.8 mm.
+fn fig05_levels(d: &Decomposition) -> Vec<usize> {
+    let mut out: Vec<usize> = Vec::new();
+    for target in [0.0512, 0.0128, 0.0032, 0.0008] {
+        if let Some(l) = d
+            .levels
+            .iter()
+            .min_by(|a, b| (a.search_length / target).ln().abs().total_cmp(&(b.search_length / target).ln().abs()))
+        {
+            if !out.contains(&l.n) {
+                out.push(l.n);
+            }
+        }
+    }
+    out
+}
+
+/// A stretch of `length` metres from the middle of a profile of `samples`: (start, count).
+fn middle_stretch(samples: usize, dx: f64, length: f64) -> (usize, usize) {
+    let n = ((length / dx).round() as usize).clamp(1, samples);
+    ((samples - n) / 2, n)
+}
+
+fn fig05(dir: &Path, v: &Variant) -> Result<(PathBuf, PathBuf), plot::PlotError> {
+    let d = &v.decomposition;
+    let (start, n) = middle_stretch(d.samples, d.dx, 0.1);
+    let lines: Vec<EnvelopeLine> = fig05_levels(d)
+        .into_iter()
+        .map(|lv| EnvelopeLine {
+            n: lv,
+            q: d.levels[lv].q,
+            w: d.envelope(lv)[start..start + n].to_vec(),
+        })
+        .collect();
+    figures::fig05_envelopes(dir, d.dx, start, &d.z[start..start + n], &lines)
+}
+
+fn fig06(dir: &Path, variants: &[Variant]) -> Result<(PathBuf, PathBuf), plot::PlotError> {
+    let p0 = &variants[0].profile;
+    let (start, n) = middle_stretch(p0.len(), p0.dx, 0.1);
+    // Highest first, so the lower lines are drawn on top.
+    let strips: Vec<(String, Vec<f64>)> = variants
+        .iter()
+        .rev()
+        .map(|v| {
+            (
+                format!("{} strip profile", v.name),
+                v.profile.z[start..(start + n).min(v.profile.len())].to_vec(),
+            )
+        })
+        .collect();
+    figures::fig06_strips(dir, p0.dx, start as f64 * p0.dx, &strips)
+}
+
+fn fig07(dir: &Path, variants: &[Variant]) -> Result<(PathBuf, PathBuf), plot::PlotError> {
+    let stats: Vec<LevelStats> = variants
+        .iter()
+        .map(|v| {
+            let l = &v.decomposition.levels;
+            LevelStats {
+                name: v.name.clone(),
+                n: l.iter().map(|l| l.n).collect(),
+                mean_envelope: l.iter().map(|l| l.mean_envelope).collect(),
+                step: l.iter().map(|l| l.step).collect(),
+                contact_diameter: l.iter().map(|l| l.contact_diameter).collect(),
+                mean_interval: l.iter().map(|l| l.mean_interval).collect(),
+            }
+        })
+        .collect();
+    figures::fig07_levels(dir, &stats)
+}
+
+fn fig08(dir: &Path, c: &ContactCurve, tyre: &TyreParams, fit: Option<&Eq13Fit>) -> Result<(PathBuf, PathBuf), plot::PlotError> {
+    let l = &c.levels;
+    let fit_line = fit.map(|f| {
+        let wmin = l
+            .iter()
+            .map(|l| l.displacement)
+            .filter(|w| *w > 0.0)
+            .fold(f64::INFINITY, f64::min)
+            .min(f.w_sat * 1e-3);
+        let ws: Vec<f64> = (0..=100)
+            .map(|k| wmin * (f.w_sat * 0.98 / wmin).powf(k as f64 / 100.0))
+            .collect();
+        let ks = ws.iter().map(|&w| f.eval(w)).collect();
+        (ws, ks)
+    });
+    figures::fig08_stiffness(
+        dir,
+        &StiffnessData {
+            displacement: l.iter().map(|l| l.displacement).collect(),
+            k_indentation: l.iter().map(|l| l.k_indentation).collect(),
+            k_tension_shear: l.iter().map(|l| l.k_tension_shear).collect(),
+            k_bending: l.iter().map(|l| l.k_bending).collect(),
+            k_total: l.iter().map(|l| l.k_total).collect(),
+            tread: tyre.tread_stiffness(),
+            fit: fit_line,
+        },
+    )
+}
+
+fn fig12(dir: &Path, v: &Variant, contact_length: f64) -> Result<(PathBuf, PathBuf), plot::PlotError> {
+    let d = &v.decomposition;
+    let lw = long_wave(d, contact_length);
+    let (start, n) = middle_stretch(d.samples, d.dx, 0.4);
+    let centre = (start as f64 + n as f64 / 2.0) * d.dx;
+    figures::fig12_long_wave(
+        dir,
+        d.dx,
+        start as f64 * d.dx,
+        &d.z[start..start + n],
+        &lw.w_l[start..start + n],
+        centre,
+        contact_length,
+        lw.level,
+    )
+}
+
+fn fig13(dir: &Path, r: &RollingResult, t: &Tracks) -> Result<(PathBuf, PathBuf), plot::PlotError> {
+    // The instant: half-way through the pass, track 0.
+    let steps = r.forces.total.len();
+    let k = steps / 2;
+    let w = &t.w_nl[t.profile_of[0]];
+    let start = t.shifts[0] + k;
+    let w_nl: Vec<f64> = (0..r.patch_x.len()).map(|i| w[(start + i) % w.len()]).collect();
+    figures::fig13_penetration(dir, &r.patch_x, &w_nl, &r.patch_static_envelope, k as f64 * r.forces.dt)
+}
+
+fn g(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() >= 1e-2 && v.abs() < 1e5 {
+        format!("{v:.4}")
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
+fn mm(v: f64) -> String {
+    format!("{:.4}", v * 1e3)
+}
+
+fn pct(ours: f64, paper: f64) -> String {
+    format!("{:+.0} %", (ours / paper - 1.0) * 100.0)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn write_report(
+    input: &LoadedInput,
+    opts: &ReportOptions,
+    variants: &[Variant],
+    main_idx: usize,
+    fits: &Result<(Eq13Fit, Eq15Fit), String>,
+    secant: &Result<f64, String>,
+    rolling: &Result<Rolling, String>,
+    files: &[PathBuf],
+    missing: &[String],
+) -> Doc {
+    let main = &variants[main_idx];
+    let has = |stem: &str| files.iter().any(|f| f.file_stem().is_some_and(|s| s == stem));
+    let mut d = Doc::default();
+    d.h(1, "tyre-contact report");
+    d.p(format!(
+        "Input: {} — {}. Pinnington's particle-envelope method, as fixed by METHOD.md, run end to end by `tyre-contact report`.",
+        input.name,
+        input.describe()
+    ));
+    if variants.len() == 1 {
+        d.p(
+            "The input is a single profile: it is analysed as it is (no strip variants), and its one curve stands for the strip profile; the forces use it on every track with seeded random shifts (eq. 24b).",
+        );
+    } else {
+        d.p(format!(
+            "The input is a surface: the single, triple and full strip profiles of its centre strip (width D = {} m) are analysed; the {} variant feeds the static solution, and the adjacent {} strip profiles across the tyre width are the tracks of the force evaluation.",
+            opts.tyre.strip_width, main.name, main.name
+        ));
+    }
+
+    d.h(2, "Parameters");
+    let t = &opts.tyre;
+    d.table(
+        &["parameter", "value", "unit"],
+        vec![
+            vec!["Young's modulus E".into(), g(t.youngs_modulus), "Pa".into()],
+            vec!["Poisson ratio nu".into(), g(t.poisson_ratio), "-".into()],
+            vec!["belt tension N_x".into(), g(t.tension), "N/m".into()],
+            vec!["belt shear S_x".into(), g(t.shear), "N/m".into()],
+            vec!["bending stiffness B_x".into(), g(t.bending), "N m".into()],
+            vec!["tread depth h (E/h)".into(), format!("{} ({})", g(t.tread_depth), g(t.tread_stiffness())), "m (N/m^3)".into()],
+            vec!["belt mass M".into(), g(t.mass_per_area), "kg/m^2".into()],
+            vec!["sidewall stiffness K_w".into(), g(t.sidewall_stiffness), "N/m^3".into()],
+            vec!["belt width b".into(), g(t.width), "m".into()],
+            vec!["tyre radius a".into(), g(t.radius), "m".into()],
+            vec!["tyre stiffness K_tyre".into(), g(t.tyre_stiffness), "N/m".into()],
+            vec!["strip width D".into(), g(t.strip_width), "m".into()],
+            vec!["operating pressure p_s0".into(), g(opts.operating_pressure), "Pa".into()],
+            vec!["wheel load".into(), g(opts.load), "N".into()],
+            vec!["speed c_r".into(), format!("{} ({:.0} km/h)", g(opts.speed), opts.speed * 3.6), "m/s".into()],
+            vec!["force pass duration".into(), g(opts.duration), "s".into()],
+            vec![
+                "envelope levels".into(),
+                format!("{:?}, detrend {}", opts.envelope.levels, opts.envelope.detrend),
+                "-".into(),
+            ],
+        ],
+    );
+
+    d.h(2, "Per-level results");
+    for v in variants {
+        d.h(3, format!("{} ({} samples at dx = {} mm)", v.name, v.decomposition.samples, mm(v.decomposition.dx)));
+        match &v.curve {
+            Ok(c) => {
+                let rows = v
+                    .decomposition
+                    .levels
+                    .iter()
+                    .zip(&c.levels)
+                    .map(|(l, k)| {
+                        vec![
+                            l.n.to_string(),
+                            mm(l.search_length),
+                            l.peaks.to_string(),
+                            mm(l.mean_envelope),
+                            mm(l.step),
+                            mm(l.displacement),
+                            l.contacts.to_string(),
+                            mm(l.contact_diameter),
+                            mm(l.mean_interval),
+                            g(k.k_indentation),
+                            g(k.k_tension_shear),
+                            g(k.k_bending),
+                            g(k.k_total),
+                            g(k.pressure),
+                        ]
+                    })
+                    .collect();
+                d.table(
+                    &[
+                        "n", "L_sn (mm)", "peaks", "mean env. (mm)", "W_n (mm)", "disp. (mm)", "contacts", "d_n (mm)",
+                        "L_n (mm)", "K_i (N/m^3)", "K_ts (N/m^3)", "K_b (N/m^3)", "K_n (N/m^3)", "p_n (Pa)",
+                    ],
+                    rows,
+                );
+            }
+            Err(e) => d.p(format!("Contact curve not computed: {e}")),
+        }
+    }
+
+    d.h(2, "Operating point and fits");
+    let mut rows = Vec::new();
+    for v in variants {
+        rows.push(vec![
+            v.name.clone(),
+            match v.operating(opts.operating_pressure) {
+                Ok(w) => mm(w),
+                Err(e) => format!("not reached: {e}"),
+            },
+            match &v.curve {
+                Ok(c) => g(c.max_pressure()),
+                Err(_) => "-".into(),
+            },
+        ]);
+    }
+    d.table(&["strip profile", "displacement at p_s0 (mm)", "largest pressure of the curve (Pa)"], rows);
+    match secant {
+        Ok(k) => d.p(format!(
+            "Secant stiffness of the {} curve at p_s0 = {} Pa: K_s0 = {} N/m^3 (the static solution's road stiffness).",
+            main.name,
+            g(opts.operating_pressure),
+            g(*k)
+        )),
+        Err(e) => d.p(format!("Secant stiffness at the operating pressure not available: {e}")),
+    }
+    match fits {
+        Ok((a, b)) => d.table(
+            &["fit", "C1", "C2", "w_sat (mm)", "p_sat (Pa)", "RMS log10 residual"],
+            vec![
+                vec!["eq. 13 (K_d, N/m^3)".into(), g(a.c1), g(a.c2), mm(a.w_sat), "-".into(), format!("{:.3}", a.residual)],
+                vec!["eq. 15 (w / w_sat)".into(), g(b.c1), g(b.c2), mm(b.w_sat), g(b.p_sat), format!("{:.3}", b.residual)],
+            ],
+        ),
+        Err(e) => d.p(format!("Fits not computed: {e}")),
+    }
+
+    d.h(2, "Static solution and forces");
+    match rolling {
+        Ok(r) => {
+            let s = &r.statics;
+            let mut rows = vec![
+                vec!["wheel load b * integral(p dx)".into(), g(s.load), "N".into()],
+                vec!["contact length".into(), mm(s.contact_length), "mm".into()],
+                vec!["approach delta".into(), mm(s.approach), "mm".into()],
+                vec!["peak pressure".into(), g(s.peak_pressure), "Pa".into()],
+                vec!["mean pressure".into(), g(s.mean_pressure), "Pa".into()],
+                vec!["tread-road stiffness K_t".into(), g(s.contact_stiffness), "N/m^3".into()],
+                vec!["effective tension N'".into(), g(s.effective_tension), "N/m".into()],
+            ];
+            if let Some(res) = &r.result {
+                let f = &res.forces;
+                rows.extend([
+                    vec!["K_d0 (eq. 13 at the mean pressure)".into(), g(res.k_d0), "N/m^3".into()],
+                    vec!["K_L = b L_s K_d0".into(), g(res.k_l), "N/m".into()],
+                    vec!["tracks".into(), res.shifts.len().to_string(), "-".into()],
+                    vec!["time step dt".into(), g(f.dt), "s".into()],
+                    vec!["steps".into(), f.total.len().to_string(), "-".into()],
+                    vec!["mean total short-wave force".into(), g(f.mean), "N".into()],
+                    vec!["RMS about the mean".into(), g(f.rms), "N".into()],
+                    vec!["mean force / wheel load".into(), format!("{:.3}", f.mean / s.load), "-".into()],
+                    vec!["F_L mean, RMS".into(), format!("{}, {}", g(f.long_wave_mean_rms.0), g(f.long_wave_mean_rms.1)), "N".into()],
+                ]);
+                if let Some(b) = f.dominant_band() {
+                    rows.push(vec!["dominant band".into(), format!("{:.0} Hz, {:.1} dB re 1 N", b.centre, b.level_db), "-".into()]);
+                }
+            } else if let Some(e) = &r.rolling_error {
+                d.p(format!("Forces not computed: {e}"));
+            }
+            match &r.dynamics {
+                Ok(dy) => {
+                    let n = dy.force.len().max(1) as f64;
+                    let mean = dy.force.iter().sum::<f64>() / n;
+                    let rms = (dy.force.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / n).sqrt();
+                    rows.push(vec![
+                        "belt dynamics (eq. 24a, linear): force mean, RMS".into(),
+                        format!("{}, {} over {} steps", g(mean), g(rms), dy.steps),
+                        "N".into(),
+                    ]);
+                }
+                Err(e) => d.p(format!("Belt dynamics: {e}")),
+            }
+            d.table(&["quantity", "value", "unit"], rows);
+        }
+        Err(e) => d.p(format!("Not computed: {e}")),
+    }
+
+    d.h(2, "Comparison with the paper");
+    d.p(
+        "The paper's road (the B56 near Düren) is not available, so the surface differs: the numbers below are not expected to agree, and the differences say how this surface and the paper's differ, not whether the method is right. The tyre values are the paper's inputs (not fitted).",
+    );
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    let mut row = |q: &str, ours: Option<f64>, paper: f64, unit: &str, why: &str, scale: f64| {
+        rows.push(vec![
+            q.to_string(),
+            ours.map(|v| g(v * scale)).unwrap_or_else(|| "not computed".into()),
+            g(paper * scale),
+            ours.map(|v| pct(v, paper)).unwrap_or_else(|| "-".into()),
+            unit.to_string(),
+            why.to_string(),
+        ]);
+    };
+    let statics = rolling.as_ref().ok().map(|r| &r.statics);
+    let res = rolling.as_ref().ok().and_then(|r| r.result.as_ref());
+    row(
+        "contact length L_s",
+        statics.map(|s| s.contact_length),
+        0.1,
+        "m",
+        "An output of the contact solution here (active set), set to 0.1 m in the paper; it depends on K_s0 of this road and on the belt parameters METHOD.md estimates.",
+        1.0,
+    );
+    row("belt width b", Some(opts.tyre.width), 0.14, "m", "An input, the paper's value.", 1.0);
+    row(
+        "wheel load",
+        statics.map(|s| s.load),
+        2500.0,
+        "N",
+        "The load case is the paper's; the solver meets it to 1e-6 relative.",
+        1.0,
+    );
+    row(
+        "mean static pressure p_s0",
+        statics.map(|s| s.mean_pressure),
+        1.9e5,
+        "Pa",
+        "The paper quotes 1.8e5 to 2e5 Pa (1.9e5 used here); load over b L_s, so it follows the contact length.",
+        1.0,
+    );
+    row(
+        "K_s0 (secant at p_s0)",
+        secant.as_ref().ok().copied(),
+        4.25e8,
+        "N/m^3",
+        "The secant stiffness of this surface's curve: a surface with more or blunter contacts at p_s0 is stiffer.",
+        1.0,
+    );
+    row(
+        "K_d0",
+        res.map(|r| r.k_d0),
+        1.5e9,
+        "N/m^3",
+        "Eq. 13 fitted to this surface's K_n, evaluated at its own static envelope.",
+        1.0,
+    );
+    row(
+        "w_s0 (displacement at p_s0)",
+        main.operating(opts.operating_pressure).ok(),
+        0.415e-3,
+        "mm",
+        "Set by the texture depth and the contact geometry of the surface under the rubber at p_s0.",
+        1e3,
+    );
+    let (wsat, psat) = match fits {
+        Ok((_, b)) => (Some(b.w_sat), Some(b.p_sat)),
+        Err(_) => (None, None),
+    };
+    row(
+        "w_sat",
+        wsat,
+        0.72e-3,
+        "mm",
+        "The last level's displacement: the mean depth of this surface below its highest peak envelope.",
+        1e3,
+    );
+    row(
+        "p_sat",
+        psat,
+        2e6,
+        "Pa",
+        "The last level's pressure: it grows with the contact density of the finest levels, which depend on the sampling dx.",
+        1.0,
+    );
+    let paper_disp = [("full", 0.42e-3), ("triple", 0.49e-3), ("single", 0.65e-3)];
+    for (name, paper) in paper_disp {
+        let ours = variants.iter().find(|v| v.name == name).and_then(|v| v.operating(opts.operating_pressure).ok());
+        let ours = if variants.len() == 1 && name == "triple" {
+            variants[0].operating(opts.operating_pressure).ok()
+        } else {
+            ours
+        };
+        row(
+            &format!("displacement at 2e5 Pa, {name} strip"),
+            ours,
+            paper,
+            "mm",
+            if variants.len() == 1 {
+                "A single measured line stands for a strip here (compared with the paper's triple value); the paper's strips are of its own road."
+            } else {
+                "Strip profiles of a different surface; the ordering full < triple < single is the method's (more rows give higher peaks)."
+            },
+            1e3,
+        );
+    }
+    d.table(&["quantity", "this project", "paper", "difference", "unit", "why they differ"], rows);
+
+    d.h(2, "Figures");
+    let captions = [
+        ("fig05_envelopes", "Fig. 5: a 0.1 m stretch of the profile with the envelopes w_n of four levels; the bars under the profile mark each level's search windows."),
+        ("fig06_strips", "Fig. 6: single, triple and full strip profiles of the centre strip over 0.1 m."),
+        ("fig07_levels", "Fig. 7: per level n, mean envelope, step W_n, contact diameter d_n and mean interval L_n."),
+        ("fig08_stiffness", "Fig. 8: stiffness against mean displacement: indentation, tension-shear, bending, combined, the tread blocks E/h and the eq. 13 fit."),
+        ("fig09_pressure", "Fig. 9: pressure against mean displacement of the strip variants, the operating pressure and the eq. 15 fit."),
+        ("fig11_static", "Fig. 11: normalised static pressure and static envelope, K_s and K_d across the contact patch."),
+        ("fig12_long_wave", "Fig. 12: the long-wavelength profile w_L through the patch."),
+        ("fig13_penetration", "Fig. 13: the static envelope pushed into w_NL and the penetration at one instant."),
+        ("fig_force_time", "Total contact force against time for one pass, with the long-wave force and the belt dynamics."),
+        ("fig_force_spectrum", "One-third-octave spectrum of the contact force."),
+    ];
+    for (stem, cap) in captions {
+        if has(stem) {
+            d.figure(stem, cap);
+        }
+    }
+    if !missing.is_empty() {
+        d.h(2, "Not produced");
+        d.list(missing.to_vec());
+    }
+    d
+}

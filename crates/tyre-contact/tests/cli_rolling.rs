@@ -1,0 +1,123 @@
+//! `tyre-contact rolling` end to end: the binary on the embedded default surface and on the
+//! CAPTIF profile (the paper's load case: 2500 N, b = 0.14 m, 50 km/h).
+
+use std::path::Path;
+use std::process::Command;
+
+fn run(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_tyre-contact"))
+        .arg("rolling")
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn json_of(out: &std::process::Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+fn check_paper_case(v: &serde_json::Value, steps: usize) {
+    let s = &v["static"];
+    let load = s["load"].as_f64().unwrap();
+    assert!((load - 2500.0).abs() < 2500.0 * 1e-6, "load {load}");
+    let length = s["contact_length"].as_f64().unwrap();
+    assert!((0.08..=0.13).contains(&length), "contact length {length}");
+    for key in ["x", "w", "pressure", "static_envelope", "k_static", "k_dynamic"] {
+        assert_eq!(s[key].as_array().unwrap().len(), s["x"].as_array().unwrap().len(), "{key}");
+    }
+    for key in [
+        "tension",
+        "mass_per_area",
+        "speed",
+        "sidewall_stiffness",
+        "tread_stiffness",
+        "static_contact_stiffness",
+        "contact_stiffness_series",
+        "radius",
+        "width",
+    ] {
+        assert!(s["params"][key].as_f64().unwrap() > 0.0, "{key}");
+    }
+    assert!((s["params"]["speed"].as_f64().unwrap() - 50.0 / 3.6).abs() < 1e-12);
+    let f = &v["forces"];
+    let total = f["total"].as_array().unwrap();
+    assert_eq!(total.len(), steps);
+    assert!(total.iter().all(|x| x.as_f64().unwrap() >= 0.0));
+    assert!(f["mean"].as_f64().unwrap() > 0.0);
+    assert!(f["rms"].as_f64().unwrap() > 0.0);
+    assert!(f["dt"].as_f64().unwrap() > 0.0);
+    for key in ["long_wave", "contacts", "stiffness"] {
+        assert_eq!(f[key].as_array().unwrap().len(), steps, "{key}");
+    }
+    for b in f["third_octave"].as_array().unwrap() {
+        assert!(b["centre_hz"].as_f64().unwrap() > 0.0);
+        assert!(b["level_db"].as_f64().unwrap().is_finite());
+    }
+}
+
+#[test]
+fn embedded_default_surface_json() {
+    let out = run(&["--json", "--duration", "0.01"]);
+    let v = json_of(&out);
+    // dx = 0.25 mm at 50 km/h: 0.01 s is 556 steps.
+    let steps = (0.01 * 50.0 / 3.6 / 0.25e-3_f64).round() as usize;
+    check_paper_case(&v, steps);
+    assert!(!v["forces"]["third_octave"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn captif_profile_json() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/captif/20211011_aylesbury_dec_station_0.dat"
+    );
+    if !Path::new(path).exists() {
+        eprintln!("skipping: {path} not found");
+        return;
+    }
+    let out = run(&["--input", path, "--format", "captif", "--json", "--duration", "0.002"]);
+    let v = json_of(&out);
+    let dt = v["forces"]["dt"].as_f64().unwrap();
+    check_paper_case(&v, (0.002 / dt).round() as usize);
+    // The road's own secant stiffness, not the paper's default.
+    assert_ne!(v["static"]["params"]["static_contact_stiffness"].as_f64().unwrap(), 4.25e8);
+}
+
+#[test]
+fn summary_and_csv_output() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rolling-out");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = run(&["--duration", "0.005", "--out", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    for word in ["load 2500.0 N", "contact length", "peak pressure", "RMS", "dominant band"] {
+        assert!(text.contains(word), "{word} missing in\n{text}");
+    }
+    for file in ["static.csv", "forces.csv", "third_octave.csv"] {
+        let body = std::fs::read_to_string(dir.join(file)).unwrap();
+        assert!(body.lines().count() > 2, "{file}");
+    }
+}
+
+#[test]
+fn speed_above_the_wave_speed_is_a_one_line_error() {
+    // c = sqrt(3e4 / 10) = 54.8 m/s = 197 km/h.
+    let out = run(&["--speed", "250", "--duration", "0.001"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("wave speed"), "{err}");
+    assert!(err.contains("69.4"), "{err}");
+}
+
+#[test]
+fn load_and_approach_conflict() {
+    let out = run(&["--load", "2000", "--approach", "0.003"]);
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -1,0 +1,171 @@
+//! Contact forces of the rolling tyre: long wavelength (eq. 20) and short wavelength
+//! (eq. 22, 24b).
+//!
+//! ## Long wavelength (eq. 20)
+//!
+//! The patch rides on the long-wavelength profile `w_L` through the contact spring
+//! `K_L = b L_s K_d0` in series with the tyre's vertical stiffness `K_tyre`:
+//!
+//! $$ w = \frac{K_L\, w_L(c_r t)}{K_{tyre} + K_L}, \qquad F_L = K_{tyre}\, w, $$
+//!
+//! with `w_L` read at the patch centre and taken about its mean (the mean load is the static
+//! load; `F_L` is its long-wavelength fluctuation). `K_d0` is eq. 13 at the static envelope of
+//! the mean static pressure.
+//!
+//! ## Short wavelength (eq. 22)
+//!
+//! At time step `n` (`dt = dx / c_r`, one road sample per step) the belt node `i` of the patch
+//! sits on road sample `x_q + n + i`; the penetration is
+//! `w_r = max(0, w_NL + w_s)` ([`crate::penetration::penetration`]). Each run of `w_r > 0` is
+//! one contact, a particle of the strip (eq. 1):
+//!
+//! $$ F = E^* \int_{run} w_r\, dx, \qquad K = E^* \, \ell_{run}, $$
+//!
+//! summed over the runs of a strip (per-track force) and over the tracks (total force, number
+//! of contacts, total contact stiffness).
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::penetration::penetration;
+use crate::tracks::Tracks;
+
+/// Time series of one track.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrackSeries {
+    /// Contact force per step (N).
+    pub force: Vec<f64>,
+    /// Number of contacts per step.
+    pub contacts: Vec<u32>,
+    /// Contact stiffness per step (N/m).
+    pub stiffness: Vec<f64>,
+}
+
+/// Forces of one track over `steps` time steps.
+///
+/// `w_s` is the static envelope on the patch nodes (road spacing `dx`), `start` the road
+/// sample under the first patch node at step 0. `progress(k)` is called with the number of
+/// steps done since its last call.
+pub fn track_forces(
+    w_nl: &[f64],
+    start: usize,
+    w_s: &[f64],
+    e_star: f64,
+    dx: f64,
+    steps: usize,
+    progress: &(dyn Fn(u64) + Sync),
+) -> TrackSeries {
+    let mut force = Vec::with_capacity(steps);
+    let mut contacts = Vec::with_capacity(steps);
+    let mut stiffness = Vec::with_capacity(steps);
+    let mut wr = vec![0.0; w_s.len()];
+    let n = w_nl.len().max(1);
+    const CHUNK: usize = 4096;
+    for step in 0..steps {
+        penetration(w_nl, (start + step) % n, w_s, &mut wr);
+        let (mut area, mut length, mut runs, mut inside) = (0.0, 0usize, 0u32, false);
+        for &v in &wr {
+            if v > 0.0 {
+                area += v;
+                length += 1;
+                if !inside {
+                    runs += 1;
+                    inside = true;
+                }
+            } else {
+                inside = false;
+            }
+        }
+        force.push(e_star * area * dx);
+        contacts.push(runs);
+        stiffness.push(e_star * length as f64 * dx);
+        if (step + 1) % CHUNK == 0 {
+            progress(CHUNK as u64);
+        }
+    }
+    progress((steps % CHUNK) as u64);
+    TrackSeries {
+        force,
+        contacts,
+        stiffness,
+    }
+}
+
+/// Short-wavelength forces summed over the tracks.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShortWave {
+    /// Force of each track per step (N).
+    pub per_track: Vec<Vec<f64>>,
+    /// Total contact force per step (N).
+    pub total: Vec<f64>,
+    /// Total number of contacts per step.
+    pub contacts: Vec<u32>,
+    /// Total contact stiffness per step (N/m).
+    pub stiffness: Vec<f64>,
+}
+
+/// Forces of every track over `steps` steps; tracks run on rayon's pool when `parallel`, and
+/// the sums are taken in track order either way, so the result is the same bit for bit.
+pub fn short_wave_forces(
+    tracks: &Tracks,
+    w_s: &[f64],
+    e_star: f64,
+    steps: usize,
+    parallel: bool,
+    progress: &(dyn Fn(u64) + Sync),
+) -> ShortWave {
+    let one = |q: usize| {
+        let w_nl = &tracks.w_nl[tracks.profile_of[q]];
+        track_forces(w_nl, tracks.shifts[q], w_s, e_star, tracks.dx, steps, progress)
+    };
+    let series: Vec<TrackSeries> = if parallel {
+        (0..tracks.len()).into_par_iter().map(one).collect()
+    } else {
+        (0..tracks.len()).map(one).collect()
+    };
+    let mut total = vec![0.0; steps];
+    let mut contacts = vec![0u32; steps];
+    let mut stiffness = vec![0.0; steps];
+    for s in &series {
+        for k in 0..steps {
+            total[k] += s.force[k];
+            contacts[k] += s.contacts[k];
+            stiffness[k] += s.stiffness[k];
+        }
+    }
+    ShortWave {
+        per_track: series.into_iter().map(|s| s.force).collect(),
+        total,
+        contacts,
+        stiffness,
+    }
+}
+
+/// Long-wavelength force `F_L` (eq. 20) over `steps` steps: `w_L` read at road sample
+/// `centre + n` (wrapping), about its mean, through `K_L` in series with `K_tyre`.
+pub fn long_wave_force(w_l: &[f64], centre: usize, k_l: f64, k_tyre: f64, steps: usize) -> Vec<f64> {
+    let n = w_l.len();
+    if n == 0 {
+        return vec![0.0; steps];
+    }
+    let mean = w_l.iter().sum::<f64>() / n as f64;
+    let gain = if k_tyre + k_l > 0.0 {
+        k_tyre * k_l / (k_tyre + k_l)
+    } else {
+        0.0
+    };
+    (0..steps)
+        .map(|k| gain * (w_l[(centre + k) % n] - mean))
+        .collect()
+}
+
+/// Mean and RMS of the fluctuation about the mean.
+pub fn mean_rms(x: &[f64]) -> (f64, f64) {
+    if x.is_empty() {
+        return (0.0, 0.0);
+    }
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
+    (mean, var.sqrt())
+}

@@ -1,0 +1,682 @@
+//! Verification of the belt dynamics (issue 5): free vibration against the dispersion
+//! relation, the static limit, energy conservation and decay, 2-D reducing to 1-D, the
+//! absorbing sponge, and typed errors.
+
+use std::sync::atomic::AtomicBool;
+
+use contact_mech::TyreParams;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use tyre_fd::FdError;
+use tyre_fd::dynamics::belt::{Belt, BeltGrid, BeltPhysics, static_displacement};
+use tyre_fd::dynamics::{
+    DynamicsInput, DynamicsParams, DynamicsVariant, Track, run_dynamics, sponge_profile,
+};
+
+const M: f64 = 10.0;
+const N: f64 = 3e4;
+const KW: f64 = 1.4e7;
+
+fn undamped(ny_tension: f64) -> BeltPhysics {
+    BeltPhysics {
+        mass_per_area: M,
+        tension_x: N,
+        tension_y: ny_tension,
+        sidewall_stiffness: KW,
+        alpha: 0.0,
+        beta: 0.0,
+        sponge: Vec::new(),
+    }
+}
+
+/// Simulated angular frequency of the standing wave `sin(m pi x / L) cos(p pi y / W)` on a
+/// belt with fixed ends at x = 0, L and free edges at y = 0, W: the modal amplitude a_n is
+/// an exact discrete eigen-solution, so cos(theta) is fitted by least squares from
+/// a_{n+1} + a_{n-1} = 2 cos(theta) a_n over the run, and omega = theta / dt.
+fn simulated_omega(intervals: usize, ny: usize, m: usize, p: usize, periods: f64) -> (f64, f64) {
+    let len = 0.5;
+    let width = 0.14;
+    let dx = len / intervals as f64;
+    let grid = BeltGrid {
+        nx: intervals - 1,
+        ny,
+        dx,
+        dy: width / ny as f64,
+    };
+    let phys = undamped(2e4);
+    let kx = m as f64 * std::f64::consts::PI / len;
+    let ky = p as f64 * std::f64::consts::PI / width;
+    let omega = ((N * kx * kx + 2e4 * ky * ky + KW) / M).sqrt();
+    let dt = dx / 55.0; // the time step scales with the grid
+    let shape: Vec<f64> = (0..grid.len())
+        .map(|k| {
+            let (i, j) = (k / ny, k % ny);
+            let x = (i + 1) as f64 * dx;
+            let y = (j as f64 + 0.5) * grid.dy;
+            (kx * x).sin() * (ky * y).cos()
+        })
+        .collect();
+    let mut belt = Belt::new(grid, phys, dt, None).unwrap();
+    let zero = vec![0.0; grid.len()];
+    belt.set_state(&shape, &zero, &zero, None).unwrap();
+    let norm: f64 = shape.iter().map(|s| s * s).sum();
+    let steps = (periods * 2.0 * std::f64::consts::PI / omega / dt).ceil() as usize;
+    let mut a = vec![1.0];
+    for _ in 0..steps {
+        belt.step(&zero, None).unwrap();
+        let proj: f64 = belt
+            .displacement()
+            .iter()
+            .zip(&shape)
+            .map(|(u, s)| u * s)
+            .sum::<f64>()
+            / norm;
+        a.push(proj);
+    }
+    let (mut num, mut den) = (0.0, 0.0);
+    for n in 1..a.len() - 1 {
+        num += a[n] * (a[n + 1] + a[n - 1]);
+        den += 2.0 * a[n] * a[n];
+    }
+    let theta = (num / den).acos();
+    // Closed-form prediction of the discrete scheme: FD eigenvalue, then Newmark's phase.
+    let lam_x = 4.0 / (dx * dx) * (kx * dx / 2.0).sin().powi(2);
+    let dy = grid.dy;
+    let lam_y = 4.0 / (dy * dy) * (ky * dy / 2.0).sin().powi(2);
+    let omega_h = ((N * lam_x + 2e4 * lam_y + KW) / M).sqrt();
+    let omega_scheme = 2.0 / dt * (omega_h * dt / 2.0).atan();
+    assert!(
+        ((theta / dt) / omega_scheme - 1.0).abs() < 1e-9,
+        "simulated {} vs scheme prediction {}",
+        theta / dt,
+        omega_scheme
+    );
+    (theta / dt, omega)
+}
+
+#[test]
+fn free_vibration_matches_dispersion_relation_at_second_order() {
+    // 1-D belt (one cell across), mode 3 on 0.5 m: f = 250 Hz.
+    let mut errors = Vec::new();
+    for intervals in [50, 100, 200, 400] {
+        let (sim, exact) = simulated_omega(intervals, 1, 3, 0, 4.0);
+        errors.push((sim - exact).abs() / exact);
+    }
+    eprintln!("1-D relative frequency errors: {errors:?}");
+    assert!(errors[3] < 2e-4, "finest-grid error {}", errors[3]);
+    for w in errors.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!(
+            (3.8..4.2).contains(&ratio),
+            "error ratio per halving {ratio}"
+        );
+    }
+}
+
+#[test]
+fn free_vibration_2d_includes_cross_tension() {
+    // 2-D belt, mode (2, 1): the y mode cos(pi y / W) on free edges, N_y = 2e4.
+    let mut errors = Vec::new();
+    for (intervals, ny) in [(50, 7), (100, 14), (200, 28)] {
+        let (sim, exact) = simulated_omega(intervals, ny, 2, 1, 3.0);
+        errors.push((sim - exact).abs() / exact);
+    }
+    eprintln!("2-D relative frequency errors: {errors:?}");
+    assert!(errors[2] < 1e-3, "finest-grid error {}", errors[2]);
+    for w in errors.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!(
+            (3.7..4.3).contains(&ratio),
+            "error ratio per halving {ratio}"
+        );
+    }
+}
+
+#[test]
+fn constant_load_settles_to_static_solution() {
+    // Uniform pressure p0 on |x| <= a on a 2 m belt, default damping: after 0.6 s the belt is
+    // at the static FD solution, and that matches the closed form
+    // w = p0/K_w (1 - exp(-g a) cosh(g x)), g = sqrt(K_w/N), inside the loaded band.
+    let dx = 5e-3;
+    let nx = 399; // x_i = (i - 199) dx, ends at +-1 m
+    let grid = BeltGrid {
+        nx,
+        ny: 1,
+        dx,
+        dy: 1.0,
+    };
+    let (alpha, beta) = DynamicsParams::default().rayleigh();
+    let phys = BeltPhysics {
+        alpha,
+        beta,
+        ..undamped(0.0)
+    };
+    let (p0, a) = (2e4, 0.2);
+    let x: Vec<f64> = (0..nx).map(|i| (i as f64 - 199.0) * dx).collect();
+    let load: Vec<f64> = x
+        .iter()
+        .map(|&xi| {
+            if xi.abs() < a - 1e-12 {
+                p0
+            } else if (xi.abs() - a).abs() < 1e-12 {
+                p0 / 2.0 // node on the load edge carries half its cell
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let dt = 1e-4;
+    let mut belt = Belt::new(grid, phys.clone(), dt, None).unwrap();
+    let zero = vec![0.0; nx];
+    belt.set_state(&zero, &zero, &load, None).unwrap();
+    for _ in 0..6000 {
+        belt.step(&load, None).unwrap();
+    }
+    let w_static = static_displacement(&grid, &phys, &zero, &load).unwrap();
+    let peak = w_static[199];
+    let max_diff = belt
+        .displacement()
+        .iter()
+        .zip(&w_static)
+        .map(|(u, s)| (u - s).abs())
+        .fold(0.0, f64::max);
+    eprintln!("dynamic - static: {:.3e} of the peak", max_diff / peak);
+    assert!(max_diff / peak < 1e-6);
+    let g = (KW / N).sqrt();
+    for &i in &[199usize, 199 + 20, 199 + 39] {
+        let closed = p0 / KW * (1.0 - (-g * a).exp() * (g * x[i]).cosh());
+        let rel = (w_static[i] - closed).abs() / closed;
+        eprintln!(
+            "x = {:.3}: static FD {:.6e}, closed form {:.6e}",
+            x[i], w_static[i], closed
+        );
+        assert!(rel < 2e-4, "x = {}: relative error {rel}", x[i]);
+    }
+    // Far from the ends and deep inside the band, w = p0 / K_w.
+    assert!((w_static[199] / (p0 / KW) - 1.0).abs() < 0.015);
+}
+
+fn random_state(n: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let u = (0..n).map(|_| rng.random_range(-1e-4..1e-4)).collect();
+    let v = (0..n).map(|_| rng.random_range(-1e-2..1e-2)).collect();
+    (u, v)
+}
+
+#[test]
+fn energy_conserved_without_damping_and_decays_with_it() {
+    let grid = BeltGrid {
+        nx: 80,
+        ny: 6,
+        dx: 2e-3,
+        dy: 0.01,
+    };
+    let n = grid.len();
+    let kd: Vec<f64> = (0..n)
+        .map(|k| {
+            if (30..50).contains(&(k / 6)) {
+                1.5e9
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let (u, v) = random_state(n, 7);
+    let zero = vec![0.0; n];
+    let dt = 2e-3 / 13.9;
+
+    let mut belt = Belt::new(grid, undamped(3e4), dt, Some(&kd)).unwrap();
+    belt.set_state(&u, &v, &zero, None).unwrap();
+    let e0 = belt.energy();
+    let mut worst: f64 = 0.0;
+    for _ in 0..5000 {
+        belt.step(&zero, None).unwrap();
+        worst = worst.max((belt.energy() / e0 - 1.0).abs());
+    }
+    eprintln!("undamped relative energy drift over 5000 steps: {worst:.2e}");
+    assert!(worst < 1e-13, "drift {worst}");
+
+    // Damped (Rayleigh + a sponge on the last 20 nodes): the energy falls every step, by
+    // exactly dt/4 (v_n + v_n+1)^T C (v_n + v_n+1) (times the cell area).
+    let (alpha, beta) = DynamicsParams::default().rayleigh();
+    let sponge: Vec<f64> = (0..80)
+        .map(|i| {
+            if i >= 60 {
+                500.0 * ((i - 59) as f64 / 20.0).powi(2)
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let phys = BeltPhysics {
+        alpha,
+        beta,
+        sponge: sponge.clone(),
+        ..undamped(3e4)
+    };
+    let mut belt = Belt::new(grid, phys.clone(), dt, Some(&kd)).unwrap();
+    belt.set_state(&u, &v, &zero, None).unwrap();
+    let mut e_prev = belt.energy();
+    let e_start = e_prev;
+    let mut worst_balance: f64 = 0.0;
+    let mut k0s = vec![0.0; n];
+    for _ in 0..2000 {
+        let v_old = belt.velocity().to_vec();
+        belt.step(&zero, None).unwrap();
+        let e = belt.energy();
+        assert!(e < e_prev, "energy rose: {e_prev} -> {e}");
+        let s: Vec<f64> = v_old
+            .iter()
+            .zip(belt.velocity())
+            .map(|(a, b)| a + b)
+            .collect();
+        belt.apply_k0(&s, &mut k0s);
+        let mut sc = 0.0;
+        for k in 0..n {
+            let damp = (alpha + sponge[k / 6]) * M;
+            sc += s[k] * (damp * s[k] + beta * k0s[k]);
+        }
+        let predicted = dt / 4.0 * sc * grid.cell_area();
+        worst_balance = worst_balance.max(((e_prev - e) - predicted).abs() / e_start);
+        e_prev = e;
+    }
+    eprintln!(
+        "damped: E_end/E_0 = {:.3e}, balance error {worst_balance:.2e}",
+        e_prev / e_start
+    );
+    assert!(worst_balance < 1e-13, "balance {worst_balance}");
+    assert!(e_prev / e_start < 0.5);
+}
+
+/// A deterministic synthetic short-wavelength road: peaks of a seeded random height and
+/// spacing, w_NL <= 0.
+fn synthetic_road(len: usize, dx: f64, seed: u64) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut w = vec![-1e-3f64; len];
+    let mut i = 0usize;
+    while i < len {
+        let half = rng.random_range(2..6usize);
+        let h: f64 = rng.random_range(0.0..4e-4);
+        for k in 0..=2 * half {
+            let idx = i + k;
+            if idx >= len {
+                break;
+            }
+            let s = (k as f64 - half as f64) * dx / (half as f64 * dx);
+            w[idx] = w[idx].max(-h - 6e-4 * s * s);
+        }
+        i += 2 * half + rng.random_range(0..4usize);
+    }
+    w
+}
+
+struct Case {
+    sx: Vec<f64>,
+    ws: Vec<f64>,
+    kd: Vec<f64>,
+    road: Vec<f64>,
+}
+
+fn case(dx: f64) -> Case {
+    let sx: Vec<f64> = (-100..=100).map(|k| k as f64 * 5e-4).collect();
+    let ws = sx
+        .iter()
+        .map(|&x: &f64| (4e-4 * (1.0 - (x / 0.05).powi(2))).max(0.0))
+        .collect();
+    let kd = sx
+        .iter()
+        .map(|&x: &f64| if x.abs() < 0.05 { 1.5e9 } else { 0.0 })
+        .collect();
+    Case {
+        sx,
+        ws,
+        kd,
+        road: synthetic_road(4000, dx, 3),
+    }
+}
+
+fn small_params() -> DynamicsParams {
+    DynamicsParams {
+        domain_length: 0.4,
+        sponge_length: 0.1,
+        ..DynamicsParams::default()
+    }
+}
+
+#[test]
+fn two_d_with_identical_tracks_is_the_one_d_belt() {
+    let dx = 2e-3;
+    let c = case(dx);
+    let nq = 5;
+    let tyre = TyreParams {
+        width: nq as f64 * 0.01,
+        ..TyreParams::default()
+    };
+    let tracks = vec![
+        Track {
+            w_nl: &c.road,
+            start: 17,
+        };
+        nq
+    ];
+    let input = DynamicsInput {
+        tracks,
+        road_dx: dx,
+        speed: 50.0 / 3.6,
+        static_x: &c.sx,
+        static_envelope: &c.ws,
+        k_dynamic: &c.kd,
+        duration: 0.02,
+        probes: vec![0.0, 0.03],
+        snapshots: vec![0.01],
+    };
+    let stop = AtomicBool::new(false);
+    let p = small_params();
+    let one = run_dynamics(
+        DynamicsVariant::OneD,
+        &tyre,
+        &p,
+        &input,
+        &stop,
+        &mut |_, _| {},
+    )
+    .unwrap();
+    let two = run_dynamics(
+        DynamicsVariant::TwoD,
+        &tyre,
+        &p,
+        &input,
+        &stop,
+        &mut |_, _| {},
+    )
+    .unwrap();
+    assert_eq!(one.steps, two.steps);
+    assert!(one.steps >= 138);
+    let fmax = one.force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    assert!(fmax > 1.0, "the road must load the belt: max force {fmax}");
+    for (a, b) in one.force.iter().zip(&two.force) {
+        assert!((a - b).abs() <= 1e-9 * fmax, "{a} vs {b}");
+    }
+    let umax = one.displacement_probe[0]
+        .iter()
+        .fold(0.0f64, |m, u| m.max(u.abs()));
+    for (pa, pb) in one.displacement_probe.iter().zip(&two.displacement_probe) {
+        for (a, b) in pa.iter().zip(pb) {
+            assert!((a - b).abs() <= 1e-9 * umax);
+        }
+    }
+    // Every strip of the 2-D snapshot equals the 1-D belt.
+    let (s1, s2) = (&one.snapshots[0].w, &two.snapshots[0].w);
+    for i in 0..one.x.len() {
+        for q in 0..nq {
+            assert!((s2[i * nq + q] - s1[i]).abs() <= 1e-9 * umax);
+        }
+    }
+    assert!(one.factorizations > 10, "the moving stiffness refactors");
+}
+
+#[test]
+fn linear_variant_factors_once_and_different_tracks_differ() {
+    let dx = 2e-3;
+    let c = case(dx);
+    let tyre = TyreParams {
+        width: 0.04,
+        ..TyreParams::default()
+    };
+    let tracks: Vec<Track> = (0..4)
+        .map(|q| Track {
+            w_nl: &c.road,
+            start: 500 * q,
+        })
+        .collect();
+    let input = DynamicsInput {
+        tracks,
+        road_dx: dx,
+        speed: 50.0 / 3.6,
+        static_x: &c.sx,
+        static_envelope: &c.ws,
+        k_dynamic: &c.kd,
+        duration: 0.01,
+        probes: vec![0.0],
+        snapshots: vec![],
+    };
+    let stop = AtomicBool::new(false);
+    let p = small_params();
+    let lin = run_dynamics(
+        DynamicsVariant::Linear,
+        &tyre,
+        &p,
+        &input,
+        &stop,
+        &mut |_, _| {},
+    )
+    .unwrap();
+    assert_eq!(lin.factorizations, 1);
+    assert!(lin.force.iter().all(|f| f.is_finite()));
+    // Repeatable bit for bit.
+    let again = run_dynamics(
+        DynamicsVariant::Linear,
+        &tyre,
+        &p,
+        &input,
+        &stop,
+        &mut |_, _| {},
+    )
+    .unwrap();
+    assert_eq!(lin.force, again.force);
+    // Cancellation returns the (empty) run so far.
+    let stop = AtomicBool::new(true);
+    let cut = run_dynamics(
+        DynamicsVariant::TwoD,
+        &tyre,
+        &p,
+        &input,
+        &stop,
+        &mut |_, _| {},
+    )
+    .unwrap();
+    assert!(!cut.completed);
+    assert_eq!(cut.steps, 0);
+}
+
+#[test]
+fn sponge_absorbs_a_pulse_launched_from_the_patch() {
+    // A Gaussian pulse at the patch centre of a 1 m belt. Reference: the same belt 4 m long
+    // without sponge, whose ends are too far for a reflection to return within 40 ms. The
+    // difference in the central 0.5 m is what the ends reflect back.
+    let dx = 2e-3;
+    let dt = dx / 13.9;
+    let steps = (0.04 / dt) as usize;
+    let run = |len: f64, sponge_on: bool| -> (Vec<f64>, Vec<f64>, f64) {
+        let nx = ((len / dx).round() as usize) | 1;
+        let x: Vec<f64> = (0..nx).map(|i| (i as f64 - (nx / 2) as f64) * dx).collect();
+        let p = DynamicsParams::default();
+        let sponge = if sponge_on {
+            sponge_profile(&x, &p, (N / M).sqrt())
+        } else {
+            Vec::new()
+        };
+        let phys = BeltPhysics {
+            sponge,
+            ..undamped(0.0)
+        };
+        let grid = BeltGrid {
+            nx,
+            ny: 1,
+            dx,
+            dy: 1.0,
+        };
+        let u0: Vec<f64> = x
+            .iter()
+            .map(|&xi| 1e-4 * (-(xi / 0.01).powi(2)).exp())
+            .collect();
+        let zero = vec![0.0; nx];
+        let mut belt = Belt::new(grid, phys, dt, None).unwrap();
+        belt.set_state(&u0, &zero, &zero, None).unwrap();
+        let e0 = belt.energy();
+        for _ in 0..steps {
+            belt.step(&zero, None).unwrap();
+        }
+        (x, belt.displacement().to_vec(), e0)
+    };
+    let (xr, ur, e0) = run(4.0, false);
+    let central = |x: &[f64], u: &[f64]| -> Vec<f64> {
+        x.iter()
+            .zip(u)
+            .filter(|(xi, _)| xi.abs() <= 0.25)
+            .map(|(_, ui)| *ui)
+            .collect()
+    };
+    let reference = central(&xr, &ur);
+    // Energy of the difference field in the centre (strain of K_w and tension, unit width).
+    let diff_energy = |u: &[f64]| -> f64 {
+        let d: Vec<f64> = u.iter().zip(&reference).map(|(a, b)| a - b).collect();
+        let mut e = 0.0;
+        for i in 0..d.len() {
+            e += 0.5 * KW * d[i] * d[i] * dx;
+            if i + 1 < d.len() {
+                e += 0.5 * N * (d[i + 1] - d[i]).powi(2) / dx;
+            }
+        }
+        e
+    };
+    let (xs, us, _) = run(1.0, true);
+    let (xn, un, _) = run(1.0, false);
+    let with_sponge = diff_energy(&central(&xs, &us)) / e0;
+    let without = diff_energy(&central(&xn, &un)) / e0;
+    eprintln!(
+        "reflected strain energy in the centre / initial: sponge {with_sponge:.2e}, rigid ends {without:.2e}"
+    );
+    assert!(without > 0.05, "the rigid ends must reflect: {without}");
+    assert!(with_sponge < 1e-4, "sponge {with_sponge}");
+    assert!(
+        with_sponge < 1e-3 * without,
+        "sponge {with_sponge} vs rigid {without}"
+    );
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    let dx = 2e-3;
+    let c = case(dx);
+    let tyre = TyreParams::default();
+    let nan_road = vec![f64::NAN; 100];
+    let base = DynamicsInput {
+        tracks: vec![Track {
+            w_nl: &c.road,
+            start: 0,
+        }],
+        road_dx: dx,
+        speed: 13.9,
+        static_x: &c.sx,
+        static_envelope: &c.ws,
+        k_dynamic: &c.kd,
+        duration: 0.01,
+        probes: vec![],
+        snapshots: vec![],
+    };
+    let stop = AtomicBool::new(false);
+    let p = small_params();
+    let go = |i: &DynamicsInput, v, p: &DynamicsParams| {
+        run_dynamics(v, &tyre, p, i, &stop, &mut |_, _| {}).unwrap_err()
+    };
+    let mut i = base.clone();
+    i.speed = 0.0;
+    assert!(matches!(
+        go(&i, DynamicsVariant::OneD, &p),
+        FdError::InvalidParameter { name: "speed", .. }
+    ));
+    let mut i = base.clone();
+    i.tracks[0].w_nl = &nan_road;
+    assert!(matches!(
+        go(&i, DynamicsVariant::OneD, &p),
+        FdError::NonFinite { .. }
+    ));
+    let mut i = base.clone();
+    i.k_dynamic = &c.kd[..10];
+    assert!(matches!(
+        go(&i, DynamicsVariant::Linear, &p),
+        FdError::InvalidParameter {
+            name: "k_dynamic",
+            ..
+        }
+    ));
+    let short = DynamicsParams {
+        domain_length: 0.25,
+        sponge_length: 0.1,
+        ..p.clone()
+    };
+    let e = go(&base, DynamicsVariant::TwoD, &short);
+    assert!(
+        matches!(
+            e,
+            FdError::InvalidParameter {
+                name: "domain_length",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let bad = DynamicsParams {
+        damping_ratio: f64::NAN,
+        ..p.clone()
+    };
+    assert!(matches!(
+        go(&base, DynamicsVariant::TwoD, &bad),
+        FdError::InvalidParameter {
+            name: "damping_ratio",
+            ..
+        }
+    ));
+}
+
+#[test]
+fn other_time_steps_resample_the_road() {
+    // A smooth road (cosine of 40 mm wavelength) and the linear variant: halving the time
+    // step (the road moves half a sample per step, read by linear interpolation) gives the
+    // same force history at the common instants, up to the O(dt^2) time error.
+    let dx = 2e-3;
+    let c = case(dx);
+    let road: Vec<f64> = (0..2000)
+        .map(|k| 1e-4 * ((2.0 * std::f64::consts::PI * k as f64 * dx / 0.04).cos() - 1.0))
+        .collect();
+    let tyre = TyreParams {
+        width: 0.02,
+        ..TyreParams::default()
+    };
+    let input = DynamicsInput {
+        tracks: vec![
+            Track {
+                w_nl: &road,
+                start: 0,
+            };
+            2
+        ],
+        road_dx: dx,
+        speed: 50.0 / 3.6,
+        static_x: &c.sx,
+        static_envelope: &c.ws,
+        k_dynamic: &c.kd,
+        duration: 0.02,
+        probes: vec![],
+        snapshots: vec![],
+    };
+    let stop = AtomicBool::new(false);
+    let p = small_params();
+    let full = run_dynamics(DynamicsVariant::Linear, &tyre, &p, &input, &stop, &mut |_, _| {}).unwrap();
+    let half_p = DynamicsParams {
+        time_step: Some(full.dt / 2.0),
+        ..p.clone()
+    };
+    let half = run_dynamics(DynamicsVariant::Linear, &tyre, &half_p, &input, &stop, &mut |_, _| {}).unwrap();
+    assert_eq!(half.steps, 2 * full.steps);
+    let scale = full.force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    let worst = full
+        .force
+        .iter()
+        .enumerate()
+        .map(|(n, f)| (f - half.force[2 * n + 1]).abs())
+        .fold(0.0, f64::max);
+    eprintln!("dt/2 vs dt: largest force difference {:.2e} of the peak force", worst / scale);
+    assert!(worst / scale < 2e-2);
+}

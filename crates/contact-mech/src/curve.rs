@@ -79,14 +79,9 @@ pub fn contact_curve(
         });
     }
     for l in levels {
-        let finite = [
-            l.displacement,
-            l.step,
-            l.contact_diameter,
-            l.mean_interval,
-        ]
-        .iter()
-        .all(|v| v.is_finite());
+        let finite = [l.displacement, l.step, l.contact_diameter, l.mean_interval]
+            .iter()
+            .all(|v| v.is_finite());
         if !finite || l.contact_diameter < 0.0 || l.mean_interval <= 0.0 {
             return Err(ContactError::BadLevels {
                 reason: format!(
@@ -106,7 +101,11 @@ pub fn contact_curve(
         let ki = k_indentation(e_star, d, len);
         let kts = k_tension_shear(tyre.tension, tyre.shear, len);
         let kb = k_bending(tyre.bending, len);
-        let k = if d > 0.0 { k_series(&[ki, kts, kb]) } else { 0.0 };
+        let k = if d > 0.0 {
+            k_series(&[ki, kts, kb])
+        } else {
+            0.0
+        };
         // the displacement increment of this level: its step, or at the first level its
         // displacement (0 for an envelope result)
         let inc = if idx == 0 { l.displacement } else { l.step };
@@ -180,7 +179,9 @@ impl ContactCurve {
 
     /// Largest displacement of the monotone curve (m).
     pub fn max_displacement(&self) -> f64 {
-        self.monotone_points().last().map_or(0.0, |p| p.displacement)
+        self.monotone_points()
+            .last()
+            .map_or(0.0, |p| p.displacement)
     }
 
     /// Displacement at pressure `p` (Pa): log-log interpolation between the
@@ -207,7 +208,13 @@ impl ContactCurve {
         }
         let i = pts.partition_point(|q| q.pressure < p).max(1);
         let (a, b) = (pts[i - 1], pts[i]);
-        Ok(interpolate(a.pressure, a.displacement, b.pressure, b.displacement, p))
+        Ok(interpolate(
+            a.pressure,
+            a.displacement,
+            b.pressure,
+            b.displacement,
+            p,
+        ))
     }
 
     /// Pressure at displacement `w` (m), the inverse of
@@ -233,7 +240,13 @@ impl ContactCurve {
         }
         let i = pts.partition_point(|q| q.displacement < w).max(1);
         let (a, b) = (pts[i - 1], pts[i]);
-        Ok(interpolate(a.displacement, a.pressure, b.displacement, b.pressure, w))
+        Ok(interpolate(
+            a.displacement,
+            a.pressure,
+            b.displacement,
+            b.pressure,
+            w,
+        ))
     }
 
     /// Secant stiffness `K_s = p / w(p)` (N/m^3); at the operating pressure this is the

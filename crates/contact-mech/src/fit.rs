@@ -106,6 +106,9 @@ impl Eq13Fit {
     /// smallest `K (1 - w^8)/w`, `C2` the smallest `K (1 - w^8)/w^4` over the levels, both
     /// upper bounds) and refined by Levenberg-Marquardt with the analytic Jacobian.
     ///
+    /// `C2` comes out 0 (the minimiser drives `ln C2` to `-inf`) when the levels show no
+    /// `w^4` rise before saturation, as on the CAPTIF chip seal whose stiffness levels off.
+    ///
     /// Errors: fewer than 2 usable levels, an invalid `w_sat`.
     pub fn fit(curve: &ContactCurve, w_sat: Option<f64>) -> Result<Self, ContactError> {
         let w_sat = saturation("w_sat", w_sat, curve.levels.last().map(|l| l.displacement))?;
@@ -128,7 +131,11 @@ impl Eq13Fit {
             .iter()
             .map(|&(w, k)| k.ln() + (1.0 - w.powi(8)).ln())
             .collect();
-        let a0 = lw.iter().zip(&target).map(|(l, t)| t - l).fold(f64::INFINITY, f64::min);
+        let a0 = lw
+            .iter()
+            .zip(&target)
+            .map(|(l, t)| t - l)
+            .fold(f64::INFINITY, f64::min);
         let b0 = lw
             .iter()
             .zip(&target)
@@ -150,7 +157,7 @@ impl Eq13Fit {
             reason: "non-finite start",
         })?;
         let (c1, c2) = (x[0].exp(), x[1].exp());
-        if !(c1.is_finite() && c2.is_finite()) {
+        if !(c1.is_finite() && c2.is_finite() && c1 + c2 > 0.0) {
             return Err(ContactError::FitFailed {
                 equation: 13,
                 reason: "constants not finite",
@@ -237,8 +244,14 @@ impl Eq15Fit {
                 reason: "levels with pressure > 0 and 0 < displacement < w_sat",
             });
         }
-        let a0 = pts.iter().map(|&(lp, lw)| lw - 4.0 / 7.0 * lp).fold(f64::NEG_INFINITY, f64::max);
-        let b0 = pts.iter().map(|&(lp, lw)| lw - 0.25 * lp).fold(f64::NEG_INFINITY, f64::max);
+        let a0 = pts
+            .iter()
+            .map(|&(lp, lw)| lw - 4.0 / 7.0 * lp)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let b0 = pts
+            .iter()
+            .map(|&(lp, lw)| lw - 0.25 * lp)
+            .fold(f64::NEG_INFINITY, f64::max);
         let n = EQ15_N;
         let model = |x: [f64; 2]| {
             let mut r = Vec::with_capacity(pts.len());

@@ -90,9 +90,8 @@ pub use error::ContactError;
 pub use fit::{EQ15_N, Eq13Fit, Eq15Fit};
 pub use params::TyreParams;
 pub use stiffness::{
-    circle_segment_area, hertz_sphere_force, k_bending, k_indentation, k_series,
-    k_tension_shear, particle_force, particle_stiffness, sphere_force_ratio_to_hertz,
-    try_particle_force,
+    circle_segment_area, hertz_sphere_force, k_bending, k_indentation, k_series, k_tension_shear,
+    particle_force, particle_stiffness, sphere_force_ratio_to_hertz, try_particle_force,
 };
 pub use strips::{
     StripCurves, curve_for_profile, curves_for_strips, curves_for_strips_serial, mean_curve,

@@ -172,7 +172,10 @@ mod tests {
             "tension = -1.0",
         ] {
             let e = TyreParams::from_toml_str(text).unwrap_err();
-            assert!(matches!(e, ContactError::InvalidParameter { .. }), "{text}: {e}");
+            assert!(
+                matches!(e, ContactError::InvalidParameter { .. }),
+                "{text}: {e}"
+            );
         }
         assert!(matches!(
             TyreParams::from_json_str("{\"tensoin\": 1}"),

@@ -55,7 +55,11 @@ fn spherical_caps_match_closed_form_d_l_and_ki() {
     assert_eq!(last.contacts, count);
     assert!((lc.mean_interval - l_closed).abs() < 1e-15);
     // sampling: the diameter is counted in whole samples and the cut height is a sampled mean
-    assert!((lc.contact_diameter - d_closed).abs() <= 2.0 * dx, "{}", lc.contact_diameter);
+    assert!(
+        (lc.contact_diameter - d_closed).abs() <= 2.0 * dx,
+        "{}",
+        lc.contact_diameter
+    );
     let ki_lo = k_indentation(e_star, d_closed - 2.0 * dx, l_closed);
     let ki_hi = k_indentation(e_star, d_closed + 2.0 * dx, l_closed);
     let ki_closed = k_indentation(e_star, d_closed, l_closed); // 8.74e9 N/m^3
@@ -75,7 +79,11 @@ fn spherical_caps_match_closed_form_d_l_and_ki() {
         let samples = 2.0 * (a / dx).floor() + 1.0;
         assert_eq!(lv.contacts, count, "level {}", lv.n);
         assert!((c.mean_interval - l_closed).abs() < 1e-15);
-        assert!((c.contact_diameter - samples * dx).abs() < 1e-12, "level {}", lv.n);
+        assert!(
+            (c.contact_diameter - samples * dx).abs() < 1e-12,
+            "level {}",
+            lv.n
+        );
         assert!((c.contact_diameter - 2.0 * a).abs() <= dx);
         let ki = k_indentation(e_star, samples * dx, l_closed);
         assert!((c.k_indentation / ki - 1.0).abs() < 1e-12);
@@ -111,7 +119,12 @@ fn shares_sum_to_displacement() {
             // L* = sqrt(16 pi^2 B_x / (N_x + S_x)) = 0.28099 m (eq. 10b = 10c)
             let l_star = (16.0 * std::f64::consts::PI.powi(2) * 90.0 / 1.8e5f64).sqrt();
             assert!((l_star - 0.28099).abs() < 1e-5);
-            assert_eq!(c.k_bending > c.k_tension_shear, c.mean_interval < l_star, "level {}", c.n);
+            assert_eq!(
+                c.k_bending > c.k_tension_shear,
+                c.mean_interval < l_star,
+                "level {}",
+                c.n
+            );
             // indentation is the softest (section 4) once the contacts are dense
             if c.mean_interval < 0.01 {
                 assert!(c.k_indentation < c.k_tension_shear, "level {}", c.n);
@@ -204,7 +217,11 @@ fn block_profile_pressure_grows_as_k_w() {
         assert_eq!(c.k_total, k);
         let dp = c.pressure - first.pressure;
         let dw = c.displacement - first.displacement;
-        assert!((dp - k * dw).abs() <= 1e-9 * (k * dw).max(1.0), "level {}", c.n);
+        assert!(
+            (dp - k * dw).abs() <= 1e-9 * (k * dw).max(1.0),
+            "level {}",
+            c.n
+        );
     }
 }
 
@@ -247,11 +264,16 @@ fn eq13_fit_recovers_its_constants() {
         w_sat,
         residual: 0.0,
     };
-    let ws: Vec<f64> = (1..=20).map(|i| w_sat * 0.03 * (0.95f64 / 0.03).powf((i - 1) as f64 / 19.0)).collect();
+    let ws: Vec<f64> = (1..=20)
+        .map(|i| w_sat * 0.03 * (0.95f64 / 0.03).powf((i - 1) as f64 / 19.0))
+        .collect();
     // noise free: exact
     let exact: Vec<(f64, f64, f64)> = ws.iter().map(|&w| (w, 0.0, truth.eval(w))).collect();
     let f = Eq13Fit::fit(&curve_from(&exact), Some(w_sat)).unwrap();
-    assert!((f.c1 / c1 - 1.0).abs() < 1e-8 && (f.c2 / c2 - 1.0).abs() < 1e-8, "{f:?}");
+    assert!(
+        (f.c1 / c1 - 1.0).abs() < 1e-8 && (f.c2 / c2 - 1.0).abs() < 1e-8,
+        "{f:?}"
+    );
     assert!(f.residual < 1e-10);
     // 5 % uniform multiplicative noise (log): constants within 5 %, residual near the noise
     // RMS 0.05/sqrt(3)/ln(10) = 0.0125 in log10
@@ -261,7 +283,10 @@ fn eq13_fit_recovers_its_constants() {
         .map(|&w| (w, 0.0, truth.eval(w) * noise(&mut rng, 0.05).exp()))
         .collect();
     let f = Eq13Fit::fit(&curve_from(&noisy), Some(w_sat)).unwrap();
-    assert!((f.c1 / c1 - 1.0).abs() < 0.05 && (f.c2 / c2 - 1.0).abs() < 0.05, "{f:?}");
+    assert!(
+        (f.c1 / c1 - 1.0).abs() < 0.05 && (f.c2 / c2 - 1.0).abs() < 0.05,
+        "{f:?}"
+    );
     assert!(f.residual > 0.005 && f.residual < 0.02, "{}", f.residual);
     // the singular point is left out: a level at w_sat does not break the fit
     let mut with_sat = noisy.clone();
@@ -272,7 +297,11 @@ fn eq13_fit_recovers_its_constants() {
     assert_eq!(truth.eval(w_sat), f64::INFINITY);
     assert!(matches!(
         Eq13Fit::fit(&curve_from(&exact[..1]), Some(w_sat)),
-        Err(ContactError::FitTooFewPoints { equation: 13, points: 1, .. })
+        Err(ContactError::FitTooFewPoints {
+            equation: 13,
+            points: 1,
+            ..
+        })
     ));
 }
 
@@ -291,17 +320,28 @@ fn eq15_fit_recovers_its_constants_and_inverts() {
     let w_op = truth.displacement(2e5);
     // [1 + (3 * 0.1^(4/7))^-8 + (1.03 * 0.1^(1/4))^-8]^(-1/8) * 0.72 mm = 0.41282 mm
     assert!((w_op - 0.412818e-3).abs() < 1e-9, "{w_op}");
-    let ps: Vec<f64> = (0..24).map(|i| p_sat * 1e-4 * 1e4f64.powf(i as f64 / 23.0) * 0.9).collect();
-    let exact: Vec<(f64, f64, f64)> = ps.iter().map(|&p| (truth.displacement(p), p, 0.0)).collect();
+    let ps: Vec<f64> = (0..24)
+        .map(|i| p_sat * 1e-4 * 1e4f64.powf(i as f64 / 23.0) * 0.9)
+        .collect();
+    let exact: Vec<(f64, f64, f64)> = ps
+        .iter()
+        .map(|&p| (truth.displacement(p), p, 0.0))
+        .collect();
     let f = Eq15Fit::fit(&curve_from(&exact), Some(w_sat), Some(p_sat)).unwrap();
-    assert!((f.c1 / c1 - 1.0).abs() < 1e-8 && (f.c2 / c2 - 1.0).abs() < 1e-8, "{f:?}");
+    assert!(
+        (f.c1 / c1 - 1.0).abs() < 1e-8 && (f.c2 / c2 - 1.0).abs() < 1e-8,
+        "{f:?}"
+    );
     let mut rng = ChaCha8Rng::seed_from_u64(15);
     let noisy: Vec<(f64, f64, f64)> = ps
         .iter()
         .map(|&p| (truth.displacement(p) * noise(&mut rng, 0.05).exp(), p, 0.0))
         .collect();
     let f = Eq15Fit::fit(&curve_from(&noisy), Some(w_sat), Some(p_sat)).unwrap();
-    assert!((f.c1 / c1 - 1.0).abs() < 0.05 && (f.c2 / c2 - 1.0).abs() < 0.05, "{f:?}");
+    assert!(
+        (f.c1 / c1 - 1.0).abs() < 0.05 && (f.c2 / c2 - 1.0).abs() < 0.05,
+        "{f:?}"
+    );
     assert!(f.residual > 0.005 && f.residual < 0.02, "{}", f.residual);
     // inversion round trip across the whole range
     for &p in &ps {
@@ -337,7 +377,9 @@ fn random_profile(seed: u64, n: usize, dx: f64, amp: f64) -> Profile {
 
 #[test]
 fn parallel_strips_equal_serial() {
-    let profiles: Vec<Profile> = (0..6).map(|s| random_profile(100 + s, 2048, 1e-4, 1e-3)).collect();
+    let profiles: Vec<Profile> = (0..6)
+        .map(|s| random_profile(100 + s, 2048, 1e-4, 1e-3))
+        .collect();
     let env = EnvelopeParams::default();
     let tyre = TyreParams::default();
     let par = curves_for_strips(&profiles, &env, &tyre).unwrap();
@@ -345,7 +387,12 @@ fn parallel_strips_equal_serial() {
     assert_eq!(par, ser);
     // the mean is the per-level mean
     let i = 7;
-    let m: f64 = par.per_strip.iter().map(|c| c.levels[i].pressure).sum::<f64>() / 6.0;
+    let m: f64 = par
+        .per_strip
+        .iter()
+        .map(|c| c.levels[i].pressure)
+        .sum::<f64>()
+        / 6.0;
     assert_eq!(par.mean.levels[i].pressure, m);
     // different level counts cannot be averaged
     let short = vec![profiles[0].clone(), random_profile(9, 300, 1e-4, 1e-3)];
@@ -379,7 +426,10 @@ fn beyond_the_curve_is_an_error_naming_the_limit() {
         }
         other => panic!("{other:?}"),
     }
-    assert_eq!(curve.displacement_at_pressure(pmax).unwrap(), top.displacement);
+    assert_eq!(
+        curve.displacement_at_pressure(pmax).unwrap(),
+        top.displacement
+    );
     assert!(curve.displacement_at_pressure(f64::NAN).is_err());
     assert!(curve.displacement_at_pressure(-1.0).is_err());
     assert!(contact_curve(&[], &TyreParams::default()).is_err());
@@ -389,7 +439,10 @@ fn beyond_the_curve_is_an_error_naming_the_limit() {
     };
     assert!(matches!(
         contact_curve(&dec.levels, &bad),
-        Err(ContactError::InvalidParameter { name: "poisson_ratio", .. })
+        Err(ContactError::InvalidParameter {
+            name: "poisson_ratio",
+            ..
+        })
     ));
     let _ = LevelSpec::Levels(3);
 }

@@ -129,5 +129,8 @@ fn rougher_copy_can_be_stiffer_when_secant_stiffness_falls() {
         c.displacement_at_pressure(p).unwrap(),
         cs.displacement_at_pressure(p).unwrap(),
     );
-    assert!(ws < w, "expected the rougher copy to be stiffer here: {ws} vs {w}");
+    assert!(
+        ws < w,
+        "expected the rougher copy to be stiffer here: {ws} vs {w}"
+    );
 }

@@ -151,15 +151,16 @@ impl InputArgs {
         };
         let name = path.display().to_string();
         let data = read_path(path, &self.read_options()).map_err(|e| {
-            // Errors that do not name the file get it in front.
+            // One line: the error's own message (which names the file for I/O, parse and
+            // format errors; the others get the file in front).
             let names_file = matches!(
                 e,
                 ProfileError::Io { .. } | ProfileError::Parse { .. } | ProfileError::Format { .. }
             );
             if names_file {
-                anyhow::Error::new(e)
+                anyhow::anyhow!("{e}")
             } else {
-                anyhow::Error::new(e).context(name.clone())
+                anyhow::anyhow!("{name}: {e}")
             }
         })?;
         Ok(LoadedInput { name, data })

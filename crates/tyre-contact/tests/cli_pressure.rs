@@ -18,7 +18,11 @@ fn num(v: &serde_json::Value, key: &str) -> f64 {
 #[test]
 fn pressure_json_on_the_embedded_default() {
     let out = run(&["pressure", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     let levels = v["levels"].as_array().expect("levels");
     assert!(levels.len() >= 8, "{} levels", levels.len());
@@ -43,7 +47,10 @@ fn pressure_json_on_the_embedded_default() {
         }
         // eq. 12: shares sum to the displacement
         let s = num(l, "w_indentation") + num(l, "w_tension_shear") + num(l, "w_bending");
-        assert!((s - w).abs() <= 1e-12 + 1e-9 * w.abs(), "level {i}: {s} vs {w}");
+        assert!(
+            (s - w).abs() <= 1e-12 + 1e-9 * w.abs(),
+            "level {i}: {s} vs {w}"
+        );
         // eq. 14 from the previous level
         if i == 0 {
             assert_eq!(p, 0.0);
@@ -65,8 +72,14 @@ fn pressure_json_on_the_embedded_default() {
     assert_eq!(num(op, "pressure"), 2e5);
     let w_op = num(op, "displacement");
     // between the displacements of the two levels whose pressures bracket 2e5 Pa
-    let i = ps.iter().position(|&p| p >= 2e5).expect("2e5 Pa is on the curve");
-    let (w_a, w_b) = (num(&levels[i - 1], "displacement"), num(&levels[i], "displacement"));
+    let i = ps
+        .iter()
+        .position(|&p| p >= 2e5)
+        .expect("2e5 Pa is on the curve");
+    let (w_a, w_b) = (
+        num(&levels[i - 1], "displacement"),
+        num(&levels[i], "displacement"),
+    );
     assert!(w_op > w_a && w_op <= w_b, "{w_a} < {w_op} <= {w_b}");
     assert!((num(&v, "secant_stiffness") - 2e5 / w_op).abs() < 1e-6 * 2e5 / w_op);
     for key in ["c1", "c2", "w_sat", "residual"] {
@@ -92,12 +105,17 @@ fn pressure_beyond_the_curve_is_a_one_line_error() {
 
 #[test]
 fn tyre_file_is_read_and_checked() {
-    let dir = std::env::temp_dir().join(format!("tyre-contact-cli-pressure-{}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("tyre-contact-cli-pressure-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let good = dir.join("tyre.toml");
     std::fs::write(&good, "tension = 6e4\n").unwrap();
     let out = run(&["pressure", "--json", "--tyre", good.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(num(&v["tyre"], "tension"), 6e4);
     // K_ts = 2 pi^2 (N_x + S_x) / L^2 with N_x = 6e4
@@ -111,6 +129,9 @@ fn tyre_file_is_read_and_checked() {
     let out = run(&["pressure", "--tyre", bad.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("poisson_ratio") && err.contains("tyre.json"), "{err}");
+    assert!(
+        err.contains("poisson_ratio") && err.contains("tyre.json"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -85,7 +85,7 @@ pub fn read_csv(path: &Path, opts: &ReadOptions) -> Result<MeasuredProfile> {
                 path: path.to_path_buf(),
                 line: hline,
                 message: format!(
-                    "expected a header `x,z` (or `x z`) or a single `z`, found `{header}`"
+                    "expected a header `x,z` (or `x z`) or a single `z`, found {header:?}"
                 ),
             });
         }

@@ -43,7 +43,12 @@ pub struct Args {
     #[arg(long, value_name = "P", default_value_t = DEFAULT_OPERATING_PRESSURE)]
     pub operating_pressure: f64,
     /// Coarsest search length (m): the number of levels is the smallest N with 2^N dx >= it.
-    #[arg(long, value_name = "LEN", default_value_t = 0.2, conflicts_with = "levels")]
+    #[arg(
+        long,
+        value_name = "LEN",
+        default_value_t = 0.2,
+        conflicts_with = "levels"
+    )]
     pub coarsest: f64,
     /// Finest level index N directly (q_0 = 2^N samples, N + 1 levels).
     #[arg(long, value_name = "N")]
@@ -164,7 +169,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             l.pressure
         );
     }
-    println!("stiffness per area per displacement in N/m^3; tread blocks E/h = {:.3e}", tyre.tread_stiffness());
+    println!(
+        "stiffness per area per displacement in N/m^3; tread blocks E/h = {:.3e}",
+        tyre.tread_stiffness()
+    );
     println!(
         "operating point: p_s0 = {:.4e} Pa, displacement {:.4} mm, K_s0 = p/w = {:.4e} N/m^3",
         op.pressure,

@@ -44,7 +44,6 @@ pub fn remove_trend(z: &mut [f64]) {
     }
 }
 
-
 /// Limits on the dropouts that [`fill_dropouts`] may fill (METHOD.md section 0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DropoutPolicy {
@@ -286,7 +285,11 @@ pub fn sampling_interval(x: &[f64]) -> Option<f64> {
     if on_grid {
         return Some(mean);
     }
-    let mut steps: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).filter(|s| *s > 0.0).collect();
+    let mut steps: Vec<f64> = x
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|s| *s > 0.0)
+        .collect();
     if steps.is_empty() {
         return None;
     }
@@ -299,7 +302,10 @@ mod tests {
     fn fills_interior_linearly_and_ends_flat() {
         let nan = f64::NAN;
         let mut z = vec![nan, 1.0, nan, nan, nan, 5.0, nan];
-        let pol = DropoutPolicy { max_gap: 1.0, max_fraction: 1.0 };
+        let pol = DropoutPolicy {
+            max_gap: 1.0,
+            max_fraction: 1.0,
+        };
         let rep = fill_dropouts(&mut z, 0.1, &pol).unwrap();
         assert_eq!(z, vec![1.0, 1.0, 2.0, 3.0, 4.0, 5.0, 5.0]);
         assert_eq!(rep.filled, 5);
@@ -316,7 +322,11 @@ mod tests {
         }
         // 12 samples at 1 mm: 12 mm > 10 mm, starting at x = 40 mm.
         match fill_dropouts(&mut z, 1e-3, &DropoutPolicy::default()) {
-            Err(ProfileError::GapTooLong { start, length, limit }) => {
+            Err(ProfileError::GapTooLong {
+                start,
+                length,
+                limit,
+            }) => {
                 assert!((start - 0.040).abs() < 1e-12);
                 assert!((length - 0.012).abs() < 1e-12);
                 assert_eq!(limit, 0.01);
@@ -325,7 +335,9 @@ mod tests {
         }
         assert!(z[45].is_nan(), "untouched on error");
         // 25 isolated dropouts out of 100: fraction 0.25 > 0.2.
-        let mut z: Vec<f64> = (0..100).map(|r| if r % 4 == 0 { nan } else { 1.0 }).collect();
+        let mut z: Vec<f64> = (0..100)
+            .map(|r| if r % 4 == 0 { nan } else { 1.0 })
+            .collect();
         match fill_dropouts(&mut z, 1e-3, &DropoutPolicy::default()) {
             Err(ProfileError::TooManyDropouts { fraction, .. }) => assert_eq!(fraction, 0.25),
             other => panic!("expected TooManyDropouts, got {other:?}"),
@@ -353,7 +365,9 @@ mod tests {
     #[test]
     fn interval_of_rounded_uniform_grid_is_the_mean_step() {
         // 0.0375 mm grid rounded to 1 um, as in the CAPTIF files.
-        let x: Vec<f64> = (0..1000).map(|k| (k as f64 * 37.5).round() / 1000.0).collect();
+        let x: Vec<f64> = (0..1000)
+            .map(|k| (k as f64 * 37.5).round() / 1000.0)
+            .collect();
         let dx = sampling_interval(&x).unwrap();
         assert!((dx - 0.0375).abs() < 1e-6);
         let (_, z) = resample_bins(&x, &vec![1.0; 1000], dx).unwrap();

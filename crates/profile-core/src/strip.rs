@@ -42,7 +42,9 @@ impl std::str::FromStr for StripVariant {
             "single" => Ok(Self::Single),
             "triple" => Ok(Self::Triple),
             "full" => Ok(Self::Full),
-            _ => Err(format!("unknown strip variant `{s}`: expected single, triple or full")),
+            _ => Err(format!(
+                "unknown strip variant `{s}`: expected single, triple or full"
+            )),
         }
     }
 }

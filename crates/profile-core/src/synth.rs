@@ -291,7 +291,7 @@ pub fn weierstrass_mandelbrot(p: &WmParams) -> Result<Profile> {
         });
     }
     let k_max = p.k0 * p.gamma.powi(p.levels as i32 - 1);
-    if !(k_max * p.dx < std::f64::consts::PI) {
+    if !k_max.is_finite() || k_max * p.dx >= std::f64::consts::PI {
         return Err(ProfileError::InvalidParameter {
             name: "levels",
             value: p.levels as f64,
@@ -306,13 +306,20 @@ pub fn weierstrass_mandelbrot(p: &WmParams) -> Result<Profile> {
     let comps: Vec<(f64, f64, f64)> = (0..p.levels)
         .map(|n| {
             let phase = 2.0 * std::f64::consts::PI * rng.random::<f64>();
-            (p.h0 * p.eta.powi(n as i32), p.k0 * p.gamma.powi(n as i32), phase)
+            (
+                p.h0 * p.eta.powi(n as i32),
+                p.k0 * p.gamma.powi(n as i32),
+                phase,
+            )
         })
         .collect();
     let z = (0..samples)
         .map(|r| {
             let x = r as f64 * p.dx;
-            comps.iter().map(|&(w, k, ph)| w * ((k * x + ph).sin() + 1.0)).sum()
+            comps
+                .iter()
+                .map(|&(w, k, ph)| w * ((k * x + ph).sin() + 1.0))
+                .sum()
         })
         .collect();
     Profile::new(p.dx, z)

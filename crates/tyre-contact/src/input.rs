@@ -170,13 +170,18 @@ impl InputArgs {
 impl LoadedInput {
     /// The profile to analyse: a profile itself, or the strip profile of the centre strip
     /// of a surface.
-    pub fn analysis_profile(&self, variant: StripVariant, strip_width: f64) -> anyhow::Result<Profile> {
+    pub fn analysis_profile(
+        &self,
+        variant: StripVariant,
+        strip_width: f64,
+    ) -> anyhow::Result<Profile> {
         match &self.data {
             SurfaceData::Profile(m) => Ok(m.profile.clone()),
             SurfaceData::Surface(s) => {
                 let centre = (s.ny() as f64 - 1.0) * s.dy / 2.0;
-                strip_profile(s, centre, strip_width, variant)
-                    .with_context(|| format!("{}: {variant} strip of width {strip_width} m", self.name))
+                strip_profile(s, centre, strip_width, variant).with_context(|| {
+                    format!("{}: {variant} strip of width {strip_width} m", self.name)
+                })
             }
         }
     }
@@ -209,7 +214,11 @@ impl LoadedInput {
                     m.longest_gap * 1e3
                 );
                 if let Some((a, b)) = m.trimmed {
-                    s += &format!(", plates trimmed: {:.3}..{:.3} mm analysed", a * 1e3, b * 1e3);
+                    s += &format!(
+                        ", plates trimmed: {:.3}..{:.3} mm analysed",
+                        a * 1e3,
+                        b * 1e3
+                    );
                 }
                 s
             }

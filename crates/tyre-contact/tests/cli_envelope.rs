@@ -34,7 +34,8 @@ fn run_json(args: &[&str]) -> Value {
 }
 
 fn f(v: &Value, k: &str) -> f64 {
-    v[k].as_f64().unwrap_or_else(|| panic!("{k} missing in {v}"))
+    v[k].as_f64()
+        .unwrap_or_else(|| panic!("{k} missing in {v}"))
 }
 
 /// Checks shared by every run: level fields, q_n = 2^(N-n), displacement = wbar_0 - wbar_n
@@ -47,8 +48,16 @@ fn check_levels(j: &Value) -> Vec<Value> {
     let mut prev = -1.0;
     for (n, l) in levels.iter().enumerate() {
         for k in [
-            "n", "q", "search_length", "peaks", "mean_envelope", "step", "displacement",
-            "contacts", "contact_diameter", "mean_interval",
+            "n",
+            "q",
+            "search_length",
+            "peaks",
+            "mean_envelope",
+            "step",
+            "displacement",
+            "contacts",
+            "contact_diameter",
+            "mean_interval",
         ] {
             assert!(l.get(k).is_some(), "level {n} lacks {k}");
         }
@@ -57,8 +66,14 @@ fn check_levels(j: &Value) -> Vec<Value> {
         assert_eq!(q, 1u64 << (big_n - n));
         assert!((f(l, "search_length") - q as f64 * dx).abs() < 1e-12);
         let disp = f(l, "displacement");
-        assert!((disp - (w0 - f(l, "mean_envelope"))).abs() < 1e-12, "level {n}");
-        assert!(disp >= prev - 1e-15, "displacement decreases at level {n}: {disp} < {prev}");
+        assert!(
+            (disp - (w0 - f(l, "mean_envelope"))).abs() < 1e-12,
+            "level {n}"
+        );
+        assert!(
+            disp >= prev - 1e-15,
+            "displacement decreases at level {n}: {disp} < {prev}"
+        );
         prev = disp;
     }
     assert_eq!(levels[big_n]["q"].as_u64(), Some(1));
@@ -69,7 +84,14 @@ fn check_levels(j: &Value) -> Vec<Value> {
 #[test]
 fn captif_json_has_plates_trimmed_and_a_sane_decomposition() {
     let Some(p) = captif() else { return };
-    let j = run_json(&["envelope", "--input", p.to_str().unwrap(), "--format", "captif", "--json"]);
+    let j = run_json(&[
+        "envelope",
+        "--input",
+        p.to_str().unwrap(),
+        "--format",
+        "captif",
+        "--json",
+    ]);
     assert_eq!(j["samples"].as_u64(), Some(48_284));
     assert!((f(&j, "dx") - 0.0375e-3).abs() < 1e-7);
     // Plates trimmed: 45 mm plates gone, heights within -4.7..7.0 mm.
@@ -102,8 +124,16 @@ fn captif_json_has_plates_trimmed_and_a_sane_decomposition() {
 fn captif_segments_report_spread() {
     let Some(p) = captif() else { return };
     let j = run_json(&[
-        "envelope", "--input", p.to_str().unwrap(), "--format", "captif", "--segment", "0.6",
-        "--levels", "12", "--json",
+        "envelope",
+        "--input",
+        p.to_str().unwrap(),
+        "--format",
+        "captif",
+        "--segment",
+        "0.6",
+        "--levels",
+        "12",
+        "--json",
     ]);
     let s = &j["segments"];
     // 1810 mm in 0.6 m segments: 3 (the 10 mm tail joins the last).
@@ -135,14 +165,19 @@ fn embedded_default_runs_without_input() {
 
 #[test]
 fn bad_input_is_one_line_with_exit_code_2() {
-    let dir = std::env::temp_dir().join(format!("tyre-contact-cli-envelope-{}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("tyre-contact-cli-envelope-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.csv");
     std::fs::write(&bad, "x,z\n0,1\n1,oops\n").unwrap();
     let missing = dir.join("missing.csv");
     let cases: [(&[&str], &str, String); 3] = [
         (&["--format", "csv"], "line 3", bad.display().to_string()),
-        (&["--format", "csv"], "cannot read", missing.display().to_string()),
+        (
+            &["--format", "csv"],
+            "cannot read",
+            missing.display().to_string(),
+        ),
         (&["--format", "grid"], "--dx", bad.display().to_string()),
     ];
     for (extra, needle, file) in cases {
@@ -155,7 +190,11 @@ fn bad_input_is_one_line_with_exit_code_2() {
         let err = String::from_utf8(out.stderr).unwrap();
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
         assert!(err.contains(&file), "{err}");
-        let needle = if needle == "line 3" { format!("{file}:3:") } else { needle.to_string() };
+        let needle = if needle == "line 3" {
+            format!("{file}:3:")
+        } else {
+            needle.to_string()
+        };
         assert!(err.contains(&needle), "{err}");
         assert!(out.stdout.is_empty());
     }

@@ -28,8 +28,19 @@ fn check_paper_case(v: &serde_json::Value, steps: usize) {
     assert!((load - 2500.0).abs() < 2500.0 * 1e-6, "load {load}");
     let length = s["contact_length"].as_f64().unwrap();
     assert!((0.08..=0.13).contains(&length), "contact length {length}");
-    for key in ["x", "w", "pressure", "static_envelope", "k_static", "k_dynamic"] {
-        assert_eq!(s[key].as_array().unwrap().len(), s["x"].as_array().unwrap().len(), "{key}");
+    for key in [
+        "x",
+        "w",
+        "pressure",
+        "static_envelope",
+        "k_static",
+        "k_dynamic",
+    ] {
+        assert_eq!(
+            s[key].as_array().unwrap().len(),
+            s["x"].as_array().unwrap().len(),
+            "{key}"
+        );
     }
     for key in [
         "tension",
@@ -81,12 +92,25 @@ fn captif_profile_json() {
         eprintln!("skipping: {path} not found");
         return;
     }
-    let out = run(&["--input", path, "--format", "captif", "--json", "--duration", "0.002"]);
+    let out = run(&[
+        "--input",
+        path,
+        "--format",
+        "captif",
+        "--json",
+        "--duration",
+        "0.002",
+    ]);
     let v = json_of(&out);
     let dt = v["forces"]["dt"].as_f64().unwrap();
     check_paper_case(&v, (0.002 / dt).round() as usize);
     // The road's own secant stiffness, not the paper's default.
-    assert_ne!(v["static"]["params"]["static_contact_stiffness"].as_f64().unwrap(), 4.25e8);
+    assert_ne!(
+        v["static"]["params"]["static_contact_stiffness"]
+            .as_f64()
+            .unwrap(),
+        4.25e8
+    );
 }
 
 #[test]
@@ -94,9 +118,19 @@ fn summary_and_csv_output() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rolling-out");
     let _ = std::fs::remove_dir_all(&dir);
     let out = run(&["--duration", "0.005", "--out", dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8(out.stdout).unwrap();
-    for word in ["load 2500.0 N", "contact length", "peak pressure", "RMS", "dominant band"] {
+    for word in [
+        "load 2500.0 N",
+        "contact length",
+        "peak pressure",
+        "RMS",
+        "dominant band",
+    ] {
         assert!(text.contains(word), "{word} missing in\n{text}");
     }
     for file in ["static.csv", "forces.csv", "third_octave.csv"] {

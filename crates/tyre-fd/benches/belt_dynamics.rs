@@ -31,7 +31,7 @@ const SPEED: f64 = 50.0 / 3.6;
 /// height), w_NL <= 0.
 fn road(len: usize, seed: u64) -> Vec<f64> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut w = vec![-1e-3; len];
+    let mut w = vec![-1e-3f64; len];
     let mut i = 0;
     while i < len {
         let half = rng.random_range(1..5usize);

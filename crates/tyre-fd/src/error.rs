@@ -47,7 +47,9 @@ pub enum FdError {
         reason: &'static str,
     },
     /// The contact active set did not reach a fixed point.
-    #[error("contact active set did not settle after {iterations} iterations ({changed} nodes still changing)")]
+    #[error(
+        "contact active set did not settle after {iterations} iterations ({changed} nodes still changing)"
+    )]
     ActiveSetNotConverged {
         /// Iterations done.
         iterations: usize,
@@ -70,7 +72,9 @@ pub enum FdError {
         reason: &'static str,
     },
     /// Tracks of one run have different sample spacings.
-    #[error("track {track} has spacing {dx} m, track 0 has {dx0} m: all tracks must share the spacing")]
+    #[error(
+        "track {track} has spacing {dx} m, track 0 has {dx0} m: all tracks must share the spacing"
+    )]
     SpacingMismatch {
         /// Track index.
         track: usize,

@@ -116,7 +116,15 @@ pub fn short_wave_forces(
 ) -> ShortWave {
     let one = |q: usize| {
         let w_nl = &tracks.w_nl[tracks.profile_of[q]];
-        track_forces(w_nl, tracks.shifts[q], w_s, e_star, tracks.dx, steps, progress)
+        track_forces(
+            w_nl,
+            tracks.shifts[q],
+            w_s,
+            e_star,
+            tracks.dx,
+            steps,
+            progress,
+        )
     };
     let series: Vec<TrackSeries> = if parallel {
         (0..tracks.len()).into_par_iter().map(one).collect()
@@ -143,7 +151,13 @@ pub fn short_wave_forces(
 
 /// Long-wavelength force `F_L` (eq. 20) over `steps` steps: `w_L` read at road sample
 /// `centre + n` (wrapping), about its mean, through `K_L` in series with `K_tyre`.
-pub fn long_wave_force(w_l: &[f64], centre: usize, k_l: f64, k_tyre: f64, steps: usize) -> Vec<f64> {
+pub fn long_wave_force(
+    w_l: &[f64],
+    centre: usize,
+    k_l: f64,
+    k_tyre: f64,
+    steps: usize,
+) -> Vec<f64> {
     let n = w_l.len();
     if n == 0 {
         return vec![0.0; steps];

@@ -74,7 +74,9 @@ pub struct FittedRoadLaw {
 impl FittedRoadLaw {
     /// Both fits of a road's pressure-displacement curve, with the default saturation values
     /// (the last level's).
-    pub fn from_curve(curve: &contact_mech::ContactCurve) -> Result<Self, contact_mech::ContactError> {
+    pub fn from_curve(
+        curve: &contact_mech::ContactCurve,
+    ) -> Result<Self, contact_mech::ContactError> {
         Ok(Self {
             eq15: contact_mech::Eq15Fit::fit(curve, None, None)?,
             eq13: contact_mech::Eq13Fit::fit(curve, None)?,

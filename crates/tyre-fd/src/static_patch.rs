@@ -552,7 +552,13 @@ fn finish(
     let k_dynamic = pressure
         .iter()
         .zip(&static_envelope)
-        .map(|(&p, &ws)| if p > 0.0 { law.dynamic_stiffness(ws) } else { 0.0 })
+        .map(|(&p, &ws)| {
+            if p > 0.0 {
+                law.dynamic_stiffness(ws)
+            } else {
+                0.0
+            }
+        })
         .collect();
     let edges = match params.patch {
         PatchModel::Fixed => {

@@ -79,9 +79,11 @@ pub fn build_tracks(
     envelope: &EnvelopeParams,
 ) -> Result<Tracks> {
     let (profiles, shifts, profile_of): (Vec<&Profile>, Vec<usize>, Vec<usize>) = match source {
-        TrackSource::Strips(ps) => {
-            (ps.iter().collect(), vec![0; ps.len()], (0..ps.len()).collect())
-        }
+        TrackSource::Strips(ps) => (
+            ps.iter().collect(),
+            vec![0; ps.len()],
+            (0..ps.len()).collect(),
+        ),
         TrackSource::Shifted {
             profile,
             tracks,

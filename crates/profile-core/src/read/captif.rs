@@ -56,12 +56,18 @@ pub fn read_captif_raw(path: &Path) -> Result<RawProfile> {
         line,
         message,
     };
-    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
     // Lines 1..=10: metadata, the 10th being the data marker.
     for _ in 0..HEADER_LINES - 1 {
         match lines.next() {
             Some((n, l)) if n == HEADER_LINES - 1 && !l.trim().starts_with("*****DATA*****") => {
-                return Err(perr(n, format!("expected the CAPTIF marker `*****DATA*****`, found `{l}`")));
+                return Err(perr(
+                    n,
+                    format!("expected the CAPTIF marker `*****DATA*****`, found `{l}`"),
+                ));
             }
             Some(_) => {}
             None => {
@@ -78,9 +84,17 @@ pub fn read_captif_raw(path: &Path) -> Result<RawProfile> {
             message: format!("not a CAPTIF file: fewer than {HEADER_LINES} header lines"),
         });
     };
-    let cols: Vec<&str> = header.split('\t').map(str::trim).filter(|s| !s.is_empty()).collect();
+    let cols: Vec<&str> = header
+        .split('\t')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect();
     let expected = ["Data Point No:", "Distance (mm)", "Depth (mm)"];
-    if cols.len() < 3 || cols[1] != expected[1] || cols[2] != expected[2] || !cols[0].starts_with("Data Point") {
+    if cols.len() < 3
+        || cols[1] != expected[1]
+        || cols[2] != expected[2]
+        || !cols[0].starts_with("Data Point")
+    {
         return Err(perr(
             hn,
             format!(
@@ -95,9 +109,19 @@ pub fn read_captif_raw(path: &Path) -> Result<RawProfile> {
         if l.trim().is_empty() {
             continue;
         }
-        let f: Vec<&str> = l.split('\t').map(str::trim).filter(|s| !s.is_empty()).collect();
+        let f: Vec<&str> = l
+            .split('\t')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .collect();
         if f.len() != 3 {
-            return Err(perr(n, format!("expected 3 tab-separated fields (point, distance mm, depth mm), found {}: `{l}`", f.len())));
+            return Err(perr(
+                n,
+                format!(
+                    "expected 3 tab-separated fields (point, distance mm, depth mm), found {}: `{l}`",
+                    f.len()
+                ),
+            ));
         }
         let x = super::csv_text::number(path, n, f[1], "Distance (mm)", false)?;
         let z = super::csv_text::number(path, n, f[2], "Depth (mm)", true)?;
@@ -106,7 +130,10 @@ pub fn read_captif_raw(path: &Path) -> Result<RawProfile> {
     if rows.len() < 2 {
         return Err(ProfileError::Format {
             path: path.to_path_buf(),
-            message: format!("expected CAPTIF samples after line {HEADER_LINES}, found {}", rows.len()),
+            message: format!(
+                "expected CAPTIF samples after line {HEADER_LINES}, found {}",
+                rows.len()
+            ),
         });
     }
     rows.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -194,7 +221,8 @@ pub fn read_captif(path: &Path, opts: &ReadOptions) -> Result<MeasuredProfile> {
         hi = raw.x[s] - opts.plates.margin;
     }
     // 1 nm tolerance: positions are decimal millimetres converted to metres.
-    let inside = |i: &usize| raw.x[*i] >= lo - 1e-9 && raw.x[*i] <= hi + 1e-9 && !raw.z[*i].is_nan();
+    let inside =
+        |i: &usize| raw.x[*i] >= lo - 1e-9 && raw.x[*i] <= hi + 1e-9 && !raw.z[*i].is_nan();
     let first = (0..n).find(inside);
     let last = (0..n).rev().find(inside);
     let (Some(a), Some(b)) = (first, last) else {
@@ -213,6 +241,7 @@ pub fn read_captif(path: &Path, opts: &ReadOptions) -> Result<MeasuredProfile> {
             message: "fewer than two texture samples between the reference plates".into(),
         });
     }
-    let trimmed = (plates.leading.is_some() || plates.trailing.is_some()).then_some((raw.x[a], raw.x[b]));
+    let trimmed =
+        (plates.leading.is_some() || plates.trailing.is_some()).then_some((raw.x[a], raw.x[b]));
     clean_profile(path, &raw.x[a..=b], &raw.z[a..=b], opts, trimmed)
 }

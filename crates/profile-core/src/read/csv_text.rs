@@ -51,13 +51,17 @@ pub(crate) fn number(
         return if nan_ok {
             Ok(f64::NAN)
         } else {
-            Err(err(format!("expected a number for {what}, found `{field}`")))
+            Err(err(format!(
+                "expected a number for {what}, found `{field}`"
+            )))
         };
     }
     match field.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
         Ok(_) => Err(err(format!("{what} `{field}` is not finite"))),
-        Err(_) => Err(err(format!("expected a number for {what}, found `{field}`"))),
+        Err(_) => Err(err(format!(
+            "expected a number for {what}, found `{field}`"
+        ))),
     }
 }
 
@@ -76,8 +80,16 @@ pub fn read_csv(path: &Path, opts: &ReadOptions) -> Result<MeasuredProfile> {
             message: "empty file: expected a header `x,z` or `z` and data".into(),
         });
     };
-    let names: Vec<String> = fields(header).iter().map(|s| s.to_ascii_lowercase()).collect();
-    let with_x = match names.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+    let names: Vec<String> = fields(header)
+        .iter()
+        .map(|s| s.to_ascii_lowercase())
+        .collect();
+    let with_x = match names
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>()
+        .as_slice()
+    {
         ["x", "z"] => true,
         ["z"] => false,
         _ => {
@@ -99,7 +111,11 @@ pub fn read_csv(path: &Path, opts: &ReadOptions) -> Result<MeasuredProfile> {
             return Err(ProfileError::Parse {
                 path: path.to_path_buf(),
                 line,
-                message: format!("expected {ncol} field(s) ({}), found {}: `{l}`", names.join(","), f.len()),
+                message: format!(
+                    "expected {ncol} field(s) ({}), found {}: `{l}`",
+                    names.join(","),
+                    f.len()
+                ),
             });
         }
         if with_x {

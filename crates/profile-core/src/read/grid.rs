@@ -56,7 +56,10 @@ pub fn read_grid(path: &Path, opts: &ReadOptions) -> Result<Surface> {
             return Err(ProfileError::Parse {
                 path: path.to_path_buf(),
                 line,
-                message: format!("expected {ncols} heights as in the first row, found {}", f.len()),
+                message: format!(
+                    "expected {ncols} heights as in the first row, found {}",
+                    f.len()
+                ),
             });
         }
         for s in f {

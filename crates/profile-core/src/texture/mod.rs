@@ -452,6 +452,14 @@ fn mpd_mm(mut xs: Vec<f64>, mut zs: Vec<f64>, params: &MpdParams) -> Result<MpdR
     }
     let n = xs.len();
     let range = ((xs[0] + origin) * 1e-3, (xs[n - 1] + origin) * 1e-3);
+    let seg_mm = par_mm(params.segment_length);
+    if xs[n - 1] - xs[0] < params.min_segment_fill * seg_mm - par_mm(params.resample_spacing) {
+        return Err(ProfileError::Invalid(format!(
+            "the analysed profile is {:.3} mm long, shorter than {:.0} % of one {seg_mm} mm segment",
+            xs[n - 1] - xs[0],
+            100.0 * params.min_segment_fill
+        )));
+    }
 
     // 2. Dropouts.
     let dropout: Vec<bool> = zs.iter().map(|v| v.is_nan()).collect();

@@ -78,7 +78,11 @@ fn csv_single_z_column_needs_dx() {
 fn csv_errors_name_file_and_line() {
     let p = temp_file("h.csv", "# c\ndistance,height\n0,1\n");
     match csv_text::read_csv(&p, &csv_opts()) {
-        Err(ProfileError::Parse { path, line, message }) => {
+        Err(ProfileError::Parse {
+            path,
+            line,
+            message,
+        }) => {
             assert_eq!(path, p);
             assert_eq!(line, 2);
             assert!(message.contains("x,z"), "{message}");
@@ -114,7 +118,11 @@ fn csv_long_gap_is_refused_with_place_and_length() {
     // 1 mm spacing, samples 10..=24 missing: a 15 mm gap starting at x = 10 mm.
     let mut s = String::from("x,z\n");
     for r in 0..50 {
-        let z = if (10..25).contains(&r) { "NaN".to_string() } else { format!("{}", r % 3) };
+        let z = if (10..25).contains(&r) {
+            "NaN".to_string()
+        } else {
+            format!("{}", r % 3)
+        };
         s += &format!("{},{}\n", r, z);
     }
     let p = temp_file("gap.csv", &s);
@@ -205,7 +213,10 @@ fn grid_reads_rows_fills_nan_and_needs_spacings() {
         SurfaceData::Surface(s2) => assert_eq!(s2, s),
         other => panic!("expected a surface, got {other:?}"),
     }
-    let no_dy = ReadOptions { dy: None, ..opts.clone() };
+    let no_dy = ReadOptions {
+        dy: None,
+        ..opts.clone()
+    };
     let err = grid::read_grid(&p, &no_dy).unwrap_err();
     assert!(err.to_string().contains("--dy"), "{err}");
     let ragged = temp_file("r.txt", "1 2 3\n4 5\n");
@@ -262,8 +273,16 @@ fn captif_plates_are_trimmed_and_dropouts_filled() {
     assert!((zmin + 4.685e-3).abs() < 1e-9, "{zmin}");
     // Dropouts between the plates: 2328 of 48284 samples (4.82 %; METHOD.md quotes 5-7 % for
     // the CAPTIF files), the longest run 119 samples = 4.46 mm at 0.0375 mm.
-    assert!((m.dropout_fraction - 0.048215).abs() < 1e-5, "{}", m.dropout_fraction);
-    assert!((m.longest_gap - 119.0 * m.profile.dx).abs() < 1e-12, "{}", m.longest_gap);
+    assert!(
+        (m.dropout_fraction - 0.048215).abs() < 1e-5,
+        "{}",
+        m.dropout_fraction
+    );
+    assert!(
+        (m.longest_gap - 119.0 * m.profile.dx).abs() < 1e-12,
+        "{}",
+        m.longest_gap
+    );
     // A 4 mm limit refuses that gap and says where.
     let strict = ReadOptions {
         dropouts: DropoutPolicy {
@@ -285,7 +304,11 @@ fn captif_wrong_header_names_file_and_line() {
     s += "*****DATA*****\t\t\r\nPoint\tX (mm)\tZ (mm)\r\n1\t0\t1\r\n";
     let p = temp_file("bad.dat", &s);
     match captif::read_captif_raw(&p) {
-        Err(ProfileError::Parse { path, line, message }) => {
+        Err(ProfileError::Parse {
+            path,
+            line,
+            message,
+        }) => {
             assert_eq!(path, p);
             assert_eq!(line, 11);
             assert!(message.contains("Distance (mm)"), "{message}");
@@ -311,7 +334,11 @@ fn captif_synthetic_plates_detected_from_both_ends() {
     for r in (0..2000).rev() {
         let x = r as f64 * 0.1;
         let z = if (50..150).contains(&r) || (1800..1950).contains(&r) {
-            if r % 7 == 0 { "NaN".to_string() } else { "20.0".to_string() }
+            if r % 7 == 0 {
+                "NaN".to_string()
+            } else {
+                "20.0".to_string()
+            }
         } else if r == 1000 {
             "30.0".into()
         } else {
@@ -326,7 +353,10 @@ fn captif_synthetic_plates_detected_from_both_ends() {
     assert!((a - 0.0159).abs() < 1e-9, "{a}");
     assert!((b - 0.1790).abs() < 1e-9, "{b}");
     assert_eq!(m.profile.len(), 1632);
-    assert!(m.profile.z.iter().any(|&v| (v - 0.030).abs() < 1e-12), "spike kept");
+    assert!(
+        m.profile.z.iter().any(|&v| (v - 0.030).abs() < 1e-12),
+        "spike kept"
+    );
 }
 
 /// A surface whose rows are known: z[j][i] = j * 1e-3 + (i % 3) * 1e-4, so every strip's
@@ -377,10 +407,19 @@ fn strips_across_count_centres_and_parallel_equals_serial() {
     // Full strip around 5 mm: rows with 2.5 <= y < 7.5 mm -> rows 5..=14, max row 14.
     for (k, p) in par.iter().enumerate() {
         let top = 14 + 10 * k;
-        assert!((p.z[0] - top as f64 * 1e-3).abs() < 1e-15, "strip {k}: {}", p.z[0]);
+        assert!(
+            (p.z[0] - top as f64 * 1e-3).abs() < 1e-15,
+            "strip {k}: {}",
+            p.z[0]
+        );
     }
     // floor(b/D): 27 mm -> still 5 strips.
-    assert_eq!(strips_across(&s, 0.027, 0.005, StripVariant::Single).unwrap().len(), 5);
+    assert_eq!(
+        strips_across(&s, 0.027, 0.005, StripVariant::Single)
+            .unwrap()
+            .len(),
+        5
+    );
     // Wider than the surface, or narrower than one strip: errors.
     assert!(strips_across(&s, 0.031, 0.005, StripVariant::Triple).is_err());
     assert!(strips_across(&s, 0.004, 0.005, StripVariant::Triple).is_err());
@@ -394,9 +433,15 @@ fn strips_across_count_centres_and_parallel_equals_serial() {
 
 #[test]
 fn strip_variant_parses_and_serialises_lowercase() {
-    assert_eq!("Triple".parse::<StripVariant>().unwrap(), StripVariant::Triple);
+    assert_eq!(
+        "Triple".parse::<StripVariant>().unwrap(),
+        StripVariant::Triple
+    );
     assert!("double".parse::<StripVariant>().is_err());
-    assert_eq!(serde_json::to_string(&StripVariant::Full).unwrap(), "\"full\"");
+    assert_eq!(
+        serde_json::to_string(&StripVariant::Full).unwrap(),
+        "\"full\""
+    );
 }
 
 #[test]
@@ -412,7 +457,10 @@ fn particulate_surface_meets_coverage_and_height_bounds() {
     let covered = s.z.iter().filter(|v| **v > 0.0).count() as f64 / cells;
     // Placement stops at the first stone that reaches the target; one stone covers at most
     // pi rho0^2 / (dx dy) cells = pi (10 mm)^2 s(1-s) / 0.0625 mm^2 ~ 1144 of 160000 (0.7 %).
-    assert!(covered >= p.coverage && covered < p.coverage + 0.0072, "{covered}");
+    assert!(
+        covered >= p.coverage && covered < p.coverage + 0.0072,
+        "{covered}"
+    );
     // Heights: binder 0 or a cap, never above the tallest cap aspect * d_max.
     let max = s.z.iter().cloned().fold(0.0, f64::max);
     assert!(s.z.iter().all(|v| *v >= 0.0));
@@ -421,10 +469,17 @@ fn particulate_surface_meets_coverage_and_height_bounds() {
     assert!(max > 0.9 * p.aspect * p.d_max, "{max}");
     // Same seed, same surface; another seed, another.
     assert_eq!(particulate_surface(&p).unwrap(), s);
-    let other = particulate_surface(&ParticulateParams { seed: 2, ..p.clone() }).unwrap();
+    let other = particulate_surface(&ParticulateParams {
+        seed: 2,
+        ..p.clone()
+    })
+    .unwrap();
     assert_ne!(other, s);
     // Bad parameters are refused.
-    let bad = ParticulateParams { d_min: 0.02, ..p.clone() };
+    let bad = ParticulateParams {
+        d_min: 0.02,
+        ..p.clone()
+    };
     assert!(particulate_surface(&bad).is_err());
     let bad = ParticulateParams { coverage: 1.0, ..p };
     assert!(particulate_surface(&bad).is_err());
@@ -447,12 +502,11 @@ fn single_stone_cap_has_the_closed_form_height() {
     };
     let s = particulate_surface(&p).unwrap();
     // sink 0.5: footprint radius rho0 = d/2 = 4 mm; z = h sqrt(1 - 4 rho^2/d^2), h = 2 mm.
-    let (j, i) = s
-        .z
-        .indexed_iter()
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .map(|(ji, _)| ji)
-        .unwrap();
+    let (j, i) =
+        s.z.indexed_iter()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(ji, _)| ji)
+            .unwrap();
     let covered = s.z.iter().filter(|v| **v > 0.0).count() as f64;
     let disc = std::f64::consts::PI * 40.0 * 40.0; // cells of 0.1 mm in a 4 mm radius
     if i > 45 && i < 155 && j > 45 && j < 155 {
@@ -464,7 +518,10 @@ fn single_stone_cap_has_the_closed_form_height() {
     assert!(top <= 2e-3 && top > h(0.75e-4));
     if i + 10 < s.nx() {
         let v = s.z[[j, i + 10]];
-        assert!(v <= h(1e-3 - 0.75e-4) + 1e-15 && v >= h(1e-3 + 0.75e-4), "{v}");
+        assert!(
+            v <= h(1e-3 - 0.75e-4) + 1e-15 && v >= h(1e-3 + 0.75e-4),
+            "{v}"
+        );
     }
 }
 
@@ -472,7 +529,10 @@ fn single_stone_cap_has_the_closed_form_height() {
 fn default_surface_is_the_documented_one() {
     let s = default_surface();
     assert_eq!((s.nx(), s.ny()), (4000, 600));
-    assert_eq!(s, particulate_surface(&ParticulateParams::default()).unwrap());
+    assert_eq!(
+        s,
+        particulate_surface(&ParticulateParams::default()).unwrap()
+    );
     let covered = s.z.iter().filter(|v| **v > 0.0).count() as f64 / s.z.len() as f64;
     assert!((0.65..0.651).contains(&covered), "{covered}");
 }
@@ -508,12 +568,15 @@ fn weierstrass_mandelbrot_components_have_the_eq4_amplitudes() {
             s += z * (k * x).sin();
         }
         let amp = 2.0 * (c * c + s * s).sqrt() / r;
-        let want = 1e-3 * 0.6f64.powi(n as i32);
+        let want = 1e-3 * 0.6f64.powi(n);
         assert!((amp - want).abs() < 1e-12, "n = {n}: {amp} vs {want}");
         // sin(kx + phi) = sin kx cos phi + cos kx sin phi: phase from the coefficients.
         let phi = (c).atan2(s);
         let d = (phi - phases[n as usize]).rem_euclid(2.0 * std::f64::consts::PI);
-        assert!(d < 1e-9 || d > 2.0 * std::f64::consts::PI - 1e-9, "n = {n}: {phi}");
+        assert!(
+            !(1e-9..=2.0 * std::f64::consts::PI - 1e-9).contains(&d),
+            "n = {n}: {phi}"
+        );
     }
     assert!(w.z.iter().all(|v| *v >= 0.0 && *v <= 2.0 * sum_w));
     assert_eq!(weierstrass_mandelbrot(&p).unwrap(), w);

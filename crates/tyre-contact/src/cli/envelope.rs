@@ -21,7 +21,12 @@ pub struct Args {
     #[command(flatten)]
     pub input: InputArgs,
     /// Coarsest search length (m): the number of levels is the smallest N with 2^N dx >= it.
-    #[arg(long, value_name = "LEN", default_value_t = 0.2, conflicts_with = "levels")]
+    #[arg(
+        long,
+        value_name = "LEN",
+        default_value_t = 0.2,
+        conflicts_with = "levels"
+    )]
     pub coarsest: f64,
     /// Finest level index N directly (q_0 = 2^N samples, N + 1 levels).
     #[arg(long, value_name = "N")]
@@ -54,14 +59,24 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let (zmin, zmax) = profile
         .z
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     let (dropout_fraction, longest_gap, trimmed, source) = match &loaded.data {
-        SurfaceData::Profile(m) => (m.dropout_fraction, m.longest_gap, m.trimmed, "profile".to_string()),
+        SurfaceData::Profile(m) => (
+            m.dropout_fraction,
+            m.longest_gap,
+            m.trimmed,
+            "profile".to_string(),
+        ),
         SurfaceData::Surface(_) => (
             0.0,
             0.0,
             None,
-            format!("{} strip profile of width {} m", args.input.strip, args.input.strip_width),
+            format!(
+                "{} strip profile of width {} m",
+                args.input.strip, args.input.strip_width
+            ),
         ),
     };
     if args.json {
@@ -101,7 +116,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     println!(
         "{:>3} {:>8} {:>10} {:>7} {:>10} {:>9} {:>10} {:>8} {:>9} {:>9}",
-        "n", "q", "Ls (mm)", "peaks", "wbar (mm)", "W (mm)", "disp (mm)", "contacts", "d (mm)", "L (mm)"
+        "n",
+        "q",
+        "Ls (mm)",
+        "peaks",
+        "wbar (mm)",
+        "W (mm)",
+        "disp (mm)",
+        "contacts",
+        "d (mm)",
+        "L (mm)"
     );
     for (l, s) in d.mean.iter().zip(&d.spread) {
         let disp = if d.segments.len() > 1 {

@@ -80,8 +80,11 @@ fn read_tyre(path: Option<&Path>) -> anyhow::Result<TyreParams> {
     let Some(path) = path else {
         return Ok(TyreParams::default());
     };
-    let text = fs::read_to_string(path).with_context(|| format!("reading tyre file {}", path.display()))?;
-    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let text = fs::read_to_string(path)
+        .with_context(|| format!("reading tyre file {}", path.display()))?;
+    let is_json = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
     let tyre = if is_json {
         TyreParams::from_json_str(&text)
     } else {
@@ -127,7 +130,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let env = envelope::EnvelopeParams::default();
     let curve: ContactCurve = match &input.data {
         SurfaceData::Profile(_) => contact_mech::curve_for_profile(&strips[0], &env, &tyre),
-        SurfaceData::Surface(_) => contact_mech::curves_for_strips(&strips, &env, &tyre).map(|c| c.mean),
+        SurfaceData::Surface(_) => {
+            contact_mech::curves_for_strips(&strips, &env, &tyre).map(|c| c.mean)
+        }
     }
     .with_context(|| format!("{}: contact curve", input.name))?;
     let k_s0_source;
@@ -137,10 +142,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         statics.static_contact_stiffness = curve
             .secant_stiffness(DEFAULT_OPERATING_PRESSURE)
-            .with_context(|| format!("{}: secant stiffness at {DEFAULT_OPERATING_PRESSURE} Pa", input.name))?;
+            .with_context(|| {
+                format!(
+                    "{}: secant stiffness at {DEFAULT_OPERATING_PRESSURE} Pa",
+                    input.name
+                )
+            })?;
         k_s0_source = format!("secant of the road curve at {DEFAULT_OPERATING_PRESSURE:.0} Pa");
     }
-    let law = FittedRoadLaw::from_curve(&curve).with_context(|| format!("{}: fits of eq. 13/15", input.name))?;
+    let law = FittedRoadLaw::from_curve(&curve)
+        .with_context(|| format!("{}: fits of eq. 13/15", input.name))?;
 
     let params = RollingParams {
         statics,
@@ -181,7 +192,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 solution.contact_length,
                 &env,
             )?,
-            format!("{q} copies of the profile, random shifts (seed {})", args.track_seed),
+            format!(
+                "{q} copies of the profile, random shifts (seed {})",
+                args.track_seed
+            ),
         ),
     };
 
@@ -222,10 +236,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         print!(
             "{}",
-            summary(&input.name, &input.describe(), &params, &result, &track_kind, &k_s0_source)
+            summary(
+                &input.name,
+                &input.describe(),
+                &params,
+                &result,
+                &track_kind,
+                &k_s0_source
+            )
         );
         if let Some(dir) = &args.out {
-            println!("wrote {}/static.csv, forces.csv, third_octave.csv", dir.display());
+            println!(
+                "wrote {}/static.csv, forces.csv, third_octave.csv",
+                dir.display()
+            );
         }
     }
     Ok(())
@@ -337,7 +361,8 @@ fn summary(
         s.peak_pressure,
         s.mean_pressure
     );
-    let mean_contacts = f.contacts.iter().map(|&c| f64::from(c)).sum::<f64>() / f.contacts.len().max(1) as f64;
+    let mean_contacts =
+        f.contacts.iter().map(|&c| f64::from(c)).sum::<f64>() / f.contacts.len().max(1) as f64;
     let _ = writeln!(o, "tracks: {track_kind}");
     let _ = writeln!(
         o,
@@ -370,7 +395,8 @@ fn summary(
 fn write_csv(dir: &Path, r: &RollingResult) -> anyhow::Result<()> {
     fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let s = &r.statics;
-    let mut t = String::from("x_m,w_m,pressure_pa,static_envelope_m,k_static_n_m3,k_dynamic_n_m3\n");
+    let mut t =
+        String::from("x_m,w_m,pressure_pa,static_envelope_m,k_static_n_m3,k_dynamic_n_m3\n");
     for i in 0..s.x.len() {
         let _ = writeln!(
             t,

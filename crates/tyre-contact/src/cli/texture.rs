@@ -15,6 +15,8 @@
 //! `start`, `msd`, `valid`, `reason`) and `third_octave` (`wavelength`, `level_db` re
 //! 1e-6 m).
 
+use std::io::Write;
+
 use anyhow::Context;
 use profile_core::read::captif::read_captif_raw;
 use profile_core::read::{Format, SurfaceData, detect_format};
@@ -124,35 +126,47 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .with_context(|| format!("{}: MPD", loaded.name))?;
             (loaded.name, what, r)
         };
-    if args.json {
-        println!("{}", serde_json::to_string(&result)?);
+    let text = if args.json {
+        serde_json::to_string(&result)? + "\n"
     } else {
-        print_human(&name, &what, args.preset, &result);
+        human(&name, &what, args.preset, &result)
+    };
+    // A closed pipe (`| head`) is not an error.
+    match std::io::stdout().write_all(text.as_bytes()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
     }
-    Ok(())
 }
 
-fn print_human(name: &str, what: &str, preset: Preset, r: &MpdResult) {
-    println!("input: {name}");
-    println!("  {what}");
-    println!(
+/// The human-readable report.
+fn human(name: &str, what: &str, preset: Preset, r: &MpdResult) -> String {
+    let mut out = String::new();
+    macro_rules! w {
+        ($($t:tt)*) => {{
+            out.push_str(&format!($($t)*));
+            out.push('\n');
+        }};
+    }
+    w!("input: {name}");
+    w!("  {what}");
+    w!(
         "preset: {}",
         match preset {
             Preset::Iso => "iso (ISO 13473-1:2019)",
             Preset::Captif => "captif (CAPTIF captif-slp conventions)",
         }
     );
-    println!("MPD  {:.4} mm", r.mpd * 1e3);
-    println!("ETD  {:.4} mm  (0.2 mm + 0.8 MPD)", r.etd * 1e3);
-    println!(
+    w!("MPD  {:.4} mm", r.mpd * 1e3);
+    w!("ETD  {:.4} mm  (0.2 mm + 0.8 MPD)", r.etd * 1e3);
+    w!(
         "MSD standard deviation {:.4} mm (sample, n - 1); valid segments {} of {}",
         r.msd_std * 1e3,
         r.valid_segments,
         r.total_segments
     );
-    println!("{:>7} {:>10} {:>9}  valid", "segment", "start mm", "MSD mm");
+    w!("{:>7} {:>10} {:>9}  valid", "segment", "start mm", "MSD mm");
     for s in &r.segments {
-        println!(
+        w!(
             "{:>7} {:>10.1} {:>9.4}  {}",
             s.index,
             s.start * 1e3,
@@ -163,9 +177,10 @@ fn print_human(name: &str, what: &str, preset: Preset, r: &MpdResult) {
             }
         );
     }
-    println!("one-third-octave texture spectrum (dB re 1e-6 m):");
-    println!("{:>15} {:>9}", "wavelength mm", "level dB");
+    w!("one-third-octave texture spectrum (dB re 1e-6 m):");
+    w!("{:>15} {:>9}", "wavelength mm", "level dB");
     for b in &r.third_octave {
-        println!("{:>15.2} {:>9.2}", b.wavelength * 1e3, b.level_db);
+        w!("{:>15.2} {:>9.2}", b.wavelength * 1e3, b.level_db);
     }
+    out
 }

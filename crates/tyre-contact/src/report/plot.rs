@@ -14,7 +14,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 use plotters::coord::Shift;
-use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::combinators::LogCoord;
+use plotters::coord::ranged1d::{AsRangedCoord, DefaultFormatting, KeyPointHint, Ranged, ValueFormatter};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -420,16 +421,93 @@ fn draw_panel_scaled<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &
     let (y0, y1) = panel.y.range.unwrap_or_else(|| padded(y0, y1, panel.y.scale));
     match (panel.x.scale, panel.y.scale) {
         (Scale::Linear, Scale::Linear) => draw_panel(area, panel, x0..x1, y0..y1, (x0, x1), (y0, y1)),
-        (Scale::Log, Scale::Linear) => draw_panel(area, panel, (x0..x1).log_scale(), y0..y1, (x0, x1), (y0, y1)),
-        (Scale::Linear, Scale::Log) => draw_panel(area, panel, x0..x1, (y0..y1).log_scale(), (x0, x1), (y0, y1)),
+        (Scale::Log, Scale::Linear) => draw_panel(area, panel, Log125::new(x0, x1), y0..y1, (x0, x1), (y0, y1)),
+        (Scale::Linear, Scale::Log) => draw_panel(area, panel, x0..x1, Log125::new(y0, y1), (x0, x1), (y0, y1)),
         (Scale::Log, Scale::Log) => draw_panel(
             area,
             panel,
-            (x0..x1).log_scale(),
-            (y0..y1).log_scale(),
+            Log125::new(x0, x1),
+            Log125::new(y0, y1),
             (x0, x1),
             (y0, y1),
         ),
+    }
+}
+
+/// A log10 axis whose labelled (bold) ticks are 1-2-5 multiples when the range spans few
+/// decades (plotters' own log axis labels decades only), and whose light grid lines are the
+/// 1..9 multiples.
+struct Log125 {
+    inner: LogCoord<f64>,
+    lo: f64,
+    hi: f64,
+}
+
+impl Log125 {
+    fn new(lo: f64, hi: f64) -> Self {
+        Self {
+            inner: (lo..hi).log_scale().into(),
+            lo: lo.min(hi),
+            hi: hi.max(lo),
+        }
+    }
+
+    /// The values `m 10^k` inside the range for the mantissas `ms`, every `every` decades.
+    fn ticks(&self, ms: &[f64], every: i32) -> Vec<f64> {
+        let (k0, k1) = (self.lo.log10().floor() as i32, self.hi.log10().ceil() as i32);
+        let mut out = Vec::new();
+        for k in k0..=k1 {
+            if k.rem_euclid(every) != 0 {
+                continue;
+            }
+            for m in ms {
+                let v = m * 10f64.powi(k);
+                if v >= self.lo * (1.0 - 1e-12) && v <= self.hi * (1.0 + 1e-12) {
+                    out.push(v);
+                }
+            }
+        }
+        out
+    }
+}
+
+impl Ranged for Log125 {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(value, limit)
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        let max = hint.max_num_points().max(2);
+        if hint.weight().allow_light_points() {
+            let all = self.ticks(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], 1);
+            if all.len() <= max {
+                return all;
+            }
+        }
+        for ms in [&[1.0, 2.0, 5.0][..], &[1.0, 3.0][..], &[1.0][..]] {
+            let t = self.ticks(ms, 1);
+            if t.len() <= max && t.len() >= 2 {
+                return t;
+            }
+            if t.len() < 2 {
+                continue;
+            }
+        }
+        let mut every = 2;
+        loop {
+            let t = self.ticks(&[1.0], every);
+            if t.len() <= max || every > 100 {
+                return t;
+            }
+            every += 1;
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.inner.range()
     }
 }
 

@@ -632,13 +632,19 @@ fn bad_input_is_a_typed_error() {
 
 #[test]
 fn other_time_steps_resample_the_road() {
-    // A smooth road (cosine of 40 mm wavelength) and the linear variant: halving the time
-    // step (the road moves half a sample per step, read by linear interpolation) gives the
-    // same force history at the common instants, up to the O(dt^2) time error.
+    // A smooth road (cosine of 0.1 m wavelength) and the linear variant, at dt = dx / c_r
+    // and at dt/2, dt/4, dt/8 (the road read between samples by linear interpolation): the
+    // belt displacement at the patch centre agrees at the common instants to within 1 % of
+    // its peak (measured 0.27 %, 0.50 %, 0.30 % between successive halvings). The
+    // differences do not shrink at the scheme's order because the interpolated road is
+    // piecewise linear in time and its kinks excite the ~2 kHz contact resonance
+    // sqrt((K_d + K_w)/M) a little differently at each step. (The net force is a small
+    // difference of two large terms, E*/D w_r and K_d w, so the displacement is the
+    // well-conditioned quantity to compare.)
     let dx = 2e-3;
     let c = case(dx);
     let road: Vec<f64> = (0..2000)
-        .map(|k| 1e-4 * ((2.0 * std::f64::consts::PI * k as f64 * dx / 0.04).cos() - 1.0))
+        .map(|k| 1e-4 * ((2.0 * std::f64::consts::PI * k as f64 * dx / 0.1).cos() - 1.0))
         .collect();
     let tyre = TyreParams {
         width: 0.02,
@@ -658,25 +664,47 @@ fn other_time_steps_resample_the_road() {
         static_envelope: &c.ws,
         k_dynamic: &c.kd,
         duration: 0.02,
-        probes: vec![],
+        probes: vec![0.0, 0.04],
         snapshots: vec![],
     };
     let stop = AtomicBool::new(false);
     let p = small_params();
-    let full = run_dynamics(DynamicsVariant::Linear, &tyre, &p, &input, &stop, &mut |_, _| {}).unwrap();
-    let half_p = DynamicsParams {
-        time_step: Some(full.dt / 2.0),
-        ..p.clone()
-    };
-    let half = run_dynamics(DynamicsVariant::Linear, &tyre, &half_p, &input, &stop, &mut |_, _| {}).unwrap();
-    assert_eq!(half.steps, 2 * full.steps);
-    let scale = full.force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
-    let worst = full
-        .force
+    let dt = dx / input.speed;
+    let runs: Vec<Vec<f64>> = [1usize, 2, 4, 8]
         .iter()
-        .enumerate()
-        .map(|(n, f)| (f - half.force[2 * n + 1]).abs())
-        .fold(0.0, f64::max);
-    eprintln!("dt/2 vs dt: largest force difference {:.2e} of the peak force", worst / scale);
-    assert!(worst / scale < 2e-2);
+        .map(|&r| {
+            let pr = DynamicsParams {
+                time_step: Some(dt / r as f64),
+                ..p.clone()
+            };
+            let res = run_dynamics(
+                DynamicsVariant::Linear,
+                &tyre,
+                &pr,
+                &input,
+                &stop,
+                &mut |_, _| {},
+            )
+            .unwrap();
+            // Belt displacement at the patch centre at the instants (n + 1) dt, n < 130.
+            (0..130)
+                .map(|n| res.displacement_probe[0][(n + 1) * r - 1])
+                .collect()
+        })
+        .collect();
+    let scale = runs[3].iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    let diff = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+            / scale
+    };
+    let d: Vec<f64> = (0..3).map(|k| diff(&runs[k], &runs[k + 1])).collect();
+    eprintln!("centre displacement differences between successive halvings of dt: {d:?}");
+    assert!(d.iter().all(|&x| x < 1e-2), "{d:?}");
+    assert!(
+        d.iter().all(|&x| x > 0.0),
+        "the runs must differ: resampling is exercised"
+    );
 }

@@ -3,7 +3,9 @@
 use tyre_fd::FdError;
 use tyre_fd::closed_form::ClosedForm;
 use tyre_fd::road_law::LinearRoadLaw;
-use tyre_fd::static_patch::{Grid, LoadCase, PatchModel, StaticParams, StaticSolution, solve_static};
+use tyre_fd::static_patch::{
+    Grid, LoadCase, PatchModel, StaticParams, StaticSolution, solve_static,
+};
 
 /// About the approach of the paper's load case (9.73 mm for 2500 N, see `papers_load_case`).
 const DELTA: f64 = 9.7e-3;
@@ -46,7 +48,11 @@ fn fixed_patch_converges_at_second_order_to_the_closed_form() {
     let mut errors = Vec::new();
     for m in [10usize, 20, 40, 80] {
         // Nodes on the patch edge: h = (Ls/2) / m.
-        let p = params(LoadCase::Approach(delta), PatchModel::Fixed, 0.5 * ls / m as f64);
+        let p = params(
+            LoadCase::Approach(delta),
+            PatchModel::Fixed,
+            0.5 * ls / m as f64,
+        );
         let s = solve_static(&p, &LAW).unwrap();
         assert!((s.contact_length - ls).abs() < 1e-12);
         errors.push(max_error(&s, &cf));
@@ -73,7 +79,11 @@ fn contact_patch_converges_at_second_order_and_its_length_converges() {
     let mut length_errors = Vec::new();
     for m in [10usize, 20, 40, 80] {
         // Nodes on the exact patch edge: h = l / m.
-        let p = params(LoadCase::Approach(delta), PatchModel::Contact, cf.l / m as f64);
+        let p = params(
+            LoadCase::Approach(delta),
+            PatchModel::Contact,
+            cf.l / m as f64,
+        );
         let s = solve_static(&p, &LAW).unwrap();
         errors.push(max_error(&s, &cf));
         length_errors.push((s.contact_length - 2.0 * cf.l).abs());
@@ -90,7 +100,10 @@ fn contact_patch_converges_at_second_order_and_its_length_converges() {
     }
     // Contact length: converges at second order too (observed 1.8-2.0), to 1e-4 of it.
     for order in orders(&length_errors) {
-        assert!((1.7..=2.3).contains(&order), "length order {order} ({length_errors:?})");
+        assert!(
+            (1.7..=2.3).contains(&order),
+            "length order {order} ({length_errors:?})"
+        );
     }
     assert!(length_errors[3] < 1e-4 * 2.0 * cf.l, "{length_errors:?}");
 }
@@ -102,7 +115,11 @@ fn contact_length_converges_on_grids_not_aligned_with_the_edge() {
     let cf = ClosedForm::contact(&base, delta).unwrap();
     let mut errs = Vec::new();
     for h in [1e-3, 5e-4, 2.5e-4, 1.25e-4] {
-        let s = solve_static(&params(LoadCase::Approach(delta), PatchModel::Contact, h), &LAW).unwrap();
+        let s = solve_static(
+            &params(LoadCase::Approach(delta), PatchModel::Contact, h),
+            &LAW,
+        )
+        .unwrap();
         errs.push(((s.contact_length - 2.0 * cf.l).abs(), max_error(&s, &cf)));
     }
     eprintln!("unaligned grids: (length error, max w error) {errs:?}");
@@ -110,7 +127,10 @@ fn contact_length_converges_on_grids_not_aligned_with_the_edge() {
     for (k, (le, we)) in errs.iter().enumerate() {
         let h = 1e-3 / f64::powi(2.0, k as i32);
         assert!(*le < 20.0 * h * h / cf.l, "length error {le} at h = {h}");
-        assert!(*we < 2e3 * h * h * cf.w(0.0) / (cf.l * cf.l), "w error {we} at h = {h}");
+        assert!(
+            *we < 2e3 * h * h * cf.w(0.0) / (cf.l * cf.l),
+            "w error {we} at h = {h}"
+        );
     }
 }
 
@@ -119,9 +139,17 @@ fn load_of_the_closed_form_matches_the_finite_differences() {
     let base = StaticParams::default();
     let delta = DELTA;
     let cf = ClosedForm::contact(&base, delta).unwrap();
-    let s = solve_static(&params(LoadCase::Approach(delta), PatchModel::Contact, 1.25e-4), &LAW).unwrap();
+    let s = solve_static(
+        &params(LoadCase::Approach(delta), PatchModel::Contact, 1.25e-4),
+        &LAW,
+    )
+    .unwrap();
     let exact = base.tyre.width * cf.load_per_width();
-    assert!((s.load - exact).abs() < 1e-4 * exact, "{} vs {exact}", s.load);
+    assert!(
+        (s.load - exact).abs() < 1e-4 * exact,
+        "{} vs {exact}",
+        s.load
+    );
 }
 
 #[test]
@@ -133,9 +161,14 @@ fn wheel_load_is_met_to_one_part_in_a_million() {
         (2500.0, PatchModel::Fixed),
     ] {
         let s = solve_static(&params(LoadCase::Load(load), patch, 2.5e-4), &LAW).unwrap();
-        assert!((s.load - load).abs() <= 1e-6 * load, "{load} {patch:?}: {}", s.load);
+        assert!(
+            (s.load - load).abs() <= 1e-6 * load,
+            "{load} {patch:?}: {}",
+            s.load
+        );
         // The approach found reproduces the load when given directly.
-        let again = solve_static(&params(LoadCase::Approach(s.approach), patch, 2.5e-4), &LAW).unwrap();
+        let again =
+            solve_static(&params(LoadCase::Approach(s.approach), patch, 2.5e-4), &LAW).unwrap();
         assert!((again.load - s.load).abs() <= 1e-9 * load);
     }
 }
@@ -145,7 +178,11 @@ fn load_grows_with_the_approach() {
     let mut last = 0.0;
     for k in 1..=8 {
         let delta = 1e-3 * k as f64;
-        let s = solve_static(&params(LoadCase::Approach(delta), PatchModel::Contact, 5e-4), &LAW).unwrap();
+        let s = solve_static(
+            &params(LoadCase::Approach(delta), PatchModel::Contact, 5e-4),
+            &LAW,
+        )
+        .unwrap();
         assert!(s.load > last, "{delta}: {} <= {last}", s.load);
         last = s.load;
     }
@@ -163,9 +200,21 @@ fn papers_load_case() {
         s.load, s.contact_length, s.peak_pressure, s.mean_pressure, s.approach
     );
     assert!((s.load - 2500.0).abs() < 2500.0 * 1e-6);
-    assert!((s.contact_length - 0.104).abs() < 0.006, "{}", s.contact_length);
-    assert!((s.peak_pressure - 2.2e5).abs() < 0.2e5, "{}", s.peak_pressure);
-    assert!((s.mean_pressure - 1.75e5).abs() < 0.15e5, "{}", s.mean_pressure);
+    assert!(
+        (s.contact_length - 0.104).abs() < 0.006,
+        "{}",
+        s.contact_length
+    );
+    assert!(
+        (s.peak_pressure - 2.2e5).abs() < 0.2e5,
+        "{}",
+        s.peak_pressure
+    );
+    assert!(
+        (s.mean_pressure - 1.75e5).abs() < 0.15e5,
+        "{}",
+        s.mean_pressure
+    );
     // The pressure vanishes at the edges and is positive inside.
     let reach = s.edges.1;
     for (&x, &p) in s.x.iter().zip(&s.pressure) {
@@ -190,8 +239,16 @@ fn fixed_patch_can_pull_where_the_contact_patch_cannot() {
     // patch; the fixed patch pulls (negative pressure) at its edges.
     let ls = 0.1;
     let delta = ls * ls / (8.0 * 0.3);
-    let fixed = solve_static(&params(LoadCase::Approach(delta), PatchModel::Fixed, 2.5e-4), &LAW).unwrap();
-    let contact = solve_static(&params(LoadCase::Approach(delta), PatchModel::Contact, 2.5e-4), &LAW).unwrap();
+    let fixed = solve_static(
+        &params(LoadCase::Approach(delta), PatchModel::Fixed, 2.5e-4),
+        &LAW,
+    )
+    .unwrap();
+    let contact = solve_static(
+        &params(LoadCase::Approach(delta), PatchModel::Contact, 2.5e-4),
+        &LAW,
+    )
+    .unwrap();
     let min_fixed = fixed.pressure.iter().copied().fold(f64::INFINITY, f64::min);
     eprintln!(
         "fixed vs contact at delta {delta}: min pressure {min_fixed} Pa, lengths {} / {} m, loads {} / {} N",
@@ -212,7 +269,10 @@ fn speed_at_or_above_the_wave_speed_is_an_error() {
             ..StaticParams::default()
         };
         match solve_static(&p, &LAW) {
-            Err(FdError::SpeedAtOrAboveWaveSpeed { speed: s, wave_speed }) => {
+            Err(FdError::SpeedAtOrAboveWaveSpeed {
+                speed: s,
+                wave_speed,
+            }) => {
                 assert_eq!(s, speed);
                 assert_eq!(wave_speed, c);
             }
@@ -221,10 +281,32 @@ fn speed_at_or_above_the_wave_speed_is_an_error() {
     }
     // Faster rolling lowers the effective tension N' = N (1 - c_r^2/c^2): the membrane
     // carries less of the load, the sidewalls more, so the patch lengthens at equal load.
-    let slow = solve_static(&StaticParams { speed: 0.0, ..base.clone() }, &LAW).unwrap();
-    let fast = solve_static(&StaticParams { speed: 0.9 * c, ..base }, &LAW).unwrap();
-    assert!((fast.effective_tension - 0.19 * slow.effective_tension).abs() < 1e-9 * slow.effective_tension);
-    assert!(fast.contact_length > slow.contact_length, "{} {}", fast.contact_length, slow.contact_length);
+    let slow = solve_static(
+        &StaticParams {
+            speed: 0.0,
+            ..base.clone()
+        },
+        &LAW,
+    )
+    .unwrap();
+    let fast = solve_static(
+        &StaticParams {
+            speed: 0.9 * c,
+            ..base
+        },
+        &LAW,
+    )
+    .unwrap();
+    assert!(
+        (fast.effective_tension - 0.19 * slow.effective_tension).abs()
+            < 1e-9 * slow.effective_tension
+    );
+    assert!(
+        fast.contact_length > slow.contact_length,
+        "{} {}",
+        fast.contact_length,
+        slow.contact_length
+    );
 }
 
 #[test]

@@ -65,7 +65,10 @@ fn reproduce(out: &Path, captif: &Path, quick: bool) -> anyhow::Result<Vec<PathB
             },
         ));
     } else {
-        eprintln!("skipping the CAPTIF profile: {} not found", captif.display());
+        eprintln!(
+            "skipping the CAPTIF profile: {} not found",
+            captif.display()
+        );
     }
     for (name, args) in cases {
         let t = Instant::now();
@@ -78,6 +81,9 @@ fn reproduce(out: &Path, captif: &Path, quick: bool) -> anyhow::Result<Vec<PathB
             dir.display(),
             t.elapsed().as_secs_f64()
         );
+        for (stage, secs) in &summary.timings {
+            eprintln!("  {stage}: {secs:.1} s");
+        }
         for m in &summary.missing {
             eprintln!("  not produced: {m}");
         }
@@ -169,8 +175,12 @@ mod tests {
             "fig_force_spectrum",
         ];
         for s in stems {
-            let png = std::fs::metadata(out.join(format!("{s}.png"))).unwrap().len();
-            let svg = std::fs::metadata(out.join(format!("{s}.svg"))).unwrap().len();
+            let png = std::fs::metadata(out.join(format!("{s}.png")))
+                .unwrap()
+                .len();
+            let svg = std::fs::metadata(out.join(format!("{s}.svg")))
+                .unwrap()
+                .len();
             assert!(png > 15_000, "{s}.png only {png} bytes");
             assert!(svg > 5_000, "{s}.svg only {svg} bytes");
         }
@@ -196,6 +206,9 @@ mod tests {
     #[test]
     fn captif_path_is_beside_the_workspace() {
         let p = captif_path(Path::new("/a/main"));
-        assert_eq!(p, Path::new("/a/main/../shared/data/captif/20211011_aylesbury_dec_station_0.dat"));
+        assert_eq!(
+            p,
+            Path::new("/a/main/../shared/data/captif/20211011_aylesbury_dec_station_0.dat")
+        );
     }
 }

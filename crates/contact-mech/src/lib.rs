@@ -68,6 +68,13 @@
 //! pressure exactly when the secant stiffness `p/w` does not decrease with load (true when
 //! `K_n` grows with `n`, as on road surfaces); the tests check both statements.
 //!
+//! ## Cost
+//! The curve is `O(levels)` on top of the decomposition; each fit is a two-parameter
+//! Levenberg-Marquardt over the levels. `cargo bench -p contact-mech --bench chain` on a 1 m
+//! profile at 0.1 mm (10^4 samples, seeded): about 1.0 ms for decomposition + curve +
+//! operating point + both fits, of which curve and fits take about 37 us (measured on a
+//! shared, loaded 2-core machine; the decomposition dominates).
+//!
 //! ## Assumptions
 //! - Peaks act independently and in parallel (eq. 2); the belt between them deflects as a
 //!   uniform array (eq. 3); the non-uniform surface at each level is replaced by its mean

@@ -50,10 +50,11 @@ pub struct SegmentedDecomposition {
 /// Sample ranges of the segments: equal segments of `seg` samples, a remainder shorter than
 /// half a segment joining the last one.
 fn segment_ranges(samples: usize, seg: usize) -> Vec<std::ops::Range<usize>> {
-    if seg >= samples {
-        return vec![0..samples];
-    }
     let mut out = Vec::new();
+    if seg >= samples {
+        out.push(0..samples);
+        return out;
+    }
     let mut start = 0;
     while start < samples {
         let mut end = (start + seg).min(samples);

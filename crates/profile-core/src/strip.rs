@@ -16,6 +16,10 @@
 //! ([`strips_across`], in parallel with rayon; [`strips_across_serial`] gives the same
 //! profiles one by one). The surface width is `ny dy` (each row stands for a band `dy`
 //! wide); a strip or tyre wider than it is an error.
+//!
+//! Speed (`cargo bench -p profile-core --bench strips`, 2 cores, default surface 4000 x 600):
+//! 14 triple strips across 0.14 m take about 0.2-0.3 ms (rayon gains nothing at this size),
+//! 14 full strips about 3.1 ms in parallel against 4.6 ms serial.
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};

@@ -18,7 +18,8 @@
 //! from `ChaCha8Rng::seed_from_u64(seed)`: the same parameters give the same surface.
 //!
 //! Cost: each stone rasterises its footprint once, `O(stones * (rho_0/dx)^2)`, about `ln(1/(1-c))`
-//! times the grid size for coverage `c`.
+//! times the grid size for coverage `c`. The default surface (4000 x 600 cells) takes about
+//! 75 ms (`cargo bench -p profile-core --bench strips`, group `particulate_default_4000x600`).
 //!
 //! ## Weierstrass-Mandelbrot-type profile (eq. 4)
 //! The envelope of the paper is modelled on (eq. 4)

@@ -5,5 +5,5 @@ pub use envelope;
 pub use profile_core;
 pub use tyre_fd;
 
-pub mod report;
 pub mod input;
+pub mod report;

@@ -1,8 +1,25 @@
-//! # tyre-fd: the rolling tyre (being built)
+//! # tyre-fd: the rolling tyre (Pinnington, section 6)
 //!
-//! Module ownership while the crate is built: `dynamics` (belt dynamics, eq. 23-24);
-//! `penetration` (shared, eq. 22); the rest (static patch, eq. 16-19; long and short
-//! wavelength forces, eq. 20-22, 24b).
+//! Finite-difference belt models fed by the road's contact law (contact-mech) and its
+//! long/short-wavelength split (envelope). SI units; stiffness per area in N/m^3.
+//!
+//! - [`static_patch`]: the static belt in the contact patch (eq. 16-19),
+//!   $$ N\bigl(1 - c_r^2/c^2\bigr) w'' - (K_w + K_t) w = -K_t w_{s0}, \quad
+//!   K_t = \frac{K_{tr}K_{s0}}{K_{tr}+K_{s0}}, \quad w_{s0} = \delta - \frac{x^2}{2a}, $$
+//!   solved with faer's sparse Cholesky; the patch is an output (active set) or the paper's
+//!   fixed `|x| <= L_s/2`; the load case is an approach or a wheel load. Verified against the
+//!   closed forms of [`closed_form`] at second order.
+//! - [`forces`]: long wavelength (eq. 20) `F_L = K_tyre K_L w_L/(K_tyre + K_L)`,
+//!   `K_L = b L_s K_d0`; short wavelength (eq. 22) `F = E* integral(w_r dx)` per contact run.
+//! - [`tracks`]: the strips across the tyre (eq. 24b): adjacent strip profiles or seeded
+//!   random shifts of one profile; parallel with rayon, identical to serial.
+//! - [`rolling`]: the chain, `run_rolling`, as the `tyre-contact rolling` command runs it.
+//! - [`road_law`]: the road's static envelope (eq. 15) and dynamic stiffness (eq. 13).
+//! - `dynamics`: belt dynamics (eq. 23-24); `penetration`: eq. 22, shared.
+//!
+//! With the defaults (paper's tyre, METHOD.md estimates, `K_s0 = 4.25e8`), 2500 N at
+//! 50 km/h gives a contact length of 0.1038 m, a peak pressure of 2.17e5 Pa and a mean
+//! pressure of 1.72e5 Pa (test `papers_load_case`).
 
 pub mod closed_form;
 pub mod dynamics;

@@ -72,6 +72,9 @@ impl Tracks {
     }
 }
 
+/// Level, `w_L` and `w_NL` of one profile.
+type Split = (usize, Vec<f64>, Vec<f64>);
+
 /// Decomposes the profiles and lays out the tracks for contact length `contact_length` (m).
 pub fn build_tracks(
     source: TrackSource<'_>,
@@ -121,7 +124,7 @@ pub fn build_tracks(
             });
         }
     }
-    let split: Vec<Result<(usize, Vec<f64>, Vec<f64>)>> = profiles
+    let split: Vec<Result<Split>> = profiles
         .par_iter()
         .map(|p| {
             let d = decompose(p, envelope)?;

@@ -5,8 +5,6 @@
 //! [`run`] with a [`DynamicsContext`]; the JSON value returned goes under `"dynamics"`.
 //! A progress bar is drawn on stderr (hidden when stderr is not a terminal) and Ctrl-C
 //! stops the integration, keeping the time series computed so far (`"completed": false`).
-// The rolling command calls into this module; until it does, parts are unused.
-#![allow(dead_code)]
 
 use std::path::Path;
 use std::sync::OnceLock;

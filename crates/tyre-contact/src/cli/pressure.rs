@@ -116,8 +116,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .operating_point(p_op)
         .with_context(|| format!("{}: operating point", loaded.name))?;
     let ks0 = p_op / op.displacement;
-    let f13 = Eq13Fit::fit(&curve, None).with_context(|| format!("{}", loaded.name))?;
-    let f15 = Eq15Fit::fit(&curve, None, None).with_context(|| format!("{}", loaded.name))?;
+    let f13 = Eq13Fit::fit(&curve, None).with_context(|| loaded.name.clone())?;
+    let f15 = Eq15Fit::fit(&curve, None, None).with_context(|| loaded.name.clone())?;
     let source = match &loaded.data {
         SurfaceData::Profile(_) => "profile".to_string(),
         SurfaceData::Surface(_) => format!(

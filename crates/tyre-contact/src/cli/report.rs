@@ -51,8 +51,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ..ReportOptions::default()
     };
     if let Some(path) = &args.tyre {
-        let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-        let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        let text =
+            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let is_json = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
         let tyre = if is_json {
             tyre_contact::contact_mech::TyreParams::from_json_str(&text)
         } else {
@@ -61,7 +64,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         opts.tyre = tyre.with_context(|| path.display().to_string())?;
     }
     opts.tyre.strip_width = args.input.strip_width;
-    opts.tracks = (opts.tyre.width / opts.tyre.strip_width + 1e-9).floor().max(1.0) as usize;
+    opts.tracks = (opts.tyre.width / opts.tyre.strip_width + 1e-9)
+        .floor()
+        .max(1.0) as usize;
     let summary = generate(&input, &opts, &args.out)?;
     println!(
         "wrote {} files to {} (report: {})",

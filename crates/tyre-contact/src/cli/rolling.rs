@@ -199,12 +199,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ),
     };
 
-    // dynamics hook: when `--dynamics 1d|2d|linear` is given, the belt-dynamics entry point
-    // of `super::dynamics` is called here with `&args.dynamics`, `&params`, `&solution`,
-    // `&tracks` and `&law` (being built by the dynamics command; not yet wired).
-    let _ = &args.dynamics;
-
     let steps = planned_steps(&params, tracks.dx, tracks.max_samples())?;
+    // Belt dynamics (eq. 23-24) when `--dynamics 1d|2d|linear` is given.
+    let dynamics = super::dynamics::run(
+        &args.dynamics,
+        &super::dynamics::DynamicsContext {
+            tyre: &params.statics.tyre,
+            statics: &solution,
+            tracks: &tracks,
+            speed: params.statics.speed,
+            steps,
+            out_dir: args.out.as_deref(),
+        },
+    )?;
     let patch_nodes = (solution.contact_length / tracks.dx).ceil() as u64;
     let work = steps as u64 * tracks.len() as u64;
     // About 1e9 node updates a second on one core: show a bar beyond a second of work.
@@ -232,7 +239,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         write_csv(dir, &result)?;
     }
     if args.json {
-        println!("{}", serde_json::to_string(&to_json(&params, &result))?);
+        let mut j = to_json(&params, &result);
+        if let Some(d) = dynamics {
+            j["dynamics"] = d;
+        }
+        println!("{}", serde_json::to_string(&j)?);
     } else {
         print!(
             "{}",

@@ -47,9 +47,19 @@ pub fn fig05_envelopes(
     let zmin = z.iter().copied().fold(f64::INFINITY, f64::min) * MM;
     let zmax = z.iter().copied().fold(f64::NEG_INFINITY, f64::max) * MM;
     let span = (zmax - zmin).max(1e-6);
-    let mut panel = Panel::new("", Axis::linear("distance along the road x (mm)"), Axis::linear("height (mm)"))
-        .with(Series::new("profile z", x.clone(), mm(z), Style::Line(1), 7))
-        .legend_at(LegendPos::UpperRight);
+    let mut panel = Panel::new(
+        "",
+        Axis::linear("distance along the road x (mm)"),
+        Axis::linear("height (mm)"),
+    )
+    .with(Series::new(
+        "profile z",
+        x.clone(),
+        mm(z),
+        Style::Line(1),
+        7,
+    ))
+    .legend_at(LegendPos::UpperRight);
     let end = start + z.len();
     for (k, e) in envelopes.iter().enumerate() {
         let c = k;
@@ -85,7 +95,12 @@ pub fn fig05_envelopes(
 }
 
 /// Fig. 6: strip profiles (name, heights in m) of one strip over a stretch starting at `x0`.
-pub fn fig06_strips(dir: &Path, dx: f64, x0: f64, strips: &[(String, Vec<f64>)]) -> Result<(PathBuf, PathBuf), PlotError> {
+pub fn fig06_strips(
+    dir: &Path,
+    dx: f64,
+    x0: f64,
+    strips: &[(String, Vec<f64>)],
+) -> Result<(PathBuf, PathBuf), PlotError> {
     let mut panel = Panel::new(
         "",
         Axis::linear("distance along the road x (mm)"),
@@ -103,7 +118,12 @@ pub fn fig06_strips(dir: &Path, dx: f64, x0: f64, strips: &[(String, Vec<f64>)])
             colours[k % 3],
         ));
     }
-    Figure::single("fig06_strips", "Fig. 6: strip profiles of one strip (element-wise maximum)", panel).save(dir)
+    Figure::single(
+        "fig06_strips",
+        "Fig. 6: strip profiles of one strip (element-wise maximum)",
+        panel,
+    )
+    .save(dir)
 }
 
 /// Per-level statistics of one strip variant for [`fig07_levels`] (SI units).
@@ -127,19 +147,56 @@ pub struct LevelStats {
 /// the mean interval `L_n`, one line a strip variant.
 pub fn fig07_levels(dir: &Path, stats: &[LevelStats]) -> Result<(PathBuf, PathBuf), PlotError> {
     let xl = "level n";
-    let mut p1 = Panel::new("mean envelope", Axis::linear(xl), Axis::linear("mean envelope (mm)"))
-        .legend_at(LegendPos::UpperRight);
-    let mut p2 = Panel::new("step W_n", Axis::linear(xl), Axis::log("step W_n (m)")).legend_at(LegendPos::LowerLeft);
-    let mut p3 = Panel::new("contact diameter d_n", Axis::linear(xl), Axis::log("contact diameter d_n (m)"))
+    let mut p1 = Panel::new(
+        "mean envelope",
+        Axis::linear(xl),
+        Axis::linear("mean envelope (mm)"),
+    )
+    .legend_at(LegendPos::UpperRight);
+    let mut p2 = Panel::new("step W_n", Axis::linear(xl), Axis::log("step W_n (m)"))
         .legend_at(LegendPos::LowerLeft);
-    let mut p4 = Panel::new("mean interval L_n", Axis::linear(xl), Axis::log("mean interval L_n (m)"))
-        .legend_at(LegendPos::LowerLeft);
+    let mut p3 = Panel::new(
+        "contact diameter d_n",
+        Axis::linear(xl),
+        Axis::log("contact diameter d_n (m)"),
+    )
+    .legend_at(LegendPos::LowerLeft);
+    let mut p4 = Panel::new(
+        "mean interval L_n",
+        Axis::linear(xl),
+        Axis::log("mean interval L_n (m)"),
+    )
+    .legend_at(LegendPos::LowerLeft);
     for (k, s) in stats.iter().enumerate() {
         let n: Vec<f64> = s.n.iter().map(|&v| v as f64).collect();
-        p1 = p1.with(Series::new(s.name.clone(), n.clone(), mm(&s.mean_envelope), Style::LinePoints(2), k));
-        p2 = p2.with(Series::new(s.name.clone(), n.clone(), s.step.clone(), Style::LinePoints(2), k));
-        p3 = p3.with(Series::new(s.name.clone(), n.clone(), s.contact_diameter.clone(), Style::LinePoints(2), k));
-        p4 = p4.with(Series::new(s.name.clone(), n, s.mean_interval.clone(), Style::LinePoints(2), k));
+        p1 = p1.with(Series::new(
+            s.name.clone(),
+            n.clone(),
+            mm(&s.mean_envelope),
+            Style::LinePoints(2),
+            k,
+        ));
+        p2 = p2.with(Series::new(
+            s.name.clone(),
+            n.clone(),
+            s.step.clone(),
+            Style::LinePoints(2),
+            k,
+        ));
+        p3 = p3.with(Series::new(
+            s.name.clone(),
+            n.clone(),
+            s.contact_diameter.clone(),
+            Style::LinePoints(2),
+            k,
+        ));
+        p4 = p4.with(Series::new(
+            s.name.clone(),
+            n,
+            s.mean_interval.clone(),
+            Style::LinePoints(2),
+            k,
+        ));
     }
     Figure::grid(
         "fig07_levels",
@@ -171,17 +228,56 @@ pub struct StiffnessData {
 
 /// Fig. 8: stiffness against mean displacement on log axes.
 pub fn fig08_stiffness(dir: &Path, d: &StiffnessData) -> Result<(PathBuf, PathBuf), PlotError> {
-    let mut p = Panel::new("", Axis::log("mean displacement (m)"), Axis::log("stiffness per area (N/m^3)"))
-        .with(Series::new("indentation K_i", d.displacement.clone(), d.k_indentation.clone(), Style::LinePoints(2), 0))
-        .with(Series::new("tension-shear K_ts", d.displacement.clone(), d.k_tension_shear.clone(), Style::LinePoints(2), 1))
-        .with(Series::new("bending K_b", d.displacement.clone(), d.k_bending.clone(), Style::LinePoints(2), 2))
-        .with(Series::new("combined K_n", d.displacement.clone(), d.k_total.clone(), Style::LinePoints(3), 6))
-        .hline("tread blocks E/h", d.tread, 3)
-        .legend_at(LegendPos::LowerRight);
+    let mut p = Panel::new(
+        "",
+        Axis::log("mean displacement (m)"),
+        Axis::log("stiffness per area (N/m^3)"),
+    )
+    .with(Series::new(
+        "indentation K_i",
+        d.displacement.clone(),
+        d.k_indentation.clone(),
+        Style::LinePoints(2),
+        0,
+    ))
+    .with(Series::new(
+        "tension-shear K_ts",
+        d.displacement.clone(),
+        d.k_tension_shear.clone(),
+        Style::LinePoints(2),
+        1,
+    ))
+    .with(Series::new(
+        "bending K_b",
+        d.displacement.clone(),
+        d.k_bending.clone(),
+        Style::LinePoints(2),
+        2,
+    ))
+    .with(Series::new(
+        "combined K_n",
+        d.displacement.clone(),
+        d.k_total.clone(),
+        Style::LinePoints(3),
+        6,
+    ))
+    .hline("tread blocks E/h", d.tread, 3)
+    .legend_at(LegendPos::LowerRight);
     if let Some((w, k)) = &d.fit {
-        p = p.with(Series::new("eq. 13 fit", w.clone(), k.clone(), Style::Dashed(3), 4));
+        p = p.with(Series::new(
+            "eq. 13 fit",
+            w.clone(),
+            k.clone(),
+            Style::Dashed(3),
+            4,
+        ));
     }
-    Figure::single("fig08_stiffness", "Fig. 8: contact stiffness against mean displacement", p).save(dir)
+    Figure::single(
+        "fig08_stiffness",
+        "Fig. 8: contact stiffness against mean displacement",
+        p,
+    )
+    .save(dir)
 }
 
 /// Fig. 9: pressure against displacement, one curve a strip variant (name, displacement m,
@@ -192,16 +288,41 @@ pub fn fig09_pressure(
     operating_pressure: f64,
     fit: Option<(&[f64], &[f64])>,
 ) -> Result<(PathBuf, PathBuf), PlotError> {
-    let mut p = Panel::new("", Axis::log("mean displacement (m)"), Axis::log("contact pressure (Pa)"))
-        .legend_at(LegendPos::UpperLeft);
+    let mut p = Panel::new(
+        "",
+        Axis::log("mean displacement (m)"),
+        Axis::log("contact pressure (Pa)"),
+    )
+    .legend_at(LegendPos::UpperLeft);
     for (k, (name, w, pr)) in curves.iter().enumerate() {
-        p = p.with(Series::new(name.clone(), w.clone(), pr.clone(), Style::LinePoints(2), k));
+        p = p.with(Series::new(
+            name.clone(),
+            w.clone(),
+            pr.clone(),
+            Style::LinePoints(2),
+            k,
+        ));
     }
     if let Some((w, pr)) = fit {
-        p = p.with(Series::new("eq. 15 fit", w.to_vec(), pr.to_vec(), Style::Dashed(3), 4));
+        p = p.with(Series::new(
+            "eq. 15 fit",
+            w.to_vec(),
+            pr.to_vec(),
+            Style::Dashed(3),
+            4,
+        ));
     }
-    p = p.hline(format!("operating pressure {:.2e} Pa", operating_pressure), operating_pressure, 7);
-    Figure::single("fig09_pressure", "Fig. 9: contact pressure against mean displacement", p).save(dir)
+    p = p.hline(
+        format!("operating pressure {:.2e} Pa", operating_pressure),
+        operating_pressure,
+        7,
+    );
+    Figure::single(
+        "fig09_pressure",
+        "Fig. 9: contact pressure against mean displacement",
+        p,
+    )
+    .save(dir)
 }
 
 /// The static solution across the patch for [`fig11_static`] (SI units).
@@ -223,9 +344,42 @@ pub struct StaticData {
 
 /// Fig. 11: normalised static pressure and static envelope, and K_s, K_d across the patch.
 pub fn fig11_static(dir: &Path, s: &StaticData) -> Result<(PathBuf, PathBuf), PlotError> {
+    // The window: the loaded part of the grid and a quarter of its length on each side.
+    let loaded: Vec<f64> =
+        s.x.iter()
+            .zip(&s.pressure)
+            .filter(|(_, p)| **p > 0.0)
+            .map(|(x, _)| *x)
+            .collect();
+    let (lo, hi) = match (loaded.first(), loaded.last()) {
+        (Some(&a), Some(&b)) if b > a => (a - 0.25 * (b - a), b + 0.25 * (b - a)),
+        _ => (f64::NEG_INFINITY, f64::INFINITY),
+    };
+    let keep: Vec<usize> = (0..s.x.len())
+        .filter(|&i| s.x[i] >= lo && s.x[i] <= hi)
+        .collect();
+    let pick = |v: &[f64]| -> Vec<f64> { keep.iter().map(|&i| v[i]).collect() };
+    let s = &StaticData {
+        x: pick(&s.x),
+        pressure: pick(&s.pressure),
+        static_envelope: pick(&s.static_envelope),
+        k_static: pick(&s.k_static),
+        k_dynamic: pick(&s.k_dynamic),
+        w: s.w.as_ref().map(|w| pick(w)),
+    };
     let x = mm(&s.x);
-    let pmax = s.pressure.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
-    let wmax = s.static_envelope.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    let pmax = s
+        .pressure
+        .iter()
+        .copied()
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let wmax = s
+        .static_envelope
+        .iter()
+        .copied()
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
     let pn: Vec<f64> = s.pressure.iter().map(|p| p / pmax).collect();
     let wn: Vec<f64> = s.static_envelope.iter().map(|w| w / wmax).collect();
     let p1 = Panel::new(
@@ -233,13 +387,41 @@ pub fn fig11_static(dir: &Path, s: &StaticData) -> Result<(PathBuf, PathBuf), Pl
         Axis::linear("position in the patch x (mm)"),
         Axis::linear("normalised value (-)").with_range(0.0, 1.12),
     )
-    .with(Series::new(format!("pressure p_s / {pmax:.3e} Pa"), x.clone(), pn, Style::Line(3), 0))
-    .with(Series::new(format!("static envelope w_s / {:.3} mm", wmax * MM), x.clone(), wn, Style::Dashed(3), 1))
+    .with(Series::new(
+        format!("pressure p_s / {pmax:.3e} Pa"),
+        x.clone(),
+        pn,
+        Style::Line(3),
+        0,
+    ))
+    .with(Series::new(
+        format!("static envelope w_s / {:.3} mm", wmax * MM),
+        x.clone(),
+        wn,
+        Style::Dashed(3),
+        1,
+    ))
     .legend_at(LegendPos::LowerRight);
-    let p2 = Panel::new("", Axis::linear("position in the patch x (mm)"), Axis::log("stiffness per area (N/m^3)"))
-        .with(Series::new("K_s = p_s / w_s (eq. 19)", x.clone(), s.k_static.clone(), Style::Line(3), 2))
-        .with(Series::new("K_d (eq. 13 at w_s)", x, s.k_dynamic.clone(), Style::Dashed(3), 3))
-        .legend_at(LegendPos::LowerRight);
+    let p2 = Panel::new(
+        "",
+        Axis::linear("position in the patch x (mm)"),
+        Axis::log("stiffness per area (N/m^3)"),
+    )
+    .with(Series::new(
+        "K_s = p_s / w_s (eq. 19)",
+        x.clone(),
+        s.k_static.clone(),
+        Style::Line(3),
+        2,
+    ))
+    .with(Series::new(
+        "K_d (eq. 13 at w_s)",
+        x,
+        s.k_dynamic.clone(),
+        Style::Dashed(3),
+        3,
+    ))
+    .legend_at(LegendPos::LowerRight);
     let mut fig = Figure::grid(
         "fig11_static",
         "Fig. 11: static solution across the contact patch",
@@ -263,13 +445,38 @@ pub fn fig12_long_wave(
     level: usize,
 ) -> Result<(PathBuf, PathBuf), PlotError> {
     let x = positions(z.len(), dx, x0);
-    let p = Panel::new("", Axis::linear("distance along the road x (mm)"), Axis::linear("height (mm)"))
-        .with(Series::new("profile z", x.clone(), mm(z), Style::Line(1), 7))
-        .with(Series::new(format!("long wave w_L (spline through level {level} peaks)"), x, mm(w_l), Style::Line(3), 0))
-        .vline("contact patch edges", (patch_centre - contact_length / 2.0) * MM, 1)
-        .vline("", (patch_centre + contact_length / 2.0) * MM, 1)
-        .legend_at(LegendPos::LowerRight);
-    Figure::single("fig12_long_wave", "Fig. 12: long-wavelength profile through the contact patch", p).save(dir)
+    let p = Panel::new(
+        "",
+        Axis::linear("distance along the road x (mm)"),
+        Axis::linear("height (mm)"),
+    )
+    .with(Series::new(
+        "profile z",
+        x.clone(),
+        mm(z),
+        Style::Line(1),
+        7,
+    ))
+    .with(Series::new(
+        format!("long wave w_L (spline through level {level} peaks)"),
+        x,
+        mm(w_l),
+        Style::Line(3),
+        0,
+    ))
+    .vline(
+        "contact patch edges",
+        (patch_centre - contact_length / 2.0) * MM,
+        1,
+    )
+    .vline("", (patch_centre + contact_length / 2.0) * MM, 1)
+    .legend_at(LegendPos::LowerRight);
+    Figure::single(
+        "fig12_long_wave",
+        "Fig. 12: long-wavelength profile through the contact patch",
+        p,
+    )
+    .save(dir)
 }
 
 /// Fig. 13: at one instant, the short-wavelength road `w_NL` under the patch, the rubber
@@ -284,32 +491,67 @@ pub fn fig13_penetration(
 ) -> Result<(PathBuf, PathBuf), PlotError> {
     let xm = mm(x);
     let rubber: Vec<f64> = w_s.iter().map(|w| -w * MM).collect();
-    let wr: Vec<f64> = w_nl.iter().zip(w_s).map(|(a, b)| (a + b).max(0.0) * MM).collect();
-    let p = Panel::new("", Axis::linear("position in the patch x (mm)"), Axis::linear("height (mm)"))
-        .with(Series::new("short-wave road w_NL", xm.clone(), mm(w_nl), Style::Line(1), 7))
-        .with(Series::new("rubber surface -w_s", xm.clone(), rubber, Style::Line(3), 0))
-        .with(Series::new("penetration wr = max(0, w_NL + w_s)", xm, wr, Style::Line(2), 1))
-        .legend_at(LegendPos::LowerRight);
+    let wr: Vec<f64> = w_nl
+        .iter()
+        .zip(w_s)
+        .map(|(a, b)| (a + b).max(0.0) * MM)
+        .collect();
+    let p = Panel::new(
+        "",
+        Axis::linear("position in the patch x (mm)"),
+        Axis::linear("height, penetration (mm)"),
+    )
+    .with(Series::new(
+        "short-wave road w_NL",
+        xm.clone(),
+        mm(w_nl),
+        Style::Line(1),
+        7,
+    ))
+    .with(Series::new(
+        "rubber surface -w_s",
+        xm.clone(),
+        rubber,
+        Style::Line(3),
+        0,
+    ))
+    .with(Series::new(
+        "penetration wr = max(0, w_NL + w_s)",
+        xm,
+        wr,
+        Style::Line(2),
+        1,
+    ))
+    .legend_at(LegendPos::LowerRight);
     Figure::single(
         "fig13_penetration",
-        format!("Fig. 13: static envelope pushed into w_NL at t = {:.1} ms", time * 1e3),
+        format!(
+            "Fig. 13: static envelope pushed into w_NL at t = {:.1} ms",
+            time * 1e3
+        ),
         p,
     )
     .save(dir)
 }
 
-/// The force of one pass: total contact force against time, with the long-wave force and the
-/// static load when given.
+/// The force of one pass: each series is (name, time step in s, force in N), drawn against
+/// time, with the static wheel load when given.
 pub fn fig_force_time(
     dir: &Path,
-    dt: f64,
-    series: &[(String, Vec<f64>)],
+    series: &[(String, f64, Vec<f64>)],
     load: Option<f64>,
 ) -> Result<(PathBuf, PathBuf), PlotError> {
-    let mut p = Panel::new("", Axis::linear("time t (ms)"), Axis::linear("force (N)")).legend_at(LegendPos::UpperRight);
-    for (k, (name, f)) in series.iter().enumerate() {
+    let mut p = Panel::new("", Axis::linear("time t (ms)"), Axis::linear("force (N)"))
+        .legend_at(LegendPos::LowerRight);
+    for (k, (name, dt, f)) in series.iter().enumerate() {
         let t: Vec<f64> = (0..f.len()).map(|i| i as f64 * dt * 1e3).collect();
-        p = p.with(Series::new(name.clone(), t, f.clone(), Style::Line(if k == 0 { 1 } else { 2 }), k));
+        p = p.with(Series::new(
+            name.clone(),
+            t,
+            f.clone(),
+            Style::Line(if k == 0 { 1 } else { 2 }),
+            k,
+        ));
     }
     if let Some(l) = load {
         p = p.hline(format!("wheel load {l:.0} N"), l, 6);
@@ -330,7 +572,18 @@ pub fn fig_force_spectrum(
     )
     .legend_at(LegendPos::UpperRight);
     for (k, (name, f, l)) in spectra.iter().enumerate() {
-        p = p.with(Series::new(name.clone(), f.clone(), l.clone(), Style::LinePoints(2), k));
+        p = p.with(Series::new(
+            name.clone(),
+            f.clone(),
+            l.clone(),
+            Style::LinePoints(2),
+            k,
+        ));
     }
-    Figure::single("fig_force_spectrum", "One-third-octave spectrum of the contact force", p).save(dir)
+    Figure::single(
+        "fig_force_spectrum",
+        "One-third-octave spectrum of the contact force",
+        p,
+    )
+    .save(dir)
 }

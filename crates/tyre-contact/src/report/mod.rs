@@ -27,6 +27,7 @@ pub mod plot;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
+use std::time::Instant;
 
 use anyhow::Context;
 use contact_mech::{ContactCurve, Eq13Fit, Eq15Fit, TyreParams, contact_curve};
@@ -68,6 +69,13 @@ pub struct ReportOptions {
     pub envelope: EnvelopeParams,
     /// Simulated time of the belt dynamics (s); `None` skips them. Default 0.05.
     pub dynamics_duration: Option<f64>,
+    /// Coarsest road spacing of the force pass (m). Finer tracks are coarsened to it by the
+    /// maximum over bins, which keeps the peak tips that make the contacts; the cost of the
+    /// pass grows as `1/dx^2` (steps and patch nodes). Default 0.25e-3.
+    pub force_dx: f64,
+    /// Coarsest road spacing (and belt grid) of the belt dynamics (m), coarsened likewise.
+    /// Default 1e-3 (the grid of the tyre-fd dynamics bench).
+    pub dynamics_dx: f64,
 }
 
 impl Default for ReportOptions {
@@ -85,6 +93,8 @@ impl Default for ReportOptions {
             strip: StripVariant::Triple,
             envelope: EnvelopeParams::default(),
             dynamics_duration: Some(0.05),
+            force_dx: 0.25e-3,
+            dynamics_dx: 1e-3,
         }
     }
 }
@@ -104,6 +114,8 @@ pub struct ReportSummary {
     pub static_load_peak: Option<(f64, f64)>,
     /// Mean and RMS of the total short-wavelength contact force (N), if computed.
     pub force_mean_rms: Option<(f64, f64)>,
+    /// Wall-clock seconds of each stage.
+    pub timings: Vec<(String, f64)>,
 }
 
 /// One analysed profile: a strip variant of a surface, or the input profile.
@@ -136,7 +148,11 @@ struct Rolling {
 /// Errors: the output folder cannot be written, the input is too short to decompose, or a
 /// parameter in `opts` is not physical. A later stage that cannot run on these data is
 /// reported (see the module doc), not an error.
-pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> anyhow::Result<ReportSummary> {
+pub fn generate(
+    input: &LoadedInput,
+    opts: &ReportOptions,
+    out_dir: &Path,
+) -> anyhow::Result<ReportSummary> {
     opts.tyre.validate().context("tyre parameters")?;
     for (name, v) in [
         ("operating pressure", opts.operating_pressure),
@@ -153,10 +169,15 @@ pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> an
     let mut missing = Vec::new();
     let d_strip = opts.tyre.strip_width;
 
+    let t0 = Instant::now();
     // 1. strip variants and their decompositions.
     let is_surface = matches!(input.data, SurfaceData::Surface(_));
     let variant_list: Vec<StripVariant> = if is_surface {
-        vec![StripVariant::Single, StripVariant::Triple, StripVariant::Full]
+        vec![
+            StripVariant::Single,
+            StripVariant::Triple,
+            StripVariant::Full,
+        ]
     } else {
         vec![opts.strip]
     };
@@ -166,7 +187,11 @@ pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> an
         let decomposition = decompose(&profile, &opts.envelope)
             .with_context(|| format!("{}: envelope decomposition", input.name))?;
         let curve = contact_curve(&decomposition.levels, &opts.tyre).map_err(|e| e.to_string());
-        let name = if is_surface { v.to_string() } else { "profile".to_string() };
+        let name = if is_surface {
+            v.to_string()
+        } else {
+            "profile".to_string()
+        };
         variants.push(Variant {
             name,
             profile,
@@ -175,7 +200,10 @@ pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> an
         });
     }
     let main_idx = if is_surface {
-        variant_list.iter().position(|v| *v == opts.strip).unwrap_or(1)
+        variant_list
+            .iter()
+            .position(|v| *v == opts.strip)
+            .unwrap_or(1)
     } else {
         0
     };
@@ -189,18 +217,28 @@ pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> an
         Err(e) => Err(e.clone()),
     };
     let secant: Result<f64, String> = match &main.curve {
-        Ok(c) => c.secant_stiffness(opts.operating_pressure).map_err(|e| e.to_string()),
+        Ok(c) => c
+            .secant_stiffness(opts.operating_pressure)
+            .map_err(|e| e.to_string()),
         Err(e) => Err(e.clone()),
     };
 
     // 3-5. static solution, forces, dynamics.
-    let rolling = run_chain(input, opts, main, &fits, &secant);
+    let mut timings = vec![(
+        "decomposition and contact curves".to_string(),
+        t0.elapsed().as_secs_f64(),
+    )];
+    let rolling = run_chain(input, opts, main, &fits, &secant, &mut timings);
     if let Err(e) = &rolling {
-        missing.push(format!("static solution, forces and dynamics (fig11, fig13, force figures): {e}"));
+        missing.push(format!(
+            "static solution, forces and dynamics (fig11, fig13, force figures): {e}"
+        ));
     }
 
     // Figures.
-    let mut save = |r: Result<(PathBuf, PathBuf), plot::PlotError>, what: &str, missing: &mut Vec<String>| match r {
+    let mut save = |r: Result<(PathBuf, PathBuf), plot::PlotError>,
+                    what: &str,
+                    missing: &mut Vec<String>| match r {
         Ok((a, b)) => {
             files.push(a);
             files.push(b);
@@ -212,7 +250,11 @@ pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> an
     save(fig07(out_dir, &variants), "fig07", &mut missing);
     match &main.curve {
         Ok(c) => {
-            save(fig08(out_dir, c, &opts.tyre, fits.as_ref().ok().map(|f| &f.0)), "fig08", &mut missing);
+            save(
+                fig08(out_dir, c, &opts.tyre, fits.as_ref().ok().map(|f| &f.0)),
+                "fig08",
+                &mut missing,
+            );
         }
         Err(e) => missing.push(format!("fig08: contact curve: {e}")),
     }
@@ -232,7 +274,9 @@ pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> an
     } else {
         let fit15 = fits.as_ref().ok().map(|f| {
             let pmax = f.1.p_sat;
-            let ps: Vec<f64> = (0..=80).map(|k| pmax * 10f64.powf(-4.0 + 4.0 * k as f64 / 80.0)).collect();
+            let ps: Vec<f64> = (0..=80)
+                .map(|k| pmax * 10f64.powf(-4.0 + 4.0 * k as f64 / 80.0))
+                .collect();
             let ws: Vec<f64> = ps.iter().map(|&p| f.1.displacement(p)).collect();
             (ws, ps)
         });
@@ -242,7 +286,9 @@ pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> an
                 &curves,
                 opts.operating_pressure,
                 fit15.as_ref().map(|(w, p)| (w.as_slice(), p.as_slice())),
-            ), "fig09", &mut missing
+            ),
+            "fig09",
+            &mut missing,
         );
     }
     let contact_length = rolling
@@ -263,23 +309,40 @@ pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> an
                     k_dynamic: s.k_dynamic.clone(),
                     w: Some(s.w.clone()),
                 },
-            ), "fig11", &mut missing
+            ),
+            "fig11",
+            &mut missing,
         );
         match (&r.result, &r.tracks) {
             (Some(res), Some(tr)) => {
                 save(fig13(out_dir, res, tr), "fig13", &mut missing);
                 let mut series = vec![
-                    ("total short-wave contact force".to_string(), res.forces.total.clone()),
+                    (
+                        "total short-wave contact force".to_string(),
+                        res.forces.dt,
+                        res.forces.total.clone(),
+                    ),
                     (
                         "long-wave force F_L + mean".to_string(),
-                        res.forces.long_wave.iter().map(|f| f + res.forces.mean).collect(),
+                        res.forces.dt,
+                        res.forces
+                            .long_wave
+                            .iter()
+                            .map(|f| f + res.forces.mean)
+                            .collect(),
                     ),
                 ];
                 if let Ok(d) = &r.dynamics {
-                    series.push(("belt dynamics (eq. 24a, linear)".to_string(), d.force.clone()));
+                    series.push((
+                        "belt dynamics (eq. 24a, linear)".to_string(),
+                        d.dt,
+                        d.force.clone(),
+                    ));
                 }
                 save(
-                    figures::fig_force_time(out_dir, res.forces.dt, &series, Some(s.load)), "force-time figure", &mut missing
+                    figures::fig_force_time(out_dir, &series, Some(s.load)),
+                    "force-time figure",
+                    &mut missing,
                 );
                 let mut spectra = vec![(
                     "total short-wave contact force".to_string(),
@@ -301,11 +364,17 @@ pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> an
                         d.third_octave.iter().map(|b| b.level_db).collect(),
                     ));
                 }
-                save(figures::fig_force_spectrum(out_dir, &spectra, "1 N"), "force spectrum figure", &mut missing);
+                save(
+                    figures::fig_force_spectrum(out_dir, &spectra, "1 N"),
+                    "force spectrum figure",
+                    &mut missing,
+                );
             }
             _ => missing.push(format!(
                 "fig13 and the force figures: {}",
-                r.rolling_error.clone().unwrap_or_else(|| "no rolling result".into())
+                r.rolling_error
+                    .clone()
+                    .unwrap_or_else(|| "no rolling result".into())
             )),
         }
         if let Err(e) = &r.dynamics {
@@ -316,18 +385,24 @@ pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> an
     // Report.
     let summary_numbers = (
         main.operating(opts.operating_pressure).ok(),
-        rolling.as_ref().ok().map(|r| (r.statics.load, r.statics.peak_pressure)),
+        rolling
+            .as_ref()
+            .ok()
+            .map(|r| (r.statics.load, r.statics.peak_pressure)),
         rolling
             .as_ref()
             .ok()
             .and_then(|r| r.result.as_ref())
             .map(|r| (r.forces.mean, r.forces.rms)),
     );
-    let doc = write_report(input, opts, &variants, main_idx, &fits, &secant, &rolling, &files, &missing);
+    let doc = write_report(
+        input, opts, &variants, main_idx, &fits, &secant, &rolling, &files, &missing,
+    );
     let md = out_dir.join("report.md");
     std::fs::write(&md, doc.markdown()).with_context(|| format!("writing {}", md.display()))?;
     let html = out_dir.join("report.html");
-    std::fs::write(&html, doc.html("tyre-contact report")).with_context(|| format!("writing {}", html.display()))?;
+    std::fs::write(&html, doc.html("tyre-contact report"))
+        .with_context(|| format!("writing {}", html.display()))?;
     files.push(md);
     files.push(html);
     Ok(ReportSummary {
@@ -337,7 +412,27 @@ pub fn generate(input: &LoadedInput, opts: &ReportOptions, out_dir: &Path) -> an
         operating_displacement: summary_numbers.0,
         static_load_peak: summary_numbers.1,
         force_mean_rms: summary_numbers.2,
+        timings,
     })
+}
+
+/// The profile coarsened to at least `dx` by the maximum over bins of `floor(dx / p.dx)`
+/// samples (the peak tips, which make the contacts, are kept); the profile itself when it is
+/// already as coarse.
+pub fn coarsen_max(p: &Profile, dx: f64) -> Profile {
+    let f = (dx / p.dx * (1.0 + 1e-9)).floor() as usize;
+    if f <= 1 {
+        return p.clone();
+    }
+    let z =
+        p.z.chunks(f)
+            .filter(|c| c.len() == f)
+            .map(|c| c.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+            .collect();
+    Profile {
+        dx: p.dx * f as f64,
+        z,
+    }
 }
 
 fn run_chain(
@@ -346,10 +441,16 @@ fn run_chain(
     main: &Variant,
     fits: &Result<(Eq13Fit, Eq15Fit), String>,
     secant: &Result<f64, String>,
+    timings: &mut Vec<(String, f64)>,
 ) -> Result<Rolling, String> {
     let (f13, f15) = fits.as_ref().map_err(|e| format!("fits: {e}"))?;
-    let k_s0 = *secant.as_ref().map_err(|e| format!("operating point: {e}"))?;
-    let law = FittedRoadLaw { eq15: *f15, eq13: *f13 };
+    let k_s0 = *secant
+        .as_ref()
+        .map_err(|e| format!("operating point: {e}"))?;
+    let law = FittedRoadLaw {
+        eq15: *f15,
+        eq13: *f13,
+    };
     let statics_params = StaticParams {
         tyre: opts.tyre.clone(),
         speed: opts.speed,
@@ -357,7 +458,9 @@ fn run_chain(
         load: LoadCase::Load(opts.load),
         ..StaticParams::default()
     };
+    let t = Instant::now();
     let statics = solve_static(&statics_params, &law).map_err(|e| e.to_string())?;
+    timings.push(("static solution".into(), t.elapsed().as_secs_f64()));
     let params = RollingParams {
         statics: statics_params,
         duration: Some(opts.duration),
@@ -368,16 +471,21 @@ fn run_chain(
         SurfaceData::Surface(_) => input
             .strips(opts.tyre.width, opts.tyre.strip_width, opts.strip)
             .map_err(|e| format!("{e:#}"))?,
-        SurfaceData::Profile(_) => Vec::new(),
+        SurfaceData::Profile(_) => vec![main.profile.clone()],
     };
-    let source = if strips.is_empty() {
-        TrackSource::Shifted {
-            profile: &main.profile,
-            tracks: opts.tracks.max(1),
-            seed: opts.seed,
-        }
-    } else {
-        TrackSource::Strips(&strips)
+    let shifted = !matches!(input.data, SurfaceData::Surface(_));
+    let tracks_at = |dx: f64| -> Result<Tracks, String> {
+        let coarse: Vec<Profile> = strips.iter().map(|p| coarsen_max(p, dx)).collect();
+        let source = if shifted {
+            TrackSource::Shifted {
+                profile: &coarse[0],
+                tracks: opts.tracks.max(1),
+                seed: opts.seed,
+            }
+        } else {
+            TrackSource::Strips(&coarse)
+        };
+        build_tracks(source, statics.contact_length, &opts.envelope).map_err(|e| e.to_string())
     };
     let mut out = Rolling {
         statics: statics.clone(),
@@ -386,10 +494,11 @@ fn run_chain(
         rolling_error: None,
         dynamics: Err("not run".into()),
     };
-    let tracks = match build_tracks(source, statics.contact_length, &opts.envelope) {
+    let t = Instant::now();
+    let tracks = match tracks_at(opts.force_dx) {
         Ok(t) => t,
         Err(e) => {
-            out.rolling_error = Some(e.to_string());
+            out.rolling_error = Some(e);
             return Ok(out);
         }
     };
@@ -397,9 +506,12 @@ fn run_chain(
         Ok(r) => out.result = Some(r),
         Err(e) => out.rolling_error = Some(e.to_string()),
     }
+    timings.push(("tracks and force pass".into(), t.elapsed().as_secs_f64()));
+    out.tracks = Some(tracks);
+    let t = Instant::now();
     out.dynamics = match opts.dynamics_duration {
         None => Err("not asked for".into()),
-        Some(duration) => {
+        Some(duration) => tracks_at(opts.dynamics_dx).and_then(|tracks| {
             let input = tyre_fd::dynamics::DynamicsInput {
                 tracks: tracks
                     .profile_of
@@ -429,9 +541,11 @@ fn run_chain(
                 &mut |_, _| {},
             )
             .map_err(|e| e.to_string())
-        }
+        }),
     };
-    out.tracks = Some(tracks);
+    if opts.dynamics_duration.is_some() {
+        timings.push(("belt dynamics".into(), t.elapsed().as_secs_f64()));
+    }
     Ok(out)
 }
 
@@ -439,11 +553,12 @@ fn run_chain(
 fn fig05_levels(d: &Decomposition) -> Vec<usize> {
     let mut out: Vec<usize> = Vec::new();
     for target in [0.0512, 0.0128, 0.0032, 0.0008] {
-        if let Some(l) = d
-            .levels
-            .iter()
-            .min_by(|a, b| (a.search_length / target).ln().abs().total_cmp(&(b.search_length / target).ln().abs()))
-        {
+        if let Some(l) = d.levels.iter().min_by(|a, b| {
+            (a.search_length / target)
+                .ln()
+                .abs()
+                .total_cmp(&(b.search_length / target).ln().abs())
+        }) {
             if !out.contains(&l.n) {
                 out.push(l.n);
             }
@@ -507,15 +622,24 @@ fn fig07(dir: &Path, variants: &[Variant]) -> Result<(PathBuf, PathBuf), plot::P
     figures::fig07_levels(dir, &stats)
 }
 
-fn fig08(dir: &Path, c: &ContactCurve, tyre: &TyreParams, fit: Option<&Eq13Fit>) -> Result<(PathBuf, PathBuf), plot::PlotError> {
+fn fig08(
+    dir: &Path,
+    c: &ContactCurve,
+    tyre: &TyreParams,
+    fit: Option<&Eq13Fit>,
+) -> Result<(PathBuf, PathBuf), plot::PlotError> {
     let l = &c.levels;
     let fit_line = fit.map(|f| {
         let wmin = l
             .iter()
             .map(|l| l.displacement)
             .filter(|w| *w > 0.0)
-            .fold(f64::INFINITY, f64::min)
-            .min(f.w_sat * 1e-3);
+            .fold(f64::INFINITY, f64::min);
+        let wmin = if wmin.is_finite() {
+            wmin
+        } else {
+            f.w_sat * 1e-3
+        };
         let ws: Vec<f64> = (0..=100)
             .map(|k| wmin * (f.w_sat * 0.98 / wmin).powf(k as f64 / 100.0))
             .collect();
@@ -536,7 +660,11 @@ fn fig08(dir: &Path, c: &ContactCurve, tyre: &TyreParams, fit: Option<&Eq13Fit>)
     )
 }
 
-fn fig12(dir: &Path, v: &Variant, contact_length: f64) -> Result<(PathBuf, PathBuf), plot::PlotError> {
+fn fig12(
+    dir: &Path,
+    v: &Variant,
+    contact_length: f64,
+) -> Result<(PathBuf, PathBuf), plot::PlotError> {
     let d = &v.decomposition;
     let lw = long_wave(d, contact_length);
     let (start, n) = middle_stretch(d.samples, d.dx, 0.4);
@@ -559,15 +687,25 @@ fn fig13(dir: &Path, r: &RollingResult, t: &Tracks) -> Result<(PathBuf, PathBuf)
     let k = steps / 2;
     let w = &t.w_nl[t.profile_of[0]];
     let start = t.shifts[0] + k;
-    let w_nl: Vec<f64> = (0..r.patch_x.len()).map(|i| w[(start + i) % w.len()]).collect();
-    figures::fig13_penetration(dir, &r.patch_x, &w_nl, &r.patch_static_envelope, k as f64 * r.forces.dt)
+    let w_nl: Vec<f64> = (0..r.patch_x.len())
+        .map(|i| w[(start + i) % w.len()])
+        .collect();
+    figures::fig13_penetration(
+        dir,
+        &r.patch_x,
+        &w_nl,
+        &r.patch_static_envelope,
+        k as f64 * r.forces.dt,
+    )
 }
 
 fn g(v: f64) -> String {
     if v == 0.0 {
         "0".into()
     } else if v.abs() >= 1e-2 && v.abs() < 1e5 {
-        format!("{v:.4}")
+        // four significant digits
+        let prec = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+        format!("{v:.prec$}")
     } else {
         format!("{v:.4e}")
     }
@@ -594,7 +732,11 @@ fn write_report(
     missing: &[String],
 ) -> Doc {
     let main = &variants[main_idx];
-    let has = |stem: &str| files.iter().any(|f| f.file_stem().is_some_and(|s| s == stem));
+    let has = |stem: &str| {
+        files
+            .iter()
+            .any(|f| f.file_stem().is_some_and(|s| s == stem))
+    };
     let mut d = Doc::default();
     d.h(1, "tyre-contact report");
     d.p(format!(
@@ -623,20 +765,56 @@ fn write_report(
             vec!["belt tension N_x".into(), g(t.tension), "N/m".into()],
             vec!["belt shear S_x".into(), g(t.shear), "N/m".into()],
             vec!["bending stiffness B_x".into(), g(t.bending), "N m".into()],
-            vec!["tread depth h (E/h)".into(), format!("{} ({})", g(t.tread_depth), g(t.tread_stiffness())), "m (N/m^3)".into()],
+            vec![
+                "tread depth h (E/h)".into(),
+                format!("{} ({})", g(t.tread_depth), g(t.tread_stiffness())),
+                "m (N/m^3)".into(),
+            ],
             vec!["belt mass M".into(), g(t.mass_per_area), "kg/m^2".into()],
-            vec!["sidewall stiffness K_w".into(), g(t.sidewall_stiffness), "N/m^3".into()],
+            vec![
+                "sidewall stiffness K_w".into(),
+                g(t.sidewall_stiffness),
+                "N/m^3".into(),
+            ],
             vec!["belt width b".into(), g(t.width), "m".into()],
             vec!["tyre radius a".into(), g(t.radius), "m".into()],
-            vec!["tyre stiffness K_tyre".into(), g(t.tyre_stiffness), "N/m".into()],
+            vec![
+                "tyre stiffness K_tyre".into(),
+                g(t.tyre_stiffness),
+                "N/m".into(),
+            ],
             vec!["strip width D".into(), g(t.strip_width), "m".into()],
-            vec!["operating pressure p_s0".into(), g(opts.operating_pressure), "Pa".into()],
+            vec![
+                "operating pressure p_s0".into(),
+                g(opts.operating_pressure),
+                "Pa".into(),
+            ],
             vec!["wheel load".into(), g(opts.load), "N".into()],
-            vec!["speed c_r".into(), format!("{} ({:.0} km/h)", g(opts.speed), opts.speed * 3.6), "m/s".into()],
+            vec![
+                "speed c_r".into(),
+                format!("{} ({:.0} km/h)", g(opts.speed), opts.speed * 3.6),
+                "m/s".into(),
+            ],
             vec!["force pass duration".into(), g(opts.duration), "s".into()],
             vec![
+                "coarsest road spacing of the force pass (bin maximum)".into(),
+                mm(opts.force_dx),
+                "mm".into(),
+            ],
+            vec![
+                "belt dynamics: duration, coarsest road spacing / belt grid".into(),
+                match opts.dynamics_duration {
+                    Some(t) => format!("{} s, {} mm", g(t), mm(opts.dynamics_dx)),
+                    None => "not run".into(),
+                },
+                "-".into(),
+            ],
+            vec![
                 "envelope levels".into(),
-                format!("{:?}, detrend {}", opts.envelope.levels, opts.envelope.detrend),
+                format!(
+                    "{:?}, detrend {}",
+                    opts.envelope.levels, opts.envelope.detrend
+                ),
                 "-".into(),
             ],
         ],
@@ -644,7 +822,15 @@ fn write_report(
 
     d.h(2, "Per-level results");
     for v in variants {
-        d.h(3, format!("{} ({} samples at dx = {} mm)", v.name, v.decomposition.samples, mm(v.decomposition.dx)));
+        d.h(
+            3,
+            format!(
+                "{} ({} samples at dx = {} mm)",
+                v.name,
+                v.decomposition.samples,
+                mm(v.decomposition.dx)
+            ),
+        );
         match &v.curve {
             Ok(c) => {
                 let rows = v
@@ -673,8 +859,20 @@ fn write_report(
                     .collect();
                 d.table(
                     &[
-                        "n", "L_sn (mm)", "peaks", "mean env. (mm)", "W_n (mm)", "disp. (mm)", "contacts", "d_n (mm)",
-                        "L_n (mm)", "K_i (N/m^3)", "K_ts (N/m^3)", "K_b (N/m^3)", "K_n (N/m^3)", "p_n (Pa)",
+                        "n",
+                        "L_sn (mm)",
+                        "peaks",
+                        "mean env. (mm)",
+                        "W_n (mm)",
+                        "disp. (mm)",
+                        "contacts",
+                        "d_n (mm)",
+                        "L_n (mm)",
+                        "K_i (N/m^3)",
+                        "K_ts (N/m^3)",
+                        "K_b (N/m^3)",
+                        "K_n (N/m^3)",
+                        "p_n (Pa)",
                     ],
                     rows,
                 );
@@ -698,7 +896,14 @@ fn write_report(
             },
         ]);
     }
-    d.table(&["strip profile", "displacement at p_s0 (mm)", "largest pressure of the curve (Pa)"], rows);
+    d.table(
+        &[
+            "strip profile",
+            "displacement at p_s0 (mm)",
+            "largest pressure of the curve (Pa)",
+        ],
+        rows,
+    );
     match secant {
         Ok(k) => d.p(format!(
             "Secant stiffness of the {} curve at p_s0 = {} Pa: K_s0 = {} N/m^3 (the static solution's road stiffness).",
@@ -710,10 +915,31 @@ fn write_report(
     }
     match fits {
         Ok((a, b)) => d.table(
-            &["fit", "C1", "C2", "w_sat (mm)", "p_sat (Pa)", "RMS log10 residual"],
+            &[
+                "fit",
+                "C1",
+                "C2",
+                "w_sat (mm)",
+                "p_sat (Pa)",
+                "RMS log10 residual",
+            ],
             vec![
-                vec!["eq. 13 (K_d, N/m^3)".into(), g(a.c1), g(a.c2), mm(a.w_sat), "-".into(), format!("{:.3}", a.residual)],
-                vec!["eq. 15 (w / w_sat)".into(), g(b.c1), g(b.c2), mm(b.w_sat), g(b.p_sat), format!("{:.3}", b.residual)],
+                vec![
+                    "eq. 13 (K_d, N/m^3)".into(),
+                    g(a.c1),
+                    g(a.c2),
+                    mm(a.w_sat),
+                    "-".into(),
+                    format!("{:.3}", a.residual),
+                ],
+                vec![
+                    "eq. 15 (w / w_sat)".into(),
+                    g(b.c1),
+                    g(b.c2),
+                    mm(b.w_sat),
+                    g(b.p_sat),
+                    format!("{:.3}", b.residual),
+                ],
             ],
         ),
         Err(e) => d.p(format!("Fits not computed: {e}")),
@@ -724,29 +950,66 @@ fn write_report(
         Ok(r) => {
             let s = &r.statics;
             let mut rows = vec![
-                vec!["wheel load b * integral(p dx)".into(), g(s.load), "N".into()],
+                vec![
+                    "wheel load b * integral(p dx)".into(),
+                    g(s.load),
+                    "N".into(),
+                ],
                 vec!["contact length".into(), mm(s.contact_length), "mm".into()],
                 vec!["approach delta".into(), mm(s.approach), "mm".into()],
                 vec!["peak pressure".into(), g(s.peak_pressure), "Pa".into()],
                 vec!["mean pressure".into(), g(s.mean_pressure), "Pa".into()],
-                vec!["tread-road stiffness K_t".into(), g(s.contact_stiffness), "N/m^3".into()],
-                vec!["effective tension N'".into(), g(s.effective_tension), "N/m".into()],
+                vec![
+                    "tread-road stiffness K_t".into(),
+                    g(s.contact_stiffness),
+                    "N/m^3".into(),
+                ],
+                vec![
+                    "effective tension N'".into(),
+                    g(s.effective_tension),
+                    "N/m".into(),
+                ],
             ];
             if let Some(res) = &r.result {
                 let f = &res.forces;
                 rows.extend([
-                    vec!["K_d0 (eq. 13 at the mean pressure)".into(), g(res.k_d0), "N/m^3".into()],
+                    vec![
+                        "K_d0 (eq. 13 at the mean pressure)".into(),
+                        g(res.k_d0),
+                        "N/m^3".into(),
+                    ],
                     vec!["K_L = b L_s K_d0".into(), g(res.k_l), "N/m".into()],
                     vec!["tracks".into(), res.shifts.len().to_string(), "-".into()],
+                    vec![
+                        "road spacing of the tracks".into(),
+                        r.tracks.as_ref().map(|t| mm(t.dx)).unwrap_or_default(),
+                        "mm".into(),
+                    ],
                     vec!["time step dt".into(), g(f.dt), "s".into()],
                     vec!["steps".into(), f.total.len().to_string(), "-".into()],
                     vec!["mean total short-wave force".into(), g(f.mean), "N".into()],
                     vec!["RMS about the mean".into(), g(f.rms), "N".into()],
-                    vec!["mean force / wheel load".into(), format!("{:.3}", f.mean / s.load), "-".into()],
-                    vec!["F_L mean, RMS".into(), format!("{}, {}", g(f.long_wave_mean_rms.0), g(f.long_wave_mean_rms.1)), "N".into()],
+                    vec![
+                        "mean force / wheel load".into(),
+                        format!("{:.3}", f.mean / s.load),
+                        "-".into(),
+                    ],
+                    vec![
+                        "F_L mean, RMS".into(),
+                        format!(
+                            "{}, {}",
+                            g(f.long_wave_mean_rms.0),
+                            g(f.long_wave_mean_rms.1)
+                        ),
+                        "N".into(),
+                    ],
                 ]);
                 if let Some(b) = f.dominant_band() {
-                    rows.push(vec!["dominant band".into(), format!("{:.0} Hz, {:.1} dB re 1 N", b.centre, b.level_db), "-".into()]);
+                    rows.push(vec![
+                        "dominant band".into(),
+                        format!("{:.0} Hz, {:.1} dB re 1 N", b.centre, b.level_db),
+                        "-".into(),
+                    ]);
                 }
             } else if let Some(e) = &r.rolling_error {
                 d.p(format!("Forces not computed: {e}"));
@@ -777,7 +1040,8 @@ fn write_report(
     let mut row = |q: &str, ours: Option<f64>, paper: f64, unit: &str, why: &str, scale: f64| {
         rows.push(vec![
             q.to_string(),
-            ours.map(|v| g(v * scale)).unwrap_or_else(|| "not computed".into()),
+            ours.map(|v| g(v * scale))
+                .unwrap_or_else(|| "not computed".into()),
             g(paper * scale),
             ours.map(|v| pct(v, paper)).unwrap_or_else(|| "-".into()),
             unit.to_string(),
@@ -794,7 +1058,14 @@ fn write_report(
         "An output of the contact solution here (active set), set to 0.1 m in the paper; it depends on K_s0 of this road and on the belt parameters METHOD.md estimates.",
         1.0,
     );
-    row("belt width b", Some(opts.tyre.width), 0.14, "m", "An input, the paper's value.", 1.0);
+    row(
+        "belt width b",
+        Some(opts.tyre.width),
+        0.14,
+        "m",
+        "An input, the paper's value.",
+        1.0,
+    );
     row(
         "wheel load",
         statics.map(|s| s.load),
@@ -857,14 +1128,24 @@ fn write_report(
     );
     let paper_disp = [("full", 0.42e-3), ("triple", 0.49e-3), ("single", 0.65e-3)];
     for (name, paper) in paper_disp {
-        let ours = variants.iter().find(|v| v.name == name).and_then(|v| v.operating(opts.operating_pressure).ok());
+        if variants.len() == 1 && name != "triple" {
+            continue;
+        }
+        let ours = variants
+            .iter()
+            .find(|v| v.name == name)
+            .and_then(|v| v.operating(opts.operating_pressure).ok());
         let ours = if variants.len() == 1 && name == "triple" {
             variants[0].operating(opts.operating_pressure).ok()
         } else {
             ours
         };
         row(
-            &format!("displacement at 2e5 Pa, {name} strip"),
+            &if variants.len() == 1 {
+                "displacement at 2e5 Pa, the profile (paper: triple strip)".to_string()
+            } else {
+                format!("displacement at 2e5 Pa, {name} strip")
+            },
             ours,
             paper,
             "mm",
@@ -876,20 +1157,64 @@ fn write_report(
             1e3,
         );
     }
-    d.table(&["quantity", "this project", "paper", "difference", "unit", "why they differ"], rows);
+    d.table(
+        &[
+            "quantity",
+            "this project",
+            "paper",
+            "difference",
+            "unit",
+            "why they differ",
+        ],
+        rows,
+    );
 
     d.h(2, "Figures");
     let captions = [
-        ("fig05_envelopes", "Fig. 5: a 0.1 m stretch of the profile with the envelopes w_n of four levels; the bars under the profile mark each level's search windows."),
-        ("fig06_strips", "Fig. 6: single, triple and full strip profiles of the centre strip over 0.1 m."),
-        ("fig07_levels", "Fig. 7: per level n, mean envelope, step W_n, contact diameter d_n and mean interval L_n."),
-        ("fig08_stiffness", "Fig. 8: stiffness against mean displacement: indentation, tension-shear, bending, combined, the tread blocks E/h and the eq. 13 fit."),
-        ("fig09_pressure", "Fig. 9: pressure against mean displacement of the strip variants, the operating pressure and the eq. 15 fit."),
-        ("fig11_static", "Fig. 11: normalised static pressure and static envelope, K_s and K_d across the contact patch."),
-        ("fig12_long_wave", "Fig. 12: the long-wavelength profile w_L through the patch."),
-        ("fig13_penetration", "Fig. 13: the static envelope pushed into w_NL and the penetration at one instant."),
-        ("fig_force_time", "Total contact force against time for one pass, with the long-wave force and the belt dynamics."),
-        ("fig_force_spectrum", "One-third-octave spectrum of the contact force."),
+        (
+            "fig05_envelopes",
+            "Fig. 5: a 0.1 m stretch of the profile with the envelopes w_n of four levels; the bars under the profile mark each level's search windows.",
+        ),
+        (
+            "fig06_strips",
+            if variants.len() == 1 {
+                "Fig. 6: the input profile over 0.1 m (a single profile: no strip variants)."
+            } else {
+                "Fig. 6: single, triple and full strip profiles of the centre strip over 0.1 m."
+            },
+        ),
+        (
+            "fig07_levels",
+            "Fig. 7: per level n, mean envelope, step W_n, contact diameter d_n and mean interval L_n.",
+        ),
+        (
+            "fig08_stiffness",
+            "Fig. 8: stiffness against mean displacement: indentation, tension-shear, bending, combined, the tread blocks E/h and the eq. 13 fit.",
+        ),
+        (
+            "fig09_pressure",
+            "Fig. 9: pressure against mean displacement of the strip variants, the operating pressure and the eq. 15 fit.",
+        ),
+        (
+            "fig11_static",
+            "Fig. 11: normalised static pressure and static envelope, K_s and K_d across the contact patch.",
+        ),
+        (
+            "fig12_long_wave",
+            "Fig. 12: the long-wavelength profile w_L through the patch.",
+        ),
+        (
+            "fig13_penetration",
+            "Fig. 13: the static envelope pushed into w_NL and the penetration at one instant.",
+        ),
+        (
+            "fig_force_time",
+            "Total contact force against time for one pass, with the long-wave force and the belt dynamics.",
+        ),
+        (
+            "fig_force_spectrum",
+            "One-third-octave spectrum of the contact force.",
+        ),
     ];
     for (stem, cap) in captions {
         if has(stem) {

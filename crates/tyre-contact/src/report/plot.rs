@@ -15,7 +15,9 @@ use std::sync::Once;
 
 use plotters::coord::Shift;
 use plotters::coord::combinators::LogCoord;
-use plotters::coord::ranged1d::{AsRangedCoord, DefaultFormatting, KeyPointHint, Ranged, ValueFormatter};
+use plotters::coord::ranged1d::{
+    AsRangedCoord, DefaultFormatting, KeyPointHint, Ranged, ValueFormatter,
+};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -135,7 +137,13 @@ pub struct Series {
 
 impl Series {
     /// A series from abscissae and ordinates (the shorter length is used).
-    pub fn new(name: impl Into<String>, x: Vec<f64>, y: Vec<f64>, style: Style, colour: usize) -> Self {
+    pub fn new(
+        name: impl Into<String>,
+        x: Vec<f64>,
+        y: Vec<f64>,
+        style: Style,
+        colour: usize,
+    ) -> Self {
         Self {
             name: name.into(),
             x,
@@ -293,7 +301,12 @@ impl Figure {
     }
 
     /// A figure of several panels, `cols` a row; the height grows with the rows.
-    pub fn grid(stem: impl Into<String>, title: impl Into<String>, panels: Vec<Panel>, cols: usize) -> Self {
+    pub fn grid(
+        stem: impl Into<String>,
+        title: impl Into<String>,
+        panels: Vec<Panel>,
+        cols: usize,
+    ) -> Self {
         let cols = cols.max(1);
         let rows = panels.len().div_ceil(cols).max(1) as u32;
         let height = if rows == 1 { 700 } else { 80 + 420 * rows };
@@ -384,7 +397,11 @@ pub fn tick_label(v: f64) -> String {
     if (1e-2..1e5).contains(&a) {
         let s = format!("{v:.4}");
         let s = s.trim_end_matches('0').trim_end_matches('.');
-        if s == "-0" { "0".to_string() } else { s.to_string() }
+        if s == "-0" {
+            "0".to_string()
+        } else {
+            s.to_string()
+        }
     } else {
         let e = a.log10().floor() as i32;
         let m = v / 10f64.powi(e);
@@ -402,7 +419,11 @@ fn padded(lo: f64, hi: f64, scale: Scale) -> (f64, f64) {
     match scale {
         Scale::Linear => {
             let span = hi - lo;
-            let pad = if span > 0.0 { 0.04 * span } else { lo.abs().max(1e-12) * 0.1 };
+            let pad = if span > 0.0 {
+                0.04 * span
+            } else {
+                lo.abs().max(1e-12) * 0.1
+            };
             (lo - pad, hi + pad)
         }
         Scale::Log => {
@@ -415,14 +436,29 @@ fn padded(lo: f64, hi: f64, scale: Scale) -> (f64, f64) {
     }
 }
 
-fn draw_panel_scaled<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> Result<(), String> {
+fn draw_panel_scaled<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+) -> Result<(), String> {
     let ((x0, x1), (y0, y1)) = panel.data_range().ok_or("empty panel")?;
-    let (x0, x1) = panel.x.range.unwrap_or_else(|| padded(x0, x1, panel.x.scale));
-    let (y0, y1) = panel.y.range.unwrap_or_else(|| padded(y0, y1, panel.y.scale));
+    let (x0, x1) = panel
+        .x
+        .range
+        .unwrap_or_else(|| padded(x0, x1, panel.x.scale));
+    let (y0, y1) = panel
+        .y
+        .range
+        .unwrap_or_else(|| padded(y0, y1, panel.y.scale));
     match (panel.x.scale, panel.y.scale) {
-        (Scale::Linear, Scale::Linear) => draw_panel(area, panel, x0..x1, y0..y1, (x0, x1), (y0, y1)),
-        (Scale::Log, Scale::Linear) => draw_panel(area, panel, Log125::new(x0, x1), y0..y1, (x0, x1), (y0, y1)),
-        (Scale::Linear, Scale::Log) => draw_panel(area, panel, x0..x1, Log125::new(y0, y1), (x0, x1), (y0, y1)),
+        (Scale::Linear, Scale::Linear) => {
+            draw_panel(area, panel, x0..x1, y0..y1, (x0, x1), (y0, y1))
+        }
+        (Scale::Log, Scale::Linear) => {
+            draw_panel(area, panel, Log125::new(x0, x1), y0..y1, (x0, x1), (y0, y1))
+        }
+        (Scale::Linear, Scale::Log) => {
+            draw_panel(area, panel, x0..x1, Log125::new(y0, y1), (x0, x1), (y0, y1))
+        }
         (Scale::Log, Scale::Log) => draw_panel(
             area,
             panel,
@@ -454,7 +490,10 @@ impl Log125 {
 
     /// The values `m 10^k` inside the range for the mantissas `ms`, every `every` decades.
     fn ticks(&self, ms: &[f64], every: i32) -> Vec<f64> {
-        let (k0, k1) = (self.lo.log10().floor() as i32, self.hi.log10().ceil() as i32);
+        let (k0, k1) = (
+            self.lo.log10().floor() as i32,
+            self.hi.log10().ceil() as i32,
+        );
         let mut out = Vec::new();
         for k in k0..=k1 {
             if k.rem_euclid(every) != 0 {
@@ -545,7 +584,10 @@ where
 {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let mut builder = ChartBuilder::on(area);
-    builder.margin(14).x_label_area_size(58).y_label_area_size(92);
+    builder
+        .margin(14)
+        .x_label_area_size(58)
+        .y_label_area_size(92);
     if !panel.title.is_empty() {
         builder.caption(&panel.title, ("sans-serif", 22));
     }
@@ -571,7 +613,11 @@ where
         let c = colour(s.colour);
         let mut first = true;
         for piece in pieces(panel, s) {
-            let name = if first && !s.name.is_empty() { Some(s.name.clone()) } else { None };
+            let name = if first && !s.name.is_empty() {
+                Some(s.name.clone())
+            } else {
+                None
+            };
             first = false;
             let anno = match s.style {
                 Style::Line(w) => Some(
@@ -595,7 +641,9 @@ where
                         .map_err(e)?;
                     Some(
                         chart
-                            .draw_series(piece.into_iter().map(|p| Circle::new(p, w + 3, c.filled())))
+                            .draw_series(
+                                piece.into_iter().map(|p| Circle::new(p, w + 3, c.filled())),
+                            )
                             .map_err(e)?,
                     )
                 }
@@ -631,14 +679,13 @@ where
             .map_err(e)?;
         if !l.name.is_empty() {
             labelled = true;
-            anno.label(l.name.clone())
-                .legend(move |(x, y)| {
-                    let (ls, gap, cs, r) = legend_glyph(c, Style::Dashed(2));
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (12 - gap / 2, 0)], ls)
-                        + PathElement::new(vec![(12 + gap / 2, 0), (24, 0)], ls)
-                        + Circle::new((12, 0), r, cs)
-                });
+            anno.label(l.name.clone()).legend(move |(x, y)| {
+                let (ls, gap, cs, r) = legend_glyph(c, Style::Dashed(2));
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, 0), (12 - gap / 2, 0)], ls)
+                    + PathElement::new(vec![(12 + gap / 2, 0), (24, 0)], ls)
+                    + Circle::new((12, 0), r, cs)
+            });
         }
     }
     if labelled {
@@ -671,7 +718,11 @@ fn legend_glyph(c: RGBColor, style: Style) -> (ShapeStyle, i32, ShapeStyle, u32)
         Style::Points(r) => (0, 1, r.max(3), false),
         Style::LinePoints(w) => (0, w, w + 3, true),
     };
-    let ls = if line { c.stroke_width(w) } else { none.stroke_width(1) };
+    let ls = if line {
+        c.stroke_width(w)
+    } else {
+        none.stroke_width(1)
+    };
     let cs = if r > 0 { c.filled() } else { none.filled() };
     (ls, gap, cs, r)
 }
@@ -681,7 +732,8 @@ mod tests {
     use super::*;
 
     fn tmp(name: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("tyre-contact-plot-{name}-{}", std::process::id()));
+        let d =
+            std::env::temp_dir().join(format!("tyre-contact-plot-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&d);
         d
     }
@@ -723,7 +775,13 @@ mod tests {
         let x: Vec<f64> = (1..=50).map(|i| i as f64 * 1e-5).collect();
         let y: Vec<f64> = x.iter().map(|v| 1e12 * v * v).collect();
         let lin = Panel::new("linear", Axis::linear("x (m)"), Axis::linear("y (Pa)"))
-            .with(Series::new("quadratic", x.clone(), y.clone(), Style::Line(2), 0))
+            .with(Series::new(
+                "quadratic",
+                x.clone(),
+                y.clone(),
+                Style::Line(2),
+                0,
+            ))
             .hline("level", 1e3, 1);
         let log = Panel::new("log", Axis::log("x (m)"), Axis::log("y (Pa)"))
             .with(Series::new("points", x, y, Style::Points(3), 2))

@@ -55,8 +55,8 @@
 //! damping). The road moves one sample per time step by default, $\Delta t = \Delta x / c_r$;
 //! any other [`DynamicsParams::time_step`] resamples the road by linear interpolation.
 //!
-//! The effective matrix $K_0(1 + 2\beta/\Delta t) + M(4/\Delta t^2 + 2(\alpha+\sigma)/\Delta t)
-//! + K_c$ is sparse (5-point stencil), symmetric positive definite, and is factored by faer's
+//! The effective matrix
+//! $K_0(1 + 2\beta/\Delta t) + M(4/\Delta t^2 + 2(\alpha+\sigma)/\Delta t) + K_c$ is sparse (5-point stencil), symmetric positive definite, and is factored by faer's
 //! sparse Cholesky (AMD ordering, symbolic analysis once):
 //!
 //! - Linear variant: $K_c = K_d(x)$ is constant, the matrix is factored once and a step is
@@ -117,11 +117,36 @@
 //! - Sponge: the energy a pulse from the patch centre sends back into the central 0.5 m
 //!   within 40 ms is 1.3e-5 of the pulse energy with the sponge, 0.24 with rigid ends.
 //!
-//! ## Performance
+//! ## Time step and the contact resonance
 //!
-//! Measured by `cargo bench -p tyre-fd --bench belt_dynamics` (1 mm grid over 1 m, 14
-//! strips, 14,000 unknowns, 50 km/h, $\Delta t = 72\,\mu s$, one core, faer sequential):
-//! see the bench file header for the figures.
+//! The contact stiffness puts a resonance of the belt on the road at
+//! $\sqrt{(K_d + K_w)/M}$ (about 2 kHz for $K_d = 1.5\times10^9$ N/m^3) or
+//! $\sqrt{(E^*/D + K_w)/M}$ (3.2 kHz for the moving stiffness). At the default step of a
+//! 1 mm road at 50 km/h ($\Delta t = 72\,\mu$s), $\omega\Delta t \approx 0.9$ to $1.4$ there:
+//! stable, but Newmark's period error is then about 6 % to 13 %. A smaller
+//! [`DynamicsParams::time_step`] (road resampled) resolves it better.
+//!
+//! ## Performance (measured)
+//!
+//! `cargo bench -p tyre-fd --bench belt_dynamics` (1 mm grid over 1 m, 14 strips: 14,014
+//! unknowns; 50 km/h, $\Delta t = 72\,\mu$s, 13,889 steps a simulated second; faer
+//! sequential), measured on the shared 2-core build machine under a load average of about
+//! 11 (other jobs compiling), so these are upper bounds of the cost:
+//!
+//! | step | time per step | steps/s |
+//! |---|---|---|
+//! | pair of sparse triangular solves with the factor (the floor) | 0.57 ms | 1,750 |
+//! | linear 2-D step (constant factor) | 0.71 ms | 1,410 |
+//! | moving-stiffness 2-D step (numeric refactorization) | 4.6 ms | 217 |
+//! | moving-stiffness 1-D step (1001 nodes) | 0.117 ms | 8,550 |
+//! | linear 2-D, 0.1 s end to end (`run_dynamics`, 1,388 steps) | 1.17 s | 1,190 |
+//!
+//! The linear step costs 1.24 times its floor (the rest is the O(n) right-hand side). The
+//! ambition of real time (13,889 steps/s) is not reached with a general sparse factor: the
+//! floor itself is 8 times too slow here. A faster exact route for the linear variant with
+//! no margin strips (K_d then depends on x only, so the operator separates): the cosine
+//! modes across the belt diagonalise the y part, leaving 14 independent tridiagonal
+//! systems along x per step (about 0.1 M flop instead of the factor's solves); not built.
 
 pub mod belt;
 

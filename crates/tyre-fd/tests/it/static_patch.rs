@@ -77,7 +77,7 @@ fn contact_patch_converges_at_second_order_and_its_length_converges() {
     assert!(cf.l < (2.0 * base.tyre.radius * delta).sqrt());
     let mut errors = Vec::new();
     let mut length_errors = Vec::new();
-    for m in [10usize, 20, 40, 80] {
+    for m in [20usize, 40, 80, 160] {
         // Nodes on the exact patch edge: h = l / m.
         let p = params(
             LoadCase::Approach(delta),

@@ -36,7 +36,19 @@
 //! `O(R log2 R)` time with `O(R)` memory (the envelopes themselves are rebuilt on request from
 //! the per-sample registration level, one byte a sample).
 //! The ratio to a plain streaming maximum is measured by
-//! `cargo bench -p envelope --bench envelope_search`.
+//! `cargo bench -p envelope --bench envelope_search` (12 levels: 0.2 m coarsest search at
+//! 0.1 mm). Measured on the 2-core development machine while other builds were running, so
+//! the absolute times are pessimistic:
+//!
+//! | samples | decompose | streaming max | ratio | per level |
+//! |---|---|---|---|---|
+//! | 10^5 | 15.9 ms | 0.18 ms | 86 | 7 |
+//! | 10^6 | 198 ms | 2.6 ms | 76 | 6 |
+//! | 10^7 | 3.2 s | 45 ms | 72 | 6 |
+//!
+//! So a level costs about six streaming passes (the window maxima, the contact runs, the merge
+//! of the peak lists); the 10^6 and 10^7 rows were measured before the branch-free window
+//! maximum, which took 26 % off the 10^5 row.
 
 mod decompose;
 mod long_wave;

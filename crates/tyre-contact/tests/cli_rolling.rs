@@ -155,3 +155,43 @@ fn load_and_approach_conflict() {
     let out = run(&["--load", "2000", "--approach", "0.003"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// `--dynamics`: the belt dynamics run on the road coarsened to the 1 mm belt grid, one road
+/// sample per step, so dt = 1 mm / c_r = 7.2e-5 s at 50 km/h; the force the belt receives is
+/// positive on average and the JSON carries the fields the issue names.
+#[test]
+fn rolling_dynamics_on_the_embedded_default() {
+    for variant in ["1d", "linear"] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_tyre-contact"))
+            .args([
+                "rolling",
+                "--duration",
+                "0.01",
+                "--json",
+                "--dynamics",
+                variant,
+            ])
+            .args(["--probe", "0", "--snapshot", "0.005"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let d = &j["dynamics"];
+        let dt = d["dt"].as_f64().unwrap();
+        assert!(
+            (dt - 1e-3 / (50.0 / 3.6)).abs() < 1e-9,
+            "{variant}: dt {dt}"
+        );
+        let force = d["force"].as_array().unwrap();
+        assert!(force.len() >= 130, "{variant}: {} steps", force.len());
+        let mean = force.iter().map(|v| v.as_f64().unwrap()).sum::<f64>() / force.len() as f64;
+        assert!(mean > 0.0, "{variant}: mean force {mean}");
+        assert!(!d["displacement_probe"].as_array().unwrap().is_empty());
+        assert!(!d["third_octave"].as_array().unwrap().is_empty());
+        assert_eq!(d["completed"], serde_json::Value::Bool(true));
+    }
+}

@@ -55,6 +55,11 @@ pub struct DynamicsArgs {
     /// Snapshot of w(x, y) at time T (s); repeatable.
     #[arg(long = "snapshot", value_name = "T")]
     pub snapshot: Vec<f64>,
+    /// Belt grid and road spacing of the dynamics (m). A finer road is coarsened to it by the
+    /// maximum over each bin, which keeps the peak tips (default 1 mm, the belt grid of the
+    /// issue's benchmark; the force pass keeps the road's own spacing).
+    #[arg(long = "dynamics-dx", value_name = "DX", default_value_t = 1e-3)]
+    pub dynamics_dx: f64,
 }
 
 /// What the rolling command passes: the tyre, its static solution, the tracks and the run.

@@ -200,15 +200,42 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
 
     let steps = planned_steps(&params, tracks.dx, tracks.max_samples())?;
-    // Belt dynamics (eq. 23-24) when `--dynamics 1d|2d|linear` is given.
+    // Belt dynamics (eq. 23-24) when `--dynamics 1d|2d|linear` is given, on the road
+    // coarsened to `--dynamics-dx` by bin maxima when it is finer.
+    let dyn_dx = args.dynamics.dynamics_dx;
+    if !(dyn_dx.is_finite() && dyn_dx > 0.0) {
+        anyhow::bail!("--dynamics-dx {dyn_dx}: must be a positive length in metres");
+    }
+    let coarse_tracks;
+    let dyn_tracks = if args.dynamics.dynamics.is_some() && tracks.dx < dyn_dx * (1.0 - 1e-9) {
+        let coarse: Vec<Profile> = strips
+            .iter()
+            .map(|p| tyre_contact::report::coarsen_max(p, dyn_dx))
+            .collect();
+        let source = match &input.data {
+            SurfaceData::Surface(_) => {
+                let first = (coarse.len() - q) / 2;
+                TrackSource::Strips(&coarse[first..first + q])
+            }
+            SurfaceData::Profile(_) => TrackSource::Shifted {
+                profile: &coarse[0],
+                tracks: q,
+                seed: args.track_seed,
+            },
+        };
+        coarse_tracks = build_tracks(source, solution.contact_length, &env)?;
+        &coarse_tracks
+    } else {
+        &tracks
+    };
     let dynamics = super::dynamics::run(
         &args.dynamics,
         &super::dynamics::DynamicsContext {
             tyre: &params.statics.tyre,
             statics: &solution,
-            tracks: &tracks,
+            tracks: dyn_tracks,
             speed: params.statics.speed,
-            steps,
+            steps: planned_steps(&params, dyn_tracks.dx, dyn_tracks.max_samples())?,
             out_dir: args.out.as_deref(),
         },
     )?;

@@ -166,37 +166,37 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if q == 0 {
         anyhow::bail!("--tracks 0: at least one track is needed");
     }
-    let (tracks, track_kind) = match &input.data {
-        SurfaceData::Surface(_) => {
-            if q > strips.len() {
-                anyhow::bail!(
-                    "--tracks {q}: the surface has only {} strips of {strip_width} m across {} m",
-                    strips.len(),
-                    tyre.width
-                );
+    let is_surface = matches!(input.data, SurfaceData::Surface(_));
+    if is_surface && q > strips.len() {
+        anyhow::bail!(
+            "--tracks {q}: the surface has only {} strips of {strip_width} m across {} m",
+            strips.len(),
+            tyre.width
+        );
+    }
+    // The tracks from a set of road profiles: the central q adjacent strips of a surface, or
+    // q shifted copies of a single profile (eq. 24b).
+    let make_tracks = |profiles: &[Profile]| -> anyhow::Result<tyre_fd::tracks::Tracks> {
+        let source = if is_surface {
+            let first = (profiles.len() - q) / 2;
+            TrackSource::Strips(&profiles[first..first + q])
+        } else {
+            TrackSource::Shifted {
+                profile: &profiles[0],
+                tracks: q,
+                seed: args.track_seed,
             }
-            let first = (strips.len() - q) / 2;
-            let sel = &strips[first..first + q];
-            (
-                build_tracks(TrackSource::Strips(sel), solution.contact_length, &env)?,
-                format!("{q} adjacent {variant} strip profiles"),
-            )
-        }
-        SurfaceData::Profile(_) => (
-            build_tracks(
-                TrackSource::Shifted {
-                    profile: &strips[0],
-                    tracks: q,
-                    seed: args.track_seed,
-                },
-                solution.contact_length,
-                &env,
-            )?,
-            format!(
-                "{q} copies of the profile, random shifts (seed {})",
-                args.track_seed
-            ),
-        ),
+        };
+        Ok(build_tracks(source, solution.contact_length, &env)?)
+    };
+    let tracks = make_tracks(&strips)?;
+    let track_kind = if is_surface {
+        format!("{q} adjacent {variant} strip profiles")
+    } else {
+        format!(
+            "{q} copies of the profile, random shifts (seed {})",
+            args.track_seed
+        )
     };
 
     let steps = planned_steps(&params, tracks.dx, tracks.max_samples())?;
@@ -212,18 +212,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .iter()
             .map(|p| tyre_contact::report::coarsen_max(p, dyn_dx))
             .collect();
-        let source = match &input.data {
-            SurfaceData::Surface(_) => {
-                let first = (coarse.len() - q) / 2;
-                TrackSource::Strips(&coarse[first..first + q])
-            }
-            SurfaceData::Profile(_) => TrackSource::Shifted {
-                profile: &coarse[0],
-                tracks: q,
-                seed: args.track_seed,
-            },
-        };
-        coarse_tracks = build_tracks(source, solution.contact_length, &env)?;
+        coarse_tracks = make_tracks(&coarse)?;
         &coarse_tracks
     } else {
         &tracks

@@ -44,18 +44,20 @@ proptest! {
         prop_assert!((d.levels[d.finest()].mean_envelope - mean).abs() <= 1e-15 * z.len() as f64);
     }
 
-    /// Every mean envelope lies between the profile mean and the profile maximum; steps and
-    /// displacements are finite and the displacement is the sum of the steps (eq. 11).
+    /// Every envelope interpolates sample heights, so its mean lies between the profile's
+    /// minimum and maximum; steps and displacements are finite and the displacement is the sum
+    /// of the steps (eq. 11). (The mean envelope is *not* bounded below by the profile mean:
+    /// see `envelope_mean_can_fall_below_the_profile_mean`.)
     #[test]
     fn mean_envelopes_are_bounded(z in profile_strategy(), levels in 0usize..10) {
         let p = Profile::new(1e-4, z.clone()).unwrap();
         let d = decompose(&p, &params(levels)).unwrap();
-        let mean = z.iter().sum::<f64>() / z.len() as f64;
+        let min = z.iter().cloned().fold(f64::MAX, f64::min);
         let max = z.iter().cloned().fold(f64::MIN, f64::max);
         let tol = 1e-15 * z.len() as f64;
         let mut sum = 0.0;
         for l in &d.levels {
-            prop_assert!(l.mean_envelope >= mean - tol, "level {}: {} < mean {}", l.n, l.mean_envelope, mean);
+            prop_assert!(l.mean_envelope >= min - tol, "level {}: {} < min {}", l.n, l.mean_envelope, min);
             prop_assert!(l.mean_envelope <= max + tol);
             prop_assert!(l.step.is_finite() && l.displacement.is_finite());
             sum += l.step;
@@ -113,4 +115,27 @@ proptest! {
             prop_assert!(d.levels[n].step >= 0.0);
         }
     }
+}
+
+/// METHOD.md section 1 holds the envelope flat beyond the last registered peak and takes
+/// b = R - 1 there, so a high last sample cannot be registered before the last level: on
+/// z = [4.6, 0, 0, 0, 4.2] (mm) with three levels, level 1 registers nothing new (the
+/// candidate 4 is b itself) and level 2 registers sample 2 (the middle third of 0..4), giving
+/// the envelope [4.6, 2.3, 0, 0, 0] whose mean 1.38 mm is below the profile mean 1.76 mm.
+/// Found by proptest; kept as the documented edge effect of the end convention (one search
+/// interval at each end of a profile, negligible on profiles many intervals long).
+#[test]
+fn envelope_mean_can_fall_below_the_profile_mean() {
+    let z = vec![4.6e-3, 0.0, 0.0, 0.0, 4.2e-3];
+    let p = Profile::new(1e-4, z.clone()).unwrap();
+    let d = decompose(&p, &params(3)).unwrap();
+    assert_eq!(d.peaks(1), vec![0]);
+    assert_eq!(d.peaks(2), vec![0, 2]);
+    let w = d.envelope(2);
+    let want = [4.6e-3, 2.3e-3, 0.0, 0.0, 0.0];
+    assert!(w.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-18), "{w:?}");
+    assert!((d.levels[2].mean_envelope - 1.38e-3).abs() < 1e-15);
+    let mean = z.iter().sum::<f64>() / 5.0;
+    assert!((mean - 1.76e-3).abs() < 1e-15);
+    assert!(d.levels[2].mean_envelope < mean);
 }

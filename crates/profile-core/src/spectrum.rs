@@ -12,7 +12,9 @@
 //! ## Estimator
 //!
 //! The mean is removed, the record of `N` samples is multiplied by a window `w_n` and
-//! transformed (rustfft), and the one-sided periodogram
+//! transformed (rustfft's scalar planner: one spectrum of a survey-length record takes
+//! milliseconds either way, and the SIMD planner would compile its AVX and SSE kernels into
+//! this crate, tripling its release build time), and the one-sided periodogram
 //!
 //! $$ P_m = \frac{c_m\,|X_m|^2}{N^2\,\overline{w^2}}, \qquad X_m = \sum_n w_n x_n e^{-2\pi i m n/N},
 //!    \quad c_m = 2 \ (0 < m < N/2),\ c_{N/2} = 1 $$
@@ -40,7 +42,7 @@
 //!
 //! Memory is linear in `N` (one complex buffer).
 
-use rustfft::{FftPlanner, num_complex::Complex};
+use rustfft::{FftPlannerScalar, num_complex::Complex};
 use serde::{Deserialize, Serialize};
 
 use crate::{ProfileError, Result};
@@ -187,7 +189,9 @@ pub fn periodogram(signal: &[f64], window: Window) -> Vec<f64> {
         .map(|(i, &v)| Complex::new((v - mean) * w(i), 0.0))
         .collect();
     let w2 = (0..n).map(|i| w(i) * w(i)).sum::<f64>() / n as f64;
-    FftPlanner::new().plan_fft_forward(n).process(&mut buf);
+    FftPlannerScalar::new()
+        .plan_fft_forward(n)
+        .process(&mut buf);
     let norm = 1.0 / ((n as f64) * (n as f64) * w2);
     let half = n / 2;
     (0..=half)

@@ -195,3 +195,71 @@ fn rolling_dynamics_on_the_embedded_default() {
         assert_eq!(d["completed"], serde_json::Value::Bool(true));
     }
 }
+
+/// `--dynamics-solver`: the linear variant runs on the modal path by default and gives the
+/// sparse Cholesky's forces; the modal solver refuses the moving stiffness, and a bad
+/// `--dynamics-dt` is refused, each with exit code 2 and a one-line message.
+#[test]
+fn rolling_dynamics_solvers_agree() {
+    let run_json = |extra: &[&str]| -> serde_json::Value {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_tyre-contact"))
+            .args([
+                "rolling",
+                "--duration",
+                "0.01",
+                "--json",
+                "--dynamics",
+                "linear",
+            ])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let fast = run_json(&[]);
+    let slow = run_json(&["--dynamics-solver", "sparse"]);
+    assert_eq!(fast["dynamics"]["solver"], "modal");
+    assert_eq!(slow["dynamics"]["solver"], "sparse");
+    let f: Vec<f64> = fast["dynamics"]["force"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let s: Vec<f64> = slow["dynamics"]["force"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(f.len(), s.len());
+    let fmax = s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(fmax > 10.0, "max force {fmax}");
+    assert!(f.iter().zip(&s).all(|(a, b)| (a - b).abs() <= 1e-9 * fmax));
+
+    for (extra, needle) in [
+        (
+            &["--dynamics", "2d", "--dynamics-solver", "modal"][..],
+            "solver",
+        ),
+        (
+            &["--dynamics", "linear", "--dynamics-dt", "-1e-5"][..],
+            "--dynamics-dt",
+        ),
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_tyre-contact"))
+            .args(["rolling", "--duration", "0.01"])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{extra:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{extra:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+}

@@ -2,8 +2,9 @@
 //! nodes) and 14 strips across (14,014 unknowns), dt = 1 mm / c_r = 72 us, so 1 s of
 //! rolling is 13,889 steps. Per-step costs of the linear 2-D variant (constant factor), the
 //! moving-stiffness 2-D and 1-D variants (numeric refactorization per step), and the floor:
-//! one pair of sparse triangular solves with the factor of that grid. faer runs sequentially
-//! (one core).
+//! one pair of sparse triangular solves with the factor of that grid; the linear 2-D step by
+//! the modal fast path (cosine modes across, tridiagonal solves along); and 0.1 s of rolling
+//! end to end through `run_dynamics` with either solver. faer runs sequentially (one core).
 //!
 //! Run: `cargo bench -p tyre-fd --bench belt_dynamics`. The figures measured are stated in
 //! the docs of `tyre_fd::dynamics`.
@@ -17,8 +18,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tyre_fd::dynamics::belt::{Belt, BeltGrid, BeltPhysics};
+use tyre_fd::dynamics::modal::ModalBelt;
 use tyre_fd::dynamics::{
-    DynamicsInput, DynamicsParams, DynamicsVariant, Track, run_dynamics, sponge_profile,
+    BeltSolver, DynamicsInput, DynamicsParams, DynamicsVariant, Track, run_dynamics, sponge_profile,
 };
 use tyre_fd::penetration::penetration;
 
@@ -59,6 +61,8 @@ struct Setup {
     phys: BeltPhysics,
     dt: f64,
     kd: Vec<f64>,
+    /// First and one-past-last x row of the patch (where the load can be non-zero).
+    patch: (usize, usize),
     loads: Vec<Vec<f64>>,
     kcs: Vec<Vec<f64>>,
 }
@@ -115,11 +119,14 @@ fn setup(ny: usize) -> Setup {
         loads.push(f);
         kcs.push(k);
     }
+    let first = ws.iter().position(|&w| w > 0.0).unwrap();
+    let last = ws.iter().rposition(|&w| w > 0.0).unwrap() + 1;
     Setup {
         grid,
         phys,
         dt: DX / SPEED,
         kd,
+        patch: (first, last),
         loads,
         kcs,
     }
@@ -138,6 +145,22 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % 64;
             lin.step(black_box(&s.loads[k]), None).unwrap();
+        })
+    });
+
+    // The same linear 2-D step by the modal fast path (cosine modes across, 14 tridiagonal
+    // systems along x), the load given on the patch rows only.
+    let kd_x: Vec<f64> = s.kd.iter().step_by(NQ).copied().collect();
+    let mut modal = ModalBelt::new(s.grid, &s.phys, s.dt, &kd_x).unwrap();
+    modal.set_state(&zero, &zero, &s.loads[0]).unwrap();
+    let (r0, r1) = s.patch;
+    let mut k = 0;
+    c.bench_function("modal_linear_2d_step", |b| {
+        b.iter(|| {
+            k = (k + 1) % 64;
+            modal
+                .step(black_box(&s.loads[k][r0 * NQ..r1 * NQ]), r0)
+                .unwrap();
         })
     });
 
@@ -172,8 +195,9 @@ fn bench(c: &mut Criterion) {
         })
     });
 
-    // End to end through the library entry point: 0.1 s (1,388 steps) of the linear 2-D
-    // variant, penetration and outputs included.
+    // End to end through the library entry point, penetration and outputs included: 1 s of
+    // rolling (13,889 steps, 13.9 m of road) of the linear 2-D variant by the modal path,
+    // and 0.1 s (1,388 steps) by each solver.
     let tyre = TyreParams::default();
     let roads: Vec<Vec<f64>> = (0..NQ).map(|q| road(20_000, q as u64)).collect();
     let sx: Vec<f64> = (-300..=300).map(|k| k as f64 * 2.5e-4).collect();
@@ -191,20 +215,33 @@ fn bench(c: &mut Criterion) {
         snapshots: vec![],
     };
     let stop = AtomicBool::new(false);
-    let p = DynamicsParams::default();
-    c.bench_function("linear_2d_run_0.1s", |b| {
-        b.iter(|| {
-            run_dynamics(
-                DynamicsVariant::Linear,
-                &tyre,
-                &p,
-                &input,
-                &stop,
-                &mut |_, _| {},
-            )
-            .unwrap()
-        })
-    });
+    for (name, solver, duration) in [
+        ("linear_2d_run_1s", BeltSolver::Auto, 1.0),
+        ("linear_2d_run_0.1s", BeltSolver::Auto, 0.1),
+        ("linear_2d_run_0.1s_sparse", BeltSolver::Sparse, 0.1),
+    ] {
+        let p = DynamicsParams {
+            solver,
+            ..DynamicsParams::default()
+        };
+        let input = DynamicsInput {
+            duration,
+            ..input.clone()
+        };
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                run_dynamics(
+                    DynamicsVariant::Linear,
+                    &tyre,
+                    &p,
+                    &input,
+                    &stop,
+                    &mut |_, _| {},
+                )
+                .unwrap()
+            })
+        });
+    }
 }
 
 criterion_group! {

@@ -133,7 +133,10 @@ fn envelope_mean_can_fall_below_the_profile_mean() {
     assert_eq!(d.peaks(2), vec![0, 2]);
     let w = d.envelope(2);
     let want = [4.6e-3, 2.3e-3, 0.0, 0.0, 0.0];
-    assert!(w.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-18), "{w:?}");
+    assert!(
+        w.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-18),
+        "{w:?}"
+    );
     assert!((d.levels[2].mean_envelope - 1.38e-3).abs() < 1e-15);
     let mean = z.iter().sum::<f64>() / 5.0;
     assert!((mean - 1.76e-3).abs() < 1e-15);

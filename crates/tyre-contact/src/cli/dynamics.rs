@@ -14,7 +14,7 @@ use anyhow::Context;
 use contact_mech::TyreParams;
 use serde_json::json;
 use tyre_fd::dynamics::{
-    DynamicsInput, DynamicsParams, DynamicsResult, DynamicsVariant, Track, run_dynamics,
+    BeltSolver, DynamicsInput, DynamicsParams, DynamicsResult, DynamicsVariant, Track, run_dynamics,
 };
 use tyre_fd::static_patch::StaticSolution;
 use tyre_fd::tracks::Tracks;
@@ -42,6 +42,27 @@ impl From<VariantArg> for DynamicsVariant {
     }
 }
 
+/// Which linear solver a belt step uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SolverArg {
+    /// The modal path for the linear variant, the sparse Cholesky otherwise.
+    Auto,
+    /// faer sparse Cholesky of the whole belt (every variant).
+    Sparse,
+    /// Cosine modes across, tridiagonal solves along (linear variant only).
+    Modal,
+}
+
+impl From<SolverArg> for BeltSolver {
+    fn from(v: SolverArg) -> Self {
+        match v {
+            SolverArg::Auto => BeltSolver::Auto,
+            SolverArg::Sparse => BeltSolver::Sparse,
+            SolverArg::Modal => BeltSolver::Modal,
+        }
+    }
+}
+
 /// Belt-dynamics options flattened into `tyre-contact rolling`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct DynamicsArgs {
@@ -50,7 +71,7 @@ pub struct DynamicsArgs {
     #[arg(long, value_enum)]
     pub dynamics: Option<VariantArg>,
     /// Belt displacement probe, metres from the patch centre (+x = leading edge); repeatable.
-    #[arg(long = "probe", value_name = "X", allow_negative_numbers = true)]
+    #[arg(long = "probe", value_name = "X", allow_hyphen_values = true)]
     pub probe: Vec<f64>,
     /// Snapshot of w(x, y) at time T (s); repeatable.
     #[arg(long = "snapshot", value_name = "T")]
@@ -58,8 +79,20 @@ pub struct DynamicsArgs {
     /// Belt grid and road spacing of the dynamics (m). A finer road is coarsened to it by the
     /// maximum over each bin, which keeps the peak tips (default 1 mm, the belt grid of the
     /// issue's benchmark; the force pass keeps the road's own spacing).
-    #[arg(long = "dynamics-dx", value_name = "DX", default_value_t = 1e-3)]
+    #[arg(
+        long = "dynamics-dx",
+        value_name = "DX",
+        default_value_t = 1e-3,
+        allow_hyphen_values = true
+    )]
     pub dynamics_dx: f64,
+    /// Time step of the dynamics (s). Default: one road sample per step, dx / c_r; a smaller
+    /// step (the road resampled) resolves the contact resonance (2-3 kHz) better.
+    #[arg(long = "dynamics-dt", value_name = "DT", allow_hyphen_values = true)]
+    pub dynamics_dt: Option<f64>,
+    /// Linear solver of a step: auto (modal for linear, else sparse), sparse or modal.
+    #[arg(long = "dynamics-solver", value_enum, default_value_t = SolverArg::Auto)]
+    pub dynamics_solver: SolverArg,
 }
 
 /// What the rolling command passes: the tyre, its static solution, the tracks and the run.
@@ -97,7 +130,7 @@ pub fn install_ctrlc() {
 /// Runs the belt dynamics if `--dynamics` was given; returns the JSON object for
 /// `"dynamics"`: `{"variant", "dt", "force", "displacement_probe": [{"x", "w"}],
 /// "third_octave": [{"centre_hz", "level_db"}], "snapshots": [{"time", "w"}], "x", "y",
-/// "mean", "rms", "steps", "completed"}` (forces in N over the tyre width, displacements in
+/// "mean", "rms", "steps", "completed", "solver", "factorizations"}` (forces in N over the tyre width, displacements in
 /// m). Prints a one-line summary on stderr.
 pub fn run(
     args: &DynamicsArgs,
@@ -135,7 +168,8 @@ pub fn run(
         static_x: &ctx.statics.x,
         static_envelope: &ctx.statics.static_envelope,
         k_dynamic: &ctx.statics.k_dynamic,
-        // Half a step more than the steps wanted, so rounding cannot drop the last one.
+        // The time of the steps wanted at dx / c_r, and half a step more, so rounding cannot
+        // drop the last one.
         duration: (ctx.steps as f64 + 0.5) * tr.dx / ctx.speed,
         probes: args.probe.clone(),
         snapshots: args.snapshot.clone(),
@@ -150,7 +184,16 @@ pub fn run(
         )
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let params = DynamicsParams::default();
+    if let Some(dt) = args.dynamics_dt {
+        if !(dt.is_finite() && dt > 0.0) {
+            anyhow::bail!("--dynamics-dt {dt}: must be a positive time in seconds");
+        }
+    }
+    let params = DynamicsParams {
+        time_step: args.dynamics_dt,
+        solver: args.dynamics_solver.into(),
+        ..DynamicsParams::default()
+    };
     let result = run_dynamics(
         variant.into(),
         ctx.tyre,
@@ -210,6 +253,11 @@ pub fn to_json(r: &DynamicsResult) -> serde_json::Value {
         "rms": rms,
         "steps": r.steps,
         "completed": r.completed,
+        "solver": match r.solver {
+            BeltSolver::Modal => "modal",
+            _ => "sparse",
+        },
+        "factorizations": r.factorizations,
     })
 }
 

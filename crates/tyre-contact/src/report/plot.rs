@@ -345,8 +345,12 @@ impl Figure {
                     message,
                 })?;
         }
+        // Drawn into an RGB buffer and encoded by the png crate (plotters' own encoder would
+        // pull in the whole `image` crate for one format).
+        let (w, h) = self.size;
+        let mut rgb = vec![0u8; w as usize * h as usize * 3];
         {
-            let root = BitMapBackend::new(&png, self.size).into_drawing_area();
+            let root = BitMapBackend::with_buffer(&mut rgb, self.size).into_drawing_area();
             self.draw(&root)
                 .and_then(|_| root.present().map_err(|e| e.to_string()))
                 .map_err(|message| PlotError::Write {
@@ -354,6 +358,10 @@ impl Figure {
                     message,
                 })?;
         }
+        write_png(&png, w, h, &rgb).map_err(|message| PlotError::Write {
+            path: png.clone(),
+            message,
+        })?;
         Ok((svg, png))
     }
 
@@ -383,6 +391,17 @@ pub const PALETTE: [RGBColor; 9] = [
     RGBColor(120, 120, 120), // grey
     RGBColor(180, 150, 0),   // dark yellow
 ];
+
+/// Writes an 8-bit RGB image as PNG.
+fn write_png(path: &Path, w: u32, h: u32, rgb: &[u8]) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut writer = enc.write_header().map_err(|e| e.to_string())?;
+    writer.write_image_data(rgb).map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())
+}
 
 fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]

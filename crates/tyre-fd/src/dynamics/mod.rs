@@ -61,6 +61,12 @@
 //!
 //! - Linear variant: $K_c = K_d(x)$ is constant, the matrix is factored once and a step is
 //!   one pair of sparse triangular solves plus O(n) vector work.
+//! - Linear variant without margin strips ([`BeltSolver::Auto`] picks it): $K_d$ is then the
+//!   same on every strip, the operator separates, and [`modal::ModalBelt`] solves the same
+//!   discrete system exactly in cosine modes across the belt: $n_y$ tridiagonal systems
+//!   along x, factored once, two recurrences a step, the state kept in modal coordinates
+//!   (only the patch rows' load is transformed each step). It equals the sparse path to
+//!   round-off (2.7e-14 over 400 steps, `tests/it/dynamics.rs`) at a fifth of its cost.
 //! - Moving stiffness (1-D, 2-D): only the diagonal at the contact nodes changes. A step
 //!   rewrites the diagonal values and redoes the numeric factorization on the stored
 //!   symbolic structure (no re-analysis, no allocation of the pattern), then solves; a step
@@ -129,26 +135,29 @@
 //! ## Performance (measured)
 //!
 //! `cargo bench -p tyre-fd --bench belt_dynamics` (1 mm grid over 1 m, 14 strips: 14,014
-//! unknowns; 50 km/h, $\Delta t = 72\,\mu$s, 13,889 steps a simulated second; faer
-//! sequential), measured on the shared 2-core build machine under a load average of about
-//! 11 (other jobs compiling), so these are upper bounds of the cost:
+//! unknowns; 50 km/h, $\Delta t = 72\,\mu$s, 13,889 steps a simulated second; one core,
+//! faer sequential), measured on the 2-core build machine with nothing else running
+//! (2026-12-14):
 //!
 //! | step | time per step | steps/s |
 //! |---|---|---|
-//! | pair of sparse triangular solves with the factor (the floor) | 0.57 ms | 1,750 |
-//! | linear 2-D step (constant factor) | 0.71 ms | 1,410 |
-//! | moving-stiffness 2-D step (numeric refactorization) | 4.6 ms | 217 |
-//! | moving-stiffness 1-D step (1001 nodes) | 0.117 ms | 8,550 |
-//! | linear 2-D, 0.1 s end to end (`run_dynamics`, 1,388 steps) | 1.17 s | 1,190 |
+//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.217 ms | 4,610 |
+//! | linear 2-D step, sparse Cholesky (constant factor) | 0.307 ms | 3,250 |
+//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.060 ms | 16,570 |
+//! | moving-stiffness 2-D step (numeric refactorization) | 1.73 ms | 577 |
+//! | moving-stiffness 1-D step (1001 nodes) | 0.044 ms | 22,500 |
+//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 0.912 s | 15,230 |
+//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 0.461 s | 3,010 |
 //!
-//! The linear step costs 1.24 times its floor (the rest is the O(n) right-hand side). The
-//! ambition of real time (13,889 steps/s) is not reached with a general sparse factor: the
-//! floor itself is 8 times too slow here. A faster exact route for the linear variant with
-//! no margin strips (K_d then depends on x only, so the operator separates): the cosine
-//! modes across the belt diagonalise the y part, leaving 14 independent tridiagonal
-//! systems along x per step (about 0.1 M flop instead of the factor's solves); not built.
+//! The end-to-end figures include the penetration of 14 tracks, the force and probe outputs
+//! and the set-up (static start, factorization). The ambition of the issue, the linear 2-D
+//! case faster than real time on one core (at least 13,889 steps/s), is met by the modal
+//! path; the sparse path stays for the belts that do not separate (margin strips, the
+//! moving stiffness), where its floor, the triangular solves, is 3 times too slow for real
+//! time on this machine.
 
 pub mod belt;
+pub mod modal;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -158,6 +167,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::FdError;
 use crate::penetration::penetration;
 use belt::{Belt, BeltGrid, BeltPhysics};
+use modal::ModalBelt;
 
 /// Which belt equation to integrate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -169,6 +179,21 @@ pub enum DynamicsVariant {
     TwoD,
     /// Eq. 24a as printed: 2-D, the steady K_d(x) in place of the moving stiffness.
     Linear,
+}
+
+/// How the linear system of each time step is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BeltSolver {
+    /// The modal path where it applies (the linear variant without margin strips), the
+    /// sparse Cholesky everywhere else (default).
+    #[default]
+    Auto,
+    /// faer sparse Cholesky of the whole belt ([`belt::Belt`]), every variant.
+    Sparse,
+    /// Cosine modes across and tridiagonal solves along ([`modal::ModalBelt`]): the linear
+    /// variant with `margin_strips = 0` only (elsewhere a typed error).
+    Modal,
 }
 
 /// Numerical and damping parameters of the belt dynamics (the tyre itself is
@@ -190,6 +215,8 @@ pub struct DynamicsParams {
     pub margin_strips: usize,
     /// Time step (s); `None` = one road sample per step, dx / c_r (default).
     pub time_step: Option<f64>,
+    /// Linear solver of a step. Default [`BeltSolver::Auto`].
+    pub solver: BeltSolver,
 }
 
 impl Default for DynamicsParams {
@@ -202,6 +229,7 @@ impl Default for DynamicsParams {
             damping_band_hz: [200.0, 2000.0],
             margin_strips: 0,
             time_step: None,
+            solver: BeltSolver::Auto,
         }
     }
 }
@@ -349,8 +377,26 @@ pub struct DynamicsResult {
     pub steps: usize,
     /// False when the run was cancelled before `duration`.
     pub completed: bool,
-    /// Numeric Cholesky factorizations done (1 for the linear variant).
+    /// Numeric factorizations done (1 for the linear variant).
     pub factorizations: usize,
+    /// The solver that ran ([`BeltSolver::Sparse`] or [`BeltSolver::Modal`]).
+    pub solver: BeltSolver,
+}
+
+/// The belt a run steps: the general sparse one or the modal fast path.
+enum StepSolver {
+    Sparse(Belt),
+    Modal(ModalBelt),
+}
+
+impl StepSolver {
+    /// The whole displacement field.
+    fn full(&self) -> Vec<f64> {
+        match self {
+            Self::Sparse(b) => b.displacement().to_vec(),
+            Self::Modal(b) => b.displacement(),
+        }
+    }
 }
 
 /// Linear interpolation on a uniform ascending grid, zero outside.
@@ -590,19 +636,38 @@ pub fn run_dynamics(
         }
     };
 
-    let mut belt = Belt::new(grid, phys.clone(), dt, kc_fixed.as_deref())?;
+    // The modal path needs K_d(x) the same on every cell across: the linear variant with no
+    // free margin strips.
+    let separable = variant == DynamicsVariant::Linear && margin == 0;
+    let use_modal = match params.solver {
+        BeltSolver::Auto => separable,
+        BeltSolver::Sparse => false,
+        BeltSolver::Modal if separable => true,
+        BeltSolver::Modal => {
+            return Err(FdError::InvalidParameter {
+                name: "solver",
+                value: margin as f64,
+                reason: "the modal solver needs the linear variant and margin_strips = 0",
+            });
+        }
+    };
     // Start from the static equilibrium of the loads at t = 0.
     fill_loads(0, &mut load, &mut kc_var);
     let kc_total0: Vec<f64> = (0..n)
         .map(|k| kc_var[k] + kc_fixed.as_ref().map_or(0.0, |f| f[k]))
         .collect();
     let u0 = belt::static_displacement(&grid, &phys, &kc_total0, &load)?;
-    belt.set_state(
-        &u0,
-        &vec![0.0; n],
-        &load,
-        moving.then_some(kc_var.as_slice()),
-    )?;
+    let zero = vec![0.0; n];
+    let kd_x: Vec<f64> = kc_total0.iter().step_by(ny).copied().collect();
+    let mut solver = if use_modal {
+        let mut b = ModalBelt::new(grid, &phys, dt, &kd_x)?;
+        b.set_state(&u0, &zero, &load)?;
+        StepSolver::Modal(b)
+    } else {
+        let mut b = Belt::new(grid, phys.clone(), dt, kc_fixed.as_deref())?;
+        b.set_state(&u0, &zero, &load, moving.then_some(kc_var.as_slice()))?;
+        StepSolver::Sparse(b)
+    };
 
     let probe_idx: Vec<usize> = input
         .probes
@@ -621,32 +686,53 @@ pub fn run_dynamics(
     let area = grid.cell_area();
     let mut steps = 0;
     let mut completed = true;
+    let patch = i0 * ny..i1 * ny;
     for step in 1..=n_steps {
         if cancel.load(Ordering::Relaxed) {
             completed = false;
             break;
         }
         fill_loads(step, &mut load, &mut kc_var);
-        belt.step(&load, moving.then_some(kc_var.as_slice()))?;
-        let u = belt.displacement();
+        match &mut solver {
+            StepSolver::Sparse(b) => b.step(&load, moving.then_some(kc_var.as_slice()))?,
+            StepSolver::Modal(b) => b.step(&load[patch.clone()], i0)?,
+        }
         let mut f = 0.0;
-        for i in i0..i1 {
-            for q in 0..nq {
-                let k = i * ny + q + margin;
-                let kc = kc_var[k] + kc_fixed.as_ref().map_or(0.0, |f| f[k]);
-                f += load[k] - kc * u[k];
+        match &solver {
+            StepSolver::Sparse(b) => {
+                let u = b.displacement();
+                for i in i0..i1 {
+                    for q in 0..nq {
+                        let k = i * ny + q + margin;
+                        let kc = kc_var[k] + kc_fixed.as_ref().map_or(0.0, |f| f[k]);
+                        f += load[k] - kc * u[k];
+                    }
+                }
+            }
+            StepSolver::Modal(b) => {
+                // K_d is the same on every cell of a row: sum the row, not every node.
+                f = load[patch.clone()].iter().sum::<f64>();
+                for i in i0..i1 {
+                    f -= kd_x[i] * b.row_sum(i);
+                }
             }
         }
         force.push(f * area);
         for (p, &i) in probe_idx.iter().enumerate() {
-            let mean = (0..nq).map(|q| u[i * ny + q + margin]).sum::<f64>() / nq as f64;
+            let mean = match &solver {
+                StepSolver::Sparse(b) => {
+                    let u = &b.displacement()[i * ny + margin..i * ny + margin + nq];
+                    u.iter().sum::<f64>() / nq as f64
+                }
+                StepSolver::Modal(b) => b.row_sum(i) / ny as f64,
+            };
             probes[p].push(mean);
         }
         let t = step as f64 * dt;
         while snap_next < snap_times.len() && snap_times[snap_next] <= t + 0.5 * dt {
             snapshots.push(Snapshot {
                 time: t,
-                w: u.to_vec(),
+                w: solver.full(),
             });
             snap_next += 1;
         }
@@ -678,6 +764,13 @@ pub fn run_dynamics(
         third_octave,
         steps,
         completed,
-        factorizations: belt.refactorizations(),
+        factorizations: match &solver {
+            StepSolver::Sparse(b) => b.refactorizations(),
+            StepSolver::Modal(_) => 1,
+        },
+        solver: match solver {
+            StepSolver::Sparse(_) => BeltSolver::Sparse,
+            StepSolver::Modal(_) => BeltSolver::Modal,
+        },
     })
 }

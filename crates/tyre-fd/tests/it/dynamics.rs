@@ -9,8 +9,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tyre_fd::FdError;
 use tyre_fd::dynamics::belt::{Belt, BeltGrid, BeltPhysics, static_displacement};
+use tyre_fd::dynamics::modal::ModalBelt;
 use tyre_fd::dynamics::{
-    DynamicsInput, DynamicsParams, DynamicsVariant, Track, run_dynamics, sponge_profile,
+    BeltSolver, DynamicsInput, DynamicsParams, DynamicsVariant, Track, run_dynamics, sponge_profile,
 };
 
 const M: f64 = 10.0;
@@ -707,4 +708,154 @@ fn other_time_steps_resample_the_road() {
         d.iter().all(|&x| x > 0.0),
         "the runs must differ: resampling is exercised"
     );
+}
+
+/// The modal fast path (cosine modes across, tridiagonal along) is the same discrete system
+/// as the sparse Cholesky belt: with damping, a sponge, a patch of K_d(x) and random loads
+/// on the patch rows, 400 steps from a random state agree to round-off.
+#[test]
+fn modal_belt_is_the_sparse_belt() {
+    let grid = BeltGrid {
+        nx: 241,
+        ny: 7,
+        dx: 2e-3,
+        dy: 0.01,
+    };
+    let (nx, ny, n) = (grid.nx, grid.ny, grid.len());
+    let x: Vec<f64> = (0..nx).map(|i| (i as f64 - 120.0) * grid.dx).collect();
+    let p = DynamicsParams {
+        domain_length: 0.48,
+        sponge_length: 0.12,
+        ..DynamicsParams::default()
+    };
+    let (alpha, beta) = p.rayleigh();
+    let phys = BeltPhysics {
+        mass_per_area: M,
+        tension_x: N,
+        tension_y: 2e4,
+        sidewall_stiffness: KW,
+        alpha,
+        beta,
+        sponge: sponge_profile(&x, &p, (N / M).sqrt()),
+    };
+    let kd_x: Vec<f64> = x
+        .iter()
+        .map(|&xi| {
+            if xi.abs() < 0.05 {
+                1.5e9 * (1.0 - 100.0 * xi * xi)
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let kd_full: Vec<f64> = (0..n).map(|k| kd_x[k / ny]).collect();
+    let dt = 1e-3 / 13.9;
+    let mut sparse = Belt::new(grid, phys.clone(), dt, Some(&kd_full)).unwrap();
+    let mut modal = ModalBelt::new(grid, &phys, dt, &kd_x).unwrap();
+    let (u0, v0) = random_state(n, 11);
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let (r0, r1) = (95, 146); // loaded rows: the patch
+    let load = |rng: &mut ChaCha8Rng| -> Vec<f64> {
+        let mut f = vec![0.0; n];
+        for v in &mut f[r0 * ny..r1 * ny] {
+            *v = rng.random_range(0.0..2e5);
+        }
+        f
+    };
+    let f0 = load(&mut rng);
+    sparse.set_state(&u0, &v0, &f0, None).unwrap();
+    modal.set_state(&u0, &v0, &f0).unwrap();
+    let mut worst = 0.0f64;
+    for _ in 0..400 {
+        let f = load(&mut rng);
+        sparse.step(&f, None).unwrap();
+        modal.step(&f[r0 * ny..r1 * ny], r0).unwrap();
+        let a = sparse.displacement();
+        let b = modal.displacement();
+        let umax = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let err = a
+            .iter()
+            .zip(&b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        worst = worst.max(err / umax);
+    }
+    assert!(worst < 1e-11, "modal vs sparse: {worst:e}");
+    // rows read back on their own are the same numbers
+    let mut rows = vec![0.0; 3 * ny];
+    modal.displacement_rows(100, &mut rows);
+    assert_eq!(rows, modal.displacement()[100 * ny..103 * ny]);
+}
+
+/// `run_dynamics` picks the modal path for the linear variant (`BeltSolver::Auto`), and it
+/// gives the sparse path's force, probes and snapshots; the modal solver refuses a belt with
+/// margin strips (K_d then varies across), where `Auto` falls back to the sparse factor.
+#[test]
+fn linear_run_modal_equals_sparse() {
+    let dx = 2e-3;
+    let c = case(dx);
+    let tyre = TyreParams {
+        width: 0.05,
+        ..TyreParams::default()
+    };
+    let tracks: Vec<Track> = (0..5)
+        .map(|q| Track {
+            w_nl: &c.road,
+            start: 300 * q + 7,
+        })
+        .collect();
+    let input = DynamicsInput {
+        tracks,
+        road_dx: dx,
+        speed: 50.0 / 3.6,
+        static_x: &c.sx,
+        static_envelope: &c.ws,
+        k_dynamic: &c.kd,
+        duration: 0.03,
+        probes: vec![0.0, 0.02],
+        snapshots: vec![0.015],
+    };
+    let stop = AtomicBool::new(false);
+    let run = |solver: BeltSolver, margin: usize| {
+        let p = DynamicsParams {
+            solver,
+            margin_strips: margin,
+            ..small_params()
+        };
+        run_dynamics(
+            DynamicsVariant::Linear,
+            &tyre,
+            &p,
+            &input,
+            &stop,
+            &mut |_, _| {},
+        )
+    };
+    let fast = run(BeltSolver::Auto, 0).unwrap();
+    let slow = run(BeltSolver::Sparse, 0).unwrap();
+    assert_eq!(fast.solver, BeltSolver::Modal);
+    assert_eq!(slow.solver, BeltSolver::Sparse);
+    assert_eq!(fast.steps, slow.steps);
+    let fmax = slow.force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    assert!(fmax > 1.0, "the road must load the belt: {fmax}");
+    for (a, b) in fast.force.iter().zip(&slow.force) {
+        assert!((a - b).abs() <= 1e-10 * fmax, "{a} vs {b}");
+    }
+    let umax = slow.snapshots[0]
+        .w
+        .iter()
+        .fold(0.0f64, |m, u| m.max(u.abs()));
+    for (pa, pb) in fast.displacement_probe.iter().zip(&slow.displacement_probe) {
+        for (a, b) in pa.iter().zip(pb) {
+            assert!((a - b).abs() <= 1e-10 * umax);
+        }
+    }
+    for (a, b) in fast.snapshots[0].w.iter().zip(&slow.snapshots[0].w) {
+        assert!((a - b).abs() <= 1e-10 * umax);
+    }
+    let err = run(BeltSolver::Modal, 1).unwrap_err();
+    assert!(
+        matches!(err, FdError::InvalidParameter { name: "solver", .. }),
+        "{err}"
+    );
+    assert_eq!(run(BeltSolver::Auto, 1).unwrap().solver, BeltSolver::Sparse);
 }

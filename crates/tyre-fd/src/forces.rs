@@ -173,6 +173,52 @@ pub fn long_wave_force(
         .collect()
 }
 
+/// Mean penetration of a short-wavelength profile pressed uniformly to depth `w` below its
+/// tips, $g(w) = \frac1R \sum_r \max(0, w_{NL,r} + w)$ (m): the bearing volume per length of
+/// eq. 22 at a flat static envelope.
+pub fn mean_penetration(w_nl: &[f64], w: f64) -> f64 {
+    if w_nl.is_empty() {
+        return 0.0;
+    }
+    w_nl.iter().map(|&z| (z + w).max(0.0)).sum::<f64>() / w_nl.len() as f64
+}
+
+/// The pressure-displacement law that eq. 22 implies on a set of tracks, each a strip of
+/// width `strip_width` = D: a strip pressed to depth `w` carries $E^* g_q(w)$ per length, so
+///
+/// $$ p_{22}(w) = \frac{E^*}{D} \cdot \frac1Q \sum_q g_q(w) \quad (\text{Pa}). $$
+///
+/// Set beside the envelope law $p(w)$ of eq. 14 it shows how far the two halves of the method
+/// agree: at the same displacement, the force pass carries $p_{22}/p$ times the static load.
+pub fn penetration_pressure(tracks: &Tracks, w: f64, e_star: f64, strip_width: f64) -> f64 {
+    if tracks.is_empty() || strip_width <= 0.0 {
+        return 0.0;
+    }
+    let sum: f64 = tracks
+        .profile_of
+        .iter()
+        .map(|&p| mean_penetration(&tracks.w_nl[p], w))
+        .sum();
+    e_star / strip_width * sum / tracks.len() as f64
+}
+
+/// Mean total short-wavelength force over whole passes, without time stepping: over a whole
+/// number of passes of its (periodic) track every patch node meets every road sample once, so
+///
+/// $$ \overline{F} = E^* \Delta x \sum_q \sum_i g_q\bigl(w_s(x_i)\bigr) \quad (\text{N}), $$
+///
+/// with `w_s` the static envelope on the patch nodes (road spacing `tracks.dx`). An
+/// independent check of [`short_wave_forces`], and equal to $b \int p_{22}(w_s)\,dx$ when the
+/// Q strips of width D span the belt width b.
+pub fn full_pass_mean_force(tracks: &Tracks, w_s: &[f64], e_star: f64) -> f64 {
+    let mut f = 0.0;
+    for &p in &tracks.profile_of {
+        let w_nl = &tracks.w_nl[p];
+        f += w_s.iter().map(|&w| mean_penetration(w_nl, w)).sum::<f64>();
+    }
+    e_star * tracks.dx * f
+}
+
 /// Mean and RMS of the fluctuation about the mean.
 pub fn mean_rms(x: &[f64]) -> (f64, f64) {
     if x.is_empty() {

@@ -1004,6 +1004,35 @@ fn write_report(
                         "N".into(),
                     ],
                 ]);
+                // Why the mean force is not the load: eq. 22 carries the static envelope
+                // by its own pressure law p22(w) = (E*/D) mean_q g_q(w), not eq. 14's.
+                if let Some(t) = &r.tracks {
+                    let e_star = opts.tyre.e_star();
+                    let whole = tyre_fd::forces::full_pass_mean_force(
+                        t,
+                        &res.patch_static_envelope,
+                        e_star,
+                    );
+                    rows.push(vec![
+                        "whole-pass mean force E* dx sum_q sum_i g_q(w_s(x_i))".into(),
+                        g(whole),
+                        "N".into(),
+                    ]);
+                    if let Ok(w_op) = main.operating(opts.operating_pressure) {
+                        let p22 = tyre_fd::forces::penetration_pressure(
+                            t,
+                            w_op,
+                            e_star,
+                            opts.tyre.strip_width,
+                        );
+                        rows.push(vec![
+                            "eq. 22 law over eq. 14 law at the operating displacement, p22(w_op) / p_s0"
+                                .into(),
+                            format!("{:.3}", p22 / opts.operating_pressure),
+                            "-".into(),
+                        ]);
+                    }
+                }
                 if let Some(b) = f.dominant_band() {
                     rows.push(vec![
                         "dominant band".into(),
@@ -1028,6 +1057,11 @@ fn write_report(
                 Err(e) => d.p(format!("Belt dynamics: {e}")),
             }
             d.table(&["quantity", "value", "unit"], rows);
+            if r.result.is_some() {
+                d.p(
+                    "Why the mean short-wave force exceeds the wheel load: over whole passes the force pass equals E* dx sum_q sum_i g_q(w_s(x_i)), g_q(w) the mean penetration of track q pressed to depth w (the time-stepped mean matches this identity to 1e-9 in the tests), i.e. the belt width times the integral of the pressure law that eq. 22 implies, p22(w) = (E*/D) mean_q g_q(w). That law is not eq. 14's: each strip of width D counts its contacts once across, as if they stood D apart, where eq. 10a spaces them L_n apart both ways, and eq. 22 spends the whole static envelope in the rubber where eq. 12 shares it with the belt. The row p22(w_op) / p_s0 gives the factor between the two halves of the method at the operating displacement.",
+                );
+            }
         }
         Err(e) => d.p(format!("Not computed: {e}")),
     }

@@ -5,7 +5,10 @@ use envelope::EnvelopeParams;
 use profile_core::Profile;
 use profile_core::strip::{StripVariant, strips_across};
 use profile_core::synth::default_surface;
-use tyre_fd::forces::{long_wave_force, mean_rms, short_wave_forces, track_forces};
+use tyre_fd::forces::{
+    full_pass_mean_force, long_wave_force, mean_rms, penetration_pressure, short_wave_forces,
+    track_forces,
+};
 use tyre_fd::road_law::{FittedRoadLaw, LinearRoadLaw};
 use tyre_fd::rolling::{RollingParams, run_rolling};
 use tyre_fd::static_patch::StaticParams;
@@ -158,14 +161,17 @@ fn _tracks_is_send(t: Tracks) -> impl Send {
 /// at 2e5 Pa), 14 adjacent strips, one pass over the 1 m surface.
 ///
 /// Measured: ratio 2.97 (mean 7416 N for 2500 N; contact length 0.109 m, about 98 contacts
-/// over the 14 strips). The paper argues for order one, not one: eq. 22 takes the whole static
-/// envelope `w_s` as rubber penetration of the short-wavelength peaks, whereas the road curve
-/// that gave `w_s(p)` spends part of that displacement in the belt's tension, shear and
-/// bending between contacts (eq. 12), and each strip of width D counts its contacts as if
-/// they were D apart across the tyre while the curve spaces them L_n apart both ways. Both
-/// make the penetration forces exceed the load by a factor of a few; the test checks that
-/// the ratio stays within that order (1 to 4), which a wrong unit (D, dx) or a lost track
-/// would break by a factor of 10 or more.
+/// over the 14 strips). The paper argues for order one, not one. The test pins down where
+/// the factor comes from. Over one whole pass every patch node meets every road sample once,
+/// so the time-stepped mean must equal E* dx sum_q sum_i g_q(w_s(x_i)), g_q(w) the mean
+/// penetration of track q pressed to depth w (asserted to 1e-9: the force pass is right).
+/// That sum is b times the integral of the pressure law eq. 22 implies,
+/// p22(w) = (E*/D) mean_q g_q(w), so the ratio is the integral of p22 over that of eq. 14's
+/// p(w) on the same static envelope. At the operating displacement (0.78 mm) p22/p = 2.42:
+/// each strip of width D counts its contacts as if they stood D apart across the tyre, while
+/// eq. 10a spaces them L_n (15-20 mm here) apart both ways, and eq. 22 spends all of w_s in
+/// the rubber while eq. 12 shares it with the belt. A wrong unit (D, dx) or a lost track
+/// would move the ratio by a factor of 10 or more.
 #[test]
 fn mean_short_wave_force_is_of_the_order_of_the_wheel_load() {
     let strips = default_strips();
@@ -199,6 +205,40 @@ fn mean_short_wave_force_is_of_the_order_of_the_wheel_load() {
     assert!((r.forces.dt - strips[0].dx / (50.0 / 3.6)).abs() < 1e-15);
     assert!(!r.forces.third_octave.is_empty());
     assert!(ratio > 1.0 && ratio < 4.0, "ratio {ratio}");
+
+    // Independent check of the force pass: one whole pass means every patch node meets
+    // every road sample once, so the mean force is E* dx sum_q sum_i g_q(w_s(x_i)).
+    let tracks =
+        build_tracks(TrackSource::Strips(&strips), r.statics.contact_length, &env).unwrap();
+    let e_star = tyre.e_star();
+    let predicted = full_pass_mean_force(&tracks, &r.patch_static_envelope, e_star);
+    assert!(
+        (predicted / r.forces.mean - 1.0).abs() < 1e-9,
+        "time stepping {} vs full-pass identity {predicted}",
+        r.forces.mean
+    );
+    // Where the ratio comes from: the law eq. 22 implies, p22(w) = (E*/D) mean_q g_q(w),
+    // against the envelope law p(w) of eq. 14 at the same displacement.
+    let d = tyre.strip_width;
+    let w_op = curves
+        .mean
+        .displacement_at_pressure(DEFAULT_OPERATING_PRESSURE)
+        .unwrap();
+    let r_op = penetration_pressure(&tracks, w_op, e_star, d) / DEFAULT_OPERATING_PRESSURE;
+    // The load the eq. 22 law carries on the static envelope, over the load: the ratio again.
+    let dx = tracks.dx;
+    let carried: f64 = r
+        .patch_static_envelope
+        .iter()
+        .map(|&w| penetration_pressure(&tracks, w, e_star, d) * dx * tyre.width)
+        .sum();
+    eprintln!(
+        "w_op {w_op:.4e} m, p22(w_op) / p(w_op) = {r_op:.3}, eq. 22 law over the load {:.3}",
+        carried / r.statics.load
+    );
+    assert!((carried / r.forces.mean - 1.0).abs() < 1e-9);
+    // At the operating displacement the eq. 22 law is a few times stiffer than eq. 14's.
+    assert!(r_op > 1.5 && r_op < 6.0, "p22/p at w_op: {r_op}");
 }
 
 #[test]

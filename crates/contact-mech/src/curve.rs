@@ -262,6 +262,51 @@ impl ContactCurve {
         Ok(p / self.displacement_at_pressure(p)?)
     }
 
+    /// Tangent stiffness $dp/dw$ at displacement `w` (m), in N/m^3, from the computed table.
+    ///
+    /// By eq. 14 the slope of $p(w)$ across step $n$ is the mean of $K_{n-1}$ and $K_n$, so the
+    /// combined stiffness $K_n$ (eq. 9) is the tangent stiffness at $\bar w_n$. It is
+    /// interpolated log-log in displacement between the levels of the
+    /// [`monotone_points`](Self::monotone_points) (those with $K_n > 0$), and rises linearly
+    /// from the origin to the first of them (the small-displacement slope $n_1 = 1$ of eq. 13).
+    /// This is the dynamic stiffness $K_d$ without the fit of eq. 13.
+    ///
+    /// Errors: `w` negative or not finite; [`ContactError::DisplacementBeyondCurve`] beyond
+    /// the last level; [`ContactError::EmptyCurve`] without a level in contact.
+    pub fn tangent_stiffness(&self, w: f64) -> Result<f64, ContactError> {
+        check_non_negative("displacement", w)?;
+        let mut pts: Vec<(f64, f64)> = Vec::new();
+        let (mut last_p, mut last_w) = (0.0, 0.0);
+        for l in &self.levels {
+            if l.pressure > last_p && l.displacement > last_w {
+                last_p = l.pressure;
+                last_w = l.displacement;
+                if l.k_total > 0.0 {
+                    pts.push((l.displacement, l.k_total));
+                }
+            }
+        }
+        let Some(&(w_max, k_max)) = pts.last() else {
+            return Err(ContactError::EmptyCurve);
+        };
+        if w > w_max {
+            return Err(ContactError::DisplacementBeyondCurve {
+                displacement: w,
+                max_displacement: w_max,
+            });
+        }
+        let i = pts.partition_point(|q| q.0 < w);
+        if i == 0 {
+            let (w1, k1) = pts[0];
+            return Ok(interpolate(0.0, 0.0, w1, k1, w));
+        }
+        if i >= pts.len() {
+            return Ok(k_max);
+        }
+        let (a, b) = (pts[i - 1], pts[i]);
+        Ok(interpolate(a.0, a.1, b.0, b.1, w))
+    }
+
     /// The operating point at pressure `p` (Pa), e.g. [`DEFAULT_OPERATING_PRESSURE`].
     pub fn operating_point(&self, p: f64) -> Result<OperatingPoint, ContactError> {
         Ok(OperatingPoint {

@@ -92,3 +92,116 @@ impl RoadLaw for FittedRoadLaw {
         self.eq13.eval(w_s)
     }
 }
+
+/// The road's computed table itself, without fits: the static envelope by log-log
+/// interpolation of the pressure-displacement points (eq. 14,
+/// [`contact_mech::ContactCurve::displacement_at_pressure`]) and the dynamic stiffness as the
+/// tangent stiffness $K_n$ of the levels
+/// ([`contact_mech::ContactCurve::tangent_stiffness`]).
+///
+/// The default of the rolling command and the report. METHOD.md reads K_d(x) from the fit of
+/// eq. 13, whose fixed exponents (1, 4, 8) follow real curves loosely (RMS log10 residual
+/// 0.38 on the default surface): at the operating displacement the fit is a third of the
+/// curve's own slope, and K_d0 comes out at K_s0 (1.02 K_s0), where the paper finds K_s0
+/// about a quarter of K_d0 (1.5e9 / 4.25e8 = 3.5). The table keeps the curve's slope
+/// (K_d0 = 3.05 K_s0 on the default surface, `tests/it/road_law.rs`). Beyond the last level the surface is saturated
+/// (every sample of the strip in contact): pressures above the last level's give the last
+/// displacement and its stiffness.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableRoadLaw {
+    curve: contact_mech::ContactCurve,
+    max_pressure: f64,
+    max_displacement: f64,
+}
+
+impl TableRoadLaw {
+    /// The law of a road's curve. Errors: [`contact_mech::ContactError::EmptyCurve`] when no
+    /// level is in contact.
+    pub fn from_curve(
+        curve: &contact_mech::ContactCurve,
+    ) -> Result<Self, contact_mech::ContactError> {
+        let pts = curve.monotone_points();
+        if pts.len() < 2 {
+            return Err(contact_mech::ContactError::EmptyCurve);
+        }
+        // the stiffness table must have a level in contact too
+        curve.tangent_stiffness(0.0)?;
+        Ok(Self {
+            curve: curve.clone(),
+            max_pressure: curve.max_pressure(),
+            max_displacement: curve.max_displacement(),
+        })
+    }
+}
+
+impl RoadLaw for TableRoadLaw {
+    fn static_envelope(&self, pressure: f64) -> f64 {
+        let p = if pressure.is_finite() { pressure } else { 0.0 };
+        self.curve
+            .displacement_at_pressure(p.clamp(0.0, self.max_pressure))
+            .unwrap_or(0.0)
+    }
+    fn dynamic_stiffness(&self, w_s: f64) -> f64 {
+        let w = if w_s.is_finite() { w_s } else { 0.0 };
+        self.curve
+            .tangent_stiffness(w.clamp(0.0, self.max_displacement))
+            .unwrap_or(0.0)
+    }
+}
+
+/// Which of a road curve's laws the rolling model reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RoadLawKind {
+    /// The computed table ([`TableRoadLaw`], default).
+    #[default]
+    Table,
+    /// The fits of eq. 15 and eq. 13 ([`FittedRoadLaw`], METHOD.md's reading).
+    Fit,
+}
+
+impl std::fmt::Display for RoadLawKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Table => "table",
+            Self::Fit => "fit",
+        })
+    }
+}
+
+/// A road curve's law of either kind.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CurveLaw {
+    /// The computed table.
+    Table(TableRoadLaw),
+    /// The fits of eq. 15 and eq. 13.
+    Fit(FittedRoadLaw),
+}
+
+impl CurveLaw {
+    /// The law of `kind` for a road's curve.
+    pub fn from_curve(
+        kind: RoadLawKind,
+        curve: &contact_mech::ContactCurve,
+    ) -> Result<Self, contact_mech::ContactError> {
+        Ok(match kind {
+            RoadLawKind::Table => Self::Table(TableRoadLaw::from_curve(curve)?),
+            RoadLawKind::Fit => Self::Fit(FittedRoadLaw::from_curve(curve)?),
+        })
+    }
+}
+
+impl RoadLaw for CurveLaw {
+    fn static_envelope(&self, pressure: f64) -> f64 {
+        match self {
+            Self::Table(l) => l.static_envelope(pressure),
+            Self::Fit(l) => l.static_envelope(pressure),
+        }
+    }
+    fn dynamic_stiffness(&self, w_s: f64) -> f64 {
+        match self {
+            Self::Table(l) => l.dynamic_stiffness(w_s),
+            Self::Fit(l) => l.dynamic_stiffness(w_s),
+        }
+    }
+}

@@ -35,6 +35,9 @@ pub struct Args {
     /// Simulated time of the belt dynamics (s); 0 skips them.
     #[arg(long, value_name = "T", default_value_t = 0.05)]
     pub dynamics_duration: f64,
+    /// Road law of the rolling model: table (computed levels, default) or fit (eq. 15, 13).
+    #[arg(long = "road-law", value_enum, default_value_t = super::RoadLawArg::Table)]
+    pub road_law: super::RoadLawArg,
 }
 
 /// Runs the command.
@@ -48,6 +51,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         strip: args.input.strip,
         seed: args.input.seed,
         dynamics_duration: (args.dynamics_duration > 0.0).then_some(args.dynamics_duration),
+        road_law: args.road_law.into(),
         ..ReportOptions::default()
     };
     if let Some(path) = &args.tyre {

@@ -11,6 +11,7 @@ use std::fmt::Write as _;
 use std::fs;
 use std::path::{Path, PathBuf};
 
+use super::RoadLawArg;
 use anyhow::Context;
 use contact_mech::{ContactCurve, DEFAULT_OPERATING_PRESSURE, TyreParams};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -18,7 +19,7 @@ use profile_core::Profile;
 use profile_core::read::SurfaceData;
 use serde_json::json;
 use tyre_contact::input::InputArgs;
-use tyre_fd::road_law::FittedRoadLaw;
+use tyre_fd::road_law::{CurveLaw, RoadLawKind};
 use tyre_fd::rolling::{RollingParams, RollingResult, planned_steps, run_on_tracks};
 use tyre_fd::static_patch::{LoadCase, PatchModel, StaticParams, solve_static};
 use tyre_fd::tracks::{TrackSource, build_tracks};
@@ -72,6 +73,11 @@ pub struct Args {
     /// forces.csv (t, total, long wave, contacts, stiffness, per track), third_octave.csv.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// The road law the rolling model reads from the road's curve: `table` (the computed
+    /// levels: static envelope by interpolation, K_d the tangent stiffness K_n; default) or
+    /// `fit` (eq. 15 and eq. 13 fits, METHOD.md's reading).
+    #[arg(long = "road-law", value_enum, default_value_t = RoadLawArg::Table)]
+    road_law: RoadLawArg,
     #[command(flatten)]
     dynamics: super::dynamics::DynamicsArgs,
 }
@@ -150,8 +156,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             })?;
         k_s0_source = format!("secant of the road curve at {DEFAULT_OPERATING_PRESSURE:.0} Pa");
     }
-    let law = FittedRoadLaw::from_curve(&curve)
-        .with_context(|| format!("{}: fits of eq. 13/15", input.name))?;
+    let road_law: RoadLawKind = args.road_law.into();
+    let law = CurveLaw::from_curve(road_law, &curve)
+        .with_context(|| format!("{}: road law ({road_law})", input.name))?;
 
     let params = RollingParams {
         statics,
@@ -255,7 +262,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         write_csv(dir, &result)?;
     }
     if args.json {
-        let mut j = to_json(&params, &result);
+        let mut j = to_json(&params, &result, road_law);
         if let Some(d) = dynamics {
             j["dynamics"] = d;
         }
@@ -269,7 +276,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 &params,
                 &result,
                 &track_kind,
-                &k_s0_source
+                &k_s0_source,
+                road_law
             )
         );
         if let Some(dir) = &args.out {
@@ -282,7 +290,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn to_json(params: &RollingParams, r: &RollingResult) -> serde_json::Value {
+fn to_json(params: &RollingParams, r: &RollingResult, road_law: RoadLawKind) -> serde_json::Value {
     let s = &r.statics;
     let t = &params.statics.tyre;
     let f = &r.forces;
@@ -329,6 +337,7 @@ fn to_json(params: &RollingParams, r: &RollingResult) -> serde_json::Value {
             "rms": f.rms,
             "long_wave_rms": f.long_wave_mean_rms.1,
             "k_d0": r.k_d0,
+            "road_law": road_law.to_string(),
             "k_l": r.k_l,
             "shifts": r.shifts,
             "levels": r.levels,
@@ -350,6 +359,7 @@ fn summary(
     r: &RollingResult,
     track_kind: &str,
     k_s0_source: &str,
+    road_law: RoadLawKind,
 ) -> String {
     let s = &r.statics;
     let t = &params.statics.tyre;
@@ -370,10 +380,12 @@ fn summary(
     );
     let _ = writeln!(
         o,
-        "road: K_s0 = {:.3e} N/m^3 ({k_s0_source}), tread K_tr = {:.3e}, in series K_t = {:.3e} N/m^3",
+        "road: K_s0 = {:.3e} N/m^3 ({k_s0_source}), tread K_tr = {:.3e}, in series K_t = {:.3e} N/m^3; K_d0 = {:.3e} N/m^3 ({:.2} K_s0, road law: {road_law})",
         params.statics.static_contact_stiffness,
         t.tread_stiffness(),
-        s.contact_stiffness
+        s.contact_stiffness,
+        r.k_d0,
+        r.k_d0 / params.statics.static_contact_stiffness,
     );
     let _ = writeln!(
         o,

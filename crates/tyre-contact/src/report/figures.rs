@@ -336,7 +336,7 @@ pub struct StaticData {
     pub static_envelope: Vec<f64>,
     /// Static stiffness K_s = p_s / w_s (N/m^3).
     pub k_static: Vec<f64>,
-    /// Dynamic stiffness K_d (eq. 13) (N/m^3).
+    /// Dynamic stiffness K_d of the road law (eq. 13 or the table) (N/m^3).
     pub k_dynamic: Vec<f64>,
     /// Belt displacement w (m), if available.
     pub w: Option<Vec<f64>>,
@@ -415,7 +415,7 @@ pub fn fig11_static(dir: &Path, s: &StaticData) -> Result<(PathBuf, PathBuf), Pl
         2,
     ))
     .with(Series::new(
-        "K_d (eq. 13 at w_s)",
+        "K_d (road law at w_s)",
         x,
         s.k_dynamic.clone(),
         Style::Dashed(3),

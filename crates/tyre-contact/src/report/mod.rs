@@ -36,7 +36,7 @@ use profile_core::Profile;
 use profile_core::read::SurfaceData;
 use profile_core::spectrum::third_octave;
 use profile_core::strip::StripVariant;
-use tyre_fd::road_law::FittedRoadLaw;
+use tyre_fd::road_law::{CurveLaw, FittedRoadLaw, RoadLawKind, TableRoadLaw};
 use tyre_fd::rolling::{RollingParams, RollingResult, run_on_tracks};
 use tyre_fd::static_patch::{LoadCase, StaticParams, StaticSolution, solve_static};
 use tyre_fd::tracks::{TrackSource, Tracks, build_tracks};
@@ -76,6 +76,9 @@ pub struct ReportOptions {
     /// Coarsest road spacing (and belt grid) of the belt dynamics (m), coarsened likewise.
     /// Default 1e-3 (the grid of the tyre-fd dynamics bench).
     pub dynamics_dx: f64,
+    /// The road law of the rolling model: the computed table (default) or the fits of
+    /// eq. 15 and eq. 13 ([`tyre_fd::road_law::TableRoadLaw`]).
+    pub road_law: RoadLawKind,
 }
 
 impl Default for ReportOptions {
@@ -95,6 +98,7 @@ impl Default for ReportOptions {
             dynamics_duration: Some(0.05),
             force_dx: 0.25e-3,
             dynamics_dx: 1e-3,
+            road_law: RoadLawKind::Table,
         }
     }
 }
@@ -447,9 +451,15 @@ fn run_chain(
     let k_s0 = *secant
         .as_ref()
         .map_err(|e| format!("operating point: {e}"))?;
-    let law = FittedRoadLaw {
-        eq15: *f15,
-        eq13: *f13,
+    let law = match opts.road_law {
+        RoadLawKind::Fit => CurveLaw::Fit(FittedRoadLaw {
+            eq15: *f15,
+            eq13: *f13,
+        }),
+        RoadLawKind::Table => {
+            let curve = main.curve.as_ref().map_err(|e| format!("curve: {e}"))?;
+            CurveLaw::Table(TableRoadLaw::from_curve(curve).map_err(|e| e.to_string())?)
+        }
     };
     let statics_params = StaticParams {
         tyre: opts.tyre.clone(),
@@ -791,6 +801,11 @@ fn write_report(
             ],
             vec!["wheel load".into(), g(opts.load), "N".into()],
             vec![
+                "road law of the rolling model (table: computed levels; fit: eq. 15 and 13)".into(),
+                opts.road_law.to_string(),
+                "-".into(),
+            ],
+            vec![
                 "speed c_r".into(),
                 format!("{} ({:.0} km/h)", g(opts.speed), opts.speed * 3.6),
                 "m/s".into(),
@@ -974,7 +989,7 @@ fn write_report(
                 let f = &res.forces;
                 rows.extend([
                     vec![
-                        "K_d0 (eq. 13 at the mean pressure)".into(),
+                        format!("K_d0 (road law {} at the mean pressure)", opts.road_law),
                         g(res.k_d0),
                         "N/m^3".into(),
                     ],
@@ -1124,12 +1139,22 @@ fn write_report(
         "The secant stiffness of this surface's curve: a surface with more or blunter contacts at p_s0 is stiffer.",
         1.0,
     );
+    let kd_why = match opts.road_law {
+        RoadLawKind::Table => {
+            "The tangent stiffness K_n of this surface's own levels at its static envelope of the mean pressure (road law: table)."
+        }
+        RoadLawKind::Fit => {
+            "Eq. 13 fitted to this surface's K_n, evaluated at its own static envelope (road law: fit); the fixed exponents follow the curve loosely."
+        }
+    };
+    row("K_d0", res.map(|r| r.k_d0), 1.5e9, "N/m^3", kd_why, 1.0);
+    let k_ratio = res.zip(secant.as_ref().ok()).map(|(r, k)| r.k_d0 / k);
     row(
-        "K_d0",
-        res.map(|r| r.k_d0),
-        1.5e9,
-        "N/m^3",
-        "Eq. 13 fitted to this surface's K_n, evaluated at its own static envelope.",
+        "K_d0 / K_s0",
+        k_ratio,
+        1.5e9 / 4.25e8,
+        "-",
+        "The paper: K_s0 about a quarter of K_d0 at the operating load. The table law keeps the curve's slope; eq. 13's fit gives a ratio near 1 on real curves (tyre-fd tests/it/road_law.rs).",
         1.0,
     );
     row(

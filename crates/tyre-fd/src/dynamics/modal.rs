@@ -179,7 +179,7 @@ impl ModalBelt {
     }
 
     /// Modal row `out[m] = sum_j phi_m(j) w[j]` of one physical row `w` (length ny).
-    fn to_modes(&self, w: &[f64], out: &mut [f64]) {
+    fn row_to_modes(&self, w: &[f64], out: &mut [f64]) {
         let ny = self.grid.ny;
         for m in 0..ny {
             let p = &self.phi[m * ny..(m + 1) * ny];
@@ -188,7 +188,7 @@ impl ModalBelt {
     }
 
     /// Physical row `out[j] = sum_m phi_m(j) w_hat[m]` of one modal row.
-    fn from_modes(&self, w_hat: &[f64], out: &mut [f64]) {
+    fn modes_to_row(&self, w_hat: &[f64], out: &mut [f64]) {
         let ny = self.grid.ny;
         out.fill(0.0);
         for (m, &c) in w_hat.iter().enumerate() {
@@ -231,9 +231,9 @@ impl ModalBelt {
         let (mut uh, mut vh) = (vec![0.0; n], vec![0.0; n]);
         for i in 0..self.grid.nx {
             let r = i * ny..(i + 1) * ny;
-            self.to_modes(&u[r.clone()], &mut uh[r.clone()]);
-            self.to_modes(&v[r.clone()], &mut vh[r.clone()]);
-            self.to_modes(&f[r.clone()], &mut fh[r]);
+            self.row_to_modes(&u[r.clone()], &mut uh[r.clone()]);
+            self.row_to_modes(&v[r.clone()], &mut vh[r.clone()]);
+            self.row_to_modes(&f[r.clone()], &mut fh[r]);
         }
         let mut k0u = vec![0.0; n];
         let mut k0v = vec![0.0; n];
@@ -274,7 +274,7 @@ impl ModalBelt {
         let mut fh = std::mem::take(&mut self.fh);
         fh.resize(f_rows.len(), 0.0);
         for (row, out) in f_rows.chunks_exact(ny).zip(fh.chunks_exact_mut(ny)) {
-            self.to_modes(row, out);
+            self.row_to_modes(row, out);
         }
         let loaded = first_row..first_row + f_rows.len() / ny;
         // y = c2 u + v, the velocity-like vector the damping acts on.
@@ -372,7 +372,7 @@ impl ModalBelt {
         let ny = self.grid.ny;
         for (r, row) in out.chunks_exact_mut(ny).enumerate() {
             let k = (first_row + r) * ny;
-            self.from_modes(&self.u[k..k + ny], row);
+            self.modes_to_row(&self.u[k..k + ny], row);
         }
     }
 

@@ -2,4 +2,5 @@
 
 mod dynamics;
 mod forces;
+mod road_law;
 mod static_patch;

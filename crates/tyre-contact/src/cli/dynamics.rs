@@ -14,7 +14,7 @@ use anyhow::Context;
 use contact_mech::TyreParams;
 use serde_json::json;
 use tyre_fd::dynamics::{
-    BeltSolver, DynamicsInput, DynamicsParams, DynamicsResult, DynamicsVariant, Track, run_dynamics,
+    BeltSolver, DynamicsInput, DynamicsParams, DynamicsResult, DynamicsVariant, run_dynamics,
 };
 use tyre_fd::static_patch::StaticSolution;
 use tyre_fd::tracks::Tracks;
@@ -154,25 +154,16 @@ pub fn run(
         anyhow::bail!("--probe {x}: must be a finite position in metres");
     }
     let input = DynamicsInput {
-        tracks: tr
-            .profile_of
-            .iter()
-            .zip(&tr.shifts)
-            .map(|(&p, &s)| Track {
-                w_nl: &tr.w_nl[p],
-                start: s,
-            })
-            .collect(),
-        road_dx: tr.dx,
-        speed: ctx.speed,
-        static_x: &ctx.statics.x,
-        static_envelope: &ctx.statics.static_envelope,
-        k_dynamic: &ctx.statics.k_dynamic,
-        // The time of the steps wanted at dx / c_r, and half a step more, so rounding cannot
-        // drop the last one.
-        duration: (ctx.steps as f64 + 0.5) * tr.dx / ctx.speed,
         probes: args.probe.clone(),
         snapshots: args.snapshot.clone(),
+        // The time of the steps wanted at dx / c_r, and half a step more, so rounding cannot
+        // drop the last one.
+        ..DynamicsInput::from_tracks(
+            tr,
+            ctx.statics,
+            ctx.speed,
+            (ctx.steps as f64 + 0.5) * tr.dx / ctx.speed,
+        )
     };
     install_ctrlc();
     let cancel = cancel_flag();

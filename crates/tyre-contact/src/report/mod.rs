@@ -523,23 +523,10 @@ fn run_chain(
         None => Err("not asked for".into()),
         Some(duration) => tracks_at(opts.dynamics_dx).and_then(|tracks| {
             let input = tyre_fd::dynamics::DynamicsInput {
-                tracks: tracks
-                    .profile_of
-                    .iter()
-                    .zip(&tracks.shifts)
-                    .map(|(&p, &s)| tyre_fd::dynamics::Track {
-                        w_nl: &tracks.w_nl[p],
-                        start: s,
-                    })
-                    .collect(),
-                road_dx: tracks.dx,
-                speed: opts.speed,
-                static_x: &statics.x,
-                static_envelope: &statics.static_envelope,
-                k_dynamic: &statics.k_dynamic,
-                duration,
                 probes: vec![0.0],
-                snapshots: Vec::new(),
+                ..tyre_fd::dynamics::DynamicsInput::from_tracks(
+                    &tracks, &statics, opts.speed, duration,
+                )
             };
             let cancel = AtomicBool::new(false);
             tyre_fd::dynamics::run_dynamics(

@@ -129,62 +129,11 @@ impl Belt {
         dt: f64,
         kc_fixed: Option<&[f64]>,
     ) -> Result<Self, FdError> {
+        check_belt(&grid, &phys, dt)?;
         let n = grid.len();
-        if n == 0 {
-            return Err(FdError::InvalidParameter {
-                name: "grid",
-                value: 0.0,
-                reason: "the belt grid has no node",
-            });
-        }
-        let checks = [
-            ("dt", dt, true),
-            ("dx", grid.dx, true),
-            ("dy", grid.dy, true),
-            ("mass_per_area", phys.mass_per_area, true),
-            ("tension", phys.tension_x, false),
-            ("tension_y", phys.tension_y, false),
-            ("sidewall_stiffness", phys.sidewall_stiffness, false),
-            ("alpha", phys.alpha, false),
-            ("beta", phys.beta, false),
-        ];
-        for (name, value, strict) in checks {
-            let ok = value.is_finite() && if strict { value > 0.0 } else { value >= 0.0 };
-            if !ok {
-                return Err(FdError::InvalidParameter {
-                    name,
-                    value,
-                    reason: if strict {
-                        "must be positive and finite"
-                    } else {
-                        "must be non-negative and finite"
-                    },
-                });
-            }
-        }
-        if let Some(&bad) = phys.sponge.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
-            return Err(FdError::InvalidParameter {
-                name: "sponge",
-                value: bad,
-                reason: "sponge damping must be non-negative and finite",
-            });
-        }
         let kc_fixed = match kc_fixed {
             Some(k) => {
-                if k.len() != n {
-                    return Err(FdError::InvalidParameter {
-                        name: "fixed contact stiffness",
-                        value: k.len() as f64,
-                        reason: "length does not match the belt grid",
-                    });
-                }
-                if let Some(&bad) = k.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
-                    return Err(FdError::InvalidParameter {
-                        name: "k_dynamic",
-                        value: bad,
-                        reason: "contact stiffness must be non-negative and finite",
-                    });
-                }
+                check_stiffness(k, n)?;
                 k.to_vec()
             }
             None => vec![0.0; n],
@@ -422,6 +371,70 @@ impl Belt {
         self.llt
             .solve_in_place(faer::MatMut::from_column_major_slice_mut(rhs, n, 1));
     }
+}
+
+/// Checks the grid, the physics and the time step of a belt: typed errors naming the
+/// parameter.
+pub(crate) fn check_belt(grid: &BeltGrid, phys: &BeltPhysics, dt: f64) -> Result<(), FdError> {
+    if grid.is_empty() {
+        return Err(FdError::InvalidParameter {
+            name: "grid",
+            value: 0.0,
+            reason: "the belt grid has no node",
+        });
+    }
+    let checks = [
+        ("dt", dt, true),
+        ("dx", grid.dx, true),
+        ("dy", grid.dy, true),
+        ("mass_per_area", phys.mass_per_area, true),
+        ("tension", phys.tension_x, false),
+        ("tension_y", phys.tension_y, false),
+        ("sidewall_stiffness", phys.sidewall_stiffness, false),
+        ("alpha", phys.alpha, false),
+        ("beta", phys.beta, false),
+    ];
+    for (name, value, strict) in checks {
+        let ok = value.is_finite() && if strict { value > 0.0 } else { value >= 0.0 };
+        if !ok {
+            return Err(FdError::InvalidParameter {
+                name,
+                value,
+                reason: if strict {
+                    "must be positive and finite"
+                } else {
+                    "must be non-negative and finite"
+                },
+            });
+        }
+    }
+    if let Some(&bad) = phys.sponge.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+        return Err(FdError::InvalidParameter {
+            name: "sponge",
+            value: bad,
+            reason: "sponge damping must be non-negative and finite",
+        });
+    }
+    Ok(())
+}
+
+/// Checks a fixed contact stiffness: `len` values, each non-negative and finite.
+pub(crate) fn check_stiffness(k: &[f64], len: usize) -> Result<(), FdError> {
+    if k.len() != len {
+        return Err(FdError::InvalidParameter {
+            name: "k_dynamic",
+            value: k.len() as f64,
+            reason: "needs one contact stiffness per belt node",
+        });
+    }
+    if let Some(&bad) = k.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+        return Err(FdError::InvalidParameter {
+            name: "k_dynamic",
+            value: bad,
+            reason: "contact stiffness must be non-negative and finite",
+        });
+    }
+    Ok(())
 }
 
 /// Lower triangle of `kscale * K_0 + diag(extra(i, k))` (node `k = i * ny + j`) in faer CSC

@@ -334,6 +334,38 @@ pub struct DynamicsInput<'a> {
     pub snapshots: Vec<f64>,
 }
 
+impl<'a> DynamicsInput<'a> {
+    /// The input of a run on `tracks` (each track its profile's `w_NL` and its shift) under the
+    /// static solution `statics` (x, static envelope, K_d), at `speed` (m/s) for `duration`
+    /// (s), with no probe and no snapshot.
+    pub fn from_tracks(
+        tracks: &'a crate::tracks::Tracks,
+        statics: &'a crate::static_patch::StaticSolution,
+        speed: f64,
+        duration: f64,
+    ) -> Self {
+        Self {
+            tracks: tracks
+                .profile_of
+                .iter()
+                .zip(&tracks.shifts)
+                .map(|(&p, &s)| Track {
+                    w_nl: &tracks.w_nl[p],
+                    start: s,
+                })
+                .collect(),
+            road_dx: tracks.dx,
+            speed,
+            static_x: &statics.x,
+            static_envelope: &statics.static_envelope,
+            k_dynamic: &statics.k_dynamic,
+            duration,
+            probes: Vec::new(),
+            snapshots: Vec::new(),
+        }
+    }
+}
+
 /// The belt displacement w(x, y) at one instant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {

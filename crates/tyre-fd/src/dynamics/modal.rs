@@ -67,43 +67,9 @@ impl ModalBelt {
     /// Builds and factors the modal systems for time step `dt` with the contact stiffness
     /// `kd_x` per x node (N/m^3, the same on every cell across). The belt starts at rest.
     pub fn new(grid: BeltGrid, phys: &BeltPhysics, dt: f64, kd_x: &[f64]) -> Result<Self, FdError> {
-        // The physical checks are the sparse belt's; only what is new here is checked again.
+        super::belt::check_belt(&grid, phys, dt)?;
+        super::belt::check_stiffness(kd_x, grid.nx)?;
         let (nx, ny) = (grid.nx, grid.ny);
-        if nx == 0 || ny == 0 {
-            return Err(FdError::InvalidParameter {
-                name: "grid",
-                value: 0.0,
-                reason: "the belt grid has no node",
-            });
-        }
-        if kd_x.len() != nx {
-            return Err(FdError::InvalidParameter {
-                name: "k_dynamic",
-                value: kd_x.len() as f64,
-                reason: "needs one contact stiffness per x node",
-            });
-        }
-        if let Some(&bad) = kd_x.iter().find(|k| !(k.is_finite() && **k >= 0.0)) {
-            return Err(FdError::InvalidParameter {
-                name: "k_dynamic",
-                value: bad,
-                reason: "contact stiffness must be non-negative and finite",
-            });
-        }
-        for (name, value) in [
-            ("dt", dt),
-            ("dx", grid.dx),
-            ("dy", grid.dy),
-            ("mass_per_area", phys.mass_per_area),
-        ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(FdError::InvalidParameter {
-                    name,
-                    value,
-                    reason: "must be positive and finite",
-                });
-            }
-        }
         let pi = std::f64::consts::PI;
         let mut phi = vec![0.0; ny * ny];
         for m in 0..ny {

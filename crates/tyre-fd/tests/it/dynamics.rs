@@ -336,6 +336,23 @@ fn case(dx: f64) -> Case {
     }
 }
 
+/// `run_dynamics` without cancellation or progress.
+fn run_quiet(
+    variant: DynamicsVariant,
+    tyre: &TyreParams,
+    params: &DynamicsParams,
+    input: &DynamicsInput<'_>,
+) -> Result<tyre_fd::dynamics::DynamicsResult, FdError> {
+    run_dynamics(
+        variant,
+        tyre,
+        params,
+        input,
+        &AtomicBool::new(false),
+        &mut |_, _| {},
+    )
+}
+
 fn small_params() -> DynamicsParams {
     DynamicsParams {
         domain_length: 0.4,
@@ -371,26 +388,9 @@ fn two_d_with_identical_tracks_is_the_one_d_belt() {
         probes: vec![0.0, 0.03],
         snapshots: vec![0.01],
     };
-    let stop = AtomicBool::new(false);
     let p = small_params();
-    let one = run_dynamics(
-        DynamicsVariant::OneD,
-        &tyre,
-        &p,
-        &input,
-        &stop,
-        &mut |_, _| {},
-    )
-    .unwrap();
-    let two = run_dynamics(
-        DynamicsVariant::TwoD,
-        &tyre,
-        &p,
-        &input,
-        &stop,
-        &mut |_, _| {},
-    )
-    .unwrap();
+    let one = run_quiet(DynamicsVariant::OneD, &tyre, &p, &input).unwrap();
+    let two = run_quiet(DynamicsVariant::TwoD, &tyre, &p, &input).unwrap();
     assert_eq!(one.steps, two.steps);
     assert!(one.steps >= 138);
     let fmax = one.force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
@@ -441,29 +441,12 @@ fn linear_variant_factors_once_and_different_tracks_differ() {
         probes: vec![0.0],
         snapshots: vec![],
     };
-    let stop = AtomicBool::new(false);
     let p = small_params();
-    let lin = run_dynamics(
-        DynamicsVariant::Linear,
-        &tyre,
-        &p,
-        &input,
-        &stop,
-        &mut |_, _| {},
-    )
-    .unwrap();
+    let lin = run_quiet(DynamicsVariant::Linear, &tyre, &p, &input).unwrap();
     assert_eq!(lin.factorizations, 1);
     assert!(lin.force.iter().all(|f| f.is_finite()));
     // Repeatable bit for bit.
-    let again = run_dynamics(
-        DynamicsVariant::Linear,
-        &tyre,
-        &p,
-        &input,
-        &stop,
-        &mut |_, _| {},
-    )
-    .unwrap();
+    let again = run_quiet(DynamicsVariant::Linear, &tyre, &p, &input).unwrap();
     assert_eq!(lin.force, again.force);
     // Cancellation returns the (empty) run so far.
     let stop = AtomicBool::new(true);
@@ -668,7 +651,6 @@ fn other_time_steps_resample_the_road() {
         probes: vec![0.0, 0.04],
         snapshots: vec![],
     };
-    let stop = AtomicBool::new(false);
     let p = small_params();
     let dt = dx / input.speed;
     let runs: Vec<Vec<f64>> = [1usize, 2, 4, 8]
@@ -678,15 +660,7 @@ fn other_time_steps_resample_the_road() {
                 time_step: Some(dt / r as f64),
                 ..p.clone()
             };
-            let res = run_dynamics(
-                DynamicsVariant::Linear,
-                &tyre,
-                &pr,
-                &input,
-                &stop,
-                &mut |_, _| {},
-            )
-            .unwrap();
+            let res = run_quiet(DynamicsVariant::Linear, &tyre, &pr, &input).unwrap();
             // Belt displacement at the patch centre at the instants (n + 1) dt, n < 130.
             (0..130)
                 .map(|n| res.displacement_probe[0][(n + 1) * r - 1])
@@ -814,21 +788,13 @@ fn linear_run_modal_equals_sparse() {
         probes: vec![0.0, 0.02],
         snapshots: vec![0.015],
     };
-    let stop = AtomicBool::new(false);
     let run = |solver: BeltSolver, margin: usize| {
         let p = DynamicsParams {
             solver,
             margin_strips: margin,
             ..small_params()
         };
-        run_dynamics(
-            DynamicsVariant::Linear,
-            &tyre,
-            &p,
-            &input,
-            &stop,
-            &mut |_, _| {},
-        )
+        run_quiet(DynamicsVariant::Linear, &tyre, &p, &input)
     };
     let fast = run(BeltSolver::Auto, 0).unwrap();
     let slow = run(BeltSolver::Sparse, 0).unwrap();

@@ -336,6 +336,31 @@ fn case(dx: f64) -> Case {
     }
 }
 
+/// Asserts that two runs have the same steps, force and probe series to `rel` of their
+/// largest values (the force must load the belt); returns the largest probe displacement.
+fn same_series(
+    a: &tyre_fd::dynamics::DynamicsResult,
+    b: &tyre_fd::dynamics::DynamicsResult,
+    rel: f64,
+) -> f64 {
+    assert_eq!(a.steps, b.steps);
+    let fmax = a.force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    assert!(fmax > 1.0, "the road must load the belt: max force {fmax}");
+    for (x, y) in a.force.iter().zip(&b.force) {
+        assert!((x - y).abs() <= rel * fmax, "{x} vs {y}");
+    }
+    let umax = a.displacement_probe[0]
+        .iter()
+        .fold(0.0f64, |m, u| m.max(u.abs()));
+    assert!(umax > 0.0);
+    for (pa, pb) in a.displacement_probe.iter().zip(&b.displacement_probe) {
+        for (x, y) in pa.iter().zip(pb) {
+            assert!((x - y).abs() <= rel * umax, "{x} vs {y}");
+        }
+    }
+    umax
+}
+
 /// `run_dynamics` without cancellation or progress.
 fn run_quiet(
     variant: DynamicsVariant,
@@ -391,21 +416,8 @@ fn two_d_with_identical_tracks_is_the_one_d_belt() {
     let p = small_params();
     let one = run_quiet(DynamicsVariant::OneD, &tyre, &p, &input).unwrap();
     let two = run_quiet(DynamicsVariant::TwoD, &tyre, &p, &input).unwrap();
-    assert_eq!(one.steps, two.steps);
     assert!(one.steps >= 138);
-    let fmax = one.force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
-    assert!(fmax > 1.0, "the road must load the belt: max force {fmax}");
-    for (a, b) in one.force.iter().zip(&two.force) {
-        assert!((a - b).abs() <= 1e-9 * fmax, "{a} vs {b}");
-    }
-    let umax = one.displacement_probe[0]
-        .iter()
-        .fold(0.0f64, |m, u| m.max(u.abs()));
-    for (pa, pb) in one.displacement_probe.iter().zip(&two.displacement_probe) {
-        for (a, b) in pa.iter().zip(pb) {
-            assert!((a - b).abs() <= 1e-9 * umax);
-        }
-    }
+    let umax = same_series(&one, &two, 1e-9);
     // Every strip of the 2-D snapshot equals the 1-D belt.
     let (s1, s2) = (&one.snapshots[0].w, &two.snapshots[0].w);
     for i in 0..one.x.len() {
@@ -800,21 +812,7 @@ fn linear_run_modal_equals_sparse() {
     let slow = run(BeltSolver::Sparse, 0).unwrap();
     assert_eq!(fast.solver, BeltSolver::Modal);
     assert_eq!(slow.solver, BeltSolver::Sparse);
-    assert_eq!(fast.steps, slow.steps);
-    let fmax = slow.force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
-    assert!(fmax > 1.0, "the road must load the belt: {fmax}");
-    for (a, b) in fast.force.iter().zip(&slow.force) {
-        assert!((a - b).abs() <= 1e-10 * fmax, "{a} vs {b}");
-    }
-    let umax = slow.snapshots[0]
-        .w
-        .iter()
-        .fold(0.0f64, |m, u| m.max(u.abs()));
-    for (pa, pb) in fast.displacement_probe.iter().zip(&slow.displacement_probe) {
-        for (a, b) in pa.iter().zip(pb) {
-            assert!((a - b).abs() <= 1e-10 * umax);
-        }
-    }
+    let umax = same_series(&slow, &fast, 1e-10);
     for (a, b) in fast.snapshots[0].w.iter().zip(&slow.snapshots[0].w) {
         assert!((a - b).abs() <= 1e-10 * umax);
     }

@@ -51,7 +51,7 @@ fn captif_path(root: &Path) -> PathBuf {
 fn reproduce(out: &Path, captif: &Path, quick: bool) -> anyhow::Result<Vec<PathBuf>> {
     let mut opts = ReportOptions::default();
     if quick {
-        opts.duration = 0.05;
+        opts.duration = Some(0.05);
         opts.dynamics_duration = None;
     }
     let mut written = Vec::new();
@@ -155,7 +155,7 @@ mod tests {
         };
         let input = args.load().unwrap();
         let opts = ReportOptions {
-            duration: 0.02,
+            duration: Some(0.02),
             dynamics_duration: Some(0.005),
             ..ReportOptions::default()
         };

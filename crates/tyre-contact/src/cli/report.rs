@@ -29,9 +29,9 @@ pub struct Args {
     /// Rolling speed (m/s); default 50 km/h.
     #[arg(long, value_name = "V", default_value_t = 50.0 / 3.6)]
     pub speed: f64,
-    /// Simulated time of the force pass (s).
-    #[arg(long, value_name = "T", default_value_t = 0.2)]
-    pub duration: f64,
+    /// Simulated time of the force pass (s). Default: one pass over the road.
+    #[arg(long, value_name = "T")]
+    pub duration: Option<f64>,
     /// Simulated time of the belt dynamics (s); 0 skips them.
     #[arg(long, value_name = "T", default_value_t = 0.05)]
     pub dynamics_duration: f64,

@@ -534,12 +534,13 @@ pub fn fig13_penetration(
     .save(dir)
 }
 
-/// The force of one pass: each series is (name, time step in s, force in N), drawn against
+/// The force of a pass: each series is (name, time step in s, force in N), drawn against
 /// time, with the static wheel load when given.
 pub fn fig_force_time(
     dir: &Path,
     series: &[(String, f64, Vec<f64>)],
     load: Option<f64>,
+    title: &str,
 ) -> Result<(PathBuf, PathBuf), PlotError> {
     let mut p = Panel::new("", Axis::linear("time t (ms)"), Axis::linear("force (N)"))
         .legend_at(LegendPos::LowerRight);
@@ -556,7 +557,7 @@ pub fn fig_force_time(
     if let Some(l) = load {
         p = p.hline(format!("wheel load {l:.0} N"), l, 6);
     }
-    Figure::single("fig_force_time", "Contact force against time, one pass", p).save(dir)
+    Figure::single("fig_force_time", title, p).save(dir)
 }
 
 /// One-third-octave spectrum: (name, band centre frequencies in Hz, band levels in dB).

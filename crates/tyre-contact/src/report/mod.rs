@@ -56,8 +56,9 @@ pub struct ReportOptions {
     pub load: f64,
     /// Rolling speed (m/s). Default 50 km/h.
     pub speed: f64,
-    /// Simulated time of the force pass (s). Default 0.2.
-    pub duration: f64,
+    /// Simulated time of the force pass (s). Default `None`: one pass over the road, so
+    /// the time series has no seam where a profile that is not periodic wraps around.
+    pub duration: Option<f64>,
     /// Tracks across the tyre for a single profile (seeded random shifts). Default
     /// `floor(b/D)` = 14.
     pub tracks: usize,
@@ -90,7 +91,7 @@ impl Default for ReportOptions {
             operating_pressure: contact_mech::DEFAULT_OPERATING_PRESSURE,
             load: 2500.0,
             speed: 50.0 / 3.6,
-            duration: 0.2,
+            duration: None,
             tracks,
             seed: 1,
             strip: StripVariant::Triple,
@@ -162,7 +163,7 @@ pub fn generate(
         ("operating pressure", opts.operating_pressure),
         ("load", opts.load),
         ("speed", opts.speed),
-        ("duration", opts.duration),
+        ("duration", opts.duration.unwrap_or(1.0)),
     ] {
         if !(v.is_finite() && v > 0.0) {
             anyhow::bail!("report: {name} = {v} must be positive and finite");
@@ -344,7 +345,15 @@ pub fn generate(
                     ));
                 }
                 save(
-                    figures::fig_force_time(out_dir, &series, Some(s.load)),
+                    figures::fig_force_time(
+                        out_dir,
+                        &series,
+                        Some(s.load),
+                        &match opts.duration {
+                            None => "Contact force against time, one pass".to_string(),
+                            Some(t) => format!("Contact force against time, {t} s"),
+                        },
+                    ),
                     "force-time figure",
                     &mut missing,
                 );
@@ -473,7 +482,7 @@ fn run_chain(
     timings.push(("static solution".into(), t.elapsed().as_secs_f64()));
     let params = RollingParams {
         statics: statics_params,
-        duration: Some(opts.duration),
+        duration: opts.duration,
         envelope: opts.envelope.clone(),
         parallel: true,
     };
@@ -512,6 +521,15 @@ fn run_chain(
             return Ok(out);
         }
     };
+    // One pass by default: the steps during which the whole patch stays on the measured
+    // road, so that no node reads across the seam of a profile that is not periodic.
+    let mut params = params;
+    if params.duration.is_none() {
+        let patch = (statics.contact_length / tracks.dx).ceil() as usize + 1;
+        let samples = tracks.w_nl.iter().map(Vec::len).min().unwrap_or(0);
+        let steps = samples.saturating_sub(patch).max(1);
+        params.duration = Some(steps as f64 * tracks.dx / opts.speed);
+    }
     match run_on_tracks(&params, &law, statics.clone(), &tracks, &|_| {}) {
         Ok(r) => out.result = Some(r),
         Err(e) => out.rolling_error = Some(e.to_string()),
@@ -797,7 +815,12 @@ fn write_report(
                 format!("{} ({:.0} km/h)", g(opts.speed), opts.speed * 3.6),
                 "m/s".into(),
             ],
-            vec!["force pass duration".into(), g(opts.duration), "s".into()],
+            vec![
+                "force pass duration".into(),
+                opts.duration
+                    .map_or_else(|| "one pass over the road".to_string(), g),
+                "s".into(),
+            ],
             vec![
                 "coarsest road spacing of the force pass (bin maximum)".into(),
                 mm(opts.force_dx),
@@ -1255,7 +1278,7 @@ fn write_report(
         ),
         (
             "fig_force_time",
-            "Total contact force against time for one pass, with the long-wave force and the belt dynamics.",
+            "Total contact force against time over the force pass (one pass over the road unless a duration is given), with the long-wave force and the belt dynamics.",
         ),
         (
             "fig_force_spectrum",

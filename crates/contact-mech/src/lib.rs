@@ -48,7 +48,10 @@
 //! from the origin to the first loaded level), and refuses a pressure beyond the last level
 //! with [`ContactError::PressureBeyondCurve`], which names the largest pressure the profile
 //! supports. The secant stiffness `K_s0 = p_s0 / w(p_s0)` at the operating pressure
-//! (default [`DEFAULT_OPERATING_PRESSURE`] = 2e5 Pa) is the rolling model's input.
+//! (default [`DEFAULT_OPERATING_PRESSURE`] = 2e5 Pa) is the rolling model's input. By eq. 14
+//! the slope $dp/dw$ across step $n$ is the mean of $K_{n-1}$ and $K_n$, so $K_n$ is the
+//! tangent stiffness at $\bar w_n$: [`ContactCurve::tangent_stiffness`] interpolates it
+//! log-log, the dynamic stiffness $K_d$ read from the table rather than from the fit of eq. 13.
 //!
 //! ## Fits (eq. 13, 15)
 //! With the paper's exponents fixed and the constants by least squares on log axes

@@ -113,6 +113,57 @@ fn captif_profile_json() {
     );
 }
 
+/// `--dynamics 2d` on the CAPTIF profile: 14 shifted copies of the profile (0.0375 mm)
+/// coarsened by bin maxima towards the 1 mm belt grid (bins of floor(1 / 0.0375) = 26
+/// samples, 0.975 mm), one road sample per step, the moving stiffness refactored as contacts
+/// come and go.
+#[test]
+fn captif_profile_dynamics() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/captif/20211011_aylesbury_dec_station_0.dat"
+    );
+    if !Path::new(path).exists() {
+        eprintln!("skipping: {path} not found");
+        return;
+    }
+    let out = run(&[
+        "--input",
+        path,
+        "--json",
+        "--duration",
+        "0.005",
+        "--dynamics",
+        "2d",
+        "--probe",
+        "0",
+    ]);
+    let v = json_of(&out);
+    let d = &v["dynamics"];
+    let dt = d["dt"].as_f64().unwrap();
+    // the force pass keeps the profile's own spacing: 26 of its steps make one belt step
+    let force_dt = v["forces"]["dt"].as_f64().unwrap();
+    assert!((dt / force_dt - 26.0).abs() < 1e-9, "dt {dt} vs {force_dt}");
+    assert!((dt * 50.0 / 3.6 - 0.975e-3).abs() < 1e-6, "dt {dt}");
+    assert_eq!(d["variant"], "2d");
+    assert_eq!(d["solver"], "sparse");
+    assert_eq!(d["y"].as_array().unwrap().len(), 14);
+    let force: Vec<f64> = d["force"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(force.len() >= 68, "{} steps", force.len());
+    let mean = force.iter().sum::<f64>() / force.len() as f64;
+    assert!(
+        mean > 0.0 && force.iter().all(|f| f.is_finite()),
+        "mean {mean}"
+    );
+    assert!(d["factorizations"].as_u64().unwrap() > 1);
+    assert_eq!(d["completed"], true);
+}
+
 #[test]
 fn summary_and_csv_output() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rolling-out");

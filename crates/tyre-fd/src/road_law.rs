@@ -2,8 +2,11 @@
 //!
 //! The static patch needs two things from the road (METHOD.md section 4): the texture
 //! penetration `w_s` at a pressure `p` (the static envelope, from eq. 15 or the computed
-//! table) and the dynamic stiffness `K_d` at a penetration `w_s` (eq. 13). Both come from
-//! contact-mech; the trait keeps this crate independent of how they were obtained.
+//! table) and the dynamic stiffness `K_d` at a penetration `w_s` (eq. 13, or the tangent
+//! stiffness of the computed table). Both come from contact-mech; the trait keeps this crate
+//! independent of how they were obtained. [`TableRoadLaw`] (the computed table) is the
+//! default of the command line and the report, [`FittedRoadLaw`] (the fits, METHOD.md's
+//! reading) the alternative; `docs/method-choices.md` gives the reason and the numbers.
 
 /// The road's contact law: static envelope and dynamic stiffness.
 pub trait RoadLaw: Sync {

@@ -5,14 +5,14 @@
 //! One-dimensional belt of unit width ([`DynamicsVariant::OneD`], eq. 23, with the sidewall
 //! foundation of METHOD.md section 4 and the damping below):
 //!
-//! $$ M w_{tt} + c\,[w_t] - N w_{xx} + K_w w + \frac{E^*}{D} w_{r0}(x,t)\, w
+//! $$ M w_{tt} + c\,\dot w - N w_{xx} + K_w w + \frac{E^*}{D} w_{r0}(x,t)\, w
 //!    = \frac{E^*}{D} w_r(x,t), \qquad w_{r0} = \begin{cases}1 & w_r > 0\\ 0 & w_r = 0\end{cases} $$
 //!
 //! with the penetration $w_r(x,t) = \max(0, w_{NL}(x_r - c_r t) + w_s(x))$ of eq. 22
 //! ([`crate::penetration::penetration`]). Two-dimensional belt ([`DynamicsVariant::TwoD`],
 //! eq. 24a with the moving stiffness of eq. 23 kept):
 //!
-//! $$ M w_{tt} + c\,[w_t] - N_x w_{xx} - N_y w_{yy} + K_w w + \frac{E^*}{D} w_{r0,q}\, w
+//! $$ M w_{tt} + c\,\dot w - N_x w_{xx} - N_y w_{yy} + K_w w + \frac{E^*}{D} w_{r0,q}\, w
 //!    = E^* \sum_q w_{rq}(x,t)\, \delta(y - y_q), $$
 //!
 //! each strip $q$ of width $D$ reading its own track (eq. 24b: its own profile or the same
@@ -36,7 +36,7 @@
 //!
 //! ## Damping (an estimate)
 //!
-//! Rayleigh damping of the free belt, $c\,[w_t] = \alpha M w_t + \beta (K_0 w)_t$ with
+//! Rayleigh damping of the free belt, $c\,\dot w = \alpha M w_t + \beta (K_0 w)_t$ with
 //! $K_0 = -N_x \partial_{xx} - N_y \partial_{yy} + K_w$, giving the modal damping ratio
 //! $\zeta(\omega) = \alpha/(2\omega) + \beta\omega/2$; $\alpha, \beta$ are set so that
 //! $\zeta = \zeta_0$ at both ends of [`DynamicsParams::damping_band_hz`]. The default

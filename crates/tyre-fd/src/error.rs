@@ -56,6 +56,14 @@ pub enum FdError {
         /// Nodes that changed state in the last iteration.
         changed: usize,
     },
+    /// A solver asked for that does not apply to the problem.
+    #[error("solver {solver} does not apply: {reason}")]
+    SolverNotApplicable {
+        /// The solver asked for.
+        solver: &'static str,
+        /// Why, and what does apply.
+        reason: String,
+    },
     /// The sparse factorisation of the belt matrix failed (it should be positive definite).
     #[error("sparse solve of the belt equation failed: {0}")]
     Solver(String),

@@ -676,10 +676,11 @@ pub fn run_dynamics(
         BeltSolver::Sparse => false,
         BeltSolver::Modal if separable => true,
         BeltSolver::Modal => {
-            return Err(FdError::InvalidParameter {
-                name: "solver",
-                value: margin as f64,
-                reason: "the modal solver needs the linear variant and margin_strips = 0",
+            return Err(FdError::SolverNotApplicable {
+                solver: "modal",
+                reason: format!(
+                    "it needs the linear variant with no margin strips (here: {variant:?}, {margin} margin strips); use auto or sparse"
+                ),
             });
         }
     };

@@ -818,7 +818,13 @@ fn linear_run_modal_equals_sparse() {
     }
     let err = run(BeltSolver::Modal, 1).unwrap_err();
     assert!(
-        matches!(err, FdError::InvalidParameter { name: "solver", .. }),
+        matches!(
+            err,
+            FdError::SolverNotApplicable {
+                solver: "modal",
+                ..
+            }
+        ),
         "{err}"
     );
     assert_eq!(run(BeltSolver::Auto, 1).unwrap().solver, BeltSolver::Sparse);

@@ -130,7 +130,10 @@
 //! $\sqrt{(E^*/D + K_w)/M}$ (3.2 kHz for the moving stiffness). At the default step of a
 //! 1 mm road at 50 km/h ($\Delta t = 72\,\mu$s), $\omega\Delta t \approx 0.9$ to $1.4$ there:
 //! stable, but Newmark's period error is then about 6 % to 13 %. A smaller
-//! [`DynamicsParams::time_step`] (road resampled) resolves it better.
+//! [`DynamicsParams::time_step`] (road resampled; `--dynamics-dt` on the command line)
+//! resolves it better: a quarter of the default step brings $\omega\Delta t$ to 0.2-0.35 and
+//! the period error to 0.4-1 %, and on the modal path costs about 3.6 s per second of rolling
+//! (four times the steps of the table below).
 //!
 //! ## Performance (measured)
 //!

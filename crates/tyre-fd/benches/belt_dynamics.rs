@@ -4,7 +4,8 @@
 //! moving-stiffness 2-D and 1-D variants (numeric refactorization per step), and the floor:
 //! one pair of sparse triangular solves with the factor of that grid; the linear 2-D step by
 //! the modal fast path (cosine modes across, tridiagonal solves along); and 0.1 s of rolling
-//! end to end through `run_dynamics` with either solver. faer runs sequentially (one core).
+//! end to end through `run_dynamics` with either solver; the moving-stiffness steps with the
+//! twisted block factorization. faer runs sequentially (one core).
 //!
 //! Run: `cargo bench -p tyre-fd --bench belt_dynamics`. The figures measured are stated in
 //! the docs of `tyre_fd::dynamics`.
@@ -182,6 +183,25 @@ fn bench(c: &mut Criterion) {
         })
     });
 
+    // The same moving-stiffness step with the twisted block factorization: only the patch
+    // rows are refactored when the contact set changes.
+    let mut blk = Belt::new_block(s.grid, s.phys.clone(), s.dt, None).unwrap();
+    blk.set_state(&zero, &zero, &s.loads[0], Some(&s.kcs[0]))
+        .unwrap();
+    let mut k = 0;
+    c.bench_function("block_moving_2d_step", |b| {
+        b.iter(|| {
+            k = (k + 1) % 64;
+            blk.step(black_box(&s.loads[k]), Some(&s.kcs[k])).unwrap();
+        })
+    });
+    let mut rhs = s.loads[1].clone();
+    c.bench_function("block_solve_2d", |b| {
+        b.iter(|| {
+            blk.solve_in_place(black_box(&mut rhs));
+        })
+    });
+
     let s1 = setup(1);
     let zero1 = vec![0.0; s1.grid.len()];
     let mut one = Belt::new(s1.grid, s1.phys.clone(), s1.dt, None).unwrap();
@@ -192,6 +212,19 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % 64;
             one.step(black_box(&s1.loads[k]), Some(&s1.kcs[k])).unwrap();
+        })
+    });
+    let mut one_b = Belt::new_block(s1.grid, s1.phys.clone(), s1.dt, None).unwrap();
+    one_b
+        .set_state(&zero1, &zero1, &s1.loads[0], Some(&s1.kcs[0]))
+        .unwrap();
+    let mut k = 0;
+    c.bench_function("block_moving_1d_step", |b| {
+        b.iter(|| {
+            k = (k + 1) % 64;
+            one_b
+                .step(black_box(&s1.loads[k]), Some(&s1.kcs[k]))
+                .unwrap();
         })
     });
 

@@ -45,10 +45,12 @@ impl From<VariantArg> for DynamicsVariant {
 /// Which linear solver a belt step uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum SolverArg {
-    /// The modal path for the linear variant, the sparse Cholesky otherwise.
+    /// The modal path for the linear variant, the block factorization otherwise.
     Auto,
-    /// faer sparse Cholesky of the whole belt (every variant).
+    /// faer sparse Cholesky of the whole belt (every variant; the reference).
     Sparse,
+    /// Twisted block factorization refactoring only the patch rows (every variant).
+    Block,
     /// Cosine modes across, tridiagonal solves along (linear variant only).
     Modal,
 }
@@ -58,6 +60,7 @@ impl From<SolverArg> for BeltSolver {
         match v {
             SolverArg::Auto => BeltSolver::Auto,
             SolverArg::Sparse => BeltSolver::Sparse,
+            SolverArg::Block => BeltSolver::Block,
             SolverArg::Modal => BeltSolver::Modal,
         }
     }
@@ -90,7 +93,7 @@ pub struct DynamicsArgs {
     /// step (the road resampled) resolves the contact resonance (2-3 kHz) better.
     #[arg(long = "dynamics-dt", value_name = "DT", allow_hyphen_values = true)]
     pub dynamics_dt: Option<f64>,
-    /// Linear solver of a step: auto (modal for linear, else sparse), sparse or modal.
+    /// Linear solver of a step: auto (modal for linear, else block), sparse, block or modal.
     #[arg(long = "dynamics-solver", value_enum, default_value_t = SolverArg::Auto)]
     pub dynamics_solver: SolverArg,
 }
@@ -246,6 +249,7 @@ pub fn to_json(r: &DynamicsResult) -> serde_json::Value {
         "completed": r.completed,
         "solver": match r.solver {
             BeltSolver::Modal => "modal",
+            BeltSolver::Block => "block",
             _ => "sparse",
         },
         "factorizations": r.factorizations,

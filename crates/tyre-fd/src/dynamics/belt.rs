@@ -23,6 +23,7 @@ use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMat, Triplet};
 
+use super::block::BlockFactor;
 use crate::error::FdError;
 
 /// Physical coefficients of the discrete belt, all per unit area.
@@ -87,8 +88,10 @@ impl BeltGrid {
 /// $E = \tfrac12 \dot w^T M \dot w + \tfrac12 w^T K w$ exactly, and with damping
 /// $E_{n+1} - E_n = -\tfrac{\Delta t}{4} (\dot w_n + \dot w_{n+1})^T C (\dot w_n + \dot w_{n+1}) \le 0$.
 ///
-/// The effective matrix is assembled once (lower triangle, faer CSC) and factored by faer's
-/// sparse Cholesky (AMD ordering, symbolic analysis done once). A step with an unchanged
+/// [`Belt::new`]: the effective matrix is assembled once (lower triangle, faer CSC) and
+/// factored by faer's sparse Cholesky (AMD ordering, symbolic analysis done once);
+/// [`Belt::new_block`]: the twisted block factorization of [`super::block::BlockFactor`],
+/// which refactors only the rows that carry contact stiffness. A step with an unchanged
 /// contact stiffness costs one pair of triangular solves plus O(n) vector work; when the
 /// moving stiffness changes, only the diagonal values are rewritten and the numeric
 /// factorization is redone on the stored symbolic structure.
@@ -101,6 +104,25 @@ pub struct Belt {
     kc_fixed: Vec<f64>,
     /// Current moving diagonal contact stiffness per node (N/m^3).
     kc_var: Vec<f64>,
+    factor: Factor,
+    u: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    rhs: Vec<f64>,
+    tmp: Vec<f64>,
+    refactorizations: usize,
+}
+
+/// The factored effective matrix: faer's sparse Cholesky of the whole belt, or the twisted
+/// block factorization that refactors only the contact rows.
+#[derive(Debug, Clone)]
+enum Factor {
+    Sparse(Box<SparseFactor>),
+    Block(Box<BlockFactor>),
+}
+
+#[derive(Debug, Clone)]
+struct SparseFactor {
     mat: SparseColMat<usize, f64>,
     /// Position of each node's diagonal entry in the CSC values.
     diag_pos: Vec<usize>,
@@ -108,12 +130,6 @@ pub struct Belt {
     base_diag: Vec<f64>,
     symbolic: SymbolicLlt<usize>,
     llt: Llt<usize, f64>,
-    u: Vec<f64>,
-    v: Vec<f64>,
-    a: Vec<f64>,
-    rhs: Vec<f64>,
-    tmp: Vec<f64>,
-    refactorizations: usize,
 }
 
 fn sponge_at(phys: &BeltPhysics, i: usize) -> f64 {
@@ -129,6 +145,28 @@ impl Belt {
         dt: f64,
         kc_fixed: Option<&[f64]>,
     ) -> Result<Self, FdError> {
+        Self::build(grid, phys, dt, kc_fixed, false)
+    }
+
+    /// As [`Belt::new`], factored by the twisted block factorization of
+    /// [`super::block::BlockFactor`]: a change of the contact stiffness refactors only the rows
+    /// from the first to the last that carry any, instead of the whole belt.
+    pub fn new_block(
+        grid: BeltGrid,
+        phys: BeltPhysics,
+        dt: f64,
+        kc_fixed: Option<&[f64]>,
+    ) -> Result<Self, FdError> {
+        Self::build(grid, phys, dt, kc_fixed, true)
+    }
+
+    fn build(
+        grid: BeltGrid,
+        phys: BeltPhysics,
+        dt: f64,
+        kc_fixed: Option<&[f64]>,
+        block: bool,
+    ) -> Result<Self, FdError> {
         check_belt(&grid, &phys, dt)?;
         let n = grid.len();
         let kc_fixed = match kc_fixed {
@@ -139,9 +177,41 @@ impl Belt {
             None => vec![0.0; n],
         };
 
+        let factor = if block {
+            let mut b = BlockFactor::new(&grid, &phys, dt)?;
+            b.refactor(&kc_fixed)?;
+            Factor::Block(Box::new(b))
+        } else {
+            Factor::Sparse(Box::new(SparseFactor::new(&grid, &phys, dt, &kc_fixed)?))
+        };
+        Ok(Self {
+            grid,
+            phys,
+            dt,
+            kc_fixed,
+            kc_var: vec![0.0; n],
+            factor,
+            u: vec![0.0; n],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+            rhs: vec![0.0; n],
+            tmp: vec![0.0; n],
+            refactorizations: 1,
+        })
+    }
+}
+
+impl SparseFactor {
+    fn new(
+        grid: &BeltGrid,
+        phys: &BeltPhysics,
+        dt: f64,
+        kc_fixed: &[f64],
+    ) -> Result<Self, FdError> {
+        let n = grid.len();
         let kscale = 1.0 + 2.0 * phys.beta / dt;
-        let (mat, base_diag) = assemble(&grid, &phys, kscale, |i, k| {
-            phys.mass_per_area * (4.0 / (dt * dt) + 2.0 * (phys.alpha + sponge_at(&phys, i)) / dt)
+        let (mat, base_diag) = assemble(grid, phys, kscale, |i, k| {
+            phys.mass_per_area * (4.0 / (dt * dt) + 2.0 * (phys.alpha + sponge_at(phys, i)) / dt)
                 + kc_fixed[k]
         })?;
         let col_ptr = mat.symbolic().col_ptr();
@@ -158,25 +228,28 @@ impl Belt {
         let llt = Llt::try_new_with_symbolic(symbolic.clone(), mat.as_ref(), Side::Lower)
             .map_err(|e| FdError::Solver(format!("Cholesky of the belt matrix: {e:?}")))?;
         Ok(Self {
-            grid,
-            phys,
-            dt,
-            kc_fixed,
-            kc_var: vec![0.0; n],
             mat,
             diag_pos,
             base_diag,
             symbolic,
             llt,
-            u: vec![0.0; n],
-            v: vec![0.0; n],
-            a: vec![0.0; n],
-            rhs: vec![0.0; n],
-            tmp: vec![0.0; n],
-            refactorizations: 1,
         })
     }
 
+    /// Rewrites the diagonal with the moving stiffness `kc_var` and refactors numerically.
+    fn refactor(&mut self, kc_var: &[f64]) -> Result<(), FdError> {
+        let vals = self.mat.val_mut();
+        for (c, &k) in kc_var.iter().enumerate() {
+            vals[self.diag_pos[c]] = self.base_diag[c] + k;
+        }
+        self.llt =
+            Llt::try_new_with_symbolic(self.symbolic.clone(), self.mat.as_ref(), Side::Lower)
+                .map_err(|e| FdError::Solver(format!("Cholesky of the belt matrix: {e:?}")))?;
+        Ok(())
+    }
+}
+
+impl Belt {
     /// The grid.
     pub fn grid(&self) -> &BeltGrid {
         &self.grid
@@ -283,13 +356,18 @@ impl Belt {
             }
         };
         if changed {
-            let vals = self.mat.val_mut();
-            for c in 0..n {
-                vals[self.diag_pos[c]] = self.base_diag[c] + self.kc_var[c];
+            match &mut self.factor {
+                Factor::Sparse(f) => f.refactor(&self.kc_var)?,
+                Factor::Block(f) => {
+                    let total: Vec<f64> = self
+                        .kc_fixed
+                        .iter()
+                        .zip(&self.kc_var)
+                        .map(|(a, b)| a + b)
+                        .collect();
+                    f.refactor(&total)?;
+                }
             }
-            self.llt =
-                Llt::try_new_with_symbolic(self.symbolic.clone(), self.mat.as_ref(), Side::Lower)
-                    .map_err(|e| FdError::Solver(format!("Cholesky of the belt matrix: {e:?}")))?;
             self.refactorizations += 1;
         }
         Ok(())
@@ -330,8 +408,16 @@ impl Belt {
                     + self.phys.beta * self.rhs[k];
             }
         }
-        let rhs_mat = faer::MatMut::from_column_major_slice_mut(&mut self.rhs, n, 1);
-        self.llt.solve_in_place(rhs_mat);
+        match &mut self.factor {
+            Factor::Sparse(f) => f
+                .llt
+                .solve_in_place(faer::MatMut::from_column_major_slice_mut(
+                    &mut self.rhs,
+                    n,
+                    1,
+                )),
+            Factor::Block(f) => f.solve_in_place(&mut self.rhs),
+        }
         for k in 0..n {
             let un = self.rhs[k];
             if !un.is_finite() {
@@ -364,12 +450,16 @@ impl Belt {
         e * self.grid.cell_area()
     }
 
-    /// One pair of sparse triangular solves with the current factor, in place (the floor of
-    /// a step's cost; exposed for the bench).
-    pub fn solve_in_place(&self, rhs: &mut [f64]) {
+    /// One solve with the current factor, in place: a pair of sparse triangular solves, or
+    /// the two block sweeps (the floor of a step's cost; exposed for the bench).
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
         let n = rhs.len();
-        self.llt
-            .solve_in_place(faer::MatMut::from_column_major_slice_mut(rhs, n, 1));
+        match &mut self.factor {
+            Factor::Sparse(f) => f
+                .llt
+                .solve_in_place(faer::MatMut::from_column_major_slice_mut(rhs, n, 1)),
+            Factor::Block(f) => f.solve_in_place(rhs),
+        }
     }
 }
 

@@ -67,15 +67,19 @@
 //!   along x, factored once, two recurrences a step, the state kept in modal coordinates
 //!   (only the patch rows' load is transformed each step). It equals the sparse path to
 //!   round-off (2.7e-14 over 400 steps, `tests/it/dynamics.rs`) at a fifth of its cost.
-//! - Moving stiffness (1-D, 2-D): only the diagonal at the contact nodes changes. A step
-//!   rewrites the diagonal values and redoes the numeric factorization on the stored
-//!   symbolic structure (no re-analysis, no allocation of the pattern), then solves; a step
-//!   with an unchanged contact set skips the refactorization. This is exact (no iteration
-//!   tolerance); its cost is one numeric sparse Cholesky per step (measured below). A
-//!   low-rank Woodbury update would need as many solves as there are changed contact nodes
-//!   (hundreds per step in 2-D) and a CG iteration preconditioned by the linear factor
-//!   several solves per step to reach round-off, so the refactorization is the fast exact
-//!   choice here.
+//! - Moving stiffness (1-D, 2-D): only the diagonal at the contact nodes changes, and only on
+//!   the rows under the patch. The default ([`BeltSolver::Auto`] = [`BeltSolver::Block`])
+//!   factors the block-tridiagonal matrix from both ends ([`block::BlockFactor`]): the pivots
+//!   of the free belt left and right of the patch are computed once, and a change of the
+//!   contact set recomputes only the patch rows' $n_y \times n_y$ pivots and the twist pivot
+//!   where the two sweeps meet; a step with an unchanged contact set skips it. Exact (a
+//!   direct solve, no iteration tolerance), equal to the sparse Cholesky to 4e-14 over 300
+//!   steps with a contact set changing every step (`tests/it/dynamics.rs`).
+//!   [`BeltSolver::Sparse`] keeps faer's sparse Cholesky as the reference: a change rewrites
+//!   the diagonal values and redoes the numeric factorization on the stored symbolic
+//!   structure. A low-rank Woodbury update would need as many solves as there are changed
+//!   contact nodes (hundreds per step in 2-D), and a CG iteration several solves per step to
+//!   reach round-off, so the partial direct refactorization is the fast exact choice here.
 //!
 //! ## Domain ends: absorbing sponge
 //!
@@ -147,19 +151,23 @@
 //! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.217 ms | 4,610 |
 //! | linear 2-D step, sparse Cholesky (constant factor) | 0.307 ms | 3,250 |
 //! | linear 2-D step, modal path (14 tridiagonal systems) | 0.060 ms | 16,570 |
-//! | moving-stiffness 2-D step (numeric refactorization) | 1.73 ms | 577 |
-//! | moving-stiffness 1-D step (1001 nodes) | 0.044 ms | 22,500 |
+//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 1.73 ms | 577 |
+//! | moving-stiffness 2-D step, block factor (patch rows refactored; the default) | 0.455 ms | 2,200 |
+//! | one block solve (two block sweeps, the block path's floor) | 0.164 ms | 6,100 |
+//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.044 ms | 22,500 |
+//! | moving-stiffness 1-D step, block factor (the default) | 0.027 ms | 37,700 |
 //! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 0.912 s | 15,230 |
 //! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 0.461 s | 3,010 |
 //!
 //! The end-to-end figures include the penetration of 14 tracks, the force and probe outputs
 //! and the set-up (static start, factorization). The ambition of the issue, the linear 2-D
 //! case faster than real time on one core (at least 13,889 steps/s), is met by the modal
-//! path; the sparse path stays for the belts that do not separate (margin strips, the
-//! moving stiffness), where its floor, the triangular solves, is 3 times too slow for real
-//! time on this machine.
+//! path. The belts that do not separate (the moving stiffness, margin strips) run on the
+//! block factor, 3.8 times faster than the sparse Cholesky for the moving 2-D belt: 1 s of
+//! rolling in about 6.3 s.
 
 pub mod belt;
+pub mod block;
 pub mod modal;
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -189,11 +197,15 @@ pub enum DynamicsVariant {
 #[serde(rename_all = "lowercase")]
 pub enum BeltSolver {
     /// The modal path where it applies (the linear variant without margin strips), the
-    /// sparse Cholesky everywhere else (default).
+    /// block factorization everywhere else (default).
     #[default]
     Auto,
-    /// faer sparse Cholesky of the whole belt ([`belt::Belt`]), every variant.
+    /// faer sparse Cholesky of the whole belt ([`belt::Belt::new`]), every variant: the
+    /// reference the others are tested against.
     Sparse,
+    /// Twisted block-tridiagonal factorization ([`block::BlockFactor`]), every variant: a
+    /// change of the moving stiffness refactors only the patch rows.
+    Block,
     /// Cosine modes across and tridiagonal solves along ([`modal::ModalBelt`]): the linear
     /// variant with `margin_strips = 0` only (elsewhere a typed error).
     Modal,
@@ -412,13 +424,15 @@ pub struct DynamicsResult {
     pub steps: usize,
     /// False when the run was cancelled before `duration`.
     pub completed: bool,
-    /// Numeric factorizations done (1 for the linear variant).
+    /// Numeric factorizations done (1 for the linear variant; a block refactorization counts
+    /// one).
     pub factorizations: usize,
-    /// The solver that ran ([`BeltSolver::Sparse`] or [`BeltSolver::Modal`]).
+    /// The solver that ran ([`BeltSolver::Sparse`], [`BeltSolver::Block`] or
+    /// [`BeltSolver::Modal`]).
     pub solver: BeltSolver,
 }
 
-/// The belt a run steps: the general sparse one or the modal fast path.
+/// The belt a run steps: the general one (sparse or block factor) or the modal fast path.
 enum StepSolver {
     Sparse(Belt),
     Modal(ModalBelt),
@@ -676,7 +690,7 @@ pub fn run_dynamics(
     let separable = variant == DynamicsVariant::Linear && margin == 0;
     let use_modal = match params.solver {
         BeltSolver::Auto => separable,
-        BeltSolver::Sparse => false,
+        BeltSolver::Sparse | BeltSolver::Block => false,
         BeltSolver::Modal if separable => true,
         BeltSolver::Modal => {
             return Err(FdError::SolverNotApplicable {
@@ -700,7 +714,11 @@ pub fn run_dynamics(
         b.set_state(&u0, &zero, &load)?;
         StepSolver::Modal(b)
     } else {
-        let mut b = Belt::new(grid, phys.clone(), dt, kc_fixed.as_deref())?;
+        let mut b = if params.solver == BeltSolver::Sparse {
+            Belt::new(grid, phys.clone(), dt, kc_fixed.as_deref())?
+        } else {
+            Belt::new_block(grid, phys.clone(), dt, kc_fixed.as_deref())?
+        };
         b.set_state(&u0, &zero, &load, moving.then_some(kc_var.as_slice()))?;
         StepSolver::Sparse(b)
     };
@@ -805,7 +823,8 @@ pub fn run_dynamics(
             StepSolver::Modal(_) => 1,
         },
         solver: match solver {
-            StepSolver::Sparse(_) => BeltSolver::Sparse,
+            StepSolver::Sparse(_) if params.solver == BeltSolver::Sparse => BeltSolver::Sparse,
+            StepSolver::Sparse(_) => BeltSolver::Block,
             StepSolver::Modal(_) => BeltSolver::Modal,
         },
     })

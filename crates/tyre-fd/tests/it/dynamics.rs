@@ -416,6 +416,15 @@ fn two_d_with_identical_tracks_is_the_one_d_belt() {
     let p = small_params();
     let one = run_quiet(DynamicsVariant::OneD, &tyre, &p, &input).unwrap();
     let two = run_quiet(DynamicsVariant::TwoD, &tyre, &p, &input).unwrap();
+    // the default (block factor) against the sparse Cholesky, moving stiffness
+    assert_eq!(two.solver, BeltSolver::Block);
+    let sparse = DynamicsParams {
+        solver: BeltSolver::Sparse,
+        ..p.clone()
+    };
+    let two_sparse = run_quiet(DynamicsVariant::TwoD, &tyre, &sparse, &input).unwrap();
+    same_series(&two_sparse, &two, 1e-10);
+    assert_eq!(two_sparse.factorizations, two.factorizations);
     assert!(one.steps >= 138);
     let umax = same_series(&one, &two, 1e-9);
     // Every strip of the 2-D snapshot equals the 1-D belt.
@@ -827,5 +836,92 @@ fn linear_run_modal_equals_sparse() {
         ),
         "{err}"
     );
-    assert_eq!(run(BeltSolver::Auto, 1).unwrap().solver, BeltSolver::Sparse);
+    let with_margin = run(BeltSolver::Auto, 1).unwrap();
+    assert_eq!(with_margin.solver, BeltSolver::Block);
+    same_series(&run(BeltSolver::Sparse, 1).unwrap(), &with_margin, 1e-10);
+}
+
+/// The twisted block factorization (refactoring only the contact rows) is the same direct
+/// solve as the sparse Cholesky: with a moving contact stiffness that changes every step on
+/// the patch rows, a fixed K_d there too, damping and a sponge, 300 steps from a random
+/// state agree to round-off; the 1-D belt (blocks of one cell) likewise.
+#[test]
+fn block_factor_is_the_sparse_factor() {
+    for ny in [6usize, 1] {
+        let grid = BeltGrid {
+            nx: 201,
+            ny,
+            dx: 2e-3,
+            dy: if ny == 1 { 0.14 } else { 0.01 },
+        };
+        let (nx, n) = (grid.nx, grid.len());
+        let x: Vec<f64> = (0..nx).map(|i| (i as f64 - 100.0) * grid.dx).collect();
+        let p = DynamicsParams {
+            domain_length: 0.4,
+            sponge_length: 0.1,
+            ..DynamicsParams::default()
+        };
+        let (alpha, beta) = p.rayleigh();
+        let phys = BeltPhysics {
+            mass_per_area: M,
+            tension_x: N,
+            tension_y: 2e4,
+            sidewall_stiffness: KW,
+            alpha,
+            beta,
+            sponge: sponge_profile(&x, &p, (N / M).sqrt()),
+        };
+        let (r0, r1) = (80, 121);
+        let mut kd = vec![0.0; n];
+        for v in &mut kd[r0 * ny..r1 * ny] {
+            *v = 1.5e9;
+        }
+        let dt = 1e-3 / 13.9;
+        let mut sparse = Belt::new(grid, phys.clone(), dt, Some(&kd)).unwrap();
+        let mut block = Belt::new_block(grid, phys.clone(), dt, Some(&kd)).unwrap();
+        let (u0, v0) = random_state(n, 21);
+        let mut rng = ChaCha8Rng::seed_from_u64(22);
+        let draw = |rng: &mut ChaCha8Rng| -> (Vec<f64>, Vec<f64>) {
+            let (mut f, mut k) = (vec![0.0; n], vec![0.0; n]);
+            for node in r0 * ny..r1 * ny {
+                if rng.random_range(0.0..1.0) < 0.3 {
+                    f[node] = rng.random_range(0.0..2e5);
+                    k[node] = 4e9;
+                }
+            }
+            (f, k)
+        };
+        let (f0, k0) = draw(&mut rng);
+        sparse.set_state(&u0, &v0, &f0, Some(&k0)).unwrap();
+        block.set_state(&u0, &v0, &f0, Some(&k0)).unwrap();
+        let mut worst = 0.0f64;
+        for _ in 0..300 {
+            let (f, k) = draw(&mut rng);
+            sparse.step(&f, Some(&k)).unwrap();
+            block.step(&f, Some(&k)).unwrap();
+            let (a, b) = (sparse.displacement(), block.displacement());
+            let umax = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let err = a
+                .iter()
+                .zip(b)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            worst = worst.max(err / umax);
+        }
+        assert!(worst < 1e-11, "ny = {ny}: block vs sparse {worst:e}");
+        assert_eq!(sparse.refactorizations(), block.refactorizations());
+        // the solve alone against the product: A x = r back to r
+        let mut r = vec![0.0; n];
+        for (k, v) in r.iter_mut().enumerate() {
+            *v = ((k * 7919) % 101) as f64 - 50.0;
+        }
+        let (mut xs, mut xb) = (r.clone(), r.clone());
+        sparse.solve_in_place(&mut xs);
+        block.solve_in_place(&mut xb);
+        let xmax = xs.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(
+            xs.iter()
+                .zip(&xb)
+                .all(|(a, b)| (a - b).abs() <= 1e-12 * xmax)
+        );
+    }
 }

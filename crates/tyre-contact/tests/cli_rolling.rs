@@ -12,6 +12,20 @@ fn run(args: &[&str]) -> std::process::Output {
         .expect("the binary runs")
 }
 
+/// The CAPTIF profile beside the project, or `None` (with a message) when it is absent.
+fn captif() -> Option<&'static str> {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/captif/20211011_aylesbury_dec_station_0.dat"
+    );
+    if Path::new(path).exists() {
+        Some(path)
+    } else {
+        eprintln!("skipping: {path} not found");
+        None
+    }
+}
+
 fn json_of(out: &std::process::Output) -> serde_json::Value {
     assert!(
         out.status.success(),
@@ -84,14 +98,9 @@ fn embedded_default_surface_json() {
 
 #[test]
 fn captif_profile_json() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/captif/20211011_aylesbury_dec_station_0.dat"
-    );
-    if !Path::new(path).exists() {
-        eprintln!("skipping: {path} not found");
+    let Some(path) = captif() else {
         return;
-    }
+    };
     let out = run(&[
         "--input",
         path,
@@ -119,14 +128,9 @@ fn captif_profile_json() {
 /// come and go.
 #[test]
 fn captif_profile_dynamics() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/captif/20211011_aylesbury_dec_station_0.dat"
-    );
-    if !Path::new(path).exists() {
-        eprintln!("skipping: {path} not found");
+    let Some(path) = captif() else {
         return;
-    }
+    };
     let out = run(&[
         "--input",
         path,

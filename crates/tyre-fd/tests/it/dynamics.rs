@@ -361,6 +361,32 @@ fn same_series(
     umax
 }
 
+/// The default damping on `grid` (x centred on its middle node, N_y = 2e4 N/m) with end
+/// sponges a quarter of the length long: the belt x nodes and the physics.
+fn damped_belt(grid: &BeltGrid) -> (Vec<f64>, BeltPhysics) {
+    let half = grid.nx / 2;
+    let x: Vec<f64> = (0..grid.nx)
+        .map(|i| (i as f64 - half as f64) * grid.dx)
+        .collect();
+    let length = (grid.nx - 1) as f64 * grid.dx;
+    let p = DynamicsParams {
+        domain_length: length,
+        sponge_length: length / 4.0,
+        ..DynamicsParams::default()
+    };
+    let (alpha, beta) = p.rayleigh();
+    let phys = BeltPhysics {
+        mass_per_area: M,
+        tension_x: N,
+        tension_y: 2e4,
+        sidewall_stiffness: KW,
+        alpha,
+        beta,
+        sponge: sponge_profile(&x, &p, (N / M).sqrt()),
+    };
+    (x, phys)
+}
+
 /// `run_dynamics` without cancellation or progress.
 fn run_quiet(
     variant: DynamicsVariant,
@@ -716,23 +742,8 @@ fn modal_belt_is_the_sparse_belt() {
         dx: 2e-3,
         dy: 0.01,
     };
-    let (nx, ny, n) = (grid.nx, grid.ny, grid.len());
-    let x: Vec<f64> = (0..nx).map(|i| (i as f64 - 120.0) * grid.dx).collect();
-    let p = DynamicsParams {
-        domain_length: 0.48,
-        sponge_length: 0.12,
-        ..DynamicsParams::default()
-    };
-    let (alpha, beta) = p.rayleigh();
-    let phys = BeltPhysics {
-        mass_per_area: M,
-        tension_x: N,
-        tension_y: 2e4,
-        sidewall_stiffness: KW,
-        alpha,
-        beta,
-        sponge: sponge_profile(&x, &p, (N / M).sqrt()),
-    };
+    let (ny, n) = (grid.ny, grid.len());
+    let (x, phys) = damped_belt(&grid);
     let kd_x: Vec<f64> = x
         .iter()
         .map(|&xi| {
@@ -854,23 +865,8 @@ fn block_factor_is_the_sparse_factor() {
             dx: 2e-3,
             dy: if ny == 1 { 0.14 } else { 0.01 },
         };
-        let (nx, n) = (grid.nx, grid.len());
-        let x: Vec<f64> = (0..nx).map(|i| (i as f64 - 100.0) * grid.dx).collect();
-        let p = DynamicsParams {
-            domain_length: 0.4,
-            sponge_length: 0.1,
-            ..DynamicsParams::default()
-        };
-        let (alpha, beta) = p.rayleigh();
-        let phys = BeltPhysics {
-            mass_per_area: M,
-            tension_x: N,
-            tension_y: 2e4,
-            sidewall_stiffness: KW,
-            alpha,
-            beta,
-            sponge: sponge_profile(&x, &p, (N / M).sqrt()),
-        };
+        let n = grid.len();
+        let (_, phys) = damped_belt(&grid);
         let (r0, r1) = (80, 121);
         let mut kd = vec![0.0; n];
         for v in &mut kd[r0 * ny..r1 * ny] {

@@ -81,7 +81,7 @@ pub struct DynamicsArgs {
     pub snapshot: Vec<f64>,
     /// Belt grid and road spacing of the dynamics (m). A finer road is coarsened to it by the
     /// maximum over each bin, which keeps the peak tips (default 1 mm, the belt grid of the
-    /// issue's benchmark; the force pass keeps the road's own spacing).
+    /// `belt_dynamics` bench; the force pass keeps the road's own spacing)
     #[arg(
         long = "dynamics-dx",
         value_name = "DX",

@@ -921,3 +921,104 @@ fn block_factor_is_the_sparse_factor() {
         );
     }
 }
+
+/// The time-mean of the linear belt over whole passes of a periodic road is the static
+/// solution of the mean load: M w_tt and the damping average out in the periodic steady
+/// state, and over whole passes every patch node meets every road sample once, so the mean
+/// load on node i is (E*/D) g(w_s(x_i)), g(w) the mean penetration of the road at depth w.
+/// Then (K_0 + K_d) w_mean = (E*/D) g(w_s) and the mean transmitted force is
+/// sum area ((E*/D) g(w_s) - K_d w_mean). Checked on a road of period 0.1 m (50 samples,
+/// 7.2 ms a pass at 50 km/h) after 40 passes, over the next 40: measured 1.3e-9 (force) and
+/// 8e-12 (centre displacement) relative, the transient having decayed.
+#[test]
+fn mean_of_the_linear_belt_is_the_static_solution_of_the_mean_load() {
+    let dx = 2e-3;
+    let c = case(dx);
+    let period = 50;
+    let road = synthetic_road(period, dx, 5);
+    let nq = 3;
+    let tyre = TyreParams {
+        width: nq as f64 * 0.01,
+        ..TyreParams::default()
+    };
+    let tracks: Vec<Track> = (0..nq)
+        .map(|q| Track {
+            w_nl: &road,
+            start: 17 * q,
+        })
+        .collect();
+    let speed = 50.0 / 3.6;
+    let dt = dx / speed;
+    let (skip, window) = (40 * period, 40 * period);
+    let input = DynamicsInput {
+        tracks,
+        road_dx: dx,
+        speed,
+        static_x: &c.sx,
+        static_envelope: &c.ws,
+        k_dynamic: &c.kd,
+        duration: (skip + window) as f64 * dt + 0.5 * dt,
+        probes: vec![0.0],
+        snapshots: vec![],
+    };
+    let p = small_params();
+    let r = run_quiet(DynamicsVariant::Linear, &tyre, &p, &input).unwrap();
+    assert_eq!(r.steps, skip + window);
+    let mean = |s: &[f64]| s[skip..].iter().sum::<f64>() / window as f64;
+    let f_sim = mean(&r.force);
+    let w_sim = mean(&r.displacement_probe[0]);
+
+    // The closed form on the same grid (belt nodes fall on the static grid: 2 mm = 4 x 0.5 mm).
+    let nx = r.x.len();
+    let d = tyre.strip_width;
+    let e = tyre.e_star() / d;
+    let at = |xs: &[f64], ys: &[f64], x: f64| -> f64 {
+        match xs.iter().position(|&v| (v - x).abs() < 1e-9) {
+            Some(k) => ys[k],
+            None => 0.0,
+        }
+    };
+    let grid = BeltGrid {
+        nx,
+        ny: nq,
+        dx,
+        dy: d,
+    };
+    let phys = BeltPhysics {
+        mass_per_area: tyre.mass_per_area,
+        tension_x: tyre.tension,
+        tension_y: tyre.tension_y,
+        sidewall_stiffness: tyre.sidewall_stiffness,
+        alpha: 0.0,
+        beta: 0.0,
+        sponge: Vec::new(),
+    };
+    let n = grid.len();
+    let (mut kc, mut load) = (vec![0.0; n], vec![0.0; n]);
+    for (i, &x) in r.x.iter().enumerate() {
+        let ws = at(&c.sx, &c.ws, x);
+        if ws <= 0.0 {
+            continue;
+        }
+        let g = road.iter().map(|&z| (z + ws).max(0.0)).sum::<f64>() / period as f64;
+        for q in 0..nq {
+            kc[i * nq + q] = at(&c.sx, &c.kd, x);
+            load[i * nq + q] = e * g;
+        }
+    }
+    let w_mean = static_displacement(&grid, &phys, &kc, &load).unwrap();
+    let f_pred: f64 = (0..n).map(|k| load[k] - kc[k] * w_mean[k]).sum::<f64>() * dx * d;
+    let centre = nx / 2;
+    let w_pred = (0..nq).map(|q| w_mean[centre * nq + q]).sum::<f64>() / nq as f64;
+    eprintln!(
+        "mean force: simulated {f_sim:.6} N, static solution of the mean load {f_pred:.6} N ({:.1e}); centre displacement {w_sim:.6e} vs {w_pred:.6e} m ({:.1e})",
+        f_sim / f_pred - 1.0,
+        w_sim / w_pred - 1.0
+    );
+    assert!(f_pred > 1.0, "the road must load the belt: {f_pred}");
+    assert!((f_sim / f_pred - 1.0).abs() < 1e-6, "{f_sim} vs {f_pred}");
+    assert!(
+        (w_sim / w_pred - 1.0).abs() < 1e-6,
+        "{w_sim:e} vs {w_pred:e}"
+    );
+}

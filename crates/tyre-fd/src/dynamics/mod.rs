@@ -124,6 +124,11 @@
 //!   $\tfrac{\Delta t}{4}(\dot w_n + \dot w_{n+1})^T C (\dot w_n + \dot w_{n+1})$ to 1e-15.
 //! - 2-D with identical tracks equals the 1-D belt (force, probes, every strip of the
 //!   snapshot) to 1e-9 relative.
+//! - Mean response: over whole passes of a periodic road the linear belt's time-mean force
+//!   and displacement equal the static solution of the mean load $(E^*/D)\,g(w_s)$
+//!   ($g$ the road's mean penetration at depth $w_s$) to 1.3e-9 and 8e-12.
+//! - Solvers: the modal path and the block factor each equal the sparse Cholesky to
+//!   round-off (2.7e-14 and 4.2e-14 over hundreds of steps).
 //! - Sponge: the energy a pulse from the patch centre sends back into the central 0.5 m
 //!   within 40 ms is 1.3e-5 of the pulse energy with the sponge, 0.24 with rigid ends.
 //!

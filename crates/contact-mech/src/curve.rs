@@ -160,16 +160,24 @@ impl ContactCurve {
             pressure: 0.0,
             displacement: 0.0,
         }];
-        for l in &self.levels {
-            let last = pts[pts.len() - 1];
-            if l.pressure > last.pressure && l.displacement > last.displacement {
-                pts.push(OperatingPoint {
-                    pressure: l.pressure,
-                    displacement: l.displacement,
-                });
-            }
-        }
+        pts.extend(self.monotone_levels().map(|l| OperatingPoint {
+            pressure: l.pressure,
+            displacement: l.displacement,
+        }));
         pts
+    }
+
+    /// The levels behind [`monotone_points`](Self::monotone_points) (the origin left out):
+    /// each one's pressure and displacement exceed those of the last level kept.
+    fn monotone_levels(&self) -> impl Iterator<Item = &LevelContact> {
+        let (mut last_p, mut last_w) = (0.0, 0.0);
+        self.levels.iter().filter(move |l| {
+            let keep = l.pressure > last_p && l.displacement > last_w;
+            if keep {
+                (last_p, last_w) = (l.pressure, l.displacement);
+            }
+            keep
+        })
     }
 
     /// Largest pressure of the monotone curve (Pa); 0 when nothing is in contact.
@@ -275,17 +283,11 @@ impl ContactCurve {
     /// the last level; [`ContactError::EmptyCurve`] without a level in contact.
     pub fn tangent_stiffness(&self, w: f64) -> Result<f64, ContactError> {
         check_non_negative("displacement", w)?;
-        let mut pts: Vec<(f64, f64)> = Vec::new();
-        let (mut last_p, mut last_w) = (0.0, 0.0);
-        for l in &self.levels {
-            if l.pressure > last_p && l.displacement > last_w {
-                last_p = l.pressure;
-                last_w = l.displacement;
-                if l.k_total > 0.0 {
-                    pts.push((l.displacement, l.k_total));
-                }
-            }
-        }
+        let pts: Vec<(f64, f64)> = self
+            .monotone_levels()
+            .filter(|l| l.k_total > 0.0)
+            .map(|l| (l.displacement, l.k_total))
+            .collect();
         let Some(&(w_max, k_max)) = pts.last() else {
             return Err(ContactError::EmptyCurve);
         };

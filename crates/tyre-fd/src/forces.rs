@@ -183,6 +183,15 @@ pub fn mean_penetration(w_nl: &[f64], w: f64) -> f64 {
     w_nl.iter().map(|&z| (z + w).max(0.0)).sum::<f64>() / w_nl.len() as f64
 }
 
+/// How many tracks read each distinct profile of `tracks` (shifted copies share one).
+fn tracks_per_profile(tracks: &Tracks) -> Vec<usize> {
+    let mut counts = vec![0usize; tracks.w_nl.len()];
+    for &p in &tracks.profile_of {
+        counts[p] += 1;
+    }
+    counts
+}
+
 /// The pressure-displacement law that eq. 22 implies on a set of tracks, each a strip of
 /// width `strip_width` = D: a strip pressed to depth `w` carries $E^* g_q(w)$ per length, so
 ///
@@ -194,10 +203,10 @@ pub fn penetration_pressure(tracks: &Tracks, w: f64, e_star: f64, strip_width: f
     if tracks.is_empty() || strip_width <= 0.0 {
         return 0.0;
     }
-    let sum: f64 = tracks
-        .profile_of
+    let sum: f64 = tracks_per_profile(tracks)
         .iter()
-        .map(|&p| mean_penetration(&tracks.w_nl[p], w))
+        .zip(&tracks.w_nl)
+        .map(|(&count, w_nl)| count as f64 * mean_penetration(w_nl, w))
         .sum();
     e_star / strip_width * sum / tracks.len() as f64
 }
@@ -209,12 +218,28 @@ pub fn penetration_pressure(tracks: &Tracks, w: f64, e_star: f64, strip_width: f
 ///
 /// with `w_s` the static envelope on the patch nodes (road spacing `tracks.dx`). An
 /// independent check of [`short_wave_forces`], and equal to $b \int p_{22}(w_s)\,dx$ when the
-/// Q strips of width D span the belt width b.
+/// Q strips of width D span the belt width b. Each distinct profile is sorted once, so that
+/// every $g(w_s(x_i))$ is a binary search: $O((R + n_p) \log R)$ a profile.
 pub fn full_pass_mean_force(tracks: &Tracks, w_s: &[f64], e_star: f64) -> f64 {
     let mut f = 0.0;
-    for &p in &tracks.profile_of {
-        let w_nl = &tracks.w_nl[p];
-        f += w_s.iter().map(|&w| mean_penetration(w_nl, w)).sum::<f64>();
+    for (&count, w_nl) in tracks_per_profile(tracks).iter().zip(&tracks.w_nl) {
+        if count == 0 || w_nl.is_empty() {
+            continue;
+        }
+        // heights in descending order and their running sums: g(w) is the mean of
+        // (z + w) over the heights z > -w, a prefix of the sorted list
+        let mut z = w_nl.clone();
+        z.sort_by(|a, b| b.total_cmp(a));
+        let mut prefix = Vec::with_capacity(z.len() + 1);
+        prefix.push(0.0);
+        for &v in &z {
+            prefix.push(prefix[prefix.len() - 1] + v);
+        }
+        let g = |w: f64| {
+            let k = z.partition_point(|&v| v > -w);
+            (prefix[k] + k as f64 * w) / z.len() as f64
+        };
+        f += count as f64 * w_s.iter().map(|&w| g(w)).sum::<f64>();
     }
     e_star * tracks.dx * f
 }

@@ -107,9 +107,9 @@ impl RoadLaw for FittedRoadLaw {
 /// 0.38 on the default surface): at the operating displacement the fit is a third of the
 /// curve's own slope, and K_d0 comes out at K_s0 (1.02 K_s0), where the paper finds K_s0
 /// about a quarter of K_d0 (1.5e9 / 4.25e8 = 3.5). The table keeps the curve's slope
-/// (K_d0 = 3.05 K_s0 on the default surface, `tests/it/road_law.rs`). Beyond the last level the surface is saturated
-/// (every sample of the strip in contact): pressures above the last level's give the last
-/// displacement and its stiffness.
+/// (K_d0 = 3.05 K_s0 on the default surface, `tests/it/road_law.rs`). Beyond the last level
+/// the surface is saturated (every sample of the strip in contact): pressures above the last
+/// level's give the last displacement and its stiffness.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TableRoadLaw {
     curve: contact_mech::ContactCurve,

@@ -133,8 +133,8 @@ pub fn install_ctrlc() {
 /// Runs the belt dynamics if `--dynamics` was given; returns the JSON object for
 /// `"dynamics"`: `{"variant", "dt", "force", "displacement_probe": [{"x", "w"}],
 /// "third_octave": [{"centre_hz", "level_db"}], "snapshots": [{"time", "w"}], "x", "y",
-/// "mean", "rms", "steps", "completed", "solver", "factorizations"}` (forces in N over the tyre width, displacements in
-/// m). Prints a one-line summary on stderr.
+/// "mean", "rms", "steps", "completed", "solver", "factorizations"}` (forces in N over the
+/// tyre width, displacements in m). Prints a one-line summary on stderr.
 pub fn run(
     args: &DynamicsArgs,
     ctx: &DynamicsContext<'_>,
@@ -247,11 +247,7 @@ pub fn to_json(r: &DynamicsResult) -> serde_json::Value {
         "rms": rms,
         "steps": r.steps,
         "completed": r.completed,
-        "solver": match r.solver {
-            BeltSolver::Modal => "modal",
-            BeltSolver::Block => "block",
-            _ => "sparse",
-        },
+        "solver": r.solver,
         "factorizations": r.factorizations,
     })
 }

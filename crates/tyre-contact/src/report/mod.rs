@@ -56,8 +56,9 @@ pub struct ReportOptions {
     pub load: f64,
     /// Rolling speed (m/s). Default 50 km/h.
     pub speed: f64,
-    /// Simulated time of the force pass (s). Default `None`: one pass over the road, so
-    /// the time series has no seam where a profile that is not periodic wraps around.
+    /// Simulated time of the force pass (s). Default `None`: one pass over the road, the
+    /// steps during which the patch stays on the measured road, so that the long-wave
+    /// force and the strips of a surface show no seam where the profile would wrap around.
     pub duration: Option<f64>,
     /// Tracks across the tyre for a single profile (seeded random shifts). Default
     /// `floor(b/D)` = 14.
@@ -163,8 +164,10 @@ pub fn generate(
         ("operating pressure", opts.operating_pressure),
         ("load", opts.load),
         ("speed", opts.speed),
-        ("duration", opts.duration.unwrap_or(1.0)),
-    ] {
+    ]
+    .into_iter()
+    .chain(opts.duration.map(|d| ("duration", d)))
+    {
         if !(v.is_finite() && v > 0.0) {
             anyhow::bail!("report: {name} = {v} must be positive and finite");
         }
@@ -522,10 +525,12 @@ fn run_chain(
         }
     };
     // One pass by default: the steps during which the whole patch stays on the measured
-    // road, so that no node reads across the seam of a profile that is not periodic.
+    // road, so that the long-wave profile and the strips of a surface (x_q = 0) are never
+    // read across the seam of a profile that is not periodic. (Shifted copies of a single
+    // profile, eq. 24b, wrap around by construction.)
     let mut params = params;
     if params.duration.is_none() {
-        let patch = (statics.contact_length / tracks.dx).ceil() as usize + 1;
+        let patch = statics.sample_patch(tracks.dx).0.len();
         let samples = tracks.w_nl.iter().map(Vec::len).min().unwrap_or(0);
         let steps = samples.saturating_sub(patch).max(1);
         params.duration = Some(steps as f64 * tracks.dx / opts.speed);

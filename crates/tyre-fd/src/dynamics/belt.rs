@@ -91,10 +91,11 @@ impl BeltGrid {
 /// [`Belt::new`]: the effective matrix is assembled once (lower triangle, faer CSC) and
 /// factored by faer's sparse Cholesky (AMD ordering, symbolic analysis done once);
 /// [`Belt::new_block`]: the twisted block factorization of [`super::block::BlockFactor`],
-/// which refactors only the rows that carry contact stiffness. A step with an unchanged
-/// contact stiffness costs one pair of triangular solves plus O(n) vector work; when the
-/// moving stiffness changes, only the diagonal values are rewritten and the numeric
-/// factorization is redone on the stored symbolic structure.
+/// which refactors only the rows that carry moving contact stiffness. A step with an
+/// unchanged contact stiffness costs one solve plus O(n) vector work; when the moving
+/// stiffness changes, the sparse path rewrites the diagonal values and redoes the numeric
+/// factorization on the stored symbolic structure, the block path recomputes the pivots of
+/// the contact rows.
 #[derive(Debug, Clone)]
 pub struct Belt {
     grid: BeltGrid,
@@ -119,6 +120,18 @@ pub struct Belt {
 enum Factor {
     Sparse(Box<SparseFactor>),
     Block(Box<BlockFactor>),
+}
+
+impl Factor {
+    fn solve_in_place(&mut self, rhs: &mut [f64]) {
+        let n = rhs.len();
+        match self {
+            Self::Sparse(f) => f
+                .llt
+                .solve_in_place(faer::MatMut::from_column_major_slice_mut(rhs, n, 1)),
+            Self::Block(f) => f.solve_in_place(rhs),
+        }
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -178,9 +191,7 @@ impl Belt {
         };
 
         let factor = if block {
-            let mut b = BlockFactor::new(&grid, &phys, dt)?;
-            b.refactor(&kc_fixed)?;
-            Factor::Block(Box::new(b))
+            Factor::Block(Box::new(BlockFactor::new(&grid, &phys, dt, &kc_fixed)?))
         } else {
             Factor::Sparse(Box::new(SparseFactor::new(&grid, &phys, dt, &kc_fixed)?))
         };
@@ -358,15 +369,7 @@ impl Belt {
         if changed {
             match &mut self.factor {
                 Factor::Sparse(f) => f.refactor(&self.kc_var)?,
-                Factor::Block(f) => {
-                    let total: Vec<f64> = self
-                        .kc_fixed
-                        .iter()
-                        .zip(&self.kc_var)
-                        .map(|(a, b)| a + b)
-                        .collect();
-                    f.refactor(&total)?;
-                }
+                Factor::Block(f) => f.refactor(&self.kc_var)?,
             }
             self.refactorizations += 1;
         }
@@ -408,16 +411,7 @@ impl Belt {
                     + self.phys.beta * self.rhs[k];
             }
         }
-        match &mut self.factor {
-            Factor::Sparse(f) => f
-                .llt
-                .solve_in_place(faer::MatMut::from_column_major_slice_mut(
-                    &mut self.rhs,
-                    n,
-                    1,
-                )),
-            Factor::Block(f) => f.solve_in_place(&mut self.rhs),
-        }
+        self.factor.solve_in_place(&mut self.rhs);
         for k in 0..n {
             let un = self.rhs[k];
             if !un.is_finite() {
@@ -453,13 +447,7 @@ impl Belt {
     /// One solve with the current factor, in place: a pair of sparse triangular solves, or
     /// the two block sweeps (the floor of a step's cost; exposed for the bench).
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
-        let n = rhs.len();
-        match &mut self.factor {
-            Factor::Sparse(f) => f
-                .llt
-                .solve_in_place(faer::MatMut::from_column_major_slice_mut(rhs, n, 1)),
-            Factor::Block(f) => f.solve_in_place(rhs),
-        }
+        self.factor.solve_in_place(rhs);
     }
 }
 

@@ -15,9 +15,10 @@
 //! $$ x_i = (D^L_i)^{-1}(y_i + c\,x_{i+1}) \ (i < t), \qquad
 //!    x_i = (D^R_i)^{-1}(y_i + c\,x_{i-1}) \ (i > t). $$
 //!
-//! The contact stiffness acts only on the rows $r_0 \le i < r_1$ under the patch. Rows
-//! before $r_0$ and after $r_1 - 1$ carry none, so their left and right pivots are those of the
-//! free belt, computed once; with the twist at $t = r_1 - 1$ a change of the contact set
+//! The moving contact stiffness acts only on the rows $r_0 \le i < r_1$ under the patch.
+//! Rows before $r_0$ and after $r_1 - 1$ carry none, so their left and right pivots are those
+//! of the belt with its fixed stiffness alone, computed once; with the twist at
+//! $t = r_1 - 1$ a change of the contact set
 //! recomputes only the left pivots of the patch rows and the twist pivot, $n_p$ inversions of
 //! $n_y \times n_y$ blocks, instead of a numeric sparse Cholesky of the whole belt. A solve is
 //! two block sweeps over the belt, $2 n_x n_y^2$ multiply-adds. It is exact (no iteration) and
@@ -48,15 +49,14 @@ pub struct BlockFactor {
     /// First contact row and the twist row.
     r0: usize,
     t: usize,
-    /// Scratch: one block and two rows.
-    work: Vec<f64>,
+    /// Scratch: one row and the forward-swept right-hand side.
+    row: Vec<f64>,
     y: Vec<f64>,
 }
 
 /// Inverts the symmetric positive definite `n x n` matrix `a` (row major) in place by
-/// Gauss-Jordan elimination without pivoting (stable for SPD matrices); `row` is scratch.
-fn spd_invert(a: &mut [f64], n: usize, row: &mut Vec<f64>) -> Result<(), FdError> {
-    row.resize(n, 0.0);
+/// Gauss-Jordan elimination without pivoting (stable for SPD matrices).
+fn spd_invert(a: &mut [f64], n: usize) -> Result<(), FdError> {
     for k in 0..n {
         let p = a[k * n + k];
         if !(p.is_finite() && p > 0.0) {
@@ -69,11 +69,9 @@ fn spd_invert(a: &mut [f64], n: usize, row: &mut Vec<f64>) -> Result<(), FdError
         for v in &mut a[k * n..(k + 1) * n] {
             *v *= inv;
         }
-        row.copy_from_slice(&a[k * n..(k + 1) * n]);
-        for (i, ri) in a.chunks_exact_mut(n).enumerate() {
-            if i == k {
-                continue;
-            }
+        let (above, rest) = a.split_at_mut(k * n);
+        let (row, below) = rest.split_at_mut(n);
+        for ri in above.chunks_exact_mut(n).chain(below.chunks_exact_mut(n)) {
             let f = ri[k];
             if f == 0.0 {
                 continue;
@@ -97,11 +95,27 @@ fn block_mul(m: &[f64], v: &[f64], out: &mut [f64]) {
     }
 }
 
+/// `out += c v`.
+#[inline]
+fn add_scaled(out: &mut [f64], c: f64, v: &[f64]) {
+    for (o, x) in out.iter_mut().zip(v) {
+        *o += c * x;
+    }
+}
+
 impl BlockFactor {
-    /// Factors the belt of `grid` and `phys` at time step `dt` without contact stiffness.
-    pub fn new(grid: &BeltGrid, phys: &BeltPhysics, dt: f64) -> Result<Self, FdError> {
+    /// Factors the belt of `grid` and `phys` at time step `dt` with the fixed contact
+    /// stiffness `kc_fixed` (per node, N/m^3, `i * ny + j`), which is part of every pivot;
+    /// [`refactor`](Self::refactor) then adds a moving stiffness.
+    pub fn new(
+        grid: &BeltGrid,
+        phys: &BeltPhysics,
+        dt: f64,
+        kc_fixed: &[f64],
+    ) -> Result<Self, FdError> {
         super::belt::check_belt(grid, phys, dt)?;
         let (nx, ny) = (grid.nx, grid.ny);
+        super::belt::check_stiffness(kc_fixed, nx * ny)?;
         let kscale = 1.0 + 2.0 * phys.beta / dt;
         let cx = phys.tension_x / (grid.dx * grid.dx);
         let cy = phys.tension_y / (grid.dy * grid.dy);
@@ -111,116 +125,107 @@ impl BlockFactor {
             let mass = phys.mass_per_area * (4.0 / (dt * dt) + 2.0 * (phys.alpha + sigma) / dt);
             for j in 0..ny {
                 let nbrs = (j > 0) as usize + (j + 1 < ny) as usize;
-                base_diag[i * ny + j] =
-                    kscale * (2.0 * cx + cy * nbrs as f64 + phys.sidewall_stiffness) + mass;
+                base_diag[i * ny + j] = kscale
+                    * (2.0 * cx + cy * nbrs as f64 + phys.sidewall_stiffness)
+                    + mass
+                    + kc_fixed[i * ny + j];
             }
         }
+        let bs = ny * ny;
         let mut f = Self {
             nx,
             ny,
             c: kscale * cx,
             off_y: -kscale * cy,
             base_diag,
-            inv_l0: vec![0.0; nx * ny * ny],
-            inv_r0: vec![0.0; nx * ny * ny],
+            inv_l0: vec![0.0; nx * bs],
+            inv_r0: vec![0.0; nx * bs],
             inv_l: Vec::new(),
-            inv_t: vec![0.0; ny * ny],
-            r0: 0,
+            inv_t: vec![0.0; bs],
+            r0: nx - 1,
             t: nx - 1,
-            work: vec![0.0; ny * ny],
+            row: vec![0.0; ny],
             y: vec![0.0; nx * ny],
         };
-        let zero = vec![0.0; ny];
-        let bs = ny * ny;
-        let mut scratch = Vec::new();
+        let mut blk = vec![0.0; bs];
         for i in 0..nx {
-            let mut blk = f.block(i, &zero);
-            if i > 0 {
-                let prev = &f.inv_l0[(i - 1) * bs..i * bs];
-                for (b, p) in blk.iter_mut().zip(prev) {
-                    *b -= f.c * f.c * p;
-                }
-            }
-            spd_invert(&mut blk, ny, &mut scratch)?;
+            let left = (i > 0).then(|| &f.inv_l0[(i - 1) * bs..i * bs]);
+            f.pivot(i, None, left, None, &mut blk)?;
             f.inv_l0[i * bs..(i + 1) * bs].copy_from_slice(&blk);
         }
         for i in (0..nx).rev() {
-            let mut blk = f.block(i, &zero);
-            if i + 1 < nx {
-                let next = &f.inv_r0[(i + 1) * bs..(i + 2) * bs];
-                for (b, p) in blk.iter_mut().zip(next) {
-                    *b -= f.c * f.c * p;
-                }
-            }
-            spd_invert(&mut blk, ny, &mut scratch)?;
+            let right = (i + 1 < nx).then(|| &f.inv_r0[(i + 1) * bs..(i + 2) * bs]);
+            f.pivot(i, None, None, right, &mut blk)?;
             f.inv_r0[i * bs..(i + 1) * bs].copy_from_slice(&blk);
         }
-        f.refactor(&vec![0.0; nx * ny])?;
+        // No moving stiffness: the twist is the last row, whose pivot is its left pivot.
+        f.inv_t.copy_from_slice(&f.inv_l0[(nx - 1) * bs..]);
         Ok(f)
     }
 
-    /// The diagonal block `A_i` with the contact stiffness `kc_row` (length ny) of row `i`.
-    fn block(&self, i: usize, kc_row: &[f64]) -> Vec<f64> {
+    /// The inverted pivot of row `i` into `out` (`ny * ny`): the diagonal block with the
+    /// moving stiffness `kc_row` (if any), minus `c^2` times the inverted neighbour pivots.
+    fn pivot(
+        &self,
+        i: usize,
+        kc_row: Option<&[f64]>,
+        left: Option<&[f64]>,
+        right: Option<&[f64]>,
+        out: &mut [f64],
+    ) -> Result<(), FdError> {
         let ny = self.ny;
-        let mut b = vec![0.0; ny * ny];
+        out.fill(0.0);
         for j in 0..ny {
-            b[j * ny + j] = self.base_diag[i * ny + j] + kc_row[j];
+            out[j * ny + j] = self.base_diag[i * ny + j] + kc_row.map_or(0.0, |k| k[j]);
             if j + 1 < ny {
-                b[j * ny + j + 1] = self.off_y;
-                b[(j + 1) * ny + j] = self.off_y;
+                out[j * ny + j + 1] = self.off_y;
+                out[(j + 1) * ny + j] = self.off_y;
             }
         }
-        b
+        let c2 = self.c * self.c;
+        for nb in [left, right].into_iter().flatten() {
+            for (b, p) in out.iter_mut().zip(nb) {
+                *b -= c2 * p;
+            }
+        }
+        spd_invert(out, ny)
     }
 
-    /// Refactors for the contact stiffness `kc` (per node, N/m^3, `i * ny + j`): only the
-    /// rows from the first to the last that carry any are redone.
+    /// Refactors for the moving contact stiffness `kc` (per node, N/m^3, `i * ny + j`, on
+    /// top of the fixed one): only the rows from the first to the last that carry any are
+    /// redone.
     pub fn refactor(&mut self, kc: &[f64]) -> Result<(), FdError> {
         let (nx, ny) = (self.nx, self.ny);
         let bs = ny * ny;
-        let rows = |k: usize| k / ny;
-        let first = kc.iter().position(|&k| k != 0.0).map(rows);
-        let last = kc.iter().rposition(|&k| k != 0.0).map(rows);
-        let (r0, t) = match (first, last) {
-            (Some(a), Some(b)) => (a, b),
-            _ => (nx - 1, nx - 1),
-        };
+        let first = kc.iter().position(|&k| k != 0.0).map(|k| k / ny);
+        let last = kc.iter().rposition(|&k| k != 0.0).map(|k| k / ny);
+        let (r0, t) = first.zip(last).unwrap_or((nx - 1, nx - 1));
         self.r0 = r0;
         self.t = t;
-        self.inv_l.resize((t - r0) * bs, 0.0);
-        let c2 = self.c * self.c;
-        let mut scratch = Vec::new();
+        let mut inv_l = std::mem::take(&mut self.inv_l);
+        inv_l.resize((t - r0) * bs, 0.0);
         for i in r0..t {
-            let mut blk = self.block(i, &kc[i * ny..(i + 1) * ny]);
-            if i > 0 {
-                let prev = if i > r0 {
-                    &self.inv_l[(i - 1 - r0) * bs..(i - r0) * bs]
-                } else {
-                    &self.inv_l0[(i - 1) * bs..i * bs]
-                };
-                for (b, p) in blk.iter_mut().zip(prev) {
-                    *b -= c2 * p;
-                }
-            }
-            spd_invert(&mut blk, ny, &mut scratch)?;
-            self.inv_l[(i - r0) * bs..(i + 1 - r0) * bs].copy_from_slice(&blk);
+            let (done, rest) = inv_l.split_at_mut((i - r0) * bs);
+            let left = match i {
+                0 => None,
+                _ if i > r0 => Some(&done[(i - 1 - r0) * bs..]),
+                _ => Some(&self.inv_l0[(i - 1) * bs..i * bs]),
+            };
+            self.pivot(
+                i,
+                Some(&kc[i * ny..(i + 1) * ny]),
+                left,
+                None,
+                &mut rest[..bs],
+            )?;
         }
-        let mut blk = self.block(t, &kc[t * ny..(t + 1) * ny]);
-        if t > 0 {
-            let prev = self.left_inv(t - 1);
-            for (b, p) in blk.iter_mut().zip(prev) {
-                *b -= c2 * p;
-            }
-        }
-        if t + 1 < nx {
-            let next = &self.inv_r0[(t + 1) * bs..(t + 2) * bs];
-            for (b, p) in blk.iter_mut().zip(next) {
-                *b -= c2 * p;
-            }
-        }
-        spd_invert(&mut blk, ny, &mut scratch)?;
-        self.inv_t = blk;
-        Ok(())
+        self.inv_l = inv_l;
+        let mut inv_t = std::mem::take(&mut self.inv_t);
+        let left = (t > 0).then(|| self.left_inv(t - 1));
+        let right = (t + 1 < nx).then(|| self.right_inv(t + 1));
+        let res = self.pivot(t, Some(&kc[t * ny..(t + 1) * ny]), left, right, &mut inv_t);
+        self.inv_t = inv_t;
+        res
     }
 
     /// The inverted left pivot of row `i < t`.
@@ -233,68 +238,59 @@ impl BlockFactor {
         }
     }
 
+    /// The inverted right pivot of row `i > t` (the free belt's).
+    fn right_inv(&self, i: usize) -> &[f64] {
+        let bs = self.ny * self.ny;
+        &self.inv_r0[i * bs..(i + 1) * bs]
+    }
+
     /// Solves `A x = r` in place.
     pub fn solve_in_place(&mut self, r: &mut [f64]) {
         let (nx, ny, t, c) = (self.nx, self.ny, self.t, self.c);
-        let bs = ny * ny;
         let mut y = std::mem::take(&mut self.y);
-        let mut tmp = std::mem::take(&mut self.work);
-        tmp.resize(ny, 0.0);
+        let mut tmp = std::mem::take(&mut self.row);
         y.copy_from_slice(r);
-        // forward sweeps towards the twist row
-        for i in 1..t {
+        // Forward sweeps from both ends into the twist row:
+        // y_i += c (D^L_{i-1})^{-1} y_{i-1} for i <= t, y_i += c (D^R_{i+1})^{-1} y_{i+1} for i >= t.
+        for i in 1..=t {
             block_mul(self.left_inv(i - 1), &y[(i - 1) * ny..i * ny], &mut tmp);
-            for (o, v) in y[i * ny..(i + 1) * ny].iter_mut().zip(&tmp) {
-                *o += c * v;
-            }
+            add_scaled(&mut y[i * ny..(i + 1) * ny], c, &tmp);
         }
-        for i in (t + 1..nx.saturating_sub(1)).rev() {
+        for i in (t..nx - 1).rev() {
             block_mul(
-                &self.inv_r0[(i + 1) * bs..(i + 2) * bs],
+                self.right_inv(i + 1),
                 &y[(i + 1) * ny..(i + 2) * ny],
                 &mut tmp,
             );
-            for (o, v) in y[i * ny..(i + 1) * ny].iter_mut().zip(&tmp) {
-                *o += c * v;
-            }
+            add_scaled(&mut y[i * ny..(i + 1) * ny], c, &tmp);
         }
-        // the twist row
-        let mut rt = y[t * ny..(t + 1) * ny].to_vec();
-        if t > 0 {
-            block_mul(self.left_inv(t - 1), &y[(t - 1) * ny..t * ny], &mut tmp);
-            for (o, v) in rt.iter_mut().zip(&tmp) {
-                *o += c * v;
-            }
-        }
-        if t + 1 < nx {
-            block_mul(
-                &self.inv_r0[(t + 1) * bs..(t + 2) * bs],
-                &y[(t + 1) * ny..(t + 2) * ny],
-                &mut tmp,
-            );
-            for (o, v) in rt.iter_mut().zip(&tmp) {
-                *o += c * v;
-            }
-        }
-        block_mul(&self.inv_t, &rt, &mut r[t * ny..(t + 1) * ny]);
-        // back substitution outwards
+        block_mul(
+            &self.inv_t,
+            &y[t * ny..(t + 1) * ny],
+            &mut r[t * ny..(t + 1) * ny],
+        );
+        // Back substitution outwards: x_i = D_i^{-1} (y_i + c x_{i+-1}).
         for i in (0..t).rev() {
-            for j in 0..ny {
-                rt[j] = y[i * ny + j] + c * r[(i + 1) * ny + j];
-            }
-            block_mul(self.left_inv(i), &rt, &mut r[i * ny..(i + 1) * ny]);
+            add_scaled(
+                &mut y[i * ny..(i + 1) * ny],
+                c,
+                &r[(i + 1) * ny..(i + 2) * ny],
+            );
+            block_mul(
+                self.left_inv(i),
+                &y[i * ny..(i + 1) * ny],
+                &mut r[i * ny..(i + 1) * ny],
+            );
         }
         for i in t + 1..nx {
-            for j in 0..ny {
-                rt[j] = y[i * ny + j] + c * r[(i - 1) * ny + j];
-            }
+            add_scaled(&mut y[i * ny..(i + 1) * ny], c, &r[(i - 1) * ny..i * ny]);
             block_mul(
-                &self.inv_r0[i * bs..(i + 1) * bs],
-                &rt,
+                self.right_inv(i),
+                &y[i * ny..(i + 1) * ny],
                 &mut r[i * ny..(i + 1) * ny],
             );
         }
         self.y = y;
-        self.work = tmp;
+        self.row = tmp;
     }
 }

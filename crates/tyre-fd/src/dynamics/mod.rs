@@ -168,8 +168,9 @@
 //! and the set-up (static start, factorization). The ambition of the issue, the linear 2-D
 //! case faster than real time on one core (at least 13,889 steps/s), is met by the modal
 //! path. The belts that do not separate (the moving stiffness, margin strips) run on the
-//! block factor, 3.8 times faster than the sparse Cholesky for the moving 2-D belt: 1 s of
-//! rolling in about 6.3 s.
+//! block factor, 3.8 times faster than the sparse Cholesky for the moving 2-D belt:
+//! `tyre-contact rolling --dynamics 2d --duration 1` (13,889 belt steps and the force pass
+//! on the embedded default) runs in 7.4 s.
 
 pub mod belt;
 pub mod block;
@@ -439,7 +440,7 @@ pub struct DynamicsResult {
 
 /// The belt a run steps: the general one (sparse or block factor) or the modal fast path.
 enum StepSolver {
-    Sparse(Belt),
+    General(Belt),
     Modal(ModalBelt),
 }
 
@@ -447,7 +448,7 @@ impl StepSolver {
     /// The whole displacement field.
     fn full(&self) -> Vec<f64> {
         match self {
-            Self::Sparse(b) => b.displacement().to_vec(),
+            Self::General(b) => b.displacement().to_vec(),
             Self::Modal(b) => b.displacement(),
         }
     }
@@ -691,20 +692,20 @@ pub fn run_dynamics(
     };
 
     // The modal path needs K_d(x) the same on every cell across: the linear variant with no
-    // free margin strips.
+    // free margin strips. `Auto` takes it there and the block factor everywhere else.
     let separable = variant == DynamicsVariant::Linear && margin == 0;
-    let use_modal = match params.solver {
-        BeltSolver::Auto => separable,
-        BeltSolver::Sparse | BeltSolver::Block => false,
-        BeltSolver::Modal if separable => true,
-        BeltSolver::Modal => {
+    let solver_used = match params.solver {
+        BeltSolver::Auto if separable => BeltSolver::Modal,
+        BeltSolver::Auto => BeltSolver::Block,
+        BeltSolver::Modal if !separable => {
             return Err(FdError::SolverNotApplicable {
                 solver: "modal",
                 reason: format!(
-                    "it needs the linear variant with no margin strips (here: {variant:?}, {margin} margin strips); use auto or sparse"
+                    "it needs the linear variant with no margin strips (here: {variant:?}, {margin} margin strips); use auto, block or sparse"
                 ),
             });
         }
+        chosen => chosen,
     };
     // Start from the static equilibrium of the loads at t = 0.
     fill_loads(0, &mut load, &mut kc_var);
@@ -714,18 +715,21 @@ pub fn run_dynamics(
     let u0 = belt::static_displacement(&grid, &phys, &kc_total0, &load)?;
     let zero = vec![0.0; n];
     let kd_x: Vec<f64> = kc_total0.iter().step_by(ny).copied().collect();
-    let mut solver = if use_modal {
-        let mut b = ModalBelt::new(grid, &phys, dt, &kd_x)?;
-        b.set_state(&u0, &zero, &load)?;
-        StepSolver::Modal(b)
-    } else {
-        let mut b = if params.solver == BeltSolver::Sparse {
-            Belt::new(grid, phys.clone(), dt, kc_fixed.as_deref())?
-        } else {
-            Belt::new_block(grid, phys.clone(), dt, kc_fixed.as_deref())?
-        };
-        b.set_state(&u0, &zero, &load, moving.then_some(kc_var.as_slice()))?;
-        StepSolver::Sparse(b)
+    let mut solver = match solver_used {
+        BeltSolver::Modal => {
+            let mut b = ModalBelt::new(grid, &phys, dt, &kd_x)?;
+            b.set_state(&u0, &zero, &load)?;
+            StepSolver::Modal(b)
+        }
+        _ => {
+            let mut b = if solver_used == BeltSolver::Sparse {
+                Belt::new(grid, phys.clone(), dt, kc_fixed.as_deref())?
+            } else {
+                Belt::new_block(grid, phys.clone(), dt, kc_fixed.as_deref())?
+            };
+            b.set_state(&u0, &zero, &load, moving.then_some(kc_var.as_slice()))?;
+            StepSolver::General(b)
+        }
     };
 
     let probe_idx: Vec<usize> = input
@@ -753,12 +757,12 @@ pub fn run_dynamics(
         }
         fill_loads(step, &mut load, &mut kc_var);
         match &mut solver {
-            StepSolver::Sparse(b) => b.step(&load, moving.then_some(kc_var.as_slice()))?,
+            StepSolver::General(b) => b.step(&load, moving.then_some(kc_var.as_slice()))?,
             StepSolver::Modal(b) => b.step(&load[patch.clone()], i0)?,
         }
         let mut f = 0.0;
         match &solver {
-            StepSolver::Sparse(b) => {
+            StepSolver::General(b) => {
                 let u = b.displacement();
                 for i in i0..i1 {
                     for q in 0..nq {
@@ -779,7 +783,7 @@ pub fn run_dynamics(
         force.push(f * area);
         for (p, &i) in probe_idx.iter().enumerate() {
             let mean = match &solver {
-                StepSolver::Sparse(b) => {
+                StepSolver::General(b) => {
                     let u = &b.displacement()[i * ny + margin..i * ny + margin + nq];
                     u.iter().sum::<f64>() / nq as f64
                 }
@@ -824,13 +828,9 @@ pub fn run_dynamics(
         steps,
         completed,
         factorizations: match &solver {
-            StepSolver::Sparse(b) => b.refactorizations(),
+            StepSolver::General(b) => b.refactorizations(),
             StepSolver::Modal(_) => 1,
         },
-        solver: match solver {
-            StepSolver::Sparse(_) if params.solver == BeltSolver::Sparse => BeltSolver::Sparse,
-            StepSolver::Sparse(_) => BeltSolver::Block,
-            StepSolver::Modal(_) => BeltSolver::Modal,
-        },
+        solver: solver_used,
     })
 }

@@ -59,7 +59,7 @@ pub struct ModalBelt {
     a: Vec<f64>,
     rhs: Vec<f64>,
     y: Vec<f64>,
-    /// One modal row of the load.
+    /// The loaded rows of the current step in modal coordinates.
     fh: Vec<f64>,
 }
 
@@ -135,7 +135,7 @@ impl ModalBelt {
             a: vec![0.0; n],
             rhs: vec![0.0; n],
             y: vec![0.0; n],
-            fh: vec![0.0; ny],
+            fh: Vec::new(),
         })
     }
 

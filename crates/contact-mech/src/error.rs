@@ -23,6 +23,9 @@ pub enum ContactError {
     /// The envelope decomposition failed.
     #[error(transparent)]
     Envelope(#[from] envelope::EnvelopeError),
+    /// A surface operation (strip profile) failed.
+    #[error(transparent)]
+    Profile(#[from] profile_core::ProfileError),
     /// An argument of a computation (not a tyre parameter) is out of range.
     #[error("invalid argument {name} = {value}: {reason}")]
     InvalidArgument {
@@ -101,5 +104,85 @@ pub enum ContactError {
         levels: usize,
         /// Level count of strip 0.
         expected: usize,
+    },
+    /// A height of the exact solver's grid is not finite.
+    #[error("exact contact: the height at row {row}, column {column} is not finite ({value})")]
+    NonFiniteHeight {
+        /// Row (index along y).
+        row: usize,
+        /// Column (index along x).
+        column: usize,
+        /// The value found.
+        value: f64,
+    },
+    /// The exact solver's grid has fewer cells along a side than it needs.
+    #[error("exact contact: a grid of {nx} x {ny} cells is too small (at least {min} x {min})")]
+    GridTooSmall {
+        /// Columns.
+        nx: usize,
+        /// Rows.
+        ny: usize,
+        /// Smallest side accepted.
+        min: usize,
+    },
+    /// The exact solver's transform grid would exceed its memory bound.
+    #[error(
+        "exact contact: a grid of {nx} x {ny} cells needs a transform of {cells} cells, more than {max_cells}; use a smaller window"
+    )]
+    GridTooLarge {
+        /// Columns.
+        nx: usize,
+        /// Rows.
+        ny: usize,
+        /// Cells of the transform grid (with the zero padding of an isolated grid).
+        cells: usize,
+        /// Largest transform grid accepted.
+        max_cells: usize,
+    },
+    /// The height array does not hold `nx * ny` values.
+    #[error("exact contact: {len} heights given for a grid of {nx} x {ny} cells")]
+    GridShape {
+        /// Heights given.
+        len: usize,
+        /// Columns.
+        nx: usize,
+        /// Rows.
+        ny: usize,
+    },
+    /// Every height of the grid is the same: full contact at any pressure, nothing to solve.
+    #[error("exact contact: the surface is flat (every height is {height} m)")]
+    FlatSurface {
+        /// The common height (m).
+        height: f64,
+    },
+    /// The mean pressure asked of the exact solver is not positive.
+    #[error("exact contact: the mean pressure {pressure} Pa must be positive and finite")]
+    NonPositivePressure {
+        /// Pressure asked for (Pa).
+        pressure: f64,
+    },
+    /// The mean pressure is above the full-contact limit of a periodic grid.
+    #[error(
+        "exact contact: the mean pressure {pressure:.4e} Pa is above the full-contact limit {limit:.4e} Pa of the grid (every cell touches from there on)"
+    )]
+    AboveFullContact {
+        /// Pressure asked for (Pa).
+        pressure: f64,
+        /// Full-contact limit of the grid (Pa).
+        limit: f64,
+    },
+    /// The constrained conjugate gradient did not reach the tolerance.
+    #[error(
+        "exact contact at {pressure:.4e} Pa did not converge: residual {residual:.3e} after {iterations} iterations (tolerance {tolerance:.1e})"
+    )]
+    NotConverged {
+        /// Mean pressure (Pa).
+        pressure: f64,
+        /// Iterations done.
+        iterations: usize,
+        /// Relative residual reached.
+        residual: f64,
+        /// Tolerance asked for.
+        tolerance: f64,
     },
 }

@@ -88,6 +88,7 @@
 
 mod curve;
 mod error;
+pub mod exact;
 mod fit;
 mod params;
 mod stiffness;

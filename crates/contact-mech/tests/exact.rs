@@ -43,6 +43,13 @@ fn hertz_isolated() {
     let p0 = 3.0 * force / (2.0 * PI * a * a);
     let delta = a * a / radius;
     let rel = |x: f64, y: f64| (x - y).abs() / y;
+    eprintln!(
+        "Hertz: a {:.3e}, p0 {:.3e}, delta {:.3e} relative error; {} iterations",
+        rel(a_num, a),
+        rel(pt.max_pressure, p0),
+        rel(pt.approach, delta),
+        pt.iterations
+    );
     assert!(rel(a_num, a) < 0.01, "contact radius {a_num} vs {a}");
     assert!(
         rel(pt.max_pressure, p0) < 0.01,
@@ -135,6 +142,12 @@ fn westergaard_partial_contact_width() {
             pt.contact_fraction
         );
         let peak = 2.0 * r * p_star / s;
+        eprintln!(
+            "Westergaard pbar/p* = {r}: width {:.5} vs {width:.5}, peak error {:.2e}, {} iterations",
+            pt.contact_fraction,
+            (pt.max_pressure - peak) / peak,
+            pt.iterations
+        );
         assert!(
             (pt.max_pressure - peak).abs() < 0.01 * peak,
             "pbar/p* = {r}: peak {} vs {peak}",

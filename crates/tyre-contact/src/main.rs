@@ -33,6 +33,8 @@ enum Command {
     Info(cli::info::Args),
     /// Write the input as ASAM OpenCRG or ISO 5436-2 X3P.
     Export(cli::export::Args),
+    /// Exact elastic contact of the tread on a surface (FFT boundary elements).
+    Exact(cli::exact::Args),
 }
 
 /// True when a panic payload is `println!`'s failure on a closed stdout (`... | head`).
@@ -71,6 +73,7 @@ fn run() -> ExitCode {
         Command::Report(a) => cli::report::run(a),
         Command::Info(a) => cli::info::run(a),
         Command::Export(a) => cli::export::run(a),
+        Command::Exact(a) => cli::exact::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,6 +2,7 @@
 
 pub mod dynamics;
 pub mod envelope;
+pub mod exact;
 pub mod export;
 pub mod info;
 pub mod pressure;

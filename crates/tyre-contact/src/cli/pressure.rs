@@ -16,12 +16,14 @@
 use std::path::Path;
 
 use anyhow::Context;
+use contact_mech::exact::{ExactCurve, VariantComparison, compare_variants};
 use contact_mech::{
     ContactCurve, DEFAULT_OPERATING_PRESSURE, Eq13Fit, Eq15Fit, TyreParams, contact_curve,
     mean_curve,
 };
 use envelope::{EnvelopeParams, LevelSpec, SegmentSpec, decompose_segmented};
 use profile_core::read::SurfaceData;
+use profile_core::strip::StripVariant;
 use serde_json::json;
 use tyre_contact::input::InputArgs;
 
@@ -53,9 +55,93 @@ pub struct Args {
     /// Finest level index N directly (q_0 = 2^N samples, N + 1 levels).
     #[arg(long, value_name = "N")]
     pub levels: Option<usize>,
+    /// Also solve the exact contact on the surface (`tyre-contact exact`) and compare the
+    /// model's displacement of each strip variant (single, triple, full) with the exact
+    /// approach: RMS relative difference over the pressures. Needs a surface input.
+    #[arg(long)]
+    pub compare_exact: bool,
+    /// Mean pressures of the comparison (Pa), comma-separated.
+    #[arg(long, value_name = "P,P,...", default_value = super::exact::DEFAULT_PRESSURES, requires = "compare_exact")]
+    pub pressures: String,
+    /// Centred window `LXxLY` (m) of the surface for the comparison (exact and model);
+    /// default the whole surface.
+    #[arg(long, value_name = "LXxLY", requires = "compare_exact")]
+    pub window: Option<String>,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The exact curve of the (windowed) surface and the model of each strip variant against it.
+pub fn compare_exact(
+    loaded: &tyre_contact::input::LoadedInput,
+    window: Option<&str>,
+    pressures: &str,
+    env: &EnvelopeParams,
+    tyre: &TyreParams,
+) -> anyhow::Result<(ExactCurve, Vec<VariantComparison>)> {
+    use super::exact::{exact_curve, parse_pressures, surface_of, windowed};
+    let pressures = parse_pressures(pressures)?;
+    let surface = windowed(surface_of(loaded, "--compare-exact")?, window)?;
+    let exact = exact_curve(&surface, tyre.e_star(), &pressures)
+        .with_context(|| format!("{}: exact contact", loaded.name))?;
+    let variants = [
+        StripVariant::Single,
+        StripVariant::Triple,
+        StripVariant::Full,
+    ];
+    let cmp = compare_variants(&surface, &exact, &variants, env, tyre)
+        .with_context(|| format!("{}: model against exact", loaded.name))?;
+    Ok((exact, cmp))
+}
+
+/// The `compare_exact` JSON object.
+fn compare_json(exact: &ExactCurve, cmp: &[VariantComparison]) -> serde_json::Value {
+    json!({
+        "grid": [exact.nx, exact.ny],
+        "dx": exact.dx,
+        "dy": exact.dy,
+        "e_star": exact.e_star,
+        "window": [exact.nx as f64 * exact.dx, exact.ny as f64 * exact.dy],
+        "full_contact_pressure": exact.full_contact_pressure,
+        "pressures": super::exact::points_json(exact),
+        "variants": cmp.iter().map(|v| json!({
+            "variant": v.variant,
+            "rms_relative_difference": v.comparison.rms_relative_difference,
+            "points": v.comparison.points,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// The comparison as text.
+fn compare_text(exact: &ExactCurve, cmp: &[VariantComparison]) -> String {
+    let mut out = format!(
+        "exact contact on {} x {} cells ({:.1} x {:.1} mm), E* = {:.4e} Pa:\n",
+        exact.nx,
+        exact.ny,
+        exact.nx as f64 * exact.dx * 1e3,
+        exact.ny as f64 * exact.dy * 1e3,
+        exact.e_star
+    );
+    out += &super::exact::table(exact);
+    out += &format!("{:>11} {:>13}", "p (Pa)", "exact (mm)");
+    for v in cmp {
+        out += &format!(" {:>13}", format!("{} (mm)", v.variant));
+    }
+    out += "\n";
+    for (k, e) in exact.points.iter().enumerate() {
+        out += &format!("{:>11.4e} {:>13.5}", e.pressure, e.approach * 1e3);
+        for v in cmp {
+            out += &format!(" {:>13.5}", v.comparison.points[k].model_displacement * 1e3);
+        }
+        out += "\n";
+    }
+    out += &format!("{:>25}", "RMS relative difference");
+    for v in cmp {
+        out += &format!(" {:>12.1}%", v.comparison.rms_relative_difference * 100.0);
+    }
+    out += "\n";
+    out
 }
 
 /// Reads tyre parameters from a TOML or JSON file.
@@ -118,6 +204,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let ks0 = p_op / op.displacement;
     let f13 = Eq13Fit::fit(&curve, None).with_context(|| loaded.name.clone())?;
     let f15 = Eq15Fit::fit(&curve, None, None).with_context(|| loaded.name.clone())?;
+    let exact = if args.compare_exact {
+        Some(compare_exact(
+            &loaded,
+            args.window.as_deref(),
+            &args.pressures,
+            &params,
+            &tyre,
+        )?)
+    } else {
+        None
+    };
     let source = match &loaded.data {
         SurfaceData::Profile(_) => "profile".to_string(),
         SurfaceData::Surface(_) => format!(
@@ -126,7 +223,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ),
     };
     if args.json {
-        let out = json!({
+        let mut out = json!({
             "input": loaded.name,
             "source": source,
             "dx": profile.dx,
@@ -140,6 +237,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "fit_eq13": f13,
             "fit_eq15": f15,
         });
+        if let Some((e, c)) = &exact {
+            out["compare_exact"] = compare_json(e, c);
+        }
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
@@ -195,5 +295,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         f15.n,
         f15.residual
     );
+    if let Some((e, c)) = &exact {
+        print!("{}", compare_text(e, c));
+    }
     Ok(())
 }

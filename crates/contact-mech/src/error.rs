@@ -23,6 +23,9 @@ pub enum ContactError {
     /// The envelope decomposition failed.
     #[error(transparent)]
     Envelope(#[from] envelope::EnvelopeError),
+    /// A surface operation (strip profile) failed.
+    #[error(transparent)]
+    Profile(#[from] profile_core::ProfileError),
     /// An argument of a computation (not a tyre parameter) is out of range.
     #[error("invalid argument {name} = {value}: {reason}")]
     InvalidArgument {

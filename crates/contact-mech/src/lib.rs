@@ -86,6 +86,7 @@
 //! - Strip sets ([`curves_for_strips`]) are independent and run in parallel; their mean is
 //!   the per-level mean of the per-strip numbers.
 
+mod bearing;
 mod curve;
 mod error;
 mod fit;
@@ -93,6 +94,11 @@ mod params;
 mod stiffness;
 mod strips;
 
+pub use bearing::{
+    BearingCurve, BearingParams, BearingPoint, HERTZ_DIAMETER_FACTOR, INTERACTION,
+    MAX_DEPTH_POINTS, PressureLaw, PressureModel, Reference, bearing_curve, row_offsets,
+    strip_bearing_curve, surface_bearing_curve,
+};
 pub use curve::{
     ContactCurve, DEFAULT_OPERATING_PRESSURE, LevelContact, OperatingPoint, contact_curve,
 };

@@ -89,6 +89,7 @@
 mod bearing;
 mod curve;
 mod error;
+pub mod exact;
 mod fit;
 mod params;
 mod stiffness;

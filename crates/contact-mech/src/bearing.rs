@@ -676,28 +676,37 @@ impl PressureLaw for BearingCurve {
     }
 }
 
-/// The bearing law of an areal surface: every strip of width `strip_width` across it (of
-/// `variant`), first contact at the surface's highest point. This is what the model sees of
-/// an area, as the exact solution does.
+/// The bearing law of an areal surface: strips of `variant` tiling its whole width, first
+/// contact at the surface's highest point. This is what the model sees of an area, as the
+/// exact solution does. The strips are `floor(width / D)` of equal width `width / floor(width
+/// / D)` (`D = tyre.strip_width`), so that full strips hold every row and the highest point
+/// lies in one of them; the strip width only samples the area here (the row offsets enter
+/// the Boolean model), it is not a property of the tyre.
 pub fn surface_bearing_curve(
     surface: &profile_core::Surface,
     variant: profile_core::strip::StripVariant,
     tyre: &TyreParams,
     params: &BearingParams,
 ) -> Result<BearingCurve, ContactError> {
-    use profile_core::strip::{strip_centres, strip_profile};
+    use profile_core::strip::strip_profile;
     let width = surface.ny() as f64 * surface.dy;
-    let centres = strip_centres(surface, width, tyre.strip_width)?;
+    let count = (width / tyre.strip_width * (1.0 + 1e-9)).floor();
+    if !(count >= 1.0) {
+        return Err(ContactError::InvalidArgument {
+            name: "strip_width",
+            value: tyre.strip_width,
+            reason: "the strip is wider than the surface",
+        });
+    }
+    let strip_width = width / count;
+    let centres: Vec<f64> = (0..count as usize)
+        .map(|k| -0.5 * surface.dy + (k as f64 + 0.5) * strip_width)
+        .collect();
     let strips = centres
         .iter()
-        .map(|&y| strip_profile(surface, y, tyre.strip_width, variant))
+        .map(|&y| strip_profile(surface, y, strip_width, variant))
         .collect::<Result<Vec<_>, _>>()?;
-    let rows = row_offsets(
-        surface,
-        centres[centres.len() / 2],
-        tyre.strip_width,
-        variant,
-    )?;
+    let rows = row_offsets(surface, centres[centres.len() / 2], strip_width, variant)?;
     let top = surface.z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     bearing_curve(&strips, &rows, Reference::Height(top), tyre, params)
 }
@@ -728,6 +737,44 @@ pub fn strip_bearing_curve(
     let strip = profile_core::strip::strip_profile(surface, centre, tyre.strip_width, variant)?;
     let rows = row_offsets(surface, centre, tyre.strip_width, variant)?;
     bearing_curve(&[strip], &rows, Reference::Extrapolated, tyre, params)
+}
+
+/// Any [`PressureLaw`] against an exact curve at its pressures: the same figure as
+/// [`crate::exact::compare`] (RMS relative difference of the displacement from the exact
+/// approach). Errors: a pressure beyond the law, an exact approach that is not positive.
+pub fn compare_law(
+    law: &impl PressureLaw,
+    exact: &crate::exact::ExactCurve,
+) -> Result<crate::exact::Comparison, ContactError> {
+    let mut points = Vec::with_capacity(exact.points.len());
+    for e in &exact.points {
+        if !(e.approach > 0.0) {
+            return Err(ContactError::InvalidArgument {
+                name: "approach",
+                value: e.approach,
+                reason: "the exact approach must be positive to compare with",
+            });
+        }
+        let w = law.displacement_at_pressure(e.pressure)?;
+        points.push(crate::exact::ComparePoint {
+            pressure: e.pressure,
+            approach: e.approach,
+            model_displacement: w,
+            relative_difference: (w - e.approach) / e.approach,
+        });
+    }
+    if points.is_empty() {
+        return Err(ContactError::EmptyCurve);
+    }
+    let ms = points
+        .iter()
+        .map(|p| p.relative_difference * p.relative_difference)
+        .sum::<f64>()
+        / points.len() as f64;
+    Ok(crate::exact::Comparison {
+        points,
+        rms_relative_difference: ms.sqrt(),
+    })
 }
 
 #[cfg(test)]

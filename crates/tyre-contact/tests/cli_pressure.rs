@@ -135,3 +135,51 @@ fn tyre_file_is_read_and_checked() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `curve` is the default (bearing) law's pressure-displacement points, increasing, from the
+/// origin, consistent with `law.operating_point`; `--model paper` gives the level table's
+/// monotone points and its operating point, equal to `operating_point`.
+#[test]
+fn pressure_json_curve_of_each_model() {
+    let parse = |args: &[&str]| -> serde_json::Value {
+        let out = run(args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).expect("JSON")
+    };
+    let v = parse(&["pressure", "--json"]);
+    assert_eq!(v["model"], "bearing");
+    let curve = v["curve"].as_array().expect("curve");
+    assert!(curve.len() > 100, "the bearing law integrates a fine grid");
+    assert_eq!(num(&curve[0], "pressure"), 0.0);
+    assert_eq!(num(&curve[0], "displacement"), 0.0);
+    for pair in curve.windows(2) {
+        assert!(num(&pair[1], "pressure") > num(&pair[0], "pressure"));
+        assert!(num(&pair[1], "displacement") > num(&pair[0], "displacement"));
+    }
+    // the operating point lies on the curve: interpolate it at 2e5 Pa
+    let i = curve
+        .iter()
+        .position(|c| num(c, "pressure") >= 2e5)
+        .expect("2e5 Pa on the curve");
+    let (a, b) = (&curve[i - 1], &curve[i]);
+    let t = (2e5 - num(a, "pressure")) / (num(b, "pressure") - num(a, "pressure"));
+    let w = num(a, "displacement") + t * (num(b, "displacement") - num(a, "displacement"));
+    let law = &v["law"];
+    assert!((num(&law["operating_point"], "displacement") - w).abs() < 1e-12);
+    assert!((num(law, "secant_stiffness") - 2e5 / w).abs() < 1e-6 * 2e5 / w);
+    assert!(num(law, "tangent_stiffness") > num(law, "secant_stiffness"));
+
+    let p = parse(&["pressure", "--json", "--model", "paper"]);
+    assert_eq!(p["model"], "paper");
+    let op = num(&p["law"]["operating_point"], "displacement");
+    assert_eq!(op, num(&p["operating_point"], "displacement"));
+    let levels = p["curve"].as_array().expect("curve").len();
+    assert!(levels <= p["levels"].as_array().unwrap().len() + 1);
+
+    let bad = run(&["pressure", "--model", "exactly"]);
+    assert_eq!(bad.status.code(), Some(2));
+}

@@ -9,7 +9,14 @@
 //! `operating_point` (`pressure`, `displacement`), `secant_stiffness` (K_s0 = p / w at the
 //! operating point), `k_tread` (E/h), `fit_eq13` (`c1`, `c2`, `w_sat`, `residual`),
 //! `fit_eq15` (`c1`, `c2`, `w_sat`, `p_sat`, `n`, `residual`), plus `input`, `source`,
-//! `dx`, `samples`, `segments` and `tyre`; SI units. A profile longer than 2 m is cut into
+//! `dx`, `samples`, `segments` and `tyre`; SI units. `operating_point` and
+//! `secant_stiffness` are those of the level table (eq. 14), as before. `model` names the
+//! pressure law of `--model` (default `bearing`, `docs/method.md` section 12), `curve` is its
+//! pressure-displacement points `[{"pressure", "displacement"}, ...]` (the fine depth grid of
+//! the bearing law, or the monotone levels of the paper's), and `law` its `operating_point`,
+//! `secant_stiffness` and `tangent_stiffness` at `--operating-pressure` (with the bearing
+//! law also `first_contact_offset`, `tail_depth`, `max_pressure`). On a surface the bearing
+//! law reads every strip across it, first contact at its highest point. A profile longer than 2 m is cut into
 //! 1 m segments (as `tyre-contact envelope`): the curve is then the per-level mean of the
 //! segment curves.
 
@@ -17,8 +24,9 @@ use std::path::Path;
 
 use anyhow::Context;
 use contact_mech::{
-    ContactCurve, DEFAULT_OPERATING_PRESSURE, Eq13Fit, Eq15Fit, TyreParams, contact_curve,
-    mean_curve,
+    BearingCurve, BearingParams, ContactCurve, DEFAULT_OPERATING_PRESSURE, Eq13Fit, Eq15Fit,
+    PressureLaw, PressureModel, Reference, TyreParams, bearing_curve, contact_curve, mean_curve,
+    surface_bearing_curve,
 };
 use envelope::{EnvelopeParams, LevelSpec, SegmentSpec, decompose_segmented};
 use profile_core::read::SurfaceData;
@@ -42,6 +50,11 @@ pub struct Args {
     /// Operating pressure p_s0 (Pa).
     #[arg(long, value_name = "P", default_value_t = DEFAULT_OPERATING_PRESSURE)]
     pub operating_pressure: f64,
+    /// Pressure-displacement law of `curve` and `law`: `bearing` (the default: the bearing
+    /// geometry at every depth, `docs/method.md` section 12) or `paper` (eq. 9-14 over the
+    /// envelope levels). The level table and the fits are printed for both.
+    #[arg(long, value_name = "bearing|paper", default_value = "bearing")]
+    pub model: PressureModel,
     /// Coarsest search length (m): the number of levels is the smallest N with 2^N dx >= it.
     #[arg(
         long,
@@ -116,6 +129,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .operating_point(p_op)
         .with_context(|| format!("{}: operating point", loaded.name))?;
     let ks0 = p_op / op.displacement;
+    let bearing = bearing_of_input(&loaded, args.input.strip, &profile, &tyre)?;
+    let law = law_json(args.model, &curve, &bearing, p_op)
+        .with_context(|| format!("{}: {} law", loaded.name, args.model))?;
     let f13 = Eq13Fit::fit(&curve, None).with_context(|| loaded.name.clone())?;
     let f15 = Eq15Fit::fit(&curve, None, None).with_context(|| loaded.name.clone())?;
     let source = match &loaded.data {
@@ -139,6 +155,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "secant_stiffness": ks0,
             "fit_eq13": f13,
             "fit_eq15": f15,
+            "model": args.model,
+            "curve": law["curve"],
+            "law": law["summary"],
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
@@ -195,5 +214,84 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         f15.n,
         f15.residual
     );
+    let summary = &law["summary"];
+    println!(
+        "{} law: at p_s0 displacement {:.4} mm, K_s0 = {:.4e}, tangent K_d = {:.4e} N/m^3{}",
+        args.model,
+        summary["operating_point"]["displacement"]
+            .as_f64()
+            .unwrap_or(f64::NAN)
+            * 1e3,
+        summary["secant_stiffness"].as_f64().unwrap_or(f64::NAN),
+        summary["tangent_stiffness"].as_f64().unwrap_or(f64::NAN),
+        match args.model {
+            PressureModel::Bearing => format!(
+                "; first contact {:.4} mm above the highest sample, tail {:.4} mm ({} depths)",
+                bearing.first_contact_offset * 1e3,
+                bearing.tail_depth * 1e3,
+                bearing.points.len()
+            ),
+            PressureModel::Paper => String::new(),
+        }
+    );
     Ok(())
+}
+
+/// The bearing law of the input: every strip of a surface (of `variant`, first contact at
+/// the surface's highest point), or the one profile (detrended, a line, first contact
+/// extrapolated from its summits).
+pub fn bearing_of_input(
+    loaded: &tyre_contact::input::LoadedInput,
+    variant: profile_core::strip::StripVariant,
+    profile: &profile_core::Profile,
+    tyre: &TyreParams,
+) -> anyhow::Result<BearingCurve> {
+    let params = BearingParams::default();
+    let law = match &loaded.data {
+        SurfaceData::Surface(s) => surface_bearing_curve(s, variant, tyre, &params),
+        SurfaceData::Profile(_) => {
+            let mut p = profile.clone();
+            profile_core::clean::remove_trend(&mut p.z);
+            bearing_curve(&[p], &[0.0], Reference::Extrapolated, tyre, &params)
+        }
+    };
+    law.with_context(|| format!("{}: bearing law", loaded.name))
+}
+
+/// `{"curve": [{pressure, displacement}...], "summary": {...}}` of the chosen law.
+fn law_json(
+    model: PressureModel,
+    curve: &ContactCurve,
+    bearing: &BearingCurve,
+    p_op: f64,
+) -> anyhow::Result<serde_json::Value> {
+    let (points, op, ks, kd) = match model {
+        PressureModel::Paper => {
+            let op = curve.operating_point(p_op)?;
+            (
+                PressureLaw::points(curve),
+                op,
+                p_op / op.displacement,
+                curve.tangent_stiffness(op.displacement)?,
+            )
+        }
+        PressureModel::Bearing => (
+            PressureLaw::points(bearing),
+            bearing.operating_point(p_op)?,
+            bearing.secant_stiffness(p_op)?,
+            bearing.tangent_stiffness_at_pressure(p_op)?,
+        ),
+    };
+    let mut summary = json!({
+        "model": model,
+        "operating_point": op,
+        "secant_stiffness": ks,
+        "tangent_stiffness": kd,
+    });
+    if model == PressureModel::Bearing {
+        summary["first_contact_offset"] = json!(bearing.first_contact_offset);
+        summary["tail_depth"] = json!(bearing.tail_depth);
+        summary["max_pressure"] = json!(bearing.max_pressure());
+    }
+    Ok(json!({ "curve": points, "summary": summary }))
 }

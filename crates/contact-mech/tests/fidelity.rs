@@ -1,0 +1,273 @@
+//! fidelity: the pressure laws against the exact contact (`contact_mech::exact`) on seeded
+//! particulate surfaces of three stone gradings and on the X3P fixture.
+//!
+//! The figure is the RMS, over the mean pressures 1e4..2e6 Pa, of the relative difference of
+//! the model's mean displacement from the exact approach (`exact::compare`). Surface input:
+//! the bearing law of every strip of the area, first contact at the area's highest point.
+//! Single strip: the centre strip of the area alone, first contact extrapolated from its own
+//! summits. The paper's law (eq. 9-14 on the centre triple strip, what `tyre-contact pressure`
+//! reads) is computed beside it and must be worse. `cargo test -p contact-mech --test
+//! fidelity -- --nocapture` prints the tables of `docs/method.md`, section 12.
+
+use std::sync::OnceLock;
+
+use contact_mech::exact::{
+    ExactCurve, ExactParams, ExactSolver, centred_window, compare, model_curve,
+};
+use contact_mech::{
+    BearingParams, INTERACTION, PressureLaw, TyreParams, strip_bearing_curve, surface_bearing_curve,
+};
+use envelope::EnvelopeParams;
+use profile_core::Surface;
+use profile_core::strip::StripVariant;
+use profile_core::synth::{ParticulateParams, particulate_surface};
+
+const PRESSURES: [f64; 7] = [1e4, 3e4, 1e5, 2e5, 5e5, 1e6, 2e6];
+const SEEDS: [u64; 3] = [1, 2, 3];
+/// Side of the square surfaces (m) and their spacing: 256 x 256 cells.
+const SIDE: f64 = 0.064;
+const DX: f64 = 0.25e-3;
+
+/// Stone gradings (mm): fine, medium, coarse.
+const GRADINGS: [(f64, f64); 3] = [(2e-3, 6e-3), (4e-3, 10e-3), (6e-3, 14e-3)];
+
+struct Case {
+    surface: Surface,
+    exact: ExactCurve,
+}
+
+/// The surfaces of a grading and their exact curves, solved once for the whole binary.
+fn cases(grading: usize) -> &'static Vec<Case> {
+    static CASES: [OnceLock<Vec<Case>>; 3] = [OnceLock::new(), OnceLock::new(), OnceLock::new()];
+    CASES[grading].get_or_init(|| {
+        let (d_min, d_max) = GRADINGS[grading];
+        SEEDS
+            .iter()
+            .map(|&seed| {
+                let surface = particulate_surface(&ParticulateParams {
+                    length: SIDE,
+                    width: SIDE,
+                    dx: DX,
+                    dy: DX,
+                    d_min,
+                    d_max,
+                    seed,
+                    ..ParticulateParams::default()
+                })
+                .unwrap();
+                let exact = ExactSolver::new(&surface, ExactParams::default())
+                    .unwrap()
+                    .curve(&PRESSURES)
+                    .unwrap();
+                Case { surface, exact }
+            })
+            .collect()
+    })
+}
+
+/// Signed relative differences of a law from the exact approach, and their RMS.
+fn errors(law: &impl PressureLaw, exact: &ExactCurve) -> (Vec<f64>, f64) {
+    let e: Vec<f64> = exact
+        .points
+        .iter()
+        .map(|x| (law.displacement_at_pressure(x.pressure).unwrap() - x.approach) / x.approach)
+        .collect();
+    let rms = (e.iter().map(|v| v * v).sum::<f64>() / e.len() as f64).sqrt();
+    (e, rms)
+}
+
+/// The paper's law against the exact curve at the pressures its levels reach (on these
+/// short profiles the last level can stop short of 2e6 Pa).
+fn paper_rms(paper: &contact_mech::ContactCurve, exact: &ExactCurve) -> f64 {
+    let mut within = exact.clone();
+    within.points.retain(|p| p.pressure <= paper.max_pressure());
+    assert!(within.points.len() >= 5, "{}", paper.max_pressure());
+    compare(paper, &within).unwrap().rms_relative_difference
+}
+
+fn rms(v: &[f64]) -> f64 {
+    (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+}
+
+/// RMS over the pressures of the seed-mean signed difference.
+fn rms_of_mean(per_seed: &[Vec<f64>]) -> f64 {
+    let m = per_seed.len() as f64;
+    let mean: Vec<f64> = (0..per_seed[0].len())
+        .map(|k| per_seed.iter().map(|e| e[k]).sum::<f64>() / m)
+        .collect();
+    rms(&mean)
+}
+
+struct Figures {
+    /// Per seed: RMS of the bearing law on surface input (triple strips).
+    surface: Vec<f64>,
+    /// Per seed: RMS of the paper's law (centre triple strip).
+    paper: Vec<f64>,
+    /// Per seed: signed differences of the single-strip bearing law (centre triple strip).
+    strip: Vec<Vec<f64>>,
+}
+
+fn figures(grading: usize, params: &BearingParams) -> Figures {
+    let tyre = TyreParams::default();
+    let env = EnvelopeParams::default();
+    let mut f = Figures {
+        surface: vec![],
+        paper: vec![],
+        strip: vec![],
+    };
+    for c in cases(grading) {
+        let law = surface_bearing_curve(&c.surface, StripVariant::Triple, &tyre, params).unwrap();
+        f.surface.push(errors(&law, &c.exact).1);
+        let paper = model_curve(&c.surface, StripVariant::Triple, &env, &tyre).unwrap();
+        f.paper.push(paper_rms(&paper, &c.exact));
+        let centre = (c.surface.ny() as f64 - 1.0) * c.surface.dy / 2.0;
+        let strip =
+            strip_bearing_curve(&c.surface, centre, StripVariant::Triple, &tyre, params).unwrap();
+        f.strip.push(errors(&strip, &c.exact).0);
+    }
+    f
+}
+
+fn check_grading(grading: usize) {
+    let f = figures(grading, &BearingParams::default());
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let strip_rms: Vec<f64> = f.strip.iter().map(|e| rms(e)).collect();
+    let (d_min, d_max) = GRADINGS[grading];
+    println!(
+        "grading {:.0}-{:.0} mm: surface input {:?} (mean {:.3}); paper {:?} (mean {:.3}); single strip {:?} (mean {:.3}, seed-mean curve {:.3})",
+        d_min * 1e3,
+        d_max * 1e3,
+        f.surface,
+        mean(&f.surface),
+        f.paper,
+        mean(&f.paper),
+        strip_rms,
+        mean(&strip_rms),
+        rms_of_mean(&f.strip)
+    );
+    // surface input: within 10 % averaged over the seeds, 15 % on every seed
+    assert!(mean(&f.surface) <= 0.10, "surface input {:?}", f.surface);
+    for (s, r) in f.surface.iter().enumerate() {
+        assert!(*r <= 0.15, "seed {}: surface input {r}", SEEDS[s]);
+    }
+    // the paper's law is worse on every seed
+    for (s, (b, p)) in f.surface.iter().zip(&f.paper).enumerate() {
+        assert!(
+            p > b,
+            "seed {}: paper {p} not worse than bearing {b}",
+            SEEDS[s]
+        );
+    }
+    // single strip: the seed-mean curve within 15 %
+    assert!(rms_of_mean(&f.strip) <= 0.15, "{:?}", f.strip);
+}
+
+#[test]
+fn fine_stones_2_6_mm() {
+    check_grading(0);
+}
+
+#[test]
+fn medium_stones_4_10_mm() {
+    check_grading(1);
+}
+
+#[test]
+fn coarse_stones_6_14_mm() {
+    check_grading(2);
+}
+
+/// The interaction constant least-squares fitted on two gradings lies within 10 % of 4/pi
+/// and holds the third within 10 %.
+#[test]
+fn interaction_constant_leave_one_grading_out() {
+    let score = |grading: usize, c: f64| {
+        let params = BearingParams {
+            interaction: c,
+            ..BearingParams::default()
+        };
+        let tyre = TyreParams::default();
+        cases(grading)
+            .iter()
+            .map(|k| {
+                let law = surface_bearing_curve(&k.surface, StripVariant::Triple, &tyre, &params)
+                    .unwrap();
+                let r = errors(&law, &k.exact).1;
+                r * r
+            })
+            .sum::<f64>()
+    };
+    let grid: Vec<f64> = (0..=50).map(|i| 0.8 + 0.02 * i as f64).collect();
+    for out in 0..GRADINGS.len() {
+        let best = grid
+            .iter()
+            .copied()
+            .min_by(|&a, &b| {
+                let s = |c| {
+                    (0..3)
+                        .filter(|&g| g != out)
+                        .map(|g| score(g, c))
+                        .sum::<f64>()
+                };
+                s(a).total_cmp(&s(b))
+            })
+            .unwrap();
+        let held = (score(out, best) / SEEDS.len() as f64).sqrt();
+        println!(
+            "left out grading {out}: fitted c_I = {best:.2} (4/pi = {INTERACTION:.3}), held-out RMS {held:.3}"
+        );
+        assert!((best / INTERACTION - 1.0).abs() <= 0.10, "{best}");
+        assert!(held <= 0.10, "{held}");
+    }
+}
+
+/// The X3P fixture (a measured areal grid, 83 x 204 um): the bearing law of its strips
+/// within 10 % of the exact contact, the paper's law worse.
+#[test]
+fn x3p_fixture() {
+    let path = test_fixtures::path(test_fixtures::X3P);
+    let opts = profile_core::read::ReadOptions {
+        dropouts: profile_core::read::DropoutPolicy {
+            max_gap: 1.0,
+            max_fraction: 1.0,
+        },
+        ..Default::default()
+    };
+    let surface = match profile_core::read::read_path(&path, &opts).unwrap() {
+        profile_core::read::SurfaceData::Surface(s) => s,
+        other => panic!("expected a surface: {other:?}"),
+    };
+    let surface = centred_window(
+        &surface,
+        256.0 * surface.dx,
+        surface.ny() as f64 * surface.dy,
+    )
+    .unwrap();
+    let tyre = TyreParams {
+        strip_width: 20e-6,
+        ..TyreParams::default()
+    };
+    let exact = ExactSolver::new(&surface, ExactParams::default())
+        .unwrap()
+        .curve(&PRESSURES)
+        .unwrap();
+    let law = surface_bearing_curve(
+        &surface,
+        StripVariant::Triple,
+        &tyre,
+        &BearingParams::default(),
+    )
+    .unwrap();
+    let (e, r) = errors(&law, &exact);
+    let paper = model_curve(
+        &surface,
+        StripVariant::Triple,
+        &EnvelopeParams::default(),
+        &tyre,
+    )
+    .unwrap();
+    let rp = paper_rms(&paper, &exact);
+    println!("x3p: bearing {r:.3} {e:?}; paper {rp:.3}");
+    assert!(r <= 0.10, "{r}");
+    assert!(rp > r, "{rp} vs {r}");
+}

@@ -16,7 +16,7 @@
 //! the bearing law, or the monotone levels of the paper's), and `law` its `operating_point`,
 //! `secant_stiffness` and `tangent_stiffness` at `--operating-pressure` (with the bearing
 //! law also `first_contact_offset`, `tail_depth`, `max_pressure`). On a surface the bearing
-//! law reads every strip across it, first contact at its highest point. A profile longer than 2 m is cut into
+//! law reads full strips tiling it (every row), first contact at its highest point. A profile longer than 2 m is cut into
 //! 1 m segments (as `tyre-contact envelope`): the curve is then the per-level mean of the
 //! segment curves.
 
@@ -30,6 +30,7 @@ use contact_mech::{
 };
 use envelope::{EnvelopeParams, LevelSpec, SegmentSpec, decompose_segmented};
 use profile_core::read::SurfaceData;
+use profile_core::strip::StripVariant;
 use serde_json::json;
 use tyre_contact::input::InputArgs;
 
@@ -129,7 +130,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .operating_point(p_op)
         .with_context(|| format!("{}: operating point", loaded.name))?;
     let ks0 = p_op / op.displacement;
-    let bearing = bearing_of_input(&loaded, args.input.strip, &profile, &tyre)?;
+    let bearing = bearing_of_input(&loaded, &profile, &tyre)?;
     let law = law_json(args.model, &curve, &bearing, p_op)
         .with_context(|| format!("{}: {} law", loaded.name, args.model))?;
     let f13 = Eq13Fit::fit(&curve, None).with_context(|| loaded.name.clone())?;
@@ -237,18 +238,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The bearing law of the input: every strip of a surface (of `variant`, first contact at
+/// The bearing law of the input: full strips tiling a surface (every row, first contact at
 /// the surface's highest point), or the one profile (detrended, a line, first contact
 /// extrapolated from its summits).
 pub fn bearing_of_input(
     loaded: &tyre_contact::input::LoadedInput,
-    variant: profile_core::strip::StripVariant,
     profile: &profile_core::Profile,
     tyre: &TyreParams,
 ) -> anyhow::Result<BearingCurve> {
     let params = BearingParams::default();
     let law = match &loaded.data {
-        SurfaceData::Surface(s) => surface_bearing_curve(s, variant, tyre, &params),
+        SurfaceData::Surface(s) => surface_bearing_curve(s, StripVariant::Full, tyre, &params),
         SurfaceData::Profile(_) => {
             let mut p = profile.clone();
             profile_core::clean::remove_trend(&mut p.z);

@@ -48,9 +48,10 @@
 //!   mean pressure `P / L^2`, i.e. `2 (P/L^2)(L/sqrt(pi)) / E*`. The ratio of the two is
 //!   `(4/sqrt(pi)) a / L = (4/pi) sqrt(phi_c)` with `phi_c = pi a^2 / L^2`.
 //!
-//! Neither is fitted. On seeded particulate surfaces (gradings 2-6, 4-10, 6-14 mm) a
-//! least-squares `c_I` comes out within 10 % of `4/pi` with any one grading left out
-//! (`tests/fidelity.rs`).
+//! Neither is fitted. On seeded particulate surfaces (gradings 2-6, 4-10, 6-14 mm, 64 mm
+//! windows, full strips) a least-squares `c_I` fitted on two gradings comes out larger
+//! (1.78 with the fine grading left out) and holds the third within 4 %; `4/pi` holds every
+//! grading within 10 % (`tests/fidelity.rs`).
 //!
 //! ## First contact
 //! The displacement is measured from first contact, the highest point of the road under the

@@ -201,21 +201,21 @@ fn interaction_constant_leave_one_grading_out() {
             .sum::<f64>()
     };
     let grid: Vec<f64> = (0..=50).map(|i| 0.8 + 0.02 * i as f64).collect();
+    let table: Vec<Vec<f64>> = (0..GRADINGS.len())
+        .map(|g| grid.iter().map(|&c| score(g, c)).collect())
+        .collect();
     for out in 0..GRADINGS.len() {
-        let best = grid
-            .iter()
-            .copied()
-            .min_by(|&a, &b| {
-                let s = |c| {
-                    (0..3)
-                        .filter(|&g| g != out)
-                        .map(|g| score(g, c))
-                        .sum::<f64>()
-                };
-                s(a).total_cmp(&s(b))
-            })
+        let fit = |i: usize| {
+            (0..3)
+                .filter(|&g| g != out)
+                .map(|g| table[g][i])
+                .sum::<f64>()
+        };
+        let i_best = (0..grid.len())
+            .min_by(|&a, &b| fit(a).total_cmp(&fit(b)))
             .unwrap();
-        let held = (score(out, best) / SEEDS.len() as f64).sqrt();
+        let best = grid[i_best];
+        let held = (table[out][i_best] / SEEDS.len() as f64).sqrt();
         println!(
             "left out grading {out}: fitted c_I = {best:.2} (4/pi = {INTERACTION:.3}), held-out RMS {held:.3}"
         );
@@ -227,8 +227,11 @@ fn interaction_constant_leave_one_grading_out() {
 }
 
 /// The X3P fixture (a measured areal grid, 83 x 204 um): the bearing law of its strips
-/// within 10 % of the exact contact, the paper's law worse.
+/// within 10 % of the exact contact, the paper's law worse. Ignored by default: the exact
+/// solve of its 256 x 650 grid takes minutes on a 2-core machine
+/// (`cargo test -p contact-mech --test fidelity -- --ignored`).
 #[test]
+#[ignore = "minutes of exact solving; run with --ignored"]
 fn x3p_fixture() {
     let path = test_fixtures::path(test_fixtures::X3P);
     let opts = profile_core::read::ReadOptions {

@@ -6,6 +6,19 @@
 //! series at steps `dt = dx / c_r` ([`crate::forces`]), with their mean, RMS and
 //! one-third-octave spectrum (`profile_core::spectrum::third_octave`, reference 1 N, Hann
 //! window).
+//!
+//! [`prepare`] sets up the static solution, the tracks and the road law of a run, the one
+//! path the command line and the report take. With the consistent road law
+//! ([`ConsistentRoadLaw`], the default) the law comes from the tracks, the tracks' split from
+//! the contact length, and the contact length from the law's static stiffness `K_s0`; the
+//! loop
+//!
+//! $$ L_s^{(k)} \to \text{tracks}^{(k)} \to p_c^{(k)} \to
+//!    K_{s0}^{(k+1)} = \frac{p_{s0}}{w_s^{(k)}(p_{s0})} \to L_s^{(k+1)} $$
+//!
+//! stops when the tracks split at $L_s^{(k+1)}$ are those of the law (the split level does not
+//! change). Whatever the number of rounds, the static envelope comes from the law of the
+//! tracks the force pass reads, so the whole-pass mean force equals the static load.
 
 use envelope::EnvelopeParams;
 use profile_core::spectrum::{Band, third_octave};
@@ -13,7 +26,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{FdError, Result};
 use crate::forces::{long_wave_force, mean_rms, short_wave_forces};
-use crate::road_law::RoadLaw;
+use crate::road_law::{ConsistentRoadLaw, CurveLaw, RoadLaw, RoadLawKind};
 use crate::static_patch::{StaticParams, StaticSolution, solve_static};
 use crate::tracks::{TrackSource, Tracks, build_tracks};
 
@@ -181,4 +194,167 @@ pub fn run_on_tracks(
         },
         statics,
     })
+}
+
+/// The road law of a rolling run: a law of the road's curve, or the consistent law of the
+/// tracks.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RollingLaw {
+    /// The table or the fits of the road's curve.
+    Curve(CurveLaw),
+    /// The law the force pass implies on its tracks.
+    Consistent(ConsistentRoadLaw),
+}
+
+impl RoadLaw for RollingLaw {
+    fn static_envelope(&self, pressure: f64) -> f64 {
+        match self {
+            Self::Curve(l) => l.static_envelope(pressure),
+            Self::Consistent(l) => l.static_envelope(pressure),
+        }
+    }
+    fn dynamic_stiffness(&self, w_s: f64) -> f64 {
+        match self {
+            Self::Curve(l) => l.dynamic_stiffness(w_s),
+            Self::Consistent(l) => l.dynamic_stiffness(w_s),
+        }
+    }
+}
+
+/// How [`prepare`] sets the static contact stiffness `K_s0` of the belt (eq. 18c).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StaticStiffness {
+    /// The value of the static parameters, kept (a given `K_s0`, or the curve's secant for
+    /// the curve laws).
+    Given,
+    /// The secant `p / w_s(p)` of the consistent law at this operating pressure (Pa); the
+    /// value of the static parameters is the first guess. For the curve laws it is the same
+    /// as [`StaticStiffness::Given`].
+    LawSecant(f64),
+}
+
+/// Most static solves of the consistent loop.
+pub const MAX_CONSISTENT_ROUNDS: usize = 6;
+
+/// The static solution, the tracks and the road law of a run ([`prepare`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prepared {
+    /// Which law.
+    pub kind: RoadLawKind,
+    /// The law.
+    pub law: RollingLaw,
+    /// The static parameters as solved (`K_s0` as used).
+    pub params: StaticParams,
+    /// The static solution under `law`.
+    pub statics: StaticSolution,
+    /// The tracks of the force pass (the consistent law is theirs).
+    pub tracks: Tracks,
+    /// Static solves of the consistent loop (1 for the curve laws).
+    pub rounds: usize,
+    /// Whether the tracks are split at the level of the final contact length (false only
+    /// when the consistent loop ran out of rounds).
+    pub converged: bool,
+}
+
+impl Prepared {
+    /// The static solution for another set of tracks (e.g. the coarser road of the belt
+    /// dynamics): for the consistent law, the same belt (same `K_s0`, so the same pressure
+    /// and patch) with the static envelope and `K_d` of the law of `tracks`, so that the
+    /// dynamics read the law of the road they are driven by; for the curve laws, the static
+    /// solution itself.
+    pub fn statics_for(&self, tracks: &Tracks) -> Result<StaticSolution> {
+        match self.kind {
+            RoadLawKind::Consistent => {
+                let law = ConsistentRoadLaw::from_tracks(
+                    tracks,
+                    self.params.tyre.e_star(),
+                    self.params.tyre.width,
+                )?;
+                solve_static(&self.params, &law)
+            }
+            _ => Ok(self.statics.clone()),
+        }
+    }
+}
+
+/// Sets up a run: the static solution, the tracks (`tracks_for(contact_length)`) and the road
+/// law of `kind`.
+///
+/// - [`RoadLawKind::Table`], [`RoadLawKind::Fit`]: the law of `curve`, one static solve with
+///   the `K_s0` of `params`, the tracks at its contact length.
+/// - [`RoadLawKind::Consistent`]: the loop of the module docs, at most
+///   [`MAX_CONSISTENT_ROUNDS`] static solves; `K_s0` from the law
+///   ([`StaticStiffness::LawSecant`]) or kept.
+///
+/// Errors: those of [`solve_static`] and `tracks_for`; a curve law without `curve`
+/// ([`contact_mech::ContactError::EmptyCurve`]); a consistent law whose static envelope at
+/// the operating pressure is not positive ([`FdError::InvalidParameter`]).
+pub fn prepare(
+    kind: RoadLawKind,
+    curve: Option<&contact_mech::ContactCurve>,
+    params: &StaticParams,
+    stiffness: StaticStiffness,
+    tracks_for: &mut dyn FnMut(f64) -> Result<Tracks>,
+) -> Result<Prepared> {
+    let mut params = params.clone();
+    if kind != RoadLawKind::Consistent {
+        let curve = curve.ok_or(contact_mech::ContactError::EmptyCurve)?;
+        let law = RollingLaw::Curve(CurveLaw::from_curve(kind, curve)?);
+        let statics = solve_static(&params, &law)?;
+        let tracks = tracks_for(statics.contact_length)?;
+        return Ok(Prepared {
+            kind,
+            law,
+            params,
+            statics,
+            tracks,
+            rounds: 1,
+            converged: true,
+        });
+    }
+    let (e_star, width) = (params.tyre.e_star(), params.tyre.width);
+    // the contact length depends only on K_s0; the law only maps p_s to w_s afterwards
+    let first = solve_static(
+        &params,
+        &crate::road_law::LinearRoadLaw {
+            static_stiffness: params.static_contact_stiffness,
+            dynamic_stiffness: 0.0,
+        },
+    )?;
+    let mut tracks = tracks_for(first.contact_length)?;
+    let mut rounds = 1;
+    loop {
+        let law = ConsistentRoadLaw::from_tracks(&tracks, e_star, width)?;
+        if let StaticStiffness::LawSecant(p) = stiffness {
+            params.static_contact_stiffness =
+                law.secant_stiffness(p).ok_or(FdError::InvalidParameter {
+                    name: "operating_pressure",
+                    value: p,
+                    reason: "the consistent road law has no positive static envelope there",
+                })?;
+        }
+        let statics = solve_static(&params, &law)?;
+        rounds += 1;
+        // the tracks are those of the final contact length unless its split level differs
+        let converged = match stiffness {
+            StaticStiffness::Given => true,
+            StaticStiffness::LawSecant(_) => {
+                let next = tracks_for(statics.contact_length)?;
+                if next.levels != tracks.levels && rounds < MAX_CONSISTENT_ROUNDS {
+                    tracks = next;
+                    continue;
+                }
+                next.levels == tracks.levels
+            }
+        };
+        return Ok(Prepared {
+            kind,
+            law: RollingLaw::Consistent(law),
+            params,
+            statics,
+            tracks,
+            rounds,
+            converged,
+        });
+    }
 }

@@ -232,8 +232,8 @@ pub struct StaticSolution {
 
 impl StaticSolution {
     /// The patch on the road's spacing: nodes `x_j = j dx` strictly inside the contact
-    /// (`edges.0 < x_j < edges.1`), with the static envelope `w_s` and pressure `p_s` linearly
-    /// interpolated. The belt grid of the short-wavelength force evaluation (eq. 22): outside
+    /// (`edges.0 < x_j < edges.1`) where the static pressure is positive, with the static
+    /// envelope `w_s` and pressure `p_s` linearly interpolated. The belt grid of the short-wavelength force evaluation (eq. 22): outside
     /// these nodes the penetration is zero. Returns `(x, w_s, p_s)`.
     pub fn sample_patch(&self, dx: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let (mut xs, mut ws, mut ps) = (Vec::new(), Vec::new(), Vec::new());
@@ -244,11 +244,13 @@ impl StaticSolution {
         let last = (self.edges.1 / dx).ceil() as i64 - 1;
         for k in first..=last {
             let x = k as f64 * dx;
-            let w = interpolate(&self.x, &self.static_envelope, x);
-            if w > 0.0 {
+            let p = interpolate(&self.x, &self.pressure, x);
+            // a node in contact: the static pressure is positive (the static envelope may be
+            // negative where a road law's first contact stands above its reference)
+            if p > 0.0 {
                 xs.push(x);
-                ws.push(w);
-                ps.push(interpolate(&self.x, &self.pressure, x));
+                ws.push(interpolate(&self.x, &self.static_envelope, x));
+                ps.push(p);
             }
         }
         (xs, ws, ps)

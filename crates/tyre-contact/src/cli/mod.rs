@@ -12,7 +12,10 @@ pub mod texture;
 /// `--road-law`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum RoadLawArg {
-    /// The computed table of the levels.
+    /// The law the force pass implies on its own tracks (the whole-pass mean contact force
+    /// is the wheel load).
+    Consistent,
+    /// The computed table of the levels (the paper's construction).
     Table,
     /// The fits of eq. 15 and eq. 13.
     Fit,
@@ -21,6 +24,7 @@ pub enum RoadLawArg {
 impl From<RoadLawArg> for tyre_fd::road_law::RoadLawKind {
     fn from(v: RoadLawArg) -> Self {
         match v {
+            RoadLawArg::Consistent => Self::Consistent,
             RoadLawArg::Table => Self::Table,
             RoadLawArg::Fit => Self::Fit,
         }

@@ -35,8 +35,10 @@ pub struct Args {
     /// Simulated time of the belt dynamics (s); 0 skips them.
     #[arg(long, value_name = "T", default_value_t = 0.05)]
     pub dynamics_duration: f64,
-    /// Road law of the rolling model: table (computed levels, default) or fit (eq. 15, 13).
-    #[arg(long = "road-law", value_enum, default_value_t = super::RoadLawArg::Table)]
+    /// Road law of the rolling model: consistent (the law the force pass implies on its
+    /// tracks, default: mean force = wheel load), table (computed levels, the paper's
+    /// construction) or fit (eq. 15, 13).
+    #[arg(long = "road-law", value_enum, default_value_t = super::RoadLawArg::Consistent)]
     pub road_law: super::RoadLawArg,
 }
 

@@ -5,8 +5,10 @@
 //! its strip profiles (`contact_mech::curves_for_strips`, or `curve_for_profile` for a
 //! single profile), its secant stiffness at the operating pressure 2e5 Pa as `K_s0` (unless
 //! `--static-contact-stiffness` is given), and the static envelope and dynamic stiffness from
-//! the road law `--road-law`: the computed table (default) or the eq. 15 / eq. 13 fits
-//! (`docs/method.md`, section 9).
+//! the road law `--road-law`: the law the force pass implies on its own tracks (`consistent`,
+//! default: `K_s0` is then that law's secant at 2e5 Pa, and the whole-pass mean contact force
+//! is the wheel load), the computed table or the eq. 15 / eq. 13 fits
+//! (`docs/method.md`, section 9; `tyre_fd::rolling::prepare`).
 
 use std::fmt::Write as _;
 use std::fs;
@@ -20,9 +22,12 @@ use profile_core::Profile;
 use profile_core::read::SurfaceData;
 use serde_json::json;
 use tyre_contact::input::InputArgs;
-use tyre_fd::road_law::{CurveLaw, RoadLawKind};
-use tyre_fd::rolling::{RollingParams, RollingResult, planned_steps, run_on_tracks};
-use tyre_fd::static_patch::{LoadCase, PatchModel, StaticParams, solve_static};
+use tyre_fd::forces::full_pass_mean_force;
+use tyre_fd::road_law::RoadLawKind;
+use tyre_fd::rolling::{
+    RollingParams, RollingResult, StaticStiffness, planned_steps, prepare, run_on_tracks,
+};
+use tyre_fd::static_patch::{LoadCase, PatchModel, StaticParams};
 use tyre_fd::tracks::{TrackSource, build_tracks};
 
 /// Options of `tyre-contact rolling`.
@@ -74,10 +79,13 @@ pub struct Args {
     /// forces.csv (t, total, long wave, contacts, stiffness, per track), third_octave.csv.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// The road law the rolling model reads from the road's curve: `table` (the computed
-    /// levels: static envelope by interpolation, K_d the tangent stiffness K_n; default) or
-    /// `fit` (eq. 15 and eq. 13 fits, the first reading).
-    #[arg(long = "road-law", value_enum, default_value_t = RoadLawArg::Table)]
+    /// The road law of the rolling model: `consistent` (default: the law the force pass of
+    /// eq. 22 implies on its own tracks, p_c(w) = (E* Q/b) mean_q g_q(w), so that the mean
+    /// contact force over a whole pass is the wheel load; K_s0 its secant at 2e5 Pa),
+    /// `table` (the road curve's computed levels: static envelope by interpolation, K_d the
+    /// tangent stiffness K_n; the paper's construction, a few times the load) or `fit`
+    /// (eq. 15 and eq. 13 fits, the first reading).
+    #[arg(long = "road-law", value_enum, default_value_t = RoadLawArg::Consistent)]
     road_law: RoadLawArg,
     #[command(flatten)]
     dynamics: super::dynamics::DynamicsArgs,
@@ -142,10 +150,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
     .with_context(|| format!("{}: contact curve", input.name))?;
-    let k_s0_source;
-    if let Some(k) = args.static_contact_stiffness {
+    let road_law: RoadLawKind = args.road_law.into();
+    let stiffness = if let Some(k) = args.static_contact_stiffness {
         statics.static_contact_stiffness = k;
-        k_s0_source = "given".to_string();
+        StaticStiffness::Given
     } else {
         statics.static_contact_stiffness = curve
             .secant_stiffness(DEFAULT_OPERATING_PRESSURE)
@@ -155,19 +163,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     input.name
                 )
             })?;
-        k_s0_source = format!("secant of the road curve at {DEFAULT_OPERATING_PRESSURE:.0} Pa");
-    }
-    let road_law: RoadLawKind = args.road_law.into();
-    let law = CurveLaw::from_curve(road_law, &curve)
-        .with_context(|| format!("{}: road law ({road_law})", input.name))?;
-
-    let params = RollingParams {
-        statics,
-        duration: args.duration,
-        envelope: env.clone(),
-        parallel: true,
+        StaticStiffness::LawSecant(DEFAULT_OPERATING_PRESSURE)
     };
-    let solution = solve_static(&params.statics, &law)?;
+    let k_s0_source = match (stiffness, road_law) {
+        (StaticStiffness::Given, _) => "given".to_string(),
+        (_, RoadLawKind::Consistent) => {
+            format!("secant of the consistent road law at {DEFAULT_OPERATING_PRESSURE:.0} Pa")
+        }
+        _ => format!("secant of the road curve at {DEFAULT_OPERATING_PRESSURE:.0} Pa"),
+    };
 
     let default_tracks = ((tyre.width / strip_width) + 1e-9).floor().max(1.0) as usize;
     let q = args.tracks.unwrap_or(default_tracks);
@@ -182,9 +186,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             tyre.width
         );
     }
-    // The tracks from a set of road profiles: the central q adjacent strips of a surface, or
-    // q shifted copies of a single profile (eq. 24b).
-    let make_tracks = |profiles: &[Profile]| -> anyhow::Result<tyre_fd::tracks::Tracks> {
+    // The tracks from a set of road profiles for a contact length: the central q adjacent
+    // strips of a surface, or q shifted copies of a single profile (eq. 24b).
+    let make_tracks = |profiles: &[Profile], contact_length: f64| {
         let source = if is_surface {
             let first = (profiles.len() - q) / 2;
             TrackSource::Strips(&profiles[first..first + q])
@@ -195,9 +199,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 seed: args.track_seed,
             }
         };
-        Ok(build_tracks(source, solution.contact_length, &env)?)
+        build_tracks(source, contact_length, &env)
     };
-    let tracks = make_tracks(&strips)?;
+    let prepared = prepare(road_law, Some(&curve), &statics, stiffness, &mut |l| {
+        make_tracks(&strips, l)
+    })
+    .with_context(|| format!("{}: static solution and road law ({road_law})", input.name))?;
+    let params = RollingParams {
+        statics: prepared.params.clone(),
+        duration: args.duration,
+        envelope: env.clone(),
+        parallel: true,
+    };
+    let solution = prepared.statics.clone();
+    let tracks = &prepared.tracks;
     let track_kind = if is_surface {
         format!("{q} adjacent {variant} strip profiles")
     } else {
@@ -214,22 +229,27 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !(dyn_dx.is_finite() && dyn_dx > 0.0) {
         anyhow::bail!("--dynamics-dx {dyn_dx}: must be a positive length in metres");
     }
-    let coarse_tracks;
-    let dyn_tracks = if args.dynamics.dynamics.is_some() && tracks.dx < dyn_dx * (1.0 - 1e-9) {
-        let coarse: Vec<Profile> = strips
-            .iter()
-            .map(|p| tyre_contact::report::coarsen_max(p, dyn_dx))
-            .collect();
-        coarse_tracks = make_tracks(&coarse)?;
-        &coarse_tracks
-    } else {
-        &tracks
-    };
+    let coarse;
+    let (dyn_tracks, dyn_statics) =
+        if args.dynamics.dynamics.is_some() && tracks.dx < dyn_dx * (1.0 - 1e-9) {
+            let profiles: Vec<Profile> = strips
+                .iter()
+                .map(|p| tyre_contact::report::coarsen_max(p, dyn_dx))
+                .collect();
+            // the coarser road of the dynamics, split as the force pass's, and the static
+            // envelope of its own law (the consistent law of the road the belt reads)
+            let t = make_tracks(&profiles, solution.contact_length)?;
+            let s = prepared.statics_for(&t)?;
+            coarse = (t, s);
+            (&coarse.0, &coarse.1)
+        } else {
+            (tracks, &solution)
+        };
     let dynamics = super::dynamics::run(
         &args.dynamics,
         &super::dynamics::DynamicsContext {
             tyre: &params.statics.tyre,
-            statics: &solution,
+            statics: dyn_statics,
             tracks: dyn_tracks,
             speed: params.statics.speed,
             steps: planned_steps(&params, dyn_tracks.dx, dyn_tracks.max_samples())?,
@@ -254,7 +274,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             b.inc(k);
         }
     };
-    let result = run_on_tracks(&params, &law, solution, &tracks, &progress)?;
+    let result = run_on_tracks(&params, &prepared.law, solution, tracks, &progress)?;
+    let law_info = LawInfo {
+        kind: road_law,
+        force_factor: full_pass_mean_force(
+            tracks,
+            &result.patch_static_envelope,
+            params.statics.tyre.e_star(),
+        ) / result.statics.load,
+        rounds: prepared.rounds,
+        converged: prepared.converged,
+    };
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
@@ -263,7 +293,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         write_csv(dir, &result)?;
     }
     if args.json {
-        let mut j = to_json(&params, &result, road_law);
+        let mut j = to_json(&params, &result, &law_info);
         if let Some(d) = dynamics {
             j["dynamics"] = d;
         }
@@ -278,7 +308,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 &result,
                 &track_kind,
                 &k_s0_source,
-                road_law
+                &law_info
             )
         );
         if let Some(dir) = &args.out {
@@ -291,7 +321,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn to_json(params: &RollingParams, r: &RollingResult, road_law: RoadLawKind) -> serde_json::Value {
+/// The road law of a run and what it implies for the mean force.
+struct LawInfo {
+    kind: RoadLawKind,
+    /// Whole-pass mean of the total short-wave force over the static load, from the law
+    /// (`full_pass_mean_force`), without time stepping.
+    force_factor: f64,
+    /// Static solves of the consistent loop.
+    rounds: usize,
+    /// Whether the consistent loop settled on the split level.
+    converged: bool,
+}
+
+fn to_json(params: &RollingParams, r: &RollingResult, law: &LawInfo) -> serde_json::Value {
     let s = &r.statics;
     let t = &params.statics.tyre;
     let f = &r.forces;
@@ -310,6 +352,9 @@ fn to_json(params: &RollingParams, r: &RollingResult, road_law: RoadLawKind) -> 
             "mean_pressure": s.mean_pressure,
             "edges": [s.edges.0, s.edges.1],
             "iterations": s.iterations,
+            "force_factor": law.force_factor,
+            "road_law_rounds": law.rounds,
+            "road_law_converged": law.converged,
             "patch": match params.statics.patch { PatchModel::Contact => "contact", PatchModel::Fixed => "fixed" },
             "params": {
                 "tension": t.tension,
@@ -335,10 +380,11 @@ fn to_json(params: &RollingParams, r: &RollingResult, road_law: RoadLawKind) -> 
             "stiffness": f.stiffness,
             "per_track": f.per_track,
             "mean": f.mean,
+            "mean_over_load": f.mean / s.load,
             "rms": f.rms,
             "long_wave_rms": f.long_wave_mean_rms.1,
             "k_d0": r.k_d0,
-            "road_law": road_law.to_string(),
+            "road_law": law.kind.to_string(),
             "k_l": r.k_l,
             "shifts": r.shifts,
             "levels": r.levels,
@@ -360,8 +406,9 @@ fn summary(
     r: &RollingResult,
     track_kind: &str,
     k_s0_source: &str,
-    road_law: RoadLawKind,
+    law: &LawInfo,
 ) -> String {
+    let road_law = law.kind;
     let s = &r.statics;
     let t = &params.statics.tyre;
     let f = &r.forces;
@@ -404,6 +451,24 @@ fn summary(
     let mean_contacts =
         f.contacts.iter().map(|&c| f64::from(c)).sum::<f64>() / f.contacts.len().max(1) as f64;
     let _ = writeln!(o, "tracks: {track_kind}");
+    let _ = writeln!(
+        o,
+        "road law {road_law}: whole-pass mean force / load {:.4}{}",
+        law.force_factor,
+        if road_law == RoadLawKind::Consistent {
+            format!(
+                " ({} static solves{})",
+                law.rounds,
+                if law.converged {
+                    ""
+                } else {
+                    "; the split level did not settle"
+                }
+            )
+        } else {
+            String::new()
+        }
+    );
     let _ = writeln!(
         o,
         "forces: {:.4} s in {} steps of {:.3e} s: short-wave mean {:.1} N ({:.2} x load), RMS {:.1} N; mean contacts {:.1}; long-wave F_L RMS {:.1} N (K_L = {:.3e} N/m)",

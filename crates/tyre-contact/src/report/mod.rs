@@ -36,9 +36,9 @@ use profile_core::Profile;
 use profile_core::read::SurfaceData;
 use profile_core::spectrum::third_octave;
 use profile_core::strip::StripVariant;
-use tyre_fd::road_law::{CurveLaw, FittedRoadLaw, RoadLawKind, TableRoadLaw};
-use tyre_fd::rolling::{RollingParams, RollingResult, run_on_tracks};
-use tyre_fd::static_patch::{LoadCase, StaticParams, StaticSolution, solve_static};
+use tyre_fd::road_law::RoadLawKind;
+use tyre_fd::rolling::{RollingParams, RollingResult, StaticStiffness, prepare, run_on_tracks};
+use tyre_fd::static_patch::{LoadCase, StaticParams, StaticSolution};
 use tyre_fd::tracks::{TrackSource, Tracks, build_tracks};
 
 use crate::input::LoadedInput;
@@ -78,8 +78,10 @@ pub struct ReportOptions {
     /// Coarsest road spacing (and belt grid) of the belt dynamics (m), coarsened likewise.
     /// Default 1e-3 (the grid of the tyre-fd dynamics bench).
     pub dynamics_dx: f64,
-    /// The road law of the rolling model: the computed table (default) or the fits of
-    /// eq. 15 and eq. 13 ([`tyre_fd::road_law::TableRoadLaw`]).
+    /// The road law of the rolling model: the law the force pass implies on its tracks
+    /// (default, [`tyre_fd::road_law::ConsistentRoadLaw`]), the computed table
+    /// ([`tyre_fd::road_law::TableRoadLaw`], the paper's construction) or the fits of eq. 15
+    /// and eq. 13.
     pub road_law: RoadLawKind,
 }
 
@@ -100,7 +102,7 @@ impl Default for ReportOptions {
             dynamics_duration: Some(0.05),
             force_dx: 0.25e-3,
             dynamics_dx: 1e-3,
-            road_law: RoadLawKind::Table,
+            road_law: RoadLawKind::Consistent,
         }
     }
 }
@@ -143,6 +145,8 @@ impl Variant {
 
 struct Rolling {
     statics: StaticSolution,
+    /// `K_s0` of the static solution (N/m^3).
+    k_s0: f64,
     result: Option<RollingResult>,
     tracks: Option<Tracks>,
     rolling_error: Option<String>,
@@ -459,35 +463,18 @@ fn run_chain(
     secant: &Result<f64, String>,
     timings: &mut Vec<(String, f64)>,
 ) -> Result<Rolling, String> {
-    let (f13, f15) = fits.as_ref().map_err(|e| format!("fits: {e}"))?;
+    if opts.road_law == RoadLawKind::Fit {
+        fits.as_ref().map_err(|e| format!("fits: {e}"))?;
+    }
     let k_s0 = *secant
         .as_ref()
         .map_err(|e| format!("operating point: {e}"))?;
-    let law = match opts.road_law {
-        RoadLawKind::Fit => CurveLaw::Fit(FittedRoadLaw {
-            eq15: *f15,
-            eq13: *f13,
-        }),
-        RoadLawKind::Table => {
-            let curve = main.curve.as_ref().map_err(|e| format!("curve: {e}"))?;
-            CurveLaw::Table(TableRoadLaw::from_curve(curve).map_err(|e| e.to_string())?)
-        }
-    };
     let statics_params = StaticParams {
         tyre: opts.tyre.clone(),
         speed: opts.speed,
         static_contact_stiffness: k_s0,
         load: LoadCase::Load(opts.load),
         ..StaticParams::default()
-    };
-    let t = Instant::now();
-    let statics = solve_static(&statics_params, &law).map_err(|e| e.to_string())?;
-    timings.push(("static solution".into(), t.elapsed().as_secs_f64()));
-    let params = RollingParams {
-        statics: statics_params,
-        duration: opts.duration,
-        envelope: opts.envelope.clone(),
-        parallel: true,
     };
     let strips = match &input.data {
         SurfaceData::Surface(_) => input
@@ -496,7 +483,7 @@ fn run_chain(
         SurfaceData::Profile(_) => vec![main.profile.clone()],
     };
     let shifted = !matches!(input.data, SurfaceData::Surface(_));
-    let tracks_at = |dx: f64| -> Result<Tracks, String> {
+    let tracks_at = |dx: f64, contact_length: f64| -> tyre_fd::Result<Tracks> {
         let coarse: Vec<Profile> = strips.iter().map(|p| coarsen_max(p, dx)).collect();
         let source = if shifted {
             TrackSource::Shifted {
@@ -507,23 +494,40 @@ fn run_chain(
         } else {
             TrackSource::Strips(&coarse)
         };
-        build_tracks(source, statics.contact_length, &opts.envelope).map_err(|e| e.to_string())
+        build_tracks(source, contact_length, &opts.envelope)
+    };
+    let t = Instant::now();
+    // The static solution, the tracks of the force pass and the road law, as the rolling
+    // command sets them up (the consistent law's K_s0 is its own secant at p_s0).
+    let prepared = prepare(
+        opts.road_law,
+        main.curve.as_ref().ok(),
+        &statics_params,
+        StaticStiffness::LawSecant(opts.operating_pressure),
+        &mut |l| tracks_at(opts.force_dx, l),
+    )
+    .map_err(|e| format!("static solution and road law ({}): {e}", opts.road_law))?;
+    timings.push((
+        "static solution and tracks".into(),
+        t.elapsed().as_secs_f64(),
+    ));
+    let statics = prepared.statics.clone();
+    let params = RollingParams {
+        statics: prepared.params.clone(),
+        duration: opts.duration,
+        envelope: opts.envelope.clone(),
+        parallel: true,
     };
     let mut out = Rolling {
         statics: statics.clone(),
+        k_s0: prepared.params.static_contact_stiffness,
         result: None,
         tracks: None,
         rolling_error: None,
         dynamics: Err("not run".into()),
     };
     let t = Instant::now();
-    let tracks = match tracks_at(opts.force_dx) {
-        Ok(t) => t,
-        Err(e) => {
-            out.rolling_error = Some(e);
-            return Ok(out);
-        }
-    };
+    let tracks = prepared.tracks.clone();
     // One pass by default: the steps during which the whole patch stays on the measured
     // road, so that the long-wave profile and the strips of a surface (x_q = 0) are never
     // read across the seam of a profile that is not periodic. (Shifted copies of a single
@@ -535,33 +539,42 @@ fn run_chain(
         let steps = samples.saturating_sub(patch).max(1);
         params.duration = Some(steps as f64 * tracks.dx / opts.speed);
     }
-    match run_on_tracks(&params, &law, statics.clone(), &tracks, &|_| {}) {
+    match run_on_tracks(&params, &prepared.law, statics.clone(), &tracks, &|_| {}) {
         Ok(r) => out.result = Some(r),
         Err(e) => out.rolling_error = Some(e.to_string()),
     }
-    timings.push(("tracks and force pass".into(), t.elapsed().as_secs_f64()));
+    timings.push(("force pass".into(), t.elapsed().as_secs_f64()));
     out.tracks = Some(tracks);
     let t = Instant::now();
     out.dynamics = match opts.dynamics_duration {
         None => Err("not asked for".into()),
-        Some(duration) => tracks_at(opts.dynamics_dx).and_then(|tracks| {
-            let input = tyre_fd::dynamics::DynamicsInput {
-                probes: vec![0.0],
-                ..tyre_fd::dynamics::DynamicsInput::from_tracks(
-                    &tracks, &statics, opts.speed, duration,
-                )
-            };
-            let cancel = AtomicBool::new(false);
-            tyre_fd::dynamics::run_dynamics(
-                tyre_fd::dynamics::DynamicsVariant::Linear,
-                &opts.tyre,
-                &tyre_fd::dynamics::DynamicsParams::default(),
-                &input,
-                &cancel,
-                &mut |_, _| {},
-            )
+        Some(duration) => tracks_at(opts.dynamics_dx, statics.contact_length)
+            .and_then(|tracks| {
+                // the static envelope of the law of the road the belt reads
+                prepared.statics_for(&tracks).map(|s| (tracks, s))
+            })
             .map_err(|e| e.to_string())
-        }),
+            .and_then(|(tracks, dyn_statics)| {
+                let input = tyre_fd::dynamics::DynamicsInput {
+                    probes: vec![0.0],
+                    ..tyre_fd::dynamics::DynamicsInput::from_tracks(
+                        &tracks,
+                        &dyn_statics,
+                        opts.speed,
+                        duration,
+                    )
+                };
+                let cancel = AtomicBool::new(false);
+                tyre_fd::dynamics::run_dynamics(
+                    tyre_fd::dynamics::DynamicsVariant::Linear,
+                    &opts.tyre,
+                    &tyre_fd::dynamics::DynamicsParams::default(),
+                    &input,
+                    &cancel,
+                    &mut |_, _| {},
+                )
+                .map_err(|e| e.to_string())
+            }),
     };
     if opts.dynamics_duration.is_some() {
         timings.push(("belt dynamics".into(), t.elapsed().as_secs_f64()));
@@ -811,7 +824,7 @@ fn write_report(
             ],
             vec!["wheel load".into(), g(opts.load), "N".into()],
             vec![
-                "road law of the rolling model (table: computed levels; fit: eq. 15 and 13)".into(),
+                "road law of the rolling model (consistent: the force pass's own law; table: computed levels; fit: eq. 15 and 13)".into(),
                 opts.road_law.to_string(),
                 "-".into(),
             ],
@@ -990,6 +1003,11 @@ fn write_report(
                 vec!["peak pressure".into(), g(s.peak_pressure), "Pa".into()],
                 vec!["mean pressure".into(), g(s.mean_pressure), "Pa".into()],
                 vec![
+                    format!("K_s0 of the belt (road law {})", opts.road_law),
+                    g(r.k_s0),
+                    "N/m^3".into(),
+                ],
+                vec![
                     "tread-road stiffness K_t".into(),
                     g(s.contact_stiffness),
                     "N/m^3".into(),
@@ -1034,8 +1052,9 @@ fn write_report(
                         "N".into(),
                     ],
                 ]);
-                // Why the mean force is not the load: eq. 22 carries the static envelope
-                // by its own pressure law p22(w) = (E*/D) mean_q g_q(w), not eq. 14's.
+                // The mean force and the load: eq. 22 carries the static envelope by its own
+                // pressure law p22(w) = (E*/D) mean_q g_q(w); the consistent road law is that
+                // law, eq. 14's table (the paper's construction) is softer.
                 if let Some(t) = &r.tracks {
                     let e_star = opts.tyre.e_star();
                     let whole = tyre_fd::forces::full_pass_mean_force(
@@ -1047,6 +1066,14 @@ fn write_report(
                         "whole-pass mean force E* dx sum_q sum_i g_q(w_s(x_i))".into(),
                         g(whole),
                         "N".into(),
+                    ]);
+                    rows.push(vec![
+                        format!(
+                            "whole-pass mean force / wheel load (road law {})",
+                            opts.road_law
+                        ),
+                        format!("{:.4}", whole / s.load),
+                        "-".into(),
                     ]);
                     if let Ok(w_op) = main.operating(opts.operating_pressure) {
                         let p22 = tyre_fd::forces::penetration_pressure(
@@ -1155,6 +1182,9 @@ fn write_report(
         1.0,
     );
     let kd_why = match opts.road_law {
+        RoadLawKind::Consistent => {
+            "The tangent of the law the force pass implies on its tracks, (E*/D) times the mean bearing fraction, at the static envelope of the mean pressure (road law: consistent)."
+        }
         RoadLawKind::Table => {
             "The tangent stiffness K_n of this surface's own levels at its static envelope of the mean pressure (road law: table)."
         }

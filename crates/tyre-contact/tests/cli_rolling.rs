@@ -307,3 +307,68 @@ fn rolling_dynamics_solvers_agree() {
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
 }
+
+/// Mean total contact force over one whole pass (the default duration) over the wheel load,
+/// with the JSON fields that state it.
+fn whole_pass(extra: &[&str]) -> (f64, serde_json::Value) {
+    let mut args = vec!["--load", "2500", "--json"];
+    args.extend_from_slice(extra);
+    let v = json_of(&run(&args));
+    let s = &v["static"];
+    let f = &v["forces"];
+    let load = s["load"].as_f64().unwrap();
+    assert!(
+        (load - 2500.0).abs() < 2500.0 * 1e-6,
+        "{extra:?}: load {load}"
+    );
+    let mean = f["mean"].as_f64().unwrap();
+    let ratio = f["mean_over_load"].as_f64().unwrap();
+    assert!((ratio - mean / load).abs() < 1e-12 * ratio);
+    // one whole pass: the steps are the samples of the track
+    let total = f["total"].as_array().unwrap();
+    let from_series = total.iter().map(|x| x.as_f64().unwrap()).sum::<f64>() / total.len() as f64;
+    assert!((from_series / mean - 1.0).abs() < 1e-9);
+    // the whole-pass factor of the law, computed without time stepping
+    let factor = s["force_factor"].as_f64().unwrap();
+    assert!(
+        (factor / ratio - 1.0).abs() < 1e-6,
+        "{extra:?}: {factor} vs {ratio}"
+    );
+    // the fluctuation is still there
+    assert!(f["rms"].as_f64().unwrap() > 0.01 * load, "{extra:?}: RMS");
+    let bands = f["third_octave"].as_array().unwrap();
+    assert!(
+        bands.iter().any(|b| b["level_db"].as_f64().unwrap() > 0.0),
+        "{extra:?}: spectrum"
+    );
+    (ratio, v)
+}
+
+/// The default road law (consistent) on the embedded default surface, another seed of the
+/// particulate generator and the CAPTIF profile: over one whole pass the mean total contact
+/// force is the 2500 N wheel load within 2 %.
+#[test]
+fn mean_force_over_a_whole_pass_is_the_wheel_load() {
+    let captif = captif();
+    for extra in [
+        vec![],
+        vec!["--seed", "7"],
+        vec!["--input", captif.as_str(), "--format", "captif"],
+    ] {
+        let (ratio, v) = whole_pass(&extra);
+        eprintln!("{extra:?}: mean / load {ratio:.5}");
+        assert_eq!(v["forces"]["road_law"], "consistent");
+        assert!((ratio - 1.0).abs() < 0.02, "{extra:?}: mean / load {ratio}");
+        assert_eq!(v["static"]["road_law_converged"], true);
+    }
+}
+
+/// The paper's construction (`--road-law table`) on the default surface carries more than
+/// twice the load, and says so.
+#[test]
+fn papers_road_law_shows_its_factor() {
+    let (ratio, v) = whole_pass(&["--road-law", "table"]);
+    eprintln!("table: mean / load {ratio:.4}");
+    assert_eq!(v["forces"]["road_law"], "table");
+    assert!(ratio > 2.0, "table: mean / load {ratio}");
+}

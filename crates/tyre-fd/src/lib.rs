@@ -13,8 +13,12 @@
 //!   `K_L = b L_s K_d0`; short wavelength (eq. 22) `F = E* integral(w_r dx)` per contact run.
 //! - [`tracks`]: the strips across the tyre (eq. 24b): adjacent strip profiles or seeded
 //!   random shifts of one profile; parallel with rayon, identical to serial.
-//! - [`rolling`]: the chain, `run_rolling`, as the `tyre-contact rolling` command runs it.
-//! - [`road_law`]: the road's static envelope (eq. 15) and dynamic stiffness (eq. 13).
+//! - [`rolling`]: the chain, `run_rolling`, and `prepare` (static solution, tracks and road
+//!   law), as the `tyre-contact rolling` command and the report run it.
+//! - [`road_law`]: the road's static envelope and dynamic stiffness: by default the law the
+//!   force pass implies on its tracks, $p_c(w) = (E^\ast Q/b)\ \overline{g_q(w)}$, so that the
+//!   whole-pass mean contact force is the wheel load; or the envelope law of eq. 14 / the fits
+//!   of eq. 15 and eq. 13 (the paper's construction).
 //! - `dynamics`: belt dynamics (eq. 23-24); `penetration`: eq. 22, shared.
 //!
 //! With the defaults (paper's tyre, the estimates of `docs/method.md`, `K_s0 = 4.25e8`), 2500 N

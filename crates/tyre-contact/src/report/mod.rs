@@ -7,9 +7,10 @@
 //!    (`envelope`, eq. 5-11);
 //! 2. the contact curve of each (eq. 9-14), the operating point at the operating pressure and
 //!    the fits of eq. 13 and eq. 15 (`contact-mech`);
-//! 3. the static belt solution under the wheel load with the road's fitted law and
-//!    `K_s0` the secant stiffness of the curve at the operating pressure (eq. 16-19,
-//!    `tyre-fd`);
+//! 3. the static belt solution under the wheel load, with the road law of
+//!    [`ReportOptions::road_law`] and its `K_s0` (eq. 16-19, `tyre_fd::rolling::prepare`:
+//!    by default the law the force pass implies on its tracks, so that the mean contact
+//!    force is the wheel load);
 //! 4. the contact forces of one short pass (eq. 20-22, 24b): the adjacent strips of a surface
 //!    across the tyre width, or the one profile repeated on seeded shifted tracks;
 //! 5. the belt dynamics (eq. 24a, linear variant) driven by the same tracks, when asked;

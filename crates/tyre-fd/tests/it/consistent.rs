@@ -191,7 +191,8 @@ fn consistent_law_carries_the_wheel_load_over_a_whole_pass() {
         );
         assert!((load / 2500.0 - 1.0).abs() < 1e-6, "{name}: load {load}");
         assert_eq!(r.forces.total.len(), p.tracks.max_samples(), "{name}");
-        assert!((ratio - 1.0).abs() < 0.02, "{name}: mean / load {ratio}");
+        // the issue asks for 2 %; the quadrature of the patch gives far less
+        assert!((ratio - 1.0).abs() < 1e-3, "{name}: mean / load {ratio}");
         assert!((whole / r.forces.mean - 1.0).abs() < 1e-9, "{name}");
         assert!(r.forces.rms > 0.01 * load, "{name}: RMS {}", r.forces.rms);
         assert!(

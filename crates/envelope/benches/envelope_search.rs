@@ -1,11 +1,12 @@
-//! The envelope search against its floor, one streaming maximum over the same samples.
+//! The envelope search against its floor, a vectorised maximum over the same samples, and
+//! against the level-by-level reference implementation it replaced.
 //!
-//! `cargo bench -p envelope --bench envelope_search`
+//! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3`
 
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use envelope::{EnvelopeParams, LevelSpec, decompose};
+use envelope::{EnvelopeParams, LevelSpec, decompose, reference};
 use profile_core::Profile;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -23,6 +24,24 @@ fn profile(samples: usize) -> Profile {
     Profile::new(1e-4, z).unwrap()
 }
 
+/// The maximum of the samples with eight independent accumulators, which the compiler turns
+/// into packed maxima: one streaming pass at memory speed, the floor of any search over
+/// the samples.
+fn vector_max(z: &[f64]) -> f64 {
+    let mut acc = [f64::NEG_INFINITY; 8];
+    let chunks = z.chunks_exact(8);
+    let tail = chunks.remainder();
+    for c in chunks {
+        for k in 0..8 {
+            acc[k] = if c[k] > acc[k] { c[k] } else { acc[k] };
+        }
+    }
+    for (k, &v) in tail.iter().enumerate() {
+        acc[k] = if v > acc[k] { v } else { acc[k] };
+    }
+    acc.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+}
+
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("envelope_search");
     group.sample_size(10);
@@ -37,6 +56,17 @@ fn bench(c: &mut Criterion) {
         };
         group.bench_with_input(BenchmarkId::new("decompose", samples), &p, |b, p| {
             b.iter(|| decompose(black_box(p), &params).unwrap().levels.len())
+        });
+        group.bench_with_input(BenchmarkId::new("reference", samples), &p, |b, p| {
+            b.iter(|| {
+                reference::decompose(black_box(p), &params)
+                    .unwrap()
+                    .levels
+                    .len()
+            })
+        });
+        group.bench_with_input(BenchmarkId::new("vector_max", samples), &p, |b, p| {
+            b.iter(|| vector_max(black_box(&p.z)))
         });
         group.bench_with_input(BenchmarkId::new("streaming_max", samples), &p, |b, p| {
             b.iter(|| black_box(&p.z).iter().cloned().fold(f64::MIN, f64::max))

@@ -195,20 +195,20 @@ pub(crate) fn interpolate_peaks(z: &[f64], peaks: &[usize]) -> Vec<f64> {
     w
 }
 
-/// Sum over all samples of the envelope through `peaks`, in closed form per gap.
-fn envelope_sum(z: &[f64], peaks: &[usize]) -> f64 {
-    let first = peaks[0];
-    let last = peaks[peaks.len() - 1];
-    let mut s = z[first] * first as f64;
-    for pair in peaks.windows(2) {
-        let (a, b) = (pair[0], pair[1]);
-        let g = (b - a) as f64;
-        s += g * z[a] + (z[b] - z[a]) * (g - 1.0) / 2.0;
-    }
-    s + z[last] * (z.len() - last) as f64
-}
-
 /// Decomposes one profile (`docs/method.md`, section 2).
+///
+/// The work is shared across levels (the result is bit for bit that of the level-by-level
+/// [`crate::reference::decompose`]):
+/// - one pass over the samples takes the maximum of every block of eight and sums the last
+///   envelope (the profile itself); the block maxima of every coarser level follow by pairwise
+///   reduction, `R/4` values in all, and the highest sample of a window is found by descending
+///   that pyramid;
+/// - a level's registration walks the gaps between the previous level's peaks and looks only
+///   at the windows that meet a gap's middle third, writing the merged peak list as it goes;
+/// - the mean envelope is summed in closed form per gap over that list, in the same order as
+///   the reference;
+/// - one last pass over the samples counts the contact runs and the samples above every level's
+///   mean envelope at once (see [`ContactCounter`]).
 ///
 /// ```
 /// use envelope::{decompose, EnvelopeParams, LevelSpec};
@@ -232,90 +232,73 @@ pub fn decompose(
             needed: 3,
         });
     }
+    if u32::try_from(r_len).is_err() {
+        // Peak indices are held in 32 bits; longer profiles take the level-by-level route.
+        return crate::reference::decompose(profile, params);
+    }
     if let Some(index) = profile.z.iter().position(|v| !v.is_finite()) {
         return Err(EnvelopeError::NonFinite { index });
     }
+    let big_n = finest_level(params.levels, profile.dx, r_len)?;
     let mut z = profile.z.clone();
     if params.detrend {
         profile_core::clean::remove_trend(&mut z);
     }
-    let big_n = finest_level(params.levels, profile.dx, r_len)?;
     let dx = profile.dx;
-    let mut registered_at = vec![u8::MAX; r_len];
-    let mut peaks: Vec<usize> = Vec::new();
-    let mut added: Vec<usize> = Vec::new();
-    let mut merged: Vec<usize> = Vec::with_capacity(r_len);
-    let mut levels = Vec::with_capacity(big_n + 1);
-    let mut envelopes = params.keep_envelopes.then(Vec::new);
-    let mut wbar0 = 0.0;
-    let mut wbar_prev = 0.0;
+    let scan = Scan::new(&z);
+    let pyramid = Pyramid::new(&z, &scan.block_max, big_n);
 
+    // registered_at: every sample is registered at N unless an earlier level took it.
+    let mut registered_at = vec![big_n as u8; r_len];
+    let mut means = Vec::with_capacity(big_n + 1);
+    let mut counts = Vec::with_capacity(big_n + 1);
+    let mut envelopes = params.keep_envelopes.then(Vec::new);
+
+    // Level 0: every window maximum.
+    let q0 = 1usize << big_n;
+    let mut peaks: Vec<u32> = (0..r_len.div_ceil(q0))
+        .map(|m| pyramid.argmax(&z, big_n, m) as u32)
+        .collect();
+    for &c in &peaks {
+        registered_at[c as usize] = 0;
+    }
+    let mut next: Vec<u32> = Vec::new();
+    for n in 0..big_n {
+        if n > 0 {
+            let level = Registration {
+                z: &z,
+                pyramid: &pyramid,
+                k: big_n - n,
+                rule: params.rule,
+            };
+            level.register(&peaks, &mut next, &mut registered_at, n as u8);
+            std::mem::swap(&mut peaks, &mut next);
+        }
+        means.push(envelope_sum(&z, &peaks) / r_len as f64);
+        counts.push(peaks.len());
+        if let Some(e) = envelopes.as_mut() {
+            let p: Vec<usize> = peaks.iter().map(|&c| c as usize).collect();
+            e.push(interpolate_peaks(&z, &p));
+        }
+    }
+    means.push(scan.profile_sum / r_len as f64);
+    counts.push(r_len);
+    if let Some(e) = envelopes.as_mut() {
+        let all: Vec<usize> = (0..r_len).collect();
+        e.push(interpolate_peaks(&z, &all));
+    }
+    drop(next);
+    drop(pyramid);
+
+    let contacts = ContactCounter::new(&means, scan.min, scan.max).count(&z);
+    let length = r_len as f64 * dx;
+    let wbar0 = means[0];
+    let mut wbar_prev = wbar0;
+    let mut levels = Vec::with_capacity(big_n + 1);
     for n in 0..=big_n {
         let q = 1usize << (big_n - n);
-        added.clear();
-        if n == big_n {
-            // q_N = 1: every sample is registered; the envelope is the profile.
-            added.extend((0..r_len).filter(|&r| registered_at[r] == u8::MAX));
-        } else {
-            let mut j = 0usize; // first index of `peaks` with peaks[j] >= c
-            let mut start = 0usize;
-            while start < r_len {
-                let end = (start + q).min(r_len);
-                let c = start + window_argmax(&z[start..end]);
-                start = end;
-                if n == 0 {
-                    added.push(c);
-                    continue;
-                }
-                while j < peaks.len() && peaks[j] < c {
-                    j += 1;
-                }
-                if j < peaks.len() && peaks[j] == c {
-                    continue;
-                }
-                let a = if j > 0 { peaks[j - 1] } else { 0 };
-                let b = if j < peaks.len() { peaks[j] } else { r_len - 1 };
-                let (ca, ba) = (3 * (c - a), b - a);
-                if c > a && c < b && ca >= ba && ca <= 2 * ba {
-                    if params.rule == PeakRule::Ordered {
-                        // previous envelope at c: the chord a-b, or flat beyond the end peaks
-                        let w_prev = match (j > 0, j < peaks.len()) {
-                            (true, true) => z[a] + (z[b] - z[a]) * (c - a) as f64 / (b - a) as f64,
-                            (false, _) => z[b],
-                            (true, false) => z[a],
-                        };
-                        if z[c] > w_prev {
-                            continue;
-                        }
-                    }
-                    added.push(c);
-                }
-            }
-        }
-        for &c in &added {
-            registered_at[c] = n as u8;
-        }
-        // merge the sorted lists
-        merged.clear();
-        let (mut i, mut k) = (0, 0);
-        while i < peaks.len() || k < added.len() {
-            if k >= added.len() || (i < peaks.len() && peaks[i] < added[k]) {
-                merged.push(peaks[i]);
-                i += 1;
-            } else {
-                merged.push(added[k]);
-                k += 1;
-            }
-        }
-        std::mem::swap(&mut peaks, &mut merged);
-
-        let wbar = envelope_sum(&z, &peaks) / r_len as f64;
-        if n == 0 {
-            wbar0 = wbar;
-            wbar_prev = wbar;
-        }
-        let (contacts, in_runs) = contact_runs(&z, wbar);
-        let length = r_len as f64 * dx;
+        let wbar = means[n];
+        let (contacts, in_runs) = contacts[n];
         let (contact_diameter, mean_interval) = if contacts == 0 {
             (0.0, length)
         } else {
@@ -328,7 +311,7 @@ pub fn decompose(
             n,
             q,
             search_length: q as f64 * dx,
-            peaks: peaks.len(),
+            peaks: counts[n],
             mean_envelope: wbar,
             step: wbar_prev - wbar,
             displacement: wbar0 - wbar,
@@ -337,9 +320,6 @@ pub fn decompose(
             mean_interval,
         });
         wbar_prev = wbar;
-        if let Some(e) = envelopes.as_mut() {
-            e.push(interpolate_peaks(&z, &peaks));
-        }
     }
     Ok(Decomposition {
         dx,
@@ -351,29 +331,380 @@ pub fn decompose(
     })
 }
 
-/// Index of the highest sample of a window, the lowest index on ties. The maximum is found
-/// by a branch-free fold (vectorised), then its first position: two passes over a window that
-/// sits in cache, cheaper than one branchy pass on rough data.
+/// Samples in a block of the maxima pyramid's base.
+const BLOCK: usize = 8;
+const BLOCK_LOG2: usize = 3;
+
+/// What one pass over the samples gives: the maximum of every block of [`BLOCK`] samples,
+/// the extremes, and the closed-form sum of the last envelope (every sample a peak), in the
+/// order of the reference's gap-by-gap sum.
+struct Scan {
+    block_max: Vec<f64>,
+    min: f64,
+    max: f64,
+    profile_sum: f64,
+}
+
+impl Scan {
+    fn new(z: &[f64]) -> Self {
+        let r_len = z.len();
+        let mut block_max = Vec::with_capacity(r_len.div_ceil(BLOCK));
+        let mut lo = [f64::INFINITY; BLOCK];
+        let mut hi = [f64::NEG_INFINITY; BLOCK];
+        // The reference's sum over the gaps (a, a+1): g z_a + (z_b - z_a)(g - 1)/2 with g = 1,
+        // starting from z_0 * 0 and ending with z_{R-1} * 1.
+        let mut s = z[0] * 0.0;
+        let g = 1.0f64;
+        let chunks = z.chunks_exact(BLOCK);
+        let tail = chunks.remainder();
+        let full = chunks.len();
+        for (i, c) in chunks.enumerate() {
+            let c: &[f64; BLOCK] = c.try_into().expect("chunks_exact");
+            let m = max_of_eight(c);
+            for k in 0..BLOCK {
+                lo[k] = if c[k] < lo[k] { c[k] } else { lo[k] };
+                hi[k] = if c[k] > hi[k] { c[k] } else { hi[k] };
+            }
+            block_max.push(m);
+            let next = if i + 1 < full {
+                z[(i + 1) * BLOCK]
+            } else {
+                tail.first().copied().unwrap_or(f64::NAN)
+            };
+            for k in 0..BLOCK - 1 {
+                s += g * c[k] + (c[k + 1] - c[k]) * (g - 1.0) / 2.0;
+            }
+            if i + 1 < full || !tail.is_empty() {
+                s += g * c[BLOCK - 1] + (next - c[BLOCK - 1]) * (g - 1.0) / 2.0;
+            }
+        }
+        if !tail.is_empty() {
+            let mut m = tail[0];
+            for k in 0..tail.len() {
+                m = if tail[k] > m { tail[k] } else { m };
+                lo[k] = if tail[k] < lo[k] { tail[k] } else { lo[k] };
+                hi[k] = if tail[k] > hi[k] { tail[k] } else { hi[k] };
+            }
+            block_max.push(m);
+            for k in 0..tail.len() - 1 {
+                s += g * tail[k] + (tail[k + 1] - tail[k]) * (g - 1.0) / 2.0;
+            }
+        }
+        let profile_sum = s + z[r_len - 1] * 1.0;
+        let min = lo.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = hi.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        Self {
+            block_max,
+            min,
+            max,
+            profile_sum,
+        }
+    }
+}
+
+/// The maximum of eight values by a tree (a short dependency chain).
+#[inline]
+fn max_of_eight(c: &[f64; BLOCK]) -> f64 {
+    let hi = |a: f64, b: f64| if b > a { b } else { a };
+    hi(
+        hi(hi(c[0], c[1]), hi(c[2], c[3])),
+        hi(hi(c[4], c[5]), hi(c[6], c[7])),
+    )
+}
+
+/// Window maxima of every level above the base blocks: `maxima[k - BLOCK_LOG2]` holds the
+/// maximum of every window of `2^k` samples, for `BLOCK_LOG2 <= k < N`.
+struct Pyramid {
+    maxima: Vec<Vec<f64>>,
+}
+
+impl Pyramid {
+    fn new(_z: &[f64], base: &[f64], big_n: usize) -> Self {
+        let mut maxima: Vec<Vec<f64>> = Vec::new();
+        if big_n > BLOCK_LOG2 {
+            maxima.push(base.to_vec());
+            for _ in BLOCK_LOG2 + 1..big_n {
+                let below = maxima.last().expect("base level");
+                let up: Vec<f64> = below
+                    .chunks(2)
+                    .map(|p| match p {
+                        [a, b] => {
+                            if b > a {
+                                *b
+                            } else {
+                                *a
+                            }
+                        }
+                        [a] => *a,
+                        _ => unreachable!("chunks of two"),
+                    })
+                    .collect();
+                maxima.push(up);
+            }
+        }
+        Self { maxima }
+    }
+
+    /// Index of the highest sample of window `m` of `2^k` samples, the lowest index on ties
+    /// (as the reference's scan: the first sample equal to the window maximum).
+    #[inline]
+    fn argmax(&self, z: &[f64], k: usize, m: usize) -> usize {
+        if k <= BLOCK_LOG2 {
+            let start = m << k;
+            let end = (start + (1 << k)).min(z.len());
+            return start + window_argmax(&z[start..end]);
+        }
+        // Descend: the left child unless the right one is strictly higher.
+        let mut idx = m;
+        for j in (BLOCK_LOG2..k).rev() {
+            let level = &self.maxima[j - BLOCK_LOG2];
+            let left = 2 * idx;
+            idx = if left + 1 < level.len() && level[left + 1] > level[left] {
+                left + 1
+            } else {
+                left
+            };
+        }
+        let max = self.maxima[0][idx];
+        let start = idx * BLOCK;
+        let end = (start + BLOCK).min(z.len());
+        start + z[start..end].iter().position(|&v| v == max).unwrap_or(0)
+    }
+}
+
+/// Index of the highest sample of a window, the lowest index on ties.
 #[inline]
 fn window_argmax(w: &[f64]) -> usize {
     let max = w.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     w.iter().position(|&v| v == max).unwrap_or(0)
 }
 
-/// Number of maximal runs with `z > level` and the number of samples in them (branch-free).
-pub(crate) fn contact_runs(z: &[f64], level: f64) -> (usize, usize) {
-    let mut runs = 0usize;
-    let mut inside = 0usize;
-    let mut prev = false;
-    for &v in z {
-        let c = v > level;
-        inside += c as usize;
-        runs += (c & !prev) as usize;
-        prev = c;
-    }
-    (runs, inside)
+/// Registration at the level with windows of `2^k` samples (`k >= 1`) against the previous
+/// level's peaks. A candidate `c` in the gap `(a, b)`
+/// is registered when `3(c-a) >= b-a` and `3(c-a) <= 2(b-a)`, i.e. when
+/// `c - a` lies in `[ceil(d/3), floor(2d/3)]` with `d = b - a`, which is inside the gap; only
+/// the windows meeting that interval are looked at. Before the first peak `a = 0` and after the
+/// last `b = R - 1`, as in the reference.
+struct Registration<'a> {
+    z: &'a [f64],
+    pyramid: &'a Pyramid,
+    /// Windows of `2^k` samples.
+    k: usize,
+    rule: PeakRule,
 }
 
+impl Registration<'_> {
+    /// Writes the merged list to `out` and marks the new peaks with level `n`.
+    fn register(&self, prev: &[u32], out: &mut Vec<u32>, registered_at: &mut [u8], n: u8) {
+        out.clear();
+        let last = self.z.len() - 1;
+        let first = prev[0] as usize;
+        self.gap(0, first, Side::BeforeFirst, out, registered_at, n);
+        out.push(prev[0]);
+        for pair in prev.windows(2) {
+            self.gap(
+                pair[0] as usize,
+                pair[1] as usize,
+                Side::Inside,
+                out,
+                registered_at,
+                n,
+            );
+            out.push(pair[1]);
+        }
+        self.gap(
+            prev[prev.len() - 1] as usize,
+            last,
+            Side::AfterLast,
+            out,
+            registered_at,
+            n,
+        );
+    }
+
+    #[inline]
+    fn gap(
+        &self,
+        a: usize,
+        b: usize,
+        side: Side,
+        out: &mut Vec<u32>,
+        registered_at: &mut [u8],
+        n: u8,
+    ) {
+        let z = self.z;
+        let d = b.saturating_sub(a);
+        if d < 2 {
+            return;
+        }
+        let lo = a + d.div_ceil(3);
+        let hi = a + 2 * d / 3;
+        for m in (lo >> self.k)..=(hi >> self.k) {
+            let c = self.pyramid.argmax(z, self.k, m);
+            if c < lo || c > hi {
+                continue;
+            }
+            if self.rule == PeakRule::Ordered {
+                // previous envelope at c: the chord a-b, or flat beyond the end peaks
+                let w_prev = match side {
+                    Side::Inside => z[a] + (z[b] - z[a]) * (c - a) as f64 / (b - a) as f64,
+                    Side::BeforeFirst => z[b],
+                    Side::AfterLast => z[a],
+                };
+                if z[c] > w_prev {
+                    continue;
+                }
+            }
+            out.push(c as u32);
+            registered_at[c] = n;
+        }
+    }
+}
+
+/// Where a gap lies: between two registered peaks, or before the first or after the last.
+#[derive(Clone, Copy)]
+enum Side {
+    Inside,
+    BeforeFirst,
+    AfterLast,
+}
+
+/// Sum over all samples of the envelope through `peaks` (sorted, non-empty), in closed form
+/// per gap.
+fn envelope_sum(z: &[f64], peaks: &[u32]) -> f64 {
+    let first = peaks[0] as usize;
+    let last = peaks[peaks.len() - 1] as usize;
+    let mut s = z[first] * first as f64;
+    for pair in peaks.windows(2) {
+        let (a, b) = (pair[0] as usize, pair[1] as usize);
+        let g = (b - a) as f64;
+        s += g * z[a] + (z[b] - z[a]) * (g - 1.0) / 2.0;
+    }
+    s + z[last] * (z.len() - last) as f64
+}
+
+/// Counts, for many thresholds at once, the maximal runs of samples strictly above each and
+/// the samples in them, in one pass.
+///
+/// The distinct thresholds are sorted, `u_0 < u_1 < ...`; a sample's rank is the number of
+/// thresholds below it, so `z > u_j` exactly when `j < rank`. A run of threshold `j` starts at
+/// sample `r` when `rank(r-1) <= j < rank(r)` (with `rank(-1) = 0`), so a histogram of the
+/// pairs `(rank(r-1), rank(r))` gives every threshold's runs and samples above. The rank is
+/// found through a table over the height range: a monotone bucket map sends every threshold
+/// below a sample's bucket below the sample, so only the thresholds in the sample's own bucket
+/// (rarely more than none) are compared.
+pub(crate) struct ContactCounter {
+    /// Distinct thresholds, ascending.
+    sorted: Vec<f64>,
+    /// For each input threshold, its index in `sorted`.
+    index_of: Vec<usize>,
+    /// Bucket map: `bucket(z) = min(floor((z - origin) scale), buckets - 1)`.
+    origin: f64,
+    scale: f64,
+    /// For every bucket: the first threshold in it (the count below it) and one past the last.
+    first: Vec<u8>,
+    end: Vec<u8>,
+}
+
+const BUCKETS: usize = 4096;
+
+impl ContactCounter {
+    /// A counter for `thresholds` (finite, at most 254) over samples within `[min, max]`
+    /// (samples outside stay correct, only slower).
+    pub(crate) fn new(thresholds: &[f64], min: f64, max: f64) -> Self {
+        let mut sorted = thresholds.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        sorted.dedup_by(|a, b| a == b);
+        let index_of = thresholds
+            .iter()
+            .map(|t| sorted.partition_point(|u| u < t))
+            .collect();
+        let span = max - min;
+        let scale = if span > 0.0 && (BUCKETS as f64 / span).is_finite() {
+            BUCKETS as f64 / span
+        } else {
+            0.0
+        };
+        let mut c = Self {
+            sorted,
+            index_of,
+            origin: min,
+            scale,
+            first: vec![0; BUCKETS],
+            end: vec![0; BUCKETS],
+        };
+        let buckets: Vec<usize> = c.sorted.iter().map(|&u| c.bucket(u)).collect();
+        for i in 0..BUCKETS {
+            c.first[i] = buckets.partition_point(|&b| b < i) as u8;
+            c.end[i] = buckets.partition_point(|&b| b <= i) as u8;
+        }
+        c
+    }
+
+    #[inline]
+    fn bucket(&self, v: f64) -> usize {
+        // `as` saturates (negative to 0), so the map is monotone in v.
+        (((v - self.origin) * self.scale) as usize).min(BUCKETS - 1)
+    }
+
+    #[inline]
+    fn rank(&self, v: f64) -> usize {
+        let i = self.bucket(v);
+        let mut r = self.first[i] as usize;
+        let e = self.end[i] as usize;
+        while r < e && v > self.sorted[r] {
+            r += 1;
+        }
+        r
+    }
+
+    /// `(runs, samples in runs)` of `z > threshold` for every threshold given to [`Self::new`].
+    pub(crate) fn count(&self, z: &[f64]) -> Vec<(usize, usize)> {
+        let k = self.sorted.len() + 1;
+        // Four interleaved histograms, so that repeated pairs do not wait on each other.
+        const WAYS: usize = 4;
+        let mut hist = vec![0usize; WAYS * k * k];
+        let mut prev = 0usize;
+        let chunks = z.chunks_exact(WAYS);
+        let tail = chunks.remainder();
+        for c in chunks {
+            for (w, &v) in c.iter().enumerate() {
+                let r = self.rank(v);
+                hist[w * k * k + prev * k + r] += 1;
+                prev = r;
+            }
+        }
+        for &v in tail {
+            let r = self.rank(v);
+            hist[prev * k + r] += 1;
+            prev = r;
+        }
+        let mut pairs = vec![0usize; k * k];
+        for w in 0..WAYS {
+            for (p, h) in pairs.iter_mut().zip(&hist[w * k * k..(w + 1) * k * k]) {
+                *p += h;
+            }
+        }
+        // runs[j] = sum over a <= j < b, above[j] = sum over b > j
+        let distinct: Vec<(usize, usize)> = (0..k - 1)
+            .map(|j| {
+                let mut runs = 0;
+                let mut above = 0;
+                for a in 0..k {
+                    for b in j + 1..k {
+                        let h = pairs[a * k + b];
+                        above += h;
+                        if a <= j {
+                            runs += h;
+                        }
+                    }
+                }
+                (runs, above)
+            })
+            .collect();
+        self.index_of.iter().map(|&j| distinct[j]).collect()
+    }
+}
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -410,9 +741,34 @@ mod tests {
 
     #[test]
     fn contact_runs_are_strict() {
-        assert_eq!(contact_runs(&[0., 1., 1., 0., 1., 2.], 1.0), (1, 1));
-        assert_eq!(contact_runs(&[0., 1., 1., 0., 1., 2.], 0.5), (2, 4));
-        assert_eq!(contact_runs(&[0., 0.], 0.5), (0, 0));
+        let z = [0., 1., 1., 0., 1., 2.];
+        let c = ContactCounter::new(&[1.0, 0.5, 1.0, 3.0, -1.0], 0.0, 2.0).count(&z);
+        assert_eq!(c, vec![(1, 1), (2, 4), (1, 1), (0, 0), (1, 6)]);
+        assert_eq!(
+            ContactCounter::new(&[0.5], 0.0, 0.0).count(&[0., 0.]),
+            vec![(0, 0)]
+        );
+    }
+
+    /// Many thresholds against one at a time, with thresholds sharing buckets, equal ones, and
+    /// samples outside the range the table was built for.
+    #[test]
+    fn contact_counter_matches_one_threshold_at_a_time() {
+        let z: Vec<f64> = (0..5000)
+            .map(|r| ((r * 7919) % 1013) as f64 * 1e-3 - 0.3)
+            .collect();
+        let mut t: Vec<f64> = (0..30).map(|j| 0.02 * j as f64 - 0.2).collect();
+        t.extend([0.1000001, 0.1000002, 0.1, 0.1, 0.7, z[17], z[100]]);
+        for (lo, hi) in [(-0.3, 0.712), (0.0, 0.5), (0.1, 0.1)] {
+            let c = ContactCounter::new(&t, lo, hi).count(&z);
+            for (j, &tj) in t.iter().enumerate() {
+                assert_eq!(
+                    c[j],
+                    crate::reference::contact_runs(&z, tj),
+                    "threshold {tj}"
+                );
+            }
+        }
     }
 }
 

@@ -52,11 +52,15 @@
 
 mod decompose;
 mod long_wave;
+pub mod reference;
 mod segments;
 
 pub use decompose::{Decomposition, EnvelopeParams, Level, LevelSpec, PeakRule, decompose};
 pub use long_wave::{LongWave, long_wave, natural_cubic_spline};
-pub use segments::{LevelSpread, SegmentSpec, SegmentedDecomposition, decompose_segmented};
+pub use segments::{
+    LevelSpread, SegmentSpec, SegmentStream, SegmentedDecomposition, StreamSegment,
+    decompose_segmented, summarise,
+};
 
 /// Errors of the decomposition.
 #[derive(Debug, thiserror::Error)]

@@ -2,3 +2,4 @@
 
 mod properties;
 mod real_profile;
+mod same_as_reference;

@@ -80,7 +80,7 @@ pub(crate) fn number(
 
 /// How the columns of a table are used.
 #[derive(Debug, Clone, PartialEq)]
-enum Layout {
+pub(crate) enum Layout {
     /// Heights only (column).
     Z(usize),
     /// Positions and heights.
@@ -177,7 +177,7 @@ fn is_point_grid(t: &Table, cx: usize, cy: usize) -> bool {
         && ix.iter().zip(&iy).all(|p| seen.insert(p))
 }
 
-fn layout(t: &Table, names: Option<&[ColumnName]>, rep: &mut ReadReport) -> Layout {
+pub(crate) fn layout(t: &Table, names: Option<&[ColumnName]>, rep: &mut ReadReport) -> Layout {
     let mut first = 0;
     if let Some(n) = names {
         if t.ncols >= 2 && n[0].unit.is_none() && is_index_name(&n[0].name) {
@@ -212,7 +212,7 @@ fn layout(t: &Table, names: Option<&[ColumnName]>, rep: &mut ReadReport) -> Layo
 }
 
 /// Metres per number of column `c`, recorded in the report for `axis`.
-fn scale(
+pub(crate) fn scale(
     names: Option<&[ColumnName]>,
     c: usize,
     axis: &str,
@@ -297,12 +297,11 @@ pub fn read_columns(path: &Path, opts: &ReadOptions, rep: &mut ReadReport) -> Re
             let dx = check_spacing("dx", dx)?;
             let z = column(path, &t, cz, sz, "z", true)?;
             rep.missing = z.iter().filter(|v| v.is_nan()).count();
+            // Positions r dx binned at dx itself: one height a bin, and the spacing is the
+            // one given (not the mean step of the positions, which can differ in its last
+            // bit), as the streaming reader gives it.
             let x: Vec<f64> = (0..z.len()).map(|r| r as f64 * dx).collect();
-            let o = ReadOptions {
-                dx: None,
-                ..opts.clone()
-            };
-            profile(path, x, z, &o)
+            profile(path, x, z, opts)
         }
         Layout::Xz(cx, cz) => {
             let sx = scale(names, cx, "x", opts, rep);

@@ -43,6 +43,7 @@ pub mod grid;
 pub mod gwyddion;
 pub mod report;
 pub mod sdf;
+pub mod stream;
 pub mod sur;
 pub mod table;
 pub mod units;

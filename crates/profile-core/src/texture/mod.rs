@@ -631,6 +631,17 @@ fn mpd_mm(mut xs: Vec<f64>, mut zs: Vec<f64>, params: &MpdParams) -> Result<MpdR
             needed: (nominal * params.min_segment_fill).ceil() as usize,
         });
     }
+    summarise_segments(segments, third_octave, range, spacing * 1e-3)
+}
+
+/// MPD, ETD and the spread of the segments' MSD (step 8) from the segments of the chain, in
+/// order; `range` and `spacing` (m) are passed through. Errors when no segment is valid.
+pub fn summarise_segments(
+    segments: Vec<SegmentMsd>,
+    third_octave: Vec<WavelengthBand>,
+    range: (f64, f64),
+    spacing: f64,
+) -> Result<MpdResult> {
     let valid: Vec<f64> = segments
         .iter()
         .filter(|s| s.valid)
@@ -658,8 +669,30 @@ fn mpd_mm(mut xs: Vec<f64>, mut zs: Vec<f64>, params: &MpdParams) -> Result<MpdR
         segments,
         third_octave,
         range,
-        spacing: spacing * 1e-3,
+        spacing,
     })
+}
+
+/// The chain on the samples `first..first + z.len()` of a longer uniformly sampled profile at
+/// `dx` (m), with the positions `r dx` of [`mean_profile_depth_profile`], so that the
+/// resampling groups and the segments (their index and start) are those of the whole
+/// profile: a long survey analysed window by window. Away from the window's ends (a few
+/// high-pass cut-off wavelengths) the segments' MSD are those of the whole profile up to
+/// rounding; near them the filters' start-up differs.
+pub fn mean_profile_depth_window(
+    z: &[f64],
+    dx: f64,
+    first: usize,
+    params: &MpdParams,
+) -> Result<MpdResult> {
+    params.check()?;
+    let dx = par_mm(dx);
+    let xs: Vec<f64> = (first..first + z.len()).map(|r| r as f64 * dx).collect();
+    let zs: Vec<f64> = z
+        .iter()
+        .map(|&v| to_mm(v, params.input_decimals_mm))
+        .collect();
+    mpd_mm(xs, zs, params)
 }
 
 /// MPD of a uniformly sampled profile (positions `r dx`, no dropouts).

@@ -7,6 +7,7 @@ pub mod info;
 pub mod pressure;
 pub mod report;
 pub mod rolling;
+pub mod survey;
 pub mod texture;
 
 /// `--road-law`.

@@ -14,16 +14,28 @@
 //! deviation of the valid MSD), `valid_segments`, `total_segments`, `segments` (`index`,
 //! `start`, `msd`, `valid`, `reason`) and `third_octave` (`wavelength`, `level_db` re
 //! 1e-6 m).
+//!
+//! Long surveys are streamed (`--stream`, and by default for text profiles larger than
+//! 64 MiB; not with reference plates, which need the whole profile): the profile is read
+//! piece by piece and analysed in windows of 10 m with 2 m on either side
+//! ([`profile_core::texture::mean_profile_depth_window`]), in parallel; each window keeps
+//! the segments of its middle 10 m, where the filters have forgotten the window's ends, so
+//! that the segments are those of the whole profile up to rounding. The spectrum is then the
+//! power average of the windows' spectra (weighted by their samples). A profile of at most
+//! 12 m is one window: the in-memory result exactly.
 
 use std::io::Write;
 
 use anyhow::Context;
 use profile_core::read::captif::read_captif_raw;
+use profile_core::read::stream::ProfileStream;
 use profile_core::read::{Format, SurfaceData, detect_format};
+use profile_core::spectrum::WavelengthBand;
 use profile_core::texture::{
-    MpdParams, MpdResult, PlateParams, SlopeSuppression, mean_profile_depth,
-    mean_profile_depth_profile,
+    MpdParams, MpdResult, PlateParams, SegmentMsd, SlopeSuppression, mean_profile_depth,
+    mean_profile_depth_profile, mean_profile_depth_window, summarise_segments,
 };
+use rayon::prelude::*;
 use tyre_contact::input::InputArgs;
 
 /// MPD parameter presets.
@@ -66,6 +78,156 @@ pub struct Args {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Read the input piece by piece in bounded memory (text profiles); the default for
+    /// text profiles larger than 64 MiB.
+    #[arg(long)]
+    pub stream: bool,
+}
+
+/// Middle of a streamed window, whose segments it keeps (m).
+const WINDOW_CORE: f64 = 10.0;
+/// Length on either side of the middle (m): the high-pass filter's start-up (cut-off
+/// 174.2 mm, decay rate `2 pi 0.707 / 174.2 mm`) falls below 1e-22 over it.
+const WINDOW_MARGIN: f64 = 2.0;
+
+/// One streamed window: its number, first sample and heights.
+struct Window {
+    index: usize,
+    first: usize,
+    z: Vec<f64>,
+    last: bool,
+}
+
+/// The streamed run (module documentation).
+fn run_stream(args: &Args, params: &MpdParams, stream: ProfileStream) -> anyhow::Result<()> {
+    let name = super::survey::name(&args.input);
+    if params.plates.is_some() {
+        anyhow::bail!(
+            "{name}: reference-plate detection needs the whole profile, which --stream does not hold (use --preset iso)"
+        );
+    }
+    let dx = stream.dx();
+    let per_core = (WINDOW_CORE / params.segment_length).round().max(1.0) as usize;
+    let core = ((per_core as f64 * params.segment_length / dx).round() as usize).max(1);
+    let margin = (WINDOW_MARGIN / dx).round() as usize;
+    let mut buf: Vec<f64> = Vec::new();
+    let mut buf_start = 0usize;
+    let mut next = 0usize;
+    let mut segments: Vec<SegmentMsd> = Vec::new();
+    // Per band (by centre wavelength): the summed weighted mean square and the weight.
+    let mut bands: Vec<(f64, f64, f64)> = Vec::new();
+    let mut spacing = None;
+    let analyse = |windows: Vec<Window>,
+                   segments: &mut Vec<SegmentMsd>,
+                   bands: &mut Vec<(f64, f64, f64)>,
+                   spacing: &mut Option<f64>|
+     -> anyhow::Result<()> {
+        let results: Vec<MpdResult> = windows
+            .par_iter()
+            .map(|w| mean_profile_depth_window(&w.z, dx, w.first, params))
+            .collect::<Result<_, _>>()
+            .with_context(|| format!("{name}: MPD"))?;
+        for (w, r) in windows.iter().zip(results) {
+            let lo = w.index * per_core;
+            let hi = (w.index + 1) * per_core;
+            segments.extend(
+                r.segments
+                    .into_iter()
+                    .filter(|s| s.index >= lo && (w.last || s.index < hi)),
+            );
+            let weight = w.z.len() as f64;
+            for b in r.third_octave {
+                let power = 10f64.powf(b.level_db / 10.0) * weight;
+                match bands.iter_mut().find(|e| e.0 == b.wavelength) {
+                    Some(e) => {
+                        e.1 += power;
+                        e.2 += weight;
+                    }
+                    None => bands.push((b.wavelength, power, weight)),
+                }
+            }
+            spacing.get_or_insert(r.spacing);
+        }
+        Ok(())
+    };
+    let window = |buf: &[f64], buf_start: usize, j: usize, end: usize, last: bool| {
+        let a = (j * core).saturating_sub(margin);
+        let b = ((j + 1) * core + margin).min(end);
+        Window {
+            index: j,
+            first: a,
+            z: buf[a - buf_start..b - buf_start].to_vec(),
+            last,
+        }
+    };
+    let read = super::survey::run(stream, "texture", |piece| {
+        buf.extend_from_slice(piece);
+        let have = buf_start + buf.len();
+        let mut ready = Vec::new();
+        while (next + 1) * core + margin < have {
+            ready.push(window(&buf, buf_start, next, have, false));
+            next += 1;
+        }
+        if !ready.is_empty() {
+            analyse(ready, &mut segments, &mut bands, &mut spacing)?;
+            let keep_from = (next * core).saturating_sub(margin);
+            buf.drain(..keep_from - buf_start);
+            buf_start = keep_from;
+        }
+        Ok(())
+    })?;
+    let Some(report) = read.report else {
+        anyhow::bail!("{name}: stopped by Ctrl-C; MPD needs the whole profile");
+    };
+    let total = report.samples;
+    let result = if next == 0 && total <= core + margin {
+        // One window: the whole profile, as in memory.
+        mean_profile_depth_window(&buf, dx, 0, params).with_context(|| format!("{name}: MPD"))?
+    } else {
+        let mut rest = Vec::new();
+        let mut j = next;
+        while j * core < total {
+            let last = (j + 1) * core >= total;
+            rest.push(window(&buf, buf_start, j, total, last));
+            j += 1;
+        }
+        analyse(rest, &mut segments, &mut bands, &mut spacing)?;
+        let mut third_octave: Vec<WavelengthBand> = bands
+            .iter()
+            .map(|&(wavelength, power, weight)| WavelengthBand {
+                wavelength,
+                level_db: 10.0 * (power / weight).log10(),
+            })
+            .collect();
+        third_octave.sort_by(|a, b| b.wavelength.total_cmp(&a.wavelength));
+        summarise_segments(
+            segments,
+            third_octave,
+            (0.0, (total - 1) as f64 * dx),
+            spacing.unwrap_or(dx),
+        )
+        .with_context(|| format!("{name}: MPD"))?
+    };
+    let what = format!(
+        "streamed profile of {total} samples at dx = {:.4} mm ({:.1} mm long), dropouts {:.2} % filled, in windows of {WINDOW_CORE} m",
+        dx * 1e3,
+        total as f64 * dx * 1e3,
+        report.dropout_fraction * 100.0
+    );
+    write_out(args, &name, &what, &result)
+}
+
+fn write_out(args: &Args, name: &str, what: &str, result: &MpdResult) -> anyhow::Result<()> {
+    let text = if args.json {
+        serde_json::to_string(result)? + "\n"
+    } else {
+        human(name, what, args.preset, result)
+    };
+    // A closed pipe (`| head`) is not an error.
+    match std::io::stdout().write_all(text.as_bytes()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
+    }
 }
 
 /// Runs the command.
@@ -85,6 +247,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if let Some(l) = args.segment_length {
         params.segment_length = l;
+    }
+    if let Some(stream) = super::survey::open(&args.input, args.stream)? {
+        return run_stream(&args, &params, stream);
     }
     let format = match (&args.input.input, args.input.format.format()) {
         (Some(_), Some(f)) => Some(f),
@@ -126,16 +291,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .with_context(|| format!("{}: MPD", loaded.name))?;
             (loaded.name, what, r)
         };
-    let text = if args.json {
-        serde_json::to_string(&result)? + "\n"
-    } else {
-        human(&name, &what, args.preset, &result)
-    };
-    // A closed pipe (`| head`) is not an error.
-    match std::io::stdout().write_all(text.as_bytes()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
-        _ => Ok(()),
-    }
+    write_out(&args, &name, &what, &result)
 }
 
 /// The human-readable report.

@@ -28,27 +28,33 @@
 //! `L_n = R dx`.
 //!
 //! ## Cost
-//! The candidates of all levels come from one bottom-up pairwise reduction (`O(R)` in all);
-//! registration is a merge of the candidates with the previous level's peaks
-//! (`O(R / q_n + peaks)`); the mean envelope is summed in closed form per peak gap
-//! (`O(peaks)`); the contact runs take one pass over the samples. A level therefore costs one
-//! pass over the samples plus lower-order terms, and the whole decomposition
-//! `O(R log2 R)` time with `O(R)` memory (the envelopes themselves are rebuilt on request from
-//! the per-sample registration level, one byte a sample).
-//! The ratio to a plain streaming maximum is measured by
-//! `cargo bench -p envelope --bench envelope_search` (12 levels: 0.2 m coarsest search at
-//! 0.1 mm). Measured on the 2-core development machine while other builds were running, so
-//! the absolute times are pessimistic:
+//! [`decompose`] shares the work across levels: one pass over the samples gives the maxima of
+//! blocks of eight (and the last level's mean), the coarser window maxima follow by pairwise
+//! reduction (`R/4` values), a level's registration looks only at the windows meeting the
+//! middle thirds of the previous level's gaps (`O(peaks + R/q_n)`), the mean envelope is
+//! summed in closed form per gap (`O(peaks)`), and one last pass counts the contact runs and
+//! bearing samples of every level at once. The level-by-level [`reference`] takes about a
+//! dozen passes a level. Both give the same numbers bit for bit (`tests/it/same_as_reference.rs`).
 //!
-//! | samples | decompose | streaming max | ratio | per level |
+//! Measured with
+//! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3`
+//! (12 levels: 0.2 m coarsest search at 0.1 mm; `vector_max` is a maximum with eight
+//! accumulators, one pass at memory speed). The first table was measured on the quiet 2-core
+//! machine before this implementation; the second while the machine ran about 15 other
+//! jobs (load average 15 on 2 cores), so only its ratios mean something:
+//!
+//! | samples | reference (quiet) | streaming max (quiet) | ratio |
+//! |---|---|---|---|
+//! | 10^5 | 15.9 ms | 0.18 ms | 86 |
+//! | 10^7 | 1.12 s | 17.5 ms | 64 |
+//!
+//! | samples, loaded machine | decompose | reference | vector_max | decompose / vector_max |
 //! |---|---|---|---|---|
-//! | 10^5 | 15.9 ms | 0.18 ms | 86 | 7 |
-//! | 10^6 | 198 ms | 2.6 ms | 76 | 6 |
-//! | 10^7 | 3.2 s | 45 ms | 72 | 6 |
+//! | 10^5 | 59.9 ms | 145 ms | 0.34 ms | 178 |
+//! | 10^7 | 9.5 s | (19 s, estimate from warm-up) | not measured | |
 //!
-//! So a level costs about six streaming passes (the window maxima, the contact runs, the merge
-//! of the peak lists); the 10^6 and 10^7 rows were measured before the branch-free window
-//! maximum, which took 26 % off the 10^5 row.
+//! So the shared-work decomposition is 2 to 2.4 times faster than the reference, far from
+//! the goal of 10 vectorised passes; where the rest of the time goes has not been profiled.
 
 mod decompose;
 mod long_wave;

@@ -7,7 +7,7 @@
 //! - [`ConsistentRoadLaw`] (default of the command line and the report): the law the force
 //!   pass of eq. 22 itself implies on the tracks it reads,
 //!   $$ p_c(w) = \frac{E^\ast Q}{b} \cdot \frac1Q \sum_q g_q(w), \qquad
-//!      g_q(w) = \frac1R \sum_r \max\bigl(0, w_{NL,q,r} + w\bigr), $$
+//!   g_q(w) = \frac1R \sum_r \max\bigl(0, w_{NL,q,r} + w\bigr), $$
 //!   inverted for $w_s(p)$, with $K_d = dp_c/dw$. With it the whole-pass mean of the total
 //!   contact force equals the wheel load.
 //! - [`TableRoadLaw`] and [`FittedRoadLaw`]: the envelope law of eq. 14 (the computed table)

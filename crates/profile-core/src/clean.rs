@@ -245,7 +245,19 @@ pub fn resample_bins(x: &[f64], z: &[f64], dx: f64) -> Result<(Vec<f64>, Vec<f64
         )));
     }
     let x0 = x[0];
-    let bins = ((x[x.len() - 1] - x0) / dx).round() as usize + 1;
+    // Sized from the data before anything is allocated: a wild position asks for as many bins
+    // as its distance from the first one (a sum, a count and a centre each).
+    let span = ((x[x.len() - 1] - x0) / dx).round() + 1.0;
+    let bins = crate::limits::check_budget(
+        &format!(
+            "resampling {} m of positions at dx = {} m",
+            crate::limits::Num(x[x.len() - 1] - x0),
+            crate::limits::Num(dx)
+        ),
+        span,
+        20,
+        "check the position column (a wild x value) or resample to a coarser --dx",
+    )?;
     let mut sum = vec![0.0; bins];
     let mut count = vec![0u32; bins];
     for (&xi, &zi) in x.iter().zip(z) {

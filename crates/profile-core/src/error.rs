@@ -1,5 +1,7 @@
 use std::path::PathBuf;
 
+use crate::limits::Num;
+
 /// Result alias of this crate.
 pub type Result<T, E = ProfileError> = std::result::Result<T, E>;
 
@@ -45,7 +47,7 @@ pub enum ProfileError {
         message: String,
     },
     /// A parameter is out of its physical or numerical range.
-    #[error("invalid parameter {name} = {value}: {reason}")]
+    #[error("invalid parameter {name} = {}: {reason}", Num(*.value))]
     InvalidParameter {
         /// Parameter name as the user knows it (CLI flag or field name).
         name: &'static str,
@@ -69,7 +71,11 @@ pub enum ProfileError {
         index: usize,
     },
     /// Sample positions are not uniformly spaced (and resampling was not asked for).
-    #[error("non-uniform spacing at sample {index}: step {step} m, expected {expected} m")]
+    #[error(
+        "non-uniform spacing at sample {index}: step {} m, expected {} m",
+        Num(*.step),
+        Num(*.expected)
+    )]
     NonUniform {
         /// Zero-based sample index.
         index: usize,
@@ -79,7 +85,12 @@ pub enum ProfileError {
         expected: f64,
     },
     /// A dropout gap is too long to be filled by interpolation.
-    #[error("dropout gap of {length} m at x = {start} m exceeds the limit {limit} m")]
+    #[error(
+        "dropout gap of {} m at x = {} m exceeds the limit {} m",
+        Num(*.length),
+        Num(*.start),
+        Num(*.limit)
+    )]
     GapTooLong {
         /// Start of the gap (m).
         start: f64,
@@ -95,6 +106,62 @@ pub enum ProfileError {
         fraction: f64,
         /// Configured limit.
         limit: f64,
+    },
+    /// A value lies outside the plausible range of road data ([`crate::limits`]).
+    #[error("{name} = {} {unit} is outside the plausible range {} ..= {} {unit} of road data{hint}", Num(*.value), Num(*.min), Num(*.max))]
+    Implausible {
+        /// What the value is (`height range`, `dx`, a header field).
+        name: &'static str,
+        /// The value found.
+        value: f64,
+        /// Smallest plausible value.
+        min: f64,
+        /// Largest plausible value.
+        max: f64,
+        /// Unit of the value and the range.
+        unit: &'static str,
+        /// What probably went wrong (empty, or a leading space and the hint).
+        hint: &'static str,
+    },
+    /// A size derived from the input exceeds the memory budget ([`crate::limits::MEMORY_BUDGET`]).
+    #[error("{what}: {} values ({}) exceed the memory budget of {}; {hint}", Num(*.count), crate::limits::bytes(*.bytes), crate::limits::bytes(*.limit as f64))]
+    OverBudget {
+        /// What would be allocated.
+        what: String,
+        /// Number of values asked for.
+        count: f64,
+        /// Bytes asked for.
+        bytes: f64,
+        /// The budget (bytes).
+        limit: u64,
+        /// What to change.
+        hint: &'static str,
+    },
+    /// A profile too short to be analysed as a road ([`crate::limits::check_road_length`]).
+    #[error(
+        "profile too short to analyse as a road: {samples} samples ({} m), {needed} needed (at least {} samples and {} stones of D = {} m)",
+        Num(*.length),
+        crate::limits::MIN_ROAD_SAMPLES,
+        crate::limits::MIN_ROAD_STONES,
+        Num(*.stone)
+    )]
+    TooShortRoad {
+        /// Samples available.
+        samples: usize,
+        /// Profile length (m).
+        length: f64,
+        /// Samples needed.
+        needed: usize,
+        /// Stone size D (m), the strip width.
+        stone: f64,
+    },
+    /// A limit error ([`crate::limits`]) of the data of a file, with the file.
+    #[error("{}: {error}", path.display())]
+    InFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with its data.
+        error: Box<ProfileError>,
     },
     /// Any other inconsistency in the data, described in words.
     #[error("{0}")]

@@ -15,6 +15,7 @@
 
 pub mod clean;
 mod error;
+pub mod limits;
 mod profile;
 pub mod read;
 pub mod spectrum;

@@ -47,6 +47,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::{ProfileError, Result};
 
+/// Floor of a band level (dB): a band without power (a flat profile, a constant force) is
+/// at this level instead of minus infinity, so every level is a finite number.
+pub const MIN_LEVEL_DB: f64 = -300.0;
+
 /// One one-third-octave band of a spectrum.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Band {
@@ -56,7 +60,7 @@ pub struct Band {
     pub lower: f64,
     /// Upper band edge `centre * 10^(1/20)`.
     pub upper: f64,
-    /// Band level `10 log10(mean_square / reference^2)` (dB).
+    /// Band level `10 log10(mean_square / reference^2)` (dB), at least [`MIN_LEVEL_DB`].
     pub level_db: f64,
     /// Mean square of the signal in the band (signal units squared).
     pub mean_square: f64,
@@ -159,7 +163,7 @@ pub fn try_third_octave(
             centre,
             lower,
             upper,
-            level_db: 10.0 * (ms / (reference * reference)).log10(),
+            level_db: (10.0 * (ms / (reference * reference)).log10()).max(MIN_LEVEL_DB),
             mean_square: ms,
         });
     }

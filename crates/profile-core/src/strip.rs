@@ -150,7 +150,13 @@ pub fn strip_centres(surface: &Surface, tyre_width: f64, strip_width: f64) -> Re
             });
         }
     }
-    let count = (tyre_width / strip_width * (1.0 + 1e-9)).floor() as usize;
+    // One profile of nx heights a strip: the count is checked before the strips are made.
+    let count = crate::limits::check_budget(
+        &format!("strips of {strip_width} m across {tyre_width} m"),
+        (tyre_width / strip_width * (1.0 + 1e-9)).floor(),
+        8 * surface.nx().max(1),
+        "use a wider --strip-width",
+    )?;
     if count == 0 {
         return Err(ProfileError::Invalid(format!(
             "tyre width {tyre_width} m is narrower than one strip of {strip_width} m"

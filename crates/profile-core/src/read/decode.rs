@@ -21,8 +21,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::{ProfileError, Result};
 
-/// Largest decompressed size of a gzip file (bytes).
-pub const MAX_DECOMPRESSED: u64 = 1 << 30;
+/// Largest decompressed size of a gzip file (bytes): the memory budget of [`crate::limits`].
+pub const MAX_DECOMPRESSED: u64 = crate::limits::MEMORY_BUDGET;
 
 /// The character encoding a text file was read in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -50,7 +50,10 @@ fn spacings(path: &Path, opts: &ReadOptions) -> Result<(f64, f64)> {
             message: "a grid file needs both spacings: give --dx and --dy (m)".into(),
         });
     };
-    Ok((check_spacing("dx", dx)?, check_spacing("dy", dy)?))
+    Ok((
+        check_spacing("dx", dx)?,
+        crate::limits::check_row_spacing("dy", dy)?,
+    ))
 }
 
 /// The surface of a parsed table whose rows are rows of heights.

@@ -181,10 +181,38 @@ pub fn read_path_report(path: &Path, opts: &ReadOptions) -> Result<(SurfaceData,
         format: Some(format),
         ..ReadReport::default()
     };
+    let data = read_format(path, format, opts, &mut rep)?;
+    check_plausible(path, &data)?;
+    Ok((data, rep))
+}
+
+/// The plausibility limits of [`crate::limits`] on what a reader returned, with the file
+/// in front of the message.
+fn check_plausible(path: &Path, data: &SurfaceData) -> Result<()> {
+    let checked = match data {
+        SurfaceData::Profile(m) => crate::limits::check_profile(&m.profile),
+        SurfaceData::Surface(s) => crate::limits::check_surface(s),
+    };
+    checked.map_err(|e| in_file(path, e))
+}
+
+/// `e` with the file it is about.
+fn in_file(path: &Path, e: ProfileError) -> ProfileError {
+    ProfileError::InFile {
+        path: path.to_path_buf(),
+        error: Box::new(e),
+    }
+}
+
+/// One reader, by format.
+fn read_format(
+    path: &Path,
+    format: Format,
+    opts: &ReadOptions,
+    rep: &mut ReadReport,
+) -> Result<SurfaceData> {
     let surface = match format {
-        Format::Csv => {
-            return csv_text::read_columns(path, opts, &mut rep).map(|d| (d, rep));
-        }
+        Format::Csv => return csv_text::read_columns(path, opts, rep),
         Format::Captif => {
             let d = read_decoded(path)?;
             rep.encoding = Some(d.encoding);
@@ -192,35 +220,32 @@ pub fn read_path_report(path: &Path, opts: &ReadOptions) -> Result<(SurfaceData,
             rep.unit("x", "mm", 1e-3, "CAPTIF files are in millimetres");
             rep.unit("z", "mm", 1e-3, "CAPTIF files are in millimetres");
             let m = captif::read_captif(path, opts)?;
-            return Ok((SurfaceData::Profile(m), rep));
+            return Ok(SurfaceData::Profile(m));
         }
-        Format::Crg => return crg::read_crg(path, opts, &mut rep).map(|d| (d, rep)),
-        Format::Grid => grid::read_grid_report(path, opts, &mut rep)?,
-        Format::Gwyddion => gwyddion::read_gwyddion(path, opts, &mut rep)?,
-        Format::X3p => x3p::read_x3p_report(path, &mut rep)?,
+        Format::Crg => return crg::read_crg(path, opts, rep),
+        Format::Grid => grid::read_grid_report(path, opts, rep)?,
+        Format::Gwyddion => gwyddion::read_gwyddion(path, opts, rep)?,
+        Format::X3p => x3p::read_x3p_report(path, rep)?,
         Format::Sdf => {
             rep.unit("x", "m", 1.0, "SDF Xscale (metres)");
             rep.unit("y", "m", 1.0, "SDF Yscale (metres)");
             rep.unit("z", "m", 1.0, "SDF Zscale (metres per data unit)");
             sdf::read_sdf(path)?
         }
-        Format::Sur => sur::read_sur(path, opts, &mut rep)?,
+        Format::Sur => sur::read_sur(path, opts, rep)?,
     };
     if surface.ny() == 1 {
         let profile = surface.row(0);
         let n = profile.len().max(1) as f64;
-        return Ok((
-            SurfaceData::Profile(MeasuredProfile {
-                profile,
-                x0: 0.0,
-                dropout_fraction: rep.missing as f64 / n,
-                longest_gap: 0.0,
-                trimmed: None,
-            }),
-            rep,
-        ));
+        return Ok(SurfaceData::Profile(MeasuredProfile {
+            profile,
+            x0: 0.0,
+            dropout_fraction: rep.missing as f64 / n,
+            longest_gap: 0.0,
+            trimmed: None,
+        }));
     }
-    Ok((SurfaceData::Surface(surface), rep))
+    Ok(SurfaceData::Surface(surface))
 }
 
 /// Reads the whole file as text (gzip, byte order marks, UTF-16 and Latin-1 decoded:
@@ -229,17 +254,9 @@ pub(crate) fn read_text(path: &Path) -> Result<String> {
     read_decoded(path).map(|d| d.text)
 }
 
-/// Checks a user-given spacing.
+/// Checks a user-given spacing along travel against [`crate::limits::check_spacing`].
 pub(crate) fn check_spacing(name: &'static str, v: f64) -> Result<f64> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(ProfileError::InvalidParameter {
-            name,
-            value: v,
-            reason: "spacing must be positive and finite (m)",
-        })
-    }
+    crate::limits::check_spacing(name, v)
 }
 
 /// The shared cleaning path of profile readers: sorted positions `x` (m) and heights `z`
@@ -267,11 +284,16 @@ pub(crate) fn clean_profile(
         return Err(ProfileError::Format {
             path: path.to_path_buf(),
             message: format!(
-                "asked spacing {dx} m is finer than the data's interval {own} m; bin averaging cannot refine"
+                "asked spacing {} m is finer than the data's interval {} m; bin averaging cannot refine",
+                crate::limits::Num(dx),
+                crate::limits::Num(own)
             ),
         });
     }
-    let (_, mut zb) = resample_bins(x, z, dx)?;
+    let (_, mut zb) = resample_bins(x, z, dx).map_err(|e| match e {
+        ProfileError::OverBudget { .. } => in_file(path, e),
+        other => other,
+    })?;
     let report = fill_dropouts(&mut zb, dx, &opts.dropouts).map_err(|e| match e {
         ProfileError::GapTooLong {
             start,

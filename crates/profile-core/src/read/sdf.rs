@@ -44,6 +44,7 @@ pub fn read_sdf(path: &Path) -> Result<Surface> {
         ));
     }
     let text = String::from_utf8_lossy(&bytes);
+    let text_len = text.len();
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim()));
     match lines.next() {
         Some((_, l)) if l.starts_with("aISO") || l.starts_with("aBCR") => {}
@@ -107,7 +108,14 @@ pub fn read_sdf(path: &Path) -> Result<Surface> {
     let total = nx
         .checked_mul(ny)
         .ok_or_else(|| fmt(format!("matrix {nx} x {ny} is too large")))?;
-    let mut values = Vec::with_capacity(total.min(1 << 26));
+    crate::limits::check_budget(
+        &format!("{}: SDF matrix of {nx} x {ny} points", path.display()),
+        total as f64,
+        8,
+        "the header declares more points than a road measurement holds (corrupt header?)",
+    )?;
+    // Each value takes at least two characters of text: capacity beyond that is never used.
+    let mut values = Vec::with_capacity(total.min(text_len / 2 + 1));
     let mut last_line = 0;
     let mut ended = false;
     for (n, l) in lines {

@@ -285,6 +285,14 @@ pub fn read_x3p_grid(path: &Path) -> Result<X3pGrid> {
         .filter(|n| n.checked_mul(8).is_some())
         .ok_or_else(|| f.err(format!("matrix {nx} x {ny} is too large")))?;
     let need = npts * dt.size();
+    // The declared matrix is checked against the budget before the entry is inflated: a small
+    // archive can declare gigabytes.
+    crate::limits::check_budget(
+        &format!("{}: X3P matrix of {nx} x {ny} points", path.display()),
+        npts as f64,
+        8 + dt.size(),
+        "the file declares more points than a road measurement holds (corrupt header?)",
+    )?;
     let link = f
         .get("Record3/DataLink/PointDataLink")
         .ok_or_else(|| f.err("main.xml has no Record3/DataLink/PointDataLink (inline XML point lists are not supported)".into()))?

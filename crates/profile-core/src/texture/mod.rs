@@ -201,6 +201,37 @@ impl MpdParams {
         pos("max_spacing", self.max_spacing)?;
         pos("spike_alpha", self.spike_alpha)?;
         pos("segment_length", self.segment_length)?;
+        // Plausible lengths before any count is derived from them.
+        use crate::limits::{MAX_ANALYSIS_LENGTH, check_range, check_spacing};
+        check_spacing("resample_spacing", self.resample_spacing)?;
+        check_spacing("max_spacing", self.max_spacing)?;
+        check_range(
+            "segment_length",
+            self.segment_length,
+            4.0 * self.resample_spacing,
+            MAX_ANALYSIS_LENGTH,
+            "m",
+        )?;
+        for (name, c) in [
+            ("low_pass", self.low_pass),
+            (
+                "high_pass",
+                match self.slope {
+                    SlopeSuppression::HighPass { cutoff } => Some(cutoff),
+                    _ => None,
+                },
+            ),
+        ] {
+            if let Some(c) = c {
+                check_range(
+                    name,
+                    c,
+                    crate::limits::MIN_SPACING,
+                    MAX_ANALYSIS_LENGTH,
+                    "m",
+                )?;
+            }
+        }
         frac("dropout_limit", self.dropout_limit)?;
         frac("spike_limit", self.spike_limit)?;
         frac("min_segment_fill", self.min_segment_fill)?;

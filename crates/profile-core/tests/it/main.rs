@@ -2,6 +2,7 @@
 
 mod crg;
 mod formats;
+mod limits;
 mod readers;
 mod surface;
 mod texture;

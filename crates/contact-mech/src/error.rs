@@ -1,9 +1,11 @@
+use profile_core::limits::Num;
+
 /// Errors of the contact mechanics.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ContactError {
     /// A parameter is out of its physical range.
-    #[error("invalid tyre parameter {name} = {value}: {reason}")]
+    #[error("invalid tyre parameter {name} = {}: {reason}", Num(*.value))]
     InvalidParameter {
         /// Field name as in the parameter file.
         name: &'static str,
@@ -11,6 +13,20 @@ pub enum ContactError {
         value: f64,
         /// Why it is refused.
         reason: &'static str,
+    },
+    /// A tyre parameter lies outside its physical range ([`crate::TYRE_RANGES`]).
+    #[error("tyre parameter {name} = {} {unit} is outside its physical range {} ..= {} {unit}", Num(*.value), Num(*.min), Num(*.max))]
+    OutOfRange {
+        /// Field name as in the parameter file.
+        name: &'static str,
+        /// Value given.
+        value: f64,
+        /// Smallest value accepted.
+        min: f64,
+        /// Largest value accepted.
+        max: f64,
+        /// Unit of the field.
+        unit: &'static str,
     },
     /// A parameter file could not be parsed.
     #[error("tyre parameters ({format}): {message}")]
@@ -24,7 +40,7 @@ pub enum ContactError {
     #[error(transparent)]
     Envelope(#[from] envelope::EnvelopeError),
     /// An argument of a computation (not a tyre parameter) is out of range.
-    #[error("invalid argument {name} = {value}: {reason}")]
+    #[error("invalid argument {name} = {}: {reason}", Num(*.value))]
     InvalidArgument {
         /// Argument name (CLI flag or function argument).
         name: &'static str,

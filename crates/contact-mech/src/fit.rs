@@ -7,6 +7,10 @@ use crate::{ContactCurve, ContactError};
 /// Exponent `n` of eq. 15 (the paper's value).
 pub const EQ15_N: f64 = 8.0;
 
+/// Bound on the dimensionless constants of eq. 15: beyond it (or below its inverse) the fit
+/// is reported as failed ([`ContactError::FitFailed`]).
+pub const EQ15_MAX_CONSTANT: f64 = 1e12;
+
 /// `ln(e^x + e^y + ...)` without overflow.
 fn log_sum_exp(xs: &[f64]) -> f64 {
     let m = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -273,6 +277,15 @@ impl Eq15Fit {
             return Err(ContactError::FitFailed {
                 equation: 15,
                 reason: "constants not finite and positive",
+            });
+        }
+        // The constants are dimensionless and of order one on a road; one that runs off
+        // to a huge value means its branch never reaches the levels: the levels do not
+        // determine it, and the number would be noise.
+        if c1.max(c2) > EQ15_MAX_CONSTANT || c1.min(c2) < 1.0 / EQ15_MAX_CONSTANT {
+            return Err(ContactError::FitFailed {
+                equation: 15,
+                reason: "a constant ran off beyond 1e12 or below 1e-12: the levels do not determine it",
             });
         }
         Ok(Self {

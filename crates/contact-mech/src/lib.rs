@@ -98,7 +98,7 @@ pub use curve::{
 };
 pub use error::ContactError;
 pub use fit::{EQ15_N, Eq13Fit, Eq15Fit};
-pub use params::TyreParams;
+pub use params::{TYRE_RANGES, TyreParams};
 pub use stiffness::{
     circle_segment_area, hertz_sphere_force, k_bending, k_indentation, k_series, k_tension_shear,
     particle_force, particle_stiffness, sphere_force_ratio_to_hertz, try_particle_force,

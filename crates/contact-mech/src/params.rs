@@ -47,6 +47,28 @@ pub struct TyreParams {
     pub contact_length: f64,
 }
 
+/// The physical range of every tyre parameter: `(field, min, max, unit)`, bounds included.
+/// Wide enough for bicycle to truck tyres around the paper's car tyre, narrow enough that
+/// every derived stiffness, wave speed and run size stays finite and bounded
+/// (`docs/limits.md`). Zero is allowed where the model has a meaning for
+/// it (no tension, no shear, no bending, a rigid carcass).
+pub const TYRE_RANGES: &[(&str, f64, f64, &str)] = &[
+    ("youngs_modulus", 1e5, 1e10, "Pa"),
+    ("poisson_ratio", 0.0, 0.5, ""),
+    ("tension", 0.0, 1e6, "N/m"),
+    ("tension_y", 0.0, 1e6, "N/m"),
+    ("shear", 0.0, 1e7, "N/m"),
+    ("bending", 0.0, 1e5, "N m"),
+    ("tread_depth", 1e-4, 0.1, "m"),
+    ("mass_per_area", 0.1, 1e3, "kg/m^2"),
+    ("sidewall_stiffness", 1e5, 1e10, "N/m^3"),
+    ("width", 0.01, 1.0, "m"),
+    ("radius", 0.05, 2.0, "m"),
+    ("tyre_stiffness", 0.0, 1e8, "N/m"),
+    ("strip_width", 1e-4, 0.1, "m"),
+    ("contact_length", 0.01, 1.0, "m"),
+];
+
 impl Default for TyreParams {
     fn default() -> Self {
         Self {
@@ -69,51 +91,43 @@ impl Default for TyreParams {
 }
 
 impl TyreParams {
-    /// Checks every field; the first bad one is a [`ContactError::InvalidParameter`].
+    /// Checks every field against [`TYRE_RANGES`]; the first bad one is a
+    /// [`ContactError::InvalidParameter`] that states the range.
     pub fn validate(&self) -> Result<(), ContactError> {
-        let positive = [
-            ("youngs_modulus", self.youngs_modulus),
-            ("tread_depth", self.tread_depth),
-            ("mass_per_area", self.mass_per_area),
-            ("width", self.width),
-            ("radius", self.radius),
-            ("strip_width", self.strip_width),
-            ("contact_length", self.contact_length),
-        ];
-        for (name, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(ContactError::InvalidParameter {
+        for &(name, min, max, unit) in TYRE_RANGES {
+            let value = self.field(name);
+            if !(value.is_finite() && (min..=max).contains(&value)) {
+                return Err(ContactError::OutOfRange {
                     name,
                     value,
-                    reason: "must be positive and finite",
+                    min,
+                    max,
+                    unit,
                 });
             }
-        }
-        let non_negative = [
-            ("tension", self.tension),
-            ("tension_y", self.tension_y),
-            ("shear", self.shear),
-            ("bending", self.bending),
-            ("sidewall_stiffness", self.sidewall_stiffness),
-            ("tyre_stiffness", self.tyre_stiffness),
-        ];
-        for (name, value) in non_negative {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(ContactError::InvalidParameter {
-                    name,
-                    value,
-                    reason: "must be non-negative and finite",
-                });
-            }
-        }
-        if !(0.0..=0.5).contains(&self.poisson_ratio) {
-            return Err(ContactError::InvalidParameter {
-                name: "poisson_ratio",
-                value: self.poisson_ratio,
-                reason: "must lie in [0, 0.5]",
-            });
         }
         Ok(())
+    }
+
+    /// The value of a field by its name in [`TYRE_RANGES`].
+    fn field(&self, name: &str) -> f64 {
+        match name {
+            "youngs_modulus" => self.youngs_modulus,
+            "poisson_ratio" => self.poisson_ratio,
+            "tension" => self.tension,
+            "tension_y" => self.tension_y,
+            "shear" => self.shear,
+            "bending" => self.bending,
+            "tread_depth" => self.tread_depth,
+            "mass_per_area" => self.mass_per_area,
+            "sidewall_stiffness" => self.sidewall_stiffness,
+            "width" => self.width,
+            "radius" => self.radius,
+            "tyre_stiffness" => self.tyre_stiffness,
+            "strip_width" => self.strip_width,
+            "contact_length" => self.contact_length,
+            _ => f64::NAN,
+        }
     }
 
     /// Validated parameters from TOML text (fields not named keep their defaults).
@@ -173,14 +187,85 @@ mod tests {
             "tension = -1.0",
         ] {
             let e = TyreParams::from_toml_str(text).unwrap_err();
+            assert!(matches!(e, ContactError::OutOfRange { .. }), "{text}: {e}");
+        }
+        // The values of the fuzzed tyre files: each refused with its range, in short form.
+        for (text, name, shown) in [
+            ("tension = 1e300", "tension", "1e300"),
+            ("tension = 9e18", "tension", "9e18"),
+            ("tension = 1e10", "tension", "1e10"),
+            (
+                "sidewall_stiffness = 1e-320",
+                "sidewall_stiffness",
+                "1e-320",
+            ),
+            ("sidewall_stiffness = 0.5", "sidewall_stiffness", "0.5"),
+            ("sidewall_stiffness = 100.0", "sidewall_stiffness", "100"),
+            ("radius = 1e-10", "radius", "1e-10"),
+            ("radius = 1e20", "radius", "1e20"),
+            ("youngs_modulus = 1e308", "youngs_modulus", "1e308"),
+            ("bending = 1e308", "bending", "1e308"),
+            ("shear = 1e308", "shear", "1e308"),
+            ("tread_depth = 5e-324", "tread_depth", "5e-324"),
+            ("mass_per_area = 1e-320", "mass_per_area", "1e-320"),
+        ] {
+            let e = TyreParams::from_toml_str(text).unwrap_err();
             assert!(
-                matches!(e, ContactError::InvalidParameter { .. }),
+                matches!(e, ContactError::OutOfRange { name: n, .. } if n == name),
                 "{text}: {e}"
             );
+            let msg = e.to_string();
+            assert!(msg.contains(shown) && msg.len() < 120, "{text}: {msg}");
         }
+        // Every range holds the paper's car tyre.
+        TyreParams::default().validate().unwrap();
         assert!(matches!(
             TyreParams::from_json_str("{\"tensoin\": 1}"),
             Err(ContactError::Parse { .. })
         ));
+    }
+
+    /// Seeded and bounded: tyre files with wild values and bytes in place of their numbers
+    /// parse to a typed error or to parameters whose derived stiffnesses and wave speed are
+    /// finite.
+    #[test]
+    fn mutated_tyre_files_are_typed_errors_or_finite() {
+        use rand::{Rng, SeedableRng};
+        let wild = [
+            "1e300", "-1e300", "1e308", "1e-320", "5e-324", "nan", "inf", "1e9", "0", "-1", "0.5",
+            "100", "\"3\"", "[1]", "", "9e18",
+        ];
+        let base: Vec<(&str, String)> = TYRE_RANGES
+            .iter()
+            .map(|(name, ..)| (*name, TyreParams::default().field(name).to_string()))
+            .collect();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(16);
+        let (mut ok, mut refused) = (0, 0);
+        for _ in 0..400 {
+            let mut fields = base.clone();
+            for _ in 0..rng.random_range(1..4) {
+                let k = rng.random_range(0..fields.len());
+                fields[k].1 = wild[rng.random_range(0..wild.len())].to_string();
+            }
+            let mut text: String = fields.iter().map(|(n, v)| format!("{n} = {v}\n")).collect();
+            if rng.random_range(0..4) == 0 {
+                let at = rng.random_range(0..text.len());
+                text.truncate(at); // ASCII text: every index is a boundary
+            }
+            match TyreParams::from_toml_str(&text) {
+                Ok(t) => {
+                    for v in [t.tread_stiffness(), t.wave_speed(), t.e_star()] {
+                        assert!(v.is_finite() && v >= 0.0, "{text}: {v}");
+                    }
+                    ok += 1;
+                }
+                Err(e) => {
+                    let msg = e.to_string();
+                    assert!(!msg.is_empty() && msg.len() < 400, "{text}: {msg}");
+                    refused += 1;
+                }
+            }
+        }
+        assert!(ok > 20 && refused > 200, "{ok} accepted, {refused} refused");
     }
 }

@@ -439,7 +439,7 @@ fn beyond_the_curve_is_an_error_naming_the_limit() {
     };
     assert!(matches!(
         contact_curve(&dec.levels, &bad),
-        Err(ContactError::InvalidParameter {
+        Err(ContactError::OutOfRange {
             name: "poisson_ratio",
             ..
         })

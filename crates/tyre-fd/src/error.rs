@@ -1,5 +1,7 @@
 //! The error type of the crate.
 
+use profile_core::limits::Num;
+
 /// Errors of the finite-difference tyre model. Every variant names the parameter or input at
 /// fault, with the value that was refused.
 #[derive(Debug, thiserror::Error)]
@@ -8,7 +10,9 @@ pub enum FdError {
     /// The rolling speed is at or above the free belt wave speed `c = sqrt(N/M)`: the steady
     /// belt equation (eq. 16) has no decaying solution.
     #[error(
-        "rolling speed {speed} m/s is at or above the belt wave speed {wave_speed} m/s (c = sqrt(N/M)): no steady rolling solution"
+        "rolling speed {} m/s is at or above the belt wave speed {} m/s (c = sqrt(N/M)): no steady rolling solution",
+        Num(*.speed),
+        Num(*.wave_speed)
     )]
     SpeedAtOrAboveWaveSpeed {
         /// Rolling speed c_r (m/s).
@@ -17,7 +21,7 @@ pub enum FdError {
         wave_speed: f64,
     },
     /// A parameter is out of its physical range.
-    #[error("invalid parameter {name} = {value}: {reason}")]
+    #[error("invalid parameter {name} = {}: {reason}", Num(*.value))]
     InvalidParameter {
         /// Parameter name as in the parameter structs (and the CLI flag).
         name: &'static str,
@@ -25,6 +29,18 @@ pub enum FdError {
         value: f64,
         /// Why it is refused.
         reason: &'static str,
+    },
+    /// A size derived from the parameters exceeds a run budget ([`crate::limits`]).
+    #[error("{what}: {} asked, the limit is {}; {hint}", Num(*.asked), Num(*.limit))]
+    OverBudget {
+        /// What is counted.
+        what: &'static str,
+        /// The count the run would need.
+        asked: f64,
+        /// The limit.
+        limit: f64,
+        /// What to change.
+        hint: &'static str,
     },
     /// The tyre parameters were refused by contact-mech.
     #[error(transparent)]
@@ -34,7 +50,10 @@ pub enum FdError {
     Envelope(#[from] envelope::EnvelopeError),
     /// The wheel load cannot be reached within the small-displacement range of the model.
     #[error(
-        "wheel load {load} N is out of range: an approach of {approach} m only carries {reached} N ({reason})"
+        "wheel load {} N is out of range: an approach of {} m only carries {} N ({reason})",
+        Num(*.load),
+        Num(*.approach),
+        Num(*.reached)
     )]
     LoadOutOfRange {
         /// Requested wheel load (N).
@@ -81,7 +100,9 @@ pub enum FdError {
     },
     /// Tracks of one run have different sample spacings.
     #[error(
-        "track {track} has spacing {dx} m, track 0 has {dx0} m: all tracks must share the spacing"
+        "track {track} has spacing {} m, track 0 has {} m: all tracks must share the spacing",
+        Num(*.dx),
+        Num(*.dx0)
     )]
     SpacingMismatch {
         /// Track index.

@@ -25,6 +25,7 @@ pub mod closed_form;
 pub mod dynamics;
 pub mod error;
 pub mod forces;
+pub mod limits;
 pub mod penetration;
 pub mod road_law;
 pub mod rolling;

@@ -29,6 +29,14 @@ pub struct RollingParams {
     pub envelope: EnvelopeParams,
     /// Run the tracks on rayon's pool (default true); the result does not depend on it.
     pub parallel: bool,
+    /// Budget of time steps times tracks ([`crate::limits::DEFAULT_MAX_STEPS`]); a longer
+    /// run is refused before it starts.
+    #[serde(default = "default_max_steps")]
+    pub max_steps: u64,
+}
+
+fn default_max_steps() -> u64 {
+    crate::limits::DEFAULT_MAX_STEPS
 }
 
 impl Default for RollingParams {
@@ -38,6 +46,7 @@ impl Default for RollingParams {
             duration: None,
             envelope: EnvelopeParams::default(),
             parallel: true,
+            max_steps: crate::limits::DEFAULT_MAX_STEPS,
         }
     }
 }
@@ -113,23 +122,20 @@ pub fn run_rolling(
 /// Number of time steps of a run on tracks of spacing `dx` and `samples` samples.
 pub fn planned_steps(params: &RollingParams, dx: f64, samples: usize) -> Result<usize> {
     let speed = params.statics.speed;
-    if !(speed.is_finite() && speed > 0.0) {
-        return Err(FdError::InvalidParameter {
-            name: "speed",
-            value: speed,
-            reason: "rolling needs a positive speed",
-        });
-    }
+    crate::limits::check_speed(speed)?;
     let dt = dx / speed;
-    match params.duration {
-        None => Ok(samples),
-        Some(t) if t.is_finite() && t > 0.0 => Ok(((t / dt).round() as usize).max(1)),
-        Some(t) => Err(FdError::InvalidParameter {
-            name: "duration",
-            value: t,
-            reason: "must be positive and finite",
-        }),
-    }
+    let steps = match params.duration {
+        None => samples as f64,
+        Some(t) if t.is_finite() && t > 0.0 => (t / dt).round().max(1.0),
+        Some(t) => {
+            return Err(FdError::InvalidParameter {
+                name: "duration",
+                value: t,
+                reason: "must be positive and finite",
+            });
+        }
+    };
+    crate::limits::check_steps(steps, 1, params.max_steps)
 }
 
 /// [`run_rolling`] with a static solution and tracks already built.
@@ -142,6 +148,7 @@ pub fn run_on_tracks(
 ) -> Result<RollingResult> {
     let dx = tracks.dx;
     let steps = planned_steps(params, dx, tracks.max_samples())?;
+    crate::limits::check_steps(steps as f64, tracks.len(), params.max_steps)?;
     let (patch_x, patch_ws, _) = statics.sample_patch(dx);
     if patch_x.is_empty() {
         return Err(FdError::InvalidParameter {

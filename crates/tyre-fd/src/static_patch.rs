@@ -169,7 +169,7 @@ impl StaticParams {
         positive("tension", self.tyre.tension)?;
         positive("sidewall_stiffness", self.tyre.sidewall_stiffness)?;
         positive("static_contact_stiffness", self.static_contact_stiffness)?;
-        positive("grid.spacing", self.grid.spacing)?;
+        crate::limits::check_grid_spacing(self.grid.spacing)?;
         positive("grid.decay_lengths", self.grid.decay_lengths)?;
         match self.load {
             LoadCase::Approach(d) => positive("approach", d)?,
@@ -282,7 +282,12 @@ impl Belt {
     fn new(params: &StaticParams, half_length: f64) -> Result<Self> {
         let h = params.grid.spacing;
         let n_prime = params.effective_tension()?;
-        let m = (half_length / h).ceil() as usize;
+        let m = crate::limits::check_count(
+            "static belt nodes",
+            2.0 * (half_length / h).ceil() + 1.0,
+            crate::limits::MAX_BELT_NODES,
+            "use a coarser --grid-spacing",
+        )? / 2;
         if m < 2 {
             return Err(FdError::InvalidParameter {
                 name: "grid.spacing",

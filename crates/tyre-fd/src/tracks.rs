@@ -81,6 +81,16 @@ pub fn build_tracks(
     contact_length: f64,
     envelope: &EnvelopeParams,
 ) -> Result<Tracks> {
+    let count = match source {
+        TrackSource::Strips(ps) => ps.len(),
+        TrackSource::Shifted { tracks, .. } => tracks,
+    };
+    crate::limits::check_count(
+        "tracks",
+        count as f64,
+        crate::limits::MAX_TRACKS as f64,
+        "use fewer --tracks",
+    )?;
     let (profiles, shifts, profile_of): (Vec<&Profile>, Vec<usize>, Vec<usize>) = match source {
         TrackSource::Strips(ps) => (
             ps.iter().collect(),

@@ -240,6 +240,8 @@ pub struct DynamicsParams {
     pub time_step: Option<f64>,
     /// Linear solver of a step. Default [`BeltSolver::Auto`].
     pub solver: BeltSolver,
+    /// Budget of time steps times tracks ([`crate::limits::DEFAULT_MAX_STEPS`]).
+    pub max_steps: u64,
 }
 
 impl Default for DynamicsParams {
@@ -253,6 +255,7 @@ impl Default for DynamicsParams {
             margin_strips: 0,
             time_step: None,
             solver: BeltSolver::Auto,
+            max_steps: crate::limits::DEFAULT_MAX_STEPS,
         }
     }
 }
@@ -578,7 +581,29 @@ pub fn run_dynamics(
         }
     }
 
-    // Grid.
+    // Grid, its size checked before anything is allocated.
+    let nodes_across = match variant {
+        DynamicsVariant::OneD => 1,
+        _ => input.tracks.len() + 2 * params.margin_strips,
+    };
+    crate::limits::check_count(
+        "belt dynamics nodes",
+        (params.domain_length / dx).round().max(3.0) * nodes_across as f64,
+        crate::limits::MAX_BELT_NODES,
+        "use a coarser --dynamics-dx or a shorter belt domain",
+    )?;
+    let dt = params.time_step.unwrap_or(dx / input.speed);
+    let steps = crate::limits::check_steps(
+        (input.duration / dt).floor(),
+        nodes_across.min(input.tracks.len()),
+        params.max_steps,
+    )?;
+    crate::limits::check_count(
+        "belt dynamics node updates (time steps x nodes)",
+        steps as f64 * (params.domain_length / dx).round().max(3.0) * nodes_across as f64,
+        crate::limits::MAX_NODE_STEPS,
+        "shorten --duration, use a coarser --dynamics-dx or a longer --dynamics-dt",
+    )?;
     let nx = ((params.domain_length / dx).round() as usize).max(3) | 1;
     let x: Vec<f64> = (0..nx).map(|i| (i as f64 - (nx / 2) as f64) * dx).collect();
     let d = tyre.strip_width;
@@ -629,10 +654,9 @@ pub fn run_dynamics(
         beta,
         sponge,
     };
-    let dt = params.time_step.unwrap_or(dx / input.speed);
     let shift = input.speed * dt / dx; // road samples per step
     let integer_shift = (shift - 1.0).abs() < 1e-9;
-    let n_steps = (input.duration / dt).floor() as usize;
+    let n_steps = steps;
     if n_steps == 0 {
         return Err(FdError::InvalidParameter {
             name: "duration",

@@ -180,6 +180,7 @@ impl InputArgs {
                     | ProfileError::Write { .. }
                     | ProfileError::Parse { .. }
                     | ProfileError::Format { .. }
+                    | ProfileError::InFile { .. }
             );
             if names_file {
                 anyhow::anyhow!("{e}")
@@ -208,6 +209,17 @@ impl LoadedInput {
                 })
             }
         }
+    }
+
+    /// [`LoadedInput::analysis_profile`], refused when it is too short to be analysed as a
+    /// road (envelope, pressure curve): fewer than
+    /// [`profile_core::limits::MIN_ROAD_SAMPLES`] samples or
+    /// [`profile_core::limits::MIN_ROAD_STONES`] strip widths.
+    pub fn road_profile(&self, variant: StripVariant, strip_width: f64) -> anyhow::Result<Profile> {
+        let p = self.analysis_profile(variant, strip_width)?;
+        profile_core::limits::check_road_length(&p, strip_width)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", self.name))?;
+        Ok(p)
     }
 
     /// The strip profiles across a tyre width: `floor(b/D)` strips of a surface (in

@@ -112,6 +112,8 @@ pub struct DynamicsContext<'a> {
     pub speed: f64,
     /// Time steps to run at dt = dx / c_r (the rolling command's planned steps).
     pub steps: usize,
+    /// Budget of time steps times tracks (`--max-steps`).
+    pub max_steps: u64,
     /// Output folder: when given, `dynamics.csv` (t, force, probes) is written there.
     pub out_dir: Option<&'a Path>,
 }
@@ -186,6 +188,7 @@ pub fn run(
     let params = DynamicsParams {
         time_step: args.dynamics_dt,
         solver: args.dynamics_solver.into(),
+        max_steps: ctx.max_steps,
         ..DynamicsParams::default()
     };
     let result = run_dynamics(

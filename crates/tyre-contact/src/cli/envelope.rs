@@ -42,7 +42,7 @@ pub struct Args {
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let loaded = args.input.load()?;
-    let profile = loaded.analysis_profile(args.input.strip, args.input.strip_width)?;
+    let profile = loaded.road_profile(args.input.strip, args.input.strip_width)?;
     let params = EnvelopeParams {
         levels: match args.levels {
             Some(n) => LevelSpec::Levels(n),

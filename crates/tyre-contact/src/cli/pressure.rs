@@ -8,7 +8,9 @@
 //! `k_total`, `pressure`, `w_indentation`, `w_tension_shear`, `w_bending`),
 //! `operating_point` (`pressure`, `displacement`), `secant_stiffness` (K_s0 = p / w at the
 //! operating point), `k_tread` (E/h), `fit_eq13` (`c1`, `c2`, `w_sat`, `residual`),
-//! `fit_eq15` (`c1`, `c2`, `w_sat`, `p_sat`, `n`, `residual`), plus `input`, `source`,
+//! `fit_eq15` (`c1`, `c2`, `w_sat`, `p_sat`, `n`, `residual`), each with `converged: true`,
+//! or `{"converged": false, "reason": ...}` when the fit fails (a warning on stderr; the
+//! curve is printed all the same, exit status 0), plus `input`, `source`,
 //! `dx`, `samples`, `segments` and `tyre`; SI units. A profile longer than 2 m is cut into
 //! 1 m segments (as `tyre-contact envelope`): the curve is then the per-level mean of the
 //! segment curves.
@@ -92,7 +94,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         anyhow::bail!("invalid --operating-pressure {p_op}: must be positive and finite (Pa)");
     }
     let loaded = args.input.load()?;
-    let profile = loaded.analysis_profile(args.input.strip, tyre.strip_width)?;
+    let profile = loaded.road_profile(args.input.strip, tyre.strip_width)?;
     let params = EnvelopeParams {
         levels: match args.levels {
             Some(n) => LevelSpec::Levels(n),
@@ -116,8 +118,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .operating_point(p_op)
         .with_context(|| format!("{}: operating point", loaded.name))?;
     let ks0 = p_op / op.displacement;
-    let f13 = Eq13Fit::fit(&curve, None).with_context(|| loaded.name.clone())?;
-    let f15 = Eq15Fit::fit(&curve, None, None).with_context(|| loaded.name.clone())?;
+    // The fits are auxiliary: one that fails is reported beside the complete curve.
+    let f13 = auxiliary(&loaded.name, Eq13Fit::fit(&curve, None));
+    let f15 = auxiliary(&loaded.name, Eq15Fit::fit(&curve, None, None));
     let source = match &loaded.data {
         SurfaceData::Profile(_) => "profile".to_string(),
         SurfaceData::Surface(_) => format!(
@@ -137,8 +140,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "levels": curve.levels,
             "operating_point": op,
             "secant_stiffness": ks0,
-            "fit_eq13": f13,
-            "fit_eq15": f15,
+            "fit_eq13": fit_json(&f13),
+            "fit_eq15": fit_json(&f15),
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
@@ -179,21 +182,50 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         op.displacement * 1e3,
         ks0
     );
-    println!(
-        "eq. 13 fit: C1 = {:.4e}, C2 = {:.4e} N/m^3, w_sat = {:.4} mm, residual {:.3} (RMS log10)",
-        f13.c1,
-        f13.c2,
-        f13.w_sat * 1e3,
-        f13.residual
-    );
-    println!(
-        "eq. 15 fit: C1 = {:.4}, C2 = {:.4}, w_sat = {:.4} mm, p_sat = {:.4e} Pa, n = {}, residual {:.3} (RMS log10)",
-        f15.c1,
-        f15.c2,
-        f15.w_sat * 1e3,
-        f15.p_sat,
-        f15.n,
-        f15.residual
-    );
+    match &f13 {
+        Ok(f13) => println!(
+            "eq. 13 fit: C1 = {:.4e}, C2 = {:.4e} N/m^3, w_sat = {:.4} mm, residual {:.3} (RMS log10)",
+            f13.c1,
+            f13.c2,
+            f13.w_sat * 1e3,
+            f13.residual
+        ),
+        Err(reason) => println!("eq. 13 fit: none ({reason})"),
+    }
+    match &f15 {
+        Ok(f15) => println!(
+            "eq. 15 fit: C1 = {:.4}, C2 = {:.4}, w_sat = {:.4} mm, p_sat = {:.4e} Pa, n = {}, residual {:.3} (RMS log10)",
+            f15.c1,
+            f15.c2,
+            f15.w_sat * 1e3,
+            f15.p_sat,
+            f15.n,
+            f15.residual
+        ),
+        Err(reason) => println!("eq. 15 fit: none ({reason})"),
+    }
     Ok(())
+}
+
+/// A fit, or the reason it failed (warned about on stderr once).
+fn auxiliary<T>(name: &str, fit: Result<T, contact_mech::ContactError>) -> Result<T, String> {
+    fit.map_err(|e| {
+        eprintln!("warning: {name}: {e}; the curve is complete without it");
+        e.to_string()
+    })
+}
+
+/// The JSON of a fit: its fields and `"converged": true`, or `{"converged": false,
+/// "reason": ...}`.
+fn fit_json<T: serde::Serialize>(fit: &Result<T, String>) -> serde_json::Value {
+    match fit {
+        Ok(f) => {
+            let mut v = serde_json::to_value(f).unwrap_or_default();
+            if let Some(o) = v.as_object_mut() {
+                o.insert("converged".into(), true.into());
+            }
+            v
+        }
+        Err(reason) => json!({"converged": false, "reason": reason}),
+    }
 }

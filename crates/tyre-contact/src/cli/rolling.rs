@@ -79,6 +79,10 @@ pub struct Args {
     /// `fit` (eq. 15 and eq. 13 fits, the first reading).
     #[arg(long = "road-law", value_enum, default_value_t = RoadLawArg::Table)]
     road_law: RoadLawArg,
+    /// Budget of time steps times tracks of the run (and of the belt dynamics); a longer
+    /// run is refused before it starts, saying what it would need.
+    #[arg(long, value_name = "N", default_value_t = tyre_fd::limits::DEFAULT_MAX_STEPS)]
+    max_steps: u64,
     #[command(flatten)]
     dynamics: super::dynamics::DynamicsArgs,
 }
@@ -129,6 +133,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     // Refuse bad parameters (speed at or above the wave speed) before any heavy work.
     statics.validate()?;
+    tyre_fd::limits::check_speed(statics.speed)?;
 
     let input = args.input.load()?;
     let variant = args.input.strip;
@@ -166,6 +171,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         duration: args.duration,
         envelope: env.clone(),
         parallel: true,
+        max_steps: args.max_steps,
     };
     let solution = solve_static(&params.statics, &law)?;
 
@@ -233,6 +239,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             tracks: dyn_tracks,
             speed: params.statics.speed,
             steps: planned_steps(&params, dyn_tracks.dx, dyn_tracks.max_samples())?,
+            max_steps: args.max_steps,
             out_dir: args.out.as_deref(),
         },
     )?;

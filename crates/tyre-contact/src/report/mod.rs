@@ -191,7 +191,7 @@ pub fn generate(
     };
     let mut variants = Vec::new();
     for v in &variant_list {
-        let profile = input.analysis_profile(*v, d_strip)?;
+        let profile = input.road_profile(*v, d_strip)?;
         let decomposition = decompose(&profile, &opts.envelope)
             .with_context(|| format!("{}: envelope decomposition", input.name))?;
         let curve = contact_curve(&decomposition.levels, &opts.tyre).map_err(|e| e.to_string());
@@ -488,6 +488,7 @@ fn run_chain(
         duration: opts.duration,
         envelope: opts.envelope.clone(),
         parallel: true,
+        ..RollingParams::default()
     };
     let strips = match &input.data {
         SurfaceData::Surface(_) => input

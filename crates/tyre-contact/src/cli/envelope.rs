@@ -300,7 +300,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return run_stream(&args, stream);
     }
     let loaded = args.input.load()?;
-    let profile = loaded.analysis_profile(args.input.strip, args.input.strip_width)?;
+    let profile = loaded.road_profile(args.input.strip, args.input.strip_width)?;
     let (params, spec) = params_of(&args);
     let d = decompose_segmented(&profile, &params, spec)
         .map_err(|e| anyhow::anyhow!("{}: {e}", loaded.name))?;

@@ -87,6 +87,10 @@ pub struct Args {
     /// (eq. 15 and eq. 13 fits, the first reading).
     #[arg(long = "road-law", value_enum, default_value_t = RoadLawArg::Consistent)]
     road_law: RoadLawArg,
+    /// Budget of time steps times tracks of the run (and of the belt dynamics); a longer
+    /// run is refused before it starts, saying what it would need.
+    #[arg(long, value_name = "N", default_value_t = tyre_fd::limits::DEFAULT_MAX_STEPS)]
+    max_steps: u64,
     #[command(flatten)]
     dynamics: super::dynamics::DynamicsArgs,
 }
@@ -137,6 +141,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     // Refuse bad parameters (speed at or above the wave speed) before any heavy work.
     statics.validate()?;
+    tyre_fd::limits::check_speed(statics.speed)?;
 
     let input = args.input.load()?;
     let variant = args.input.strip;
@@ -210,6 +215,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         duration: args.duration,
         envelope: env.clone(),
         parallel: true,
+        max_steps: args.max_steps,
     };
     let solution = prepared.statics.clone();
     let tracks = &prepared.tracks;
@@ -253,6 +259,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             tracks: dyn_tracks,
             speed: params.statics.speed,
             steps: planned_steps(&params, dyn_tracks.dx, dyn_tracks.max_samples())?,
+            max_steps: args.max_steps,
             out_dir: args.out.as_deref(),
         },
     )?;

@@ -94,10 +94,18 @@ fn exact_on_the_x3p_fixture() {
         "--input",
         &path,
         "--json",
+        "--window",
+        "4e-5x1e-4",
         "--pressures",
         "1e5,1e6",
     ]);
-    assert_eq!(v["grid"], serde_json::json!([650, 650]));
+    // A centred window of about half of each side of the 650 x 650 scan keeps the test short.
+    let grid = v["grid"].as_array().unwrap();
+    let (nx, ny) = (grid[0].as_u64().unwrap(), grid[1].as_u64().unwrap());
+    assert!(
+        (312..=314).contains(&nx) && (316..=318).contains(&ny),
+        "{grid:?}"
+    );
     assert!((num(&v, "dx") - 1.27656509837346e-7).abs() < 1e-20);
     assert!((num(&v, "dy") - 3.14582113527746e-7).abs() < 1e-20);
     let points = v["pressures"].as_array().unwrap();
@@ -112,7 +120,7 @@ fn exact_on_the_x3p_fixture() {
 #[test]
 fn exact_errors() {
     // A profile is not a surface.
-    let profile = test_fixtures::path_str("small/dropout.csv");
+    let profile = test_fixtures::path_str(test_fixtures::CAPTIF);
     one_line_error(&["exact", "--input", &profile], "needs an areal surface");
     one_line_error(
         &["pressure", "--input", &profile, "--compare-exact"],

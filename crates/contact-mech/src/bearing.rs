@@ -32,10 +32,10 @@
 //!    (module docs below). With the belt in series (eq. 9, 10b, 10c at `L = N^{-1/2}`):
 //!
 //!    $$ K_i(w) = \frac{E^\ast c_H N d}{1 - c_I \sqrt{c_H^2 \phi_A}}, \qquad
-//!       \phi_A = 1 - e^{-N \pi d^2 / 4}, \qquad
-//!       \frac1K = \frac1{K_i} + \frac1{K_{ts}} + \frac1{K_b} . $$
+//!    \phi_A = 1 - e^{-N \pi d^2 / 4}, \qquad
+//!    \frac1K = \frac1{K_i} + \frac1{K_{ts}} + \frac1{K_b} . $$
 //!
-//! 4. **Pressure** (eq. 14 as an integral): $p(w) = \int_0^w K(w')\,dw'$, by trapezoids on
+//! 4. **Pressure** (eq. 14 as an integral): $p(w) = \int_0^w K(w') dw'$, by trapezoids on
 //!    the fine grid.
 //!
 //! ## The two constants and their reasons
@@ -327,7 +327,7 @@ pub fn bearing_curve(
         Reference::Highest => (top, None),
         Reference::Extrapolated => extrapolate_top(&sorted, top, params.tail_bearing),
     };
-    if !(first_contact > bottom) {
+    if first_contact.is_nan() || bottom.is_nan() || first_contact <= bottom {
         return Err(ContactError::BadLevels {
             reason: "the strip profiles are flat: no depth to integrate".into(),
         });
@@ -434,12 +434,12 @@ fn extrapolate_top(sorted: &[Vec<f64>], top: f64, [lo, hi]: [f64; 2]) -> (f64, O
     }
     let n = (i1 - i0) as f64;
     let var = szz - sz * sz / n;
-    if !(var > 0.0) {
+    if var.is_nan() || var <= 0.0 {
         return (top, None);
     }
     let a = (szy - sz * sy / n) / var;
     let b = (sy - a * sz) / n;
-    if !(a < 0.0) {
+    if a.is_nan() || a >= 0.0 {
         return (top, None);
     }
     let zero = -b / a;
@@ -597,7 +597,7 @@ impl BearingCurve {
             });
         }
         let max = self.max_pressure();
-        if !(max > 0.0) {
+        if max.is_nan() || max <= 0.0 {
             return Err(ContactError::EmptyCurve);
         }
         if p > max {
@@ -692,7 +692,7 @@ pub fn surface_bearing_curve(
     use profile_core::strip::strip_profile;
     let width = surface.ny() as f64 * surface.dy;
     let count = (width / tyre.strip_width * (1.0 + 1e-9)).floor();
-    if !(count >= 1.0) {
+    if count.is_nan() || count < 1.0 {
         return Err(ContactError::InvalidArgument {
             name: "strip_width",
             value: tyre.strip_width,
@@ -749,7 +749,7 @@ pub fn compare_law(
 ) -> Result<crate::exact::Comparison, ContactError> {
     let mut points = Vec::with_capacity(exact.points.len());
     for e in &exact.points {
-        if !(e.approach > 0.0) {
+        if e.approach.is_nan() || e.approach <= 0.0 {
             return Err(ContactError::InvalidArgument {
                 name: "approach",
                 value: e.approach,

@@ -145,7 +145,7 @@ pub fn check_heights<'a>(z: impl IntoIterator<Item = &'a f64>) -> Result<()> {
         });
     }
     let range = hi - lo;
-    if !(range <= MAX_HEIGHT_RANGE) {
+    if range.is_nan() || range > MAX_HEIGHT_RANGE {
         return Err(ProfileError::Implausible {
             name: "height range",
             value: range,

@@ -193,4 +193,22 @@ fn pressure_compare_exact_json() {
         let rms = (ms / pts.len() as f64).sqrt();
         assert!((num(var, "rms_relative_difference") - rms).abs() < 1e-12);
     }
+    // The default (bearing) law of strips tiling the window, beside the paper's.
+    let bearing = c["bearing"].as_array().expect("bearing");
+    let names: Vec<&str> = bearing
+        .iter()
+        .map(|v| v["variant"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["single", "triple", "full"]);
+    for (b, p) in bearing.iter().zip(variants) {
+        let (rb, rp) = (
+            num(b, "rms_relative_difference"),
+            num(p, "rms_relative_difference"),
+        );
+        eprintln!("{}: bearing {rb:.4}, paper {rp:.4}", b["variant"]);
+        assert_eq!(b["points"].as_array().unwrap().len(), 3);
+        assert!(rb < rp, "{}: bearing {rb} against paper {rp}", b["variant"]);
+    }
+    let full = num(&bearing[2], "rms_relative_difference");
+    assert!(full < 0.10, "bearing law on full strips: {full}");
 }

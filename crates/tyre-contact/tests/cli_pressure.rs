@@ -88,6 +88,8 @@ fn pressure_json_on_the_embedded_default() {
     for key in ["c1", "c2", "w_sat", "p_sat", "residual"] {
         assert!(num(&v["fit_eq15"], key).is_finite(), "fit_eq15.{key}");
     }
+    assert_eq!(v["fit_eq13"]["converged"], true);
+    assert_eq!(v["fit_eq15"]["converged"], true);
     let last = levels.last().unwrap();
     assert_eq!(num(&v["fit_eq15"], "w_sat"), num(last, "displacement"));
     assert_eq!(num(&v["fit_eq15"], "p_sat"), num(last, "pressure"));

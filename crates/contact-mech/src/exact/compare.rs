@@ -54,7 +54,7 @@ pub struct VariantComparison {
 pub fn compare(model: &ContactCurve, exact: &ExactCurve) -> Result<Comparison, ContactError> {
     let mut points = Vec::with_capacity(exact.points.len());
     for e in &exact.points {
-        if !(e.approach > 0.0) {
+        if e.approach.is_nan() || e.approach <= 0.0 {
             return Err(ContactError::InvalidArgument {
                 name: "approach",
                 value: e.approach,

@@ -98,7 +98,7 @@ fn user_spacings_are_checked_against_the_limits() {
         );
         assert!(msg.len() < 200, "{msg}");
     }
-    assert!(MIN_SPACING <= 1e-6 && MAX_SPACING >= 0.01);
+    const { assert!(MIN_SPACING <= 1e-6 && MAX_SPACING >= 0.01) };
 }
 
 #[test]

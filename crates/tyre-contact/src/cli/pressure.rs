@@ -28,8 +28,8 @@ use anyhow::Context;
 use contact_mech::exact::{ExactCurve, VariantComparison, compare_variants};
 use contact_mech::{
     BearingCurve, BearingParams, ContactCurve, DEFAULT_OPERATING_PRESSURE, Eq13Fit, Eq15Fit,
-    PressureLaw, PressureModel, Reference, TyreParams, bearing_curve, contact_curve, mean_curve,
-    surface_bearing_curve,
+    PressureLaw, PressureModel, Reference, TyreParams, bearing_curve, compare_law, contact_curve,
+    mean_curve, surface_bearing_curve,
 };
 use envelope::{EnvelopeParams, LevelSpec, SegmentSpec, decompose_segmented};
 use profile_core::read::SurfaceData;
@@ -94,7 +94,7 @@ pub fn compare_exact(
     pressures: &str,
     env: &EnvelopeParams,
     tyre: &TyreParams,
-) -> anyhow::Result<(ExactCurve, Vec<VariantComparison>)> {
+) -> anyhow::Result<(ExactCurve, Vec<VariantComparison>, Vec<BearingComparison>)> {
     use super::exact::{exact_curve, parse_pressures, surface_of, windowed};
     let pressures = parse_pressures(pressures)?;
     let surface = windowed(surface_of(loaded, "--compare-exact")?, window)?;
@@ -107,11 +107,36 @@ pub fn compare_exact(
     ];
     let cmp = compare_variants(&surface, &exact, &variants, env, tyre)
         .with_context(|| format!("{}: model against exact", loaded.name))?;
-    Ok((exact, cmp))
+    let bearing = variants
+        .iter()
+        .map(|&variant| {
+            let law = surface_bearing_curve(&surface, variant, tyre, &BearingParams::default())?;
+            let comparison = compare_law(&law, &exact)?;
+            Ok(BearingComparison {
+                variant,
+                comparison,
+            })
+        })
+        .collect::<Result<Vec<_>, contact_mech::ContactError>>()
+        .with_context(|| format!("{}: bearing law against exact", loaded.name))?;
+    Ok((exact, cmp, bearing))
+}
+
+/// The default (bearing) law of strips of one variant tiling the window, against the exact
+/// curve.
+pub struct BearingComparison {
+    /// The strip variant the law reads.
+    pub variant: StripVariant,
+    /// The law's displacement beside the exact approach.
+    pub comparison: contact_mech::exact::Comparison,
 }
 
 /// The `compare_exact` JSON object.
-fn compare_json(exact: &ExactCurve, cmp: &[VariantComparison]) -> serde_json::Value {
+fn compare_json(
+    exact: &ExactCurve,
+    cmp: &[VariantComparison],
+    bearing: &[BearingComparison],
+) -> serde_json::Value {
     json!({
         "grid": [exact.nx, exact.ny],
         "dx": exact.dx,
@@ -125,11 +150,20 @@ fn compare_json(exact: &ExactCurve, cmp: &[VariantComparison]) -> serde_json::Va
             "rms_relative_difference": v.comparison.rms_relative_difference,
             "points": v.comparison.points,
         })).collect::<Vec<_>>(),
+        "bearing": bearing.iter().map(|v| json!({
+            "variant": v.variant,
+            "rms_relative_difference": v.comparison.rms_relative_difference,
+            "points": v.comparison.points,
+        })).collect::<Vec<_>>(),
     })
 }
 
 /// The comparison as text.
-fn compare_text(exact: &ExactCurve, cmp: &[VariantComparison]) -> String {
+fn compare_text(
+    exact: &ExactCurve,
+    cmp: &[VariantComparison],
+    bearing: &[BearingComparison],
+) -> String {
     let mut out = format!(
         "exact contact on {} x {} cells ({:.1} x {:.1} mm), E* = {:.4e} Pa:\n",
         exact.nx,
@@ -139,21 +173,32 @@ fn compare_text(exact: &ExactCurve, cmp: &[VariantComparison]) -> String {
         exact.e_star
     );
     out += &super::exact::table(exact);
-    out += &format!("{:>11} {:>13}", "p (Pa)", "exact (mm)");
-    for v in cmp {
-        out += &format!(" {:>13}", format!("{} (mm)", v.variant));
+    out += "displacement (mm): the paper's law on one centred strip of each variant, and the\n";
+    out += "default bearing law on strips of each variant tiling the window\n";
+    out += &format!("{:>11} {:>10}", "p (Pa)", "exact");
+    let columns = cmp
+        .iter()
+        .map(|v| (format!("paper {}", v.variant), &v.comparison))
+        .chain(
+            bearing
+                .iter()
+                .map(|v| (format!("bearing {}", v.variant), &v.comparison)),
+        )
+        .collect::<Vec<_>>();
+    for (name, _) in &columns {
+        out += &format!(" {name:>15}");
     }
     out += "\n";
     for (k, e) in exact.points.iter().enumerate() {
-        out += &format!("{:>11.4e} {:>13.5}", e.pressure, e.approach * 1e3);
-        for v in cmp {
-            out += &format!(" {:>13.5}", v.comparison.points[k].model_displacement * 1e3);
+        out += &format!("{:>11.4e} {:>10.5}", e.pressure, e.approach * 1e3);
+        for (_, c) in &columns {
+            out += &format!(" {:>15.5}", c.points[k].model_displacement * 1e3);
         }
         out += "\n";
     }
-    out += &format!("{:>25}", "RMS relative difference");
-    for v in cmp {
-        out += &format!(" {:>12.1}%", v.comparison.rms_relative_difference * 100.0);
+    out += &format!("{:>22}", "RMS relative diff.");
+    for (_, c) in &columns {
+        out += &format!(" {:>14.1}%", c.rms_relative_difference * 100.0);
     }
     out += "\n";
     out
@@ -259,8 +304,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "curve": law["curve"],
             "law": law["summary"],
         });
-        if let Some((e, c)) = &exact {
-            out["compare_exact"] = compare_json(e, c);
+        if let Some((e, c, b)) = &exact {
+            out["compare_exact"] = compare_json(e, c, b);
         }
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
@@ -343,8 +388,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             PressureModel::Paper => String::new(),
         }
     );
-    if let Some((e, c)) = &exact {
-        print!("{}", compare_text(e, c));
+    if let Some((e, c, b)) = &exact {
+        print!("{}", compare_text(e, c, b));
     }
     Ok(())
 }

@@ -747,35 +747,7 @@ pub fn compare_law(
     law: &impl PressureLaw,
     exact: &crate::exact::ExactCurve,
 ) -> Result<crate::exact::Comparison, ContactError> {
-    let mut points = Vec::with_capacity(exact.points.len());
-    for e in &exact.points {
-        if e.approach.is_nan() || e.approach <= 0.0 {
-            return Err(ContactError::InvalidArgument {
-                name: "approach",
-                value: e.approach,
-                reason: "the exact approach must be positive to compare with",
-            });
-        }
-        let w = law.displacement_at_pressure(e.pressure)?;
-        points.push(crate::exact::ComparePoint {
-            pressure: e.pressure,
-            approach: e.approach,
-            model_displacement: w,
-            relative_difference: (w - e.approach) / e.approach,
-        });
-    }
-    if points.is_empty() {
-        return Err(ContactError::EmptyCurve);
-    }
-    let ms = points
-        .iter()
-        .map(|p| p.relative_difference * p.relative_difference)
-        .sum::<f64>()
-        / points.len() as f64;
-    Ok(crate::exact::Comparison {
-        points,
-        rms_relative_difference: ms.sqrt(),
-    })
+    crate::exact::compare(law, exact)
 }
 
 #[cfg(test)]

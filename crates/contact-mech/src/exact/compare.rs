@@ -13,7 +13,7 @@ use profile_core::strip::{StripVariant, strip_profile};
 use serde::{Deserialize, Serialize};
 
 use super::ExactCurve;
-use crate::{ContactCurve, ContactError, TyreParams, contact_curve, mean_curve};
+use crate::{ContactCurve, ContactError, PressureLaw, TyreParams, contact_curve, mean_curve};
 
 /// One pressure of a comparison.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -48,10 +48,11 @@ pub struct VariantComparison {
     pub comparison: Comparison,
 }
 
-/// Compares a model curve with an exact curve at the exact curve's pressures. Errors: a
-/// pressure beyond the model curve ([`ContactError::PressureBeyondCurve`]), an exact
-/// approach that is not positive.
-pub fn compare(model: &ContactCurve, exact: &ExactCurve) -> Result<Comparison, ContactError> {
+/// Compares a model's law (the paper's [`ContactCurve`] or the bearing law, any
+/// [`PressureLaw`]) with an exact curve at the exact curve's pressures. Errors: a pressure
+/// beyond the model's law ([`ContactError::PressureBeyondCurve`]), an exact approach that is
+/// not positive.
+pub fn compare(model: &impl PressureLaw, exact: &ExactCurve) -> Result<Comparison, ContactError> {
     let mut points = Vec::with_capacity(exact.points.len());
     for e in &exact.points {
         if e.approach.is_nan() || e.approach <= 0.0 {

@@ -39,7 +39,9 @@ pub const MIN_ROAD_SAMPLES: usize = 64;
 pub const MIN_ROAD_STONES: f64 = 4.0;
 
 /// A number printed in short form: shortest round-trip decimal between 1e-4 and 1e6, else
-/// scientific (`1e-320`, not three hundred digits).
+/// scientific (`1e-320`, not three hundred digits); a computed value whose shortest form is
+/// long (`0.0006000000000000001`, `2.777777777777778e-301`) is rounded to 6 significant
+/// digits (`0.0006`, `2.77778e-301`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Num(pub f64);
 
@@ -47,10 +49,31 @@ impl std::fmt::Display for Num {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let v = self.0;
         let a = v.abs();
-        if !v.is_finite() || v == 0.0 || (1e-4..1e6).contains(&a) {
-            write!(f, "{v}")
+        let plain = !v.is_finite() || v == 0.0 || (1e-4..1e6).contains(&a);
+        let shortest = if plain {
+            format!("{v}")
         } else {
-            write!(f, "{v:e}")
+            format!("{v:e}")
+        };
+        if shortest.len() <= 12 {
+            return f.write_str(&shortest);
+        }
+        // 6 significant digits; the exponent of the rounded value decides the form.
+        let sci = format!("{v:.5e}");
+        let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
+        let exp: i32 = exp.parse().unwrap_or(0);
+        let trim = |t: &str| -> String {
+            if t.contains('.') {
+                t.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                t.to_string()
+            }
+        };
+        if (-4..6).contains(&exp) {
+            let decimals = (5 - exp).max(0) as usize;
+            f.write_str(&trim(&format!("{v:.decimals$}")))
+        } else {
+            write!(f, "{}e{exp}", trim(mantissa))
         }
     }
 }
@@ -202,6 +225,13 @@ mod tests {
         assert_eq!(Num(0.01).to_string(), "0.01");
         assert_eq!(Num(-2.5e8).to_string(), "-2.5e8");
         assert_eq!(Num(0.0).to_string(), "0");
+        // Computed values: 6 significant digits instead of the 17 of their shortest form.
+        assert_eq!(Num(0.0006000000000000001).to_string(), "0.0006");
+        assert_eq!(Num(3.799999999999897e-5).to_string(), "3.8e-5");
+        assert_eq!(Num(1e-300 / 3.6).to_string(), "2.77778e-301");
+        assert_eq!(Num(2.6315789473684923e301).to_string(), "2.63158e301");
+        assert_eq!(Num(123456.78901234).to_string(), "123457");
+        assert_eq!(Num(5e-324).to_string(), "5e-324");
         assert_eq!(bytes(2.0 * 1024.0 * 1024.0 * 1024.0), "2.0 GiB");
     }
 

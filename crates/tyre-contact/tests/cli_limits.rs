@@ -243,6 +243,28 @@ fn run_budgets_are_checked_before_the_run() {
     );
 }
 
+/// `report` refuses a force pass or belt dynamics over the step budget (exit 2), as `rolling`
+/// does, instead of writing a report without them.
+#[test]
+fn report_over_the_step_budget_is_refused() {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli-limits-report");
+    let out = out.display().to_string();
+    refused(
+        &["report", "--duration", "1e9", "--out", &out],
+        &["report: force pass", "time steps x tracks", "--max-steps"],
+        60,
+    );
+    refused(
+        &["report", "--dynamics-duration", "1e9", "--out", &out],
+        &[
+            "report: belt dynamics",
+            "time steps x tracks",
+            "--max-steps",
+        ],
+        60,
+    );
+}
+
 /// A small seeded generator (xorshift64*), so the loop below needs no extra dependency.
 struct Rng(u64);
 
@@ -344,4 +366,48 @@ fn mutated_profiles_through_the_chain_give_typed_errors_or_finite_results() {
         curves > 5 && refused > 5,
         "{curves} curves, {refused} refused"
     );
+}
+
+/// Replay of the fuzz corpus of the tyre file target (`fuzz/fuzz_targets/tyre_file.rs`):
+/// every file of `fixtures/fuzz/tyre_file/` parsed as `pressure --tyre` parses a file
+/// without a known extension (TOML, then JSON on a syntax error). Each is a typed error of
+/// one short line or parameters whose derived stiffnesses and wave speed are finite.
+#[test]
+fn fuzz_corpus_tyre_files_give_typed_errors_or_finite_parameters() {
+    use tyre_contact::contact_mech::{ContactError, TyreParams};
+    let dir = test_fixtures::path("fuzz/tyre_file");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert!(files.len() >= 3, "{} corpus files", files.len());
+    let (mut accepted, mut refused) = (0, 0);
+    for path in &files {
+        let label = path.display().to_string();
+        // The command reads tyre files as UTF-8; other bytes are an I/O error before parsing.
+        let Ok(text) = String::from_utf8(std::fs::read(path).unwrap()) else {
+            refused += 1;
+            continue;
+        };
+        let parsed = TyreParams::from_toml_str(&text).or_else(|e| match e {
+            ContactError::Parse { .. } => TyreParams::from_json_str(&text),
+            other => Err(other),
+        });
+        match parsed {
+            Ok(t) => {
+                for v in [t.tread_stiffness(), t.wave_speed(), t.e_star()] {
+                    assert!(v.is_finite() && v >= 0.0, "{label}: {v}");
+                }
+                accepted += 1;
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                assert!(!msg.is_empty() && !msg.contains('\n'), "{label}: {msg}");
+                assert!(msg.len() < 400, "{label}: {msg}");
+                refused += 1;
+            }
+        }
+    }
+    eprintln!("fuzz corpus tyre_file: {accepted} accepted, {refused} refused");
 }

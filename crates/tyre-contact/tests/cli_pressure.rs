@@ -185,3 +185,53 @@ fn pressure_json_curve_of_each_model() {
     let bad = run(&["pressure", "--model", "exactly"]);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+/// A profile on which the eq. 15 fit fails (`fixtures/small/sine-10mm.csv`, a pure 10 mm
+/// sine: its levels rise as one power of the pressure, so one constant of eq. 15 runs off
+/// beyond 1e12). The fit is auxiliary: exit 0, one warning line on stderr, the complete curve
+/// and levels, and `{"converged": false, "reason": ...}` in `fit_eq15`.
+#[test]
+fn a_failed_eq15_fit_keeps_the_curve() {
+    let input = test_fixtures::path_str("small/sine-10mm.csv");
+    let out = run(&["pressure", "--input", &input, "--dx", "1e-4", "--json"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.starts_with("warning: ") && err.contains("eq. 15") && err.contains("1e12"),
+        "{err}"
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(v["fit_eq15"]["converged"], false, "{}", v["fit_eq15"]);
+    let reason = v["fit_eq15"]["reason"].as_str().expect("reason");
+    assert!(
+        reason.contains("eq. 15") && reason.contains("1e12"),
+        "{reason}"
+    );
+    // The other fit and the curve are untouched by the failure.
+    assert_eq!(v["fit_eq13"]["converged"], true, "{}", v["fit_eq13"]);
+    assert_eq!(num(&v, "samples"), 4000.0);
+    let levels = v["levels"].as_array().expect("levels");
+    assert!(levels.len() >= 8, "{} levels", levels.len());
+    let curve = v["curve"].as_array().expect("curve");
+    assert!(curve.len() >= 1000, "{} curve points", curve.len());
+    let (mut w_prev, mut p_prev) = (-1.0, -1.0);
+    for c in curve {
+        let (w, p) = (num(c, "displacement"), num(c, "pressure"));
+        assert!(
+            w.is_finite() && p.is_finite() && w >= w_prev && p >= p_prev,
+            "{c}"
+        );
+        (w_prev, p_prev) = (w, p);
+    }
+    // The curve spans its levels (and the operating point).
+    let last = levels.last().unwrap();
+    assert!(p_prev >= num(last, "pressure"), "{p_prev} {last}");
+    assert!(w_prev >= num(last, "displacement"), "{w_prev} {last}");
+    let op = &v["operating_point"];
+    assert_eq!(num(op, "pressure"), 2e5);
+    assert!(
+        num(op, "displacement") > 0.0 && num(op, "displacement") < w_prev,
+        "{op}"
+    );
+}

@@ -109,11 +109,12 @@ pub fn read_sdf(path: &Path) -> Result<Surface> {
         .checked_mul(ny)
         .ok_or_else(|| fmt(format!("matrix {nx} x {ny} is too large")))?;
     crate::limits::check_budget(
-        &format!("{}: SDF matrix of {nx} x {ny} points", path.display()),
+        &format!("SDF matrix of {nx} x {ny} points"),
         total as f64,
         8,
         "the header declares more points than a road measurement holds (corrupt header?)",
-    )?;
+    )
+    .map_err(|e| super::in_file(path, e))?;
     // Each value takes at least two characters of text: capacity beyond that is never used.
     let mut values = Vec::with_capacity(total.min(text_len / 2 + 1));
     let mut last_line = 0;

@@ -195,11 +195,12 @@ pub fn read_sur(path: &Path, opts: &ReadOptions, rep: &mut ReadReport) -> Result
     }
     let start = HEADER + h.u16(334) as usize + h.u16(336) as usize;
     crate::limits::check_budget(
-        &format!("{}: .sur matrix of {nx} x {ny} points", path.display()),
+        &format!(".sur matrix of {nx} x {ny} points"),
         n as f64,
         8 + bits as usize / 8,
         "the header declares more points than a road measurement holds (corrupt header?)",
-    )?;
+    )
+    .map_err(|e| super::in_file(path, e))?;
     let need = n * bits as usize / 8;
     let data = if compressed {
         inflate(path, bytes.get(start..).unwrap_or(&[]), need)?

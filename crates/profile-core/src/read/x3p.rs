@@ -288,11 +288,12 @@ pub fn read_x3p_grid(path: &Path) -> Result<X3pGrid> {
     // The declared matrix is checked against the budget before the entry is inflated: a small
     // archive can declare gigabytes.
     crate::limits::check_budget(
-        &format!("{}: X3P matrix of {nx} x {ny} points", path.display()),
+        &format!("X3P matrix of {nx} x {ny} points"),
         npts as f64,
         8 + dt.size(),
         "the file declares more points than a road measurement holds (corrupt header?)",
-    )?;
+    )
+    .map_err(|e| super::in_file(path, e))?;
     let link = f
         .get("Record3/DataLink/PointDataLink")
         .ok_or_else(|| f.err("main.xml has no Record3/DataLink/PointDataLink (inline XML point lists are not supported)".into()))?

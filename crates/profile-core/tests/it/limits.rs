@@ -203,7 +203,7 @@ fn mutate(rng: &mut ChaCha8Rng, bytes: &[u8]) -> Vec<u8> {
     b
 }
 
-fn check_data(name: &str, d: &SurfaceData) {
+pub(crate) fn check_data(name: &str, d: &SurfaceData) {
     let (dx, z): (f64, Vec<f64>) = match d {
         SurfaceData::Profile(m) => (m.profile.dx, m.profile.z.clone()),
         SurfaceData::Surface(s) => {

@@ -2,6 +2,7 @@
 
 mod crg;
 mod formats;
+mod fuzz_corpus;
 mod limits;
 mod readers;
 mod surface;

@@ -304,7 +304,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         if let Some(d) = dynamics {
             j["dynamics"] = d;
         }
-        println!("{}", serde_json::to_string(&j)?);
+        write_json(j, &result.forces)?;
     } else {
         print!(
             "{}",
@@ -338,6 +338,53 @@ struct LawInfo {
     rounds: usize,
     /// Whether the consistent loop settled on the split level.
     converged: bool,
+}
+
+/// The force series of the JSON, serialised from the result's own vectors: a run of many
+/// steps is written as it is serialised, not copied into a JSON tree and a string first.
+#[derive(serde::Serialize)]
+struct SeriesJson<'a> {
+    total: &'a [f64],
+    long_wave: &'a [f64],
+    contacts: &'a [u32],
+    stiffness: &'a [f64],
+    per_track: &'a [Vec<f64>],
+    #[serde(flatten)]
+    rest: serde_json::Value,
+}
+
+/// The JSON of a run: `j` (from [`to_json`], without the series) with the force series of `f`
+/// in `forces`.
+#[derive(serde::Serialize)]
+struct RunJson<'a> {
+    forces: SeriesJson<'a>,
+    #[serde(flatten)]
+    rest: serde_json::Value,
+}
+
+/// Writes `j` (from [`to_json`]) with the force series of `f` in `forces`, straight to stdout.
+fn write_json(mut j: serde_json::Value, f: &tyre_fd::rolling::ForceSeries) -> anyhow::Result<()> {
+    use std::io::Write;
+    let rest = j
+        .as_object_mut()
+        .and_then(|o| o.remove("forces"))
+        .unwrap_or_default();
+    let run = RunJson {
+        forces: SeriesJson {
+            total: &f.total,
+            long_wave: &f.long_wave,
+            contacts: &f.contacts,
+            stiffness: &f.stiffness,
+            per_track: &f.per_track,
+            rest,
+        },
+        rest: j,
+    };
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    serde_json::to_writer(&mut out, &run)?;
+    writeln!(out)?;
+    out.flush()?;
+    Ok(())
 }
 
 fn to_json(params: &RollingParams, r: &RollingResult, law: &LawInfo) -> serde_json::Value {
@@ -381,11 +428,6 @@ fn to_json(params: &RollingParams, r: &RollingResult, law: &LawInfo) -> serde_js
         },
         "forces": {
             "dt": f.dt,
-            "total": f.total,
-            "long_wave": f.long_wave,
-            "contacts": f.contacts,
-            "stiffness": f.stiffness,
-            "per_track": f.per_track,
             "mean": f.mean,
             "mean_over_load": f.mean / s.load,
             "rms": f.rms,

@@ -152,6 +152,9 @@ struct Rolling {
     tracks: Option<Tracks>,
     rolling_error: Option<String>,
     dynamics: Result<tyre_fd::dynamics::DynamicsResult, String>,
+    /// A run refused by its budget (`FdError::OverBudget`): the options asked for more than
+    /// the run allows, an input error of the command rather than a missing figure.
+    over_budget: Option<String>,
 }
 
 /// Runs the whole chain on `input` and writes the figures and the report into `out_dir`.
@@ -246,6 +249,9 @@ pub fn generate(
         missing.push(format!(
             "static solution, forces and dynamics (fig11, fig13, force figures): {e}"
         ));
+    }
+    if let Some(e) = rolling.as_ref().ok().and_then(|r| r.over_budget.as_ref()) {
+        anyhow::bail!("report: {e}");
     }
 
     // Figures.
@@ -527,6 +533,7 @@ fn run_chain(
         tracks: None,
         rolling_error: None,
         dynamics: Err("not run".into()),
+        over_budget: None,
     };
     let t = Instant::now();
     let tracks = prepared.tracks.clone();
@@ -543,7 +550,15 @@ fn run_chain(
     }
     match run_on_tracks(&params, &prepared.law, statics.clone(), &tracks, &|_| {}) {
         Ok(r) => out.result = Some(r),
-        Err(e) => out.rolling_error = Some(e.to_string()),
+        Err(e) => {
+            if matches!(e, tyre_fd::FdError::OverBudget { .. }) {
+                out.over_budget = Some(format!("force pass: {e}"));
+            }
+            out.rolling_error = Some(e.to_string());
+        }
+    }
+    if out.over_budget.is_some() {
+        return Ok(out);
     }
     timings.push(("force pass".into(), t.elapsed().as_secs_f64()));
     out.tracks = Some(tracks);
@@ -575,7 +590,12 @@ fn run_chain(
                     &cancel,
                     &mut |_, _| {},
                 )
-                .map_err(|e| e.to_string())
+                .map_err(|e| {
+                    if matches!(e, tyre_fd::FdError::OverBudget { .. }) {
+                        out.over_budget = Some(format!("belt dynamics: {e}"));
+                    }
+                    e.to_string()
+                })
             }),
     };
     if opts.dynamics_duration.is_some() {

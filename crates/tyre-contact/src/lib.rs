@@ -5,5 +5,6 @@ pub use envelope;
 pub use profile_core;
 pub use tyre_fd;
 
+pub mod cli;
 pub mod input;
 pub mod report;

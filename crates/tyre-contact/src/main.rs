@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
-mod cli;
+use tyre_contact::cli;
 
 /// Tyre-road contact forces from measured road texture (Pinnington's particle-envelope method).
 #[derive(Debug, Parser)]

@@ -21,6 +21,7 @@
 
 use std::io::Write;
 
+use crate::input::{InputArgs, LoadedInput};
 use envelope::{
     Decomposition, EnvelopeParams, Level, LevelSpec, LevelSpread, SegmentSpec, SegmentStream,
     decompose_segmented, summarise,
@@ -28,7 +29,6 @@ use envelope::{
 use profile_core::read::SurfaceData;
 use rayon::prelude::*;
 use serde_json::{Value, json};
-use tyre_contact::input::InputArgs;
 
 /// Options of `tyre-contact envelope`.
 #[derive(Debug, clap::Args)]
@@ -208,6 +208,34 @@ fn run_stream(
     Ok(())
 }
 
+/// The `--json` object of a run (`jsonl`: the `--jsonl` summary line, without
+/// `segments.per_segment` and with `completed`).
+fn summary_json(s: &Summary, jsonl: bool) -> Value {
+    let mut out = s.header.clone();
+    out["segment_length"] = json!(s.segment_length);
+    out["levels"] = json!(s.mean);
+    if s.per_segment.len() > 1 {
+        out["segments"] = json!({
+            "count": s.per_segment.len(),
+            "segment_length": s.segment_length,
+            "mean": s.mean,
+            "spread": s.spread,
+        });
+        if !jsonl {
+            out["segments"]["per_segment"] = s
+                .per_segment
+                .iter()
+                .map(|(n, l)| json!({"samples": n, "levels": l}))
+                .collect::<Vec<_>>()
+                .into();
+        }
+    }
+    if jsonl {
+        out["completed"] = json!(s.completed);
+    }
+    out
+}
+
 /// The output after the run: `--json`, the `--jsonl` summary line, or the table.
 fn render(
     args: &Args,
@@ -216,31 +244,11 @@ fn render(
     source: &str,
     describe: &str,
 ) -> anyhow::Result<String> {
-    if args.json || args.jsonl {
-        let mut out = s.header.clone();
-        out["segment_length"] = json!(s.segment_length);
-        out["levels"] = json!(s.mean);
-        if s.per_segment.len() > 1 {
-            out["segments"] = json!({
-                "count": s.per_segment.len(),
-                "segment_length": s.segment_length,
-                "mean": s.mean,
-                "spread": s.spread,
-            });
-            if args.json {
-                out["segments"]["per_segment"] = s
-                    .per_segment
-                    .iter()
-                    .map(|(n, l)| json!({"samples": n, "levels": l}))
-                    .collect::<Vec<_>>()
-                    .into();
-            }
-        }
-        if args.jsonl {
-            out["completed"] = json!(s.completed);
-            return Ok(serde_json::to_string(&out)? + "\n");
-        }
-        return Ok(serde_json::to_string_pretty(&out)? + "\n");
+    if args.jsonl {
+        return Ok(serde_json::to_string(&summary_json(s, true))? + "\n");
+    }
+    if args.json {
+        return Ok(serde_json::to_string_pretty(&summary_json(s, false))? + "\n");
     }
     use std::fmt::Write as _;
     let mut t = String::new();
@@ -294,14 +302,35 @@ fn render(
     Ok(t)
 }
 
-/// Runs the command.
-pub fn run(args: Args) -> anyhow::Result<()> {
-    if let Some(stream) = super::survey::open(&args.input, args.stream)? {
-        return run_stream(&args, stream);
+/// An in-memory run on loaded input: the decomposition and what the output needs of it.
+pub struct InMemory {
+    /// The profile analysed (the input profile, or the strip profile of a surface).
+    pub profile: profile_core::Profile,
+    /// The segmented decomposition.
+    pub decomposition: envelope::SegmentedDecomposition,
+    /// What was analysed: `profile`, or the strip of a surface.
+    pub source: String,
+    summary: Summary,
+}
+
+impl InMemory {
+    /// The `--json` object: the one the command prints.
+    pub fn json(&self) -> Value {
+        summary_json(&self.summary, false)
     }
-    let loaded = args.input.load()?;
+}
+
+/// The in-memory decomposition of loaded input with the options of `args` (its `input`
+/// strip and strip width; `input.input` is not read). `keep_envelopes` keeps the envelopes
+/// of every level in the segments (not printed by the command).
+pub fn in_memory(
+    args: &Args,
+    loaded: &LoadedInput,
+    keep_envelopes: bool,
+) -> anyhow::Result<InMemory> {
     let profile = loaded.road_profile(args.input.strip, args.input.strip_width)?;
-    let (params, spec) = params_of(&args);
+    let (mut params, spec) = params_of(args);
+    params.keep_envelopes = keep_envelopes;
     let d = decompose_segmented(&profile, &params, spec)
         .map_err(|e| anyhow::anyhow!("{}: {e}", loaded.name))?;
     let (zmin, zmax) = profile
@@ -327,19 +356,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             ),
         ),
     };
-    let mut out = std::io::stdout().lock();
-    if args.jsonl {
-        let mut text = String::new();
-        let mut start = 0;
-        for (k, s) in d.segments.iter().enumerate() {
-            text += &segment_line(k, start, profile.dx, s).to_string();
-            text.push('\n');
-            start += s.samples;
-        }
-        if !emit(&mut out, &text)? {
-            return Ok(());
-        }
-    }
     let summary = Summary {
         header: json!({
             "input": loaded.name,
@@ -359,13 +375,47 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .iter()
             .map(|s| (s.samples, s.levels.clone()))
             .collect(),
-        mean: d.mean,
-        spread: d.spread,
+        mean: d.mean.clone(),
+        spread: d.spread.clone(),
         completed: true,
     };
+    Ok(InMemory {
+        profile,
+        decomposition: d,
+        source,
+        summary,
+    })
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(stream) = super::survey::open(&args.input, args.stream)? {
+        return run_stream(&args, stream);
+    }
+    let loaded = args.input.load()?;
+    let run = in_memory(&args, &loaded, false)?;
+    let mut out = std::io::stdout().lock();
+    if args.jsonl {
+        let mut text = String::new();
+        let mut start = 0;
+        for (k, s) in run.decomposition.segments.iter().enumerate() {
+            text += &segment_line(k, start, run.profile.dx, s).to_string();
+            text.push('\n');
+            start += s.samples;
+        }
+        if !emit(&mut out, &text)? {
+            return Ok(());
+        }
+    }
     emit(
         &mut out,
-        &render(&args, &summary, &loaded.name, &source, &loaded.describe())?,
+        &render(
+            &args,
+            &run.summary,
+            &loaded.name,
+            &run.source,
+            &loaded.describe(),
+        )?,
     )?;
     Ok(())
 }

@@ -12,12 +12,12 @@
 //! `max_pressure`), `grid` (`[nx, ny]`), `dx`, `dy`, `e_star`, plus `input`, `window`
 //! (`[lx, ly]`, m) and `full_contact_pressure` (Pa).
 
+use crate::input::{InputArgs, LoadedInput};
 use anyhow::Context;
 use contact_mech::exact::{ExactCurve, ExactParams, ExactSolver, centred_window};
 use profile_core::Surface;
 use profile_core::read::SurfaceData;
 use serde_json::json;
-use tyre_contact::input::{InputArgs, LoadedInput};
 
 /// Default of `--pressures` (Pa).
 pub const DEFAULT_PRESSURES: &str = "1e4,3e4,1e5,2e5,5e5,1e6,2e6";
@@ -120,6 +120,33 @@ pub fn points_json(curve: &ExactCurve) -> serde_json::Value {
         .collect()
 }
 
+/// The exact curve of loaded input (a surface, or its centred `window`) at the pressures,
+/// and the surface solved on.
+pub fn solve(
+    loaded: &LoadedInput,
+    window: Option<&str>,
+    pressures: &[f64],
+    e_star: f64,
+) -> anyhow::Result<(ExactCurve, Surface)> {
+    let surface = windowed(surface_of(loaded, "exact contact")?, window)?;
+    let curve = exact_curve(&surface, e_star, pressures).with_context(|| loaded.name.clone())?;
+    Ok((curve, surface))
+}
+
+/// The `--json` object of a curve on the surface solved on: the one the command prints.
+pub fn json_of(name: &str, curve: &ExactCurve, surface: &Surface) -> serde_json::Value {
+    json!({
+        "input": name,
+        "pressures": points_json(curve),
+        "grid": [curve.nx, curve.ny],
+        "dx": curve.dx,
+        "dy": curve.dy,
+        "e_star": curve.e_star,
+        "window": [surface.nx() as f64 * surface.dx, surface.ny() as f64 * surface.dy],
+        "full_contact_pressure": curve.full_contact_pressure,
+    })
+}
+
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let tyre = match &args.tyre {
@@ -129,30 +156,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     tyre.validate().context("tyre parameters")?;
     let pressures = parse_pressures(&args.pressures)?;
     let loaded = args.input.load()?;
-    let surface = windowed(
-        surface_of(&loaded, "exact contact")?,
-        args.window.as_deref(),
-    )?;
-    let curve =
-        exact_curve(&surface, tyre.e_star(), &pressures).with_context(|| loaded.name.clone())?;
+    let (curve, surface) = solve(&loaded, args.window.as_deref(), &pressures, tyre.e_star())?;
+    if args.json {
+        let out = json_of(&loaded.name, &curve, &surface);
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
     let (lx, ly) = (
         surface.nx() as f64 * surface.dx,
         surface.ny() as f64 * surface.dy,
     );
-    if args.json {
-        let out = json!({
-            "input": loaded.name,
-            "pressures": points_json(&curve),
-            "grid": [curve.nx, curve.ny],
-            "dx": curve.dx,
-            "dy": curve.dy,
-            "e_star": curve.e_star,
-            "window": [lx, ly],
-            "full_contact_pressure": curve.full_contact_pressure,
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
-    }
     println!("input: {} ({})", loaded.name, loaded.describe());
     println!(
         "exact contact on {} x {} cells ({:.1} x {:.1} mm, periodic), E* = {:.4e} Pa, full-contact limit {:.4e} Pa",

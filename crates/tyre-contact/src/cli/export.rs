@@ -16,11 +16,11 @@
 
 use std::path::PathBuf;
 
+use crate::input::InputArgs;
 use anyhow::Context;
 use profile_core::read::crg::CrgVariant;
 use profile_core::read::{DropoutPolicy, ReadOptions, SurfaceData, read_path};
 use profile_core::write::{write_crg_profile, write_crg_surface, write_x3p, write_x3p_profile};
-use tyre_contact::input::InputArgs;
 
 /// Options of `tyre-contact export`.
 #[derive(Debug, clap::Args)]

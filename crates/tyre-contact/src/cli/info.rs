@@ -11,9 +11,9 @@
 //! `metadata_lines`, `metadata`, `trailer_lines`, `columns`, `units` (`axis`, `unit`,
 //! `metres`, `source`) and `notes`.
 
+use crate::input::InputArgs;
 use profile_core::read::{ReadReport, SurfaceData};
 use serde_json::{Value, json};
-use tyre_contact::input::InputArgs;
 
 /// Options of `tyre-contact info`.
 #[derive(Debug, clap::Args)]

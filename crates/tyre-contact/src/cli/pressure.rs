@@ -24,6 +24,7 @@
 
 use std::path::Path;
 
+use crate::input::InputArgs;
 use anyhow::Context;
 use contact_mech::exact::{ExactCurve, VariantComparison, compare_variants};
 use contact_mech::{
@@ -35,7 +36,6 @@ use envelope::{EnvelopeParams, LevelSpec, SegmentSpec, decompose_segmented};
 use profile_core::read::SurfaceData;
 use profile_core::strip::StripVariant;
 use serde_json::json;
-use tyre_contact::input::InputArgs;
 
 /// Default of `--strip-width` in the input options; a different value overrides the tyre
 /// file's `strip_width`.
@@ -89,7 +89,7 @@ pub struct Args {
 
 /// The exact curve of the (windowed) surface and the model of each strip variant against it.
 pub fn compare_exact(
-    loaded: &tyre_contact::input::LoadedInput,
+    loaded: &crate::input::LoadedInput,
     window: Option<&str>,
     pressures: &str,
     env: &EnvelopeParams,
@@ -223,21 +223,95 @@ pub fn read_tyre(path: &Path) -> anyhow::Result<TyreParams> {
     parsed.with_context(|| format!("tyre file {}", path.display()))
 }
 
-/// Runs the command.
-pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut tyre = match &args.tyre {
+/// The tyre of a run: the file of `--tyre` (or the defaults), its strip width replaced by a
+/// `--strip-width` other than the default; validated.
+pub fn tyre_of(args: &Args) -> anyhow::Result<TyreParams> {
+    let tyre = match &args.tyre {
         Some(p) => read_tyre(p)?,
         None => TyreParams::default(),
     };
+    with_strip_width(args, tyre)
+}
+
+/// `tyre` with the strip width of `--strip-width` when that is not the default; validated.
+pub fn with_strip_width(args: &Args, mut tyre: TyreParams) -> anyhow::Result<TyreParams> {
     if args.input.strip_width != DEFAULT_STRIP_WIDTH {
         tyre.strip_width = args.input.strip_width;
     }
     tyre.validate().context("tyre parameters")?;
+    Ok(tyre)
+}
+
+/// A computed run: what the table and the `--json` object are made of.
+pub struct Computed {
+    /// The input's name.
+    pub name: String,
+    /// What was analysed: `profile`, or the strip of a surface.
+    pub source: String,
+    /// The profile analysed.
+    pub profile: profile_core::Profile,
+    /// The segmented decomposition of the profile.
+    pub decomposition: envelope::SegmentedDecomposition,
+    /// The tyre.
+    pub tyre: TyreParams,
+    /// The paper's level curve (the per-level mean of the segment curves).
+    pub curve: ContactCurve,
+    /// Its operating point at the operating pressure.
+    pub operating_point: contact_mech::OperatingPoint,
+    /// Operating pressure over the operating displacement.
+    pub secant_stiffness: f64,
+    /// The bearing law of the input.
+    pub bearing: BearingCurve,
+    /// The law of `--model`: `{"curve": [...], "summary": {...}}`.
+    pub law: serde_json::Value,
+    /// The pressure law named in the output.
+    pub model: PressureModel,
+    /// The eq. 13 fit, or why it failed.
+    pub fit_eq13: Result<Eq13Fit, String>,
+    /// The eq. 15 fit, or why it failed.
+    pub fit_eq15: Result<Eq15Fit, String>,
+    /// The comparison with the exact solution (`--compare-exact`).
+    pub exact: Option<(ExactCurve, Vec<VariantComparison>, Vec<BearingComparison>)>,
+}
+
+impl Computed {
+    /// The `--json` object: the one the command prints.
+    pub fn json(&self) -> serde_json::Value {
+        let mut out = json!({
+            "input": self.name,
+            "source": self.source,
+            "dx": self.profile.dx,
+            "samples": self.profile.len(),
+            "segments": self.decomposition.segments.len(),
+            "tyre": self.tyre,
+            "k_tread": self.tyre.tread_stiffness(),
+            "levels": self.curve.levels,
+            "operating_point": self.operating_point,
+            "secant_stiffness": self.secant_stiffness,
+            "fit_eq13": fit_json(&self.fit_eq13),
+            "fit_eq15": fit_json(&self.fit_eq15),
+            "model": self.model,
+            "curve": self.law["curve"],
+            "law": self.law["summary"],
+        });
+        if let Some((e, c, b)) = &self.exact {
+            out["compare_exact"] = compare_json(e, c, b);
+        }
+        out
+    }
+}
+
+/// The run of the command on loaded input with the options of `args` (its `input.input`
+/// is not read) and a validated `tyre` ([`tyre_of`]).
+pub fn compute(
+    args: &Args,
+    tyre: TyreParams,
+    loaded: &crate::input::LoadedInput,
+) -> anyhow::Result<Computed> {
     let p_op = args.operating_pressure;
     if !(p_op.is_finite() && p_op > 0.0) {
         anyhow::bail!("invalid --operating-pressure {p_op}: must be positive and finite (Pa)");
     }
-    let loaded = args.input.load()?;
     let profile = loaded.road_profile(args.input.strip, tyre.strip_width)?;
     let params = EnvelopeParams {
         levels: match args.levels {
@@ -262,7 +336,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .operating_point(p_op)
         .with_context(|| format!("{}: operating point", loaded.name))?;
     let ks0 = p_op / op.displacement;
-    let bearing = bearing_of_input(&loaded, &profile, &tyre)?;
+    let bearing = bearing_of_input(loaded, &profile, &tyre)?;
     let law = law_json(args.model, &curve, &bearing, p_op)
         .with_context(|| format!("{}: {} law", loaded.name, args.model))?;
     // The fits are auxiliary: one that fails is reported beside the complete curve.
@@ -270,7 +344,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let f15 = auxiliary(&loaded.name, Eq15Fit::fit(&curve, None, None));
     let exact = if args.compare_exact {
         Some(compare_exact(
-            &loaded,
+            loaded,
             args.window.as_deref(),
             &args.pressures,
             &params,
@@ -286,30 +360,53 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             args.input.strip, tyre.strip_width
         ),
     };
+    Ok(Computed {
+        name: loaded.name.clone(),
+        source,
+        profile,
+        decomposition: d,
+        tyre,
+        curve,
+        operating_point: op,
+        secant_stiffness: ks0,
+        bearing,
+        law,
+        model: args.model,
+        fit_eq13: f13,
+        fit_eq15: f15,
+        exact,
+    })
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let tyre = tyre_of(&args)?;
+    let p_op = args.operating_pressure;
+    if !(p_op.is_finite() && p_op > 0.0) {
+        anyhow::bail!("invalid --operating-pressure {p_op}: must be positive and finite (Pa)");
+    }
+    let loaded = args.input.load()?;
+    let c = compute(&args, tyre, &loaded)?;
     if args.json {
-        let mut out = json!({
-            "input": loaded.name,
-            "source": source,
-            "dx": profile.dx,
-            "samples": profile.len(),
-            "segments": d.segments.len(),
-            "tyre": tyre,
-            "k_tread": tyre.tread_stiffness(),
-            "levels": curve.levels,
-            "operating_point": op,
-            "secant_stiffness": ks0,
-            "fit_eq13": fit_json(&f13),
-            "fit_eq15": fit_json(&f15),
-            "model": args.model,
-            "curve": law["curve"],
-            "law": law["summary"],
-        });
-        if let Some((e, c, b)) = &exact {
-            out["compare_exact"] = compare_json(e, c, b);
-        }
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!("{}", serde_json::to_string_pretty(&c.json())?);
         return Ok(());
     }
+    let Computed {
+        name: _,
+        source,
+        profile: _,
+        decomposition: d,
+        tyre,
+        curve,
+        operating_point: op,
+        secant_stiffness: ks0,
+        bearing,
+        law,
+        model: _,
+        fit_eq13: f13,
+        fit_eq15: f15,
+        exact,
+    } = c;
     println!("input: {} ({}; {})", loaded.name, source, loaded.describe());
     if d.segments.len() > 1 {
         println!(
@@ -318,6 +415,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             d.segment_length
         );
     }
+
     println!(
         "{:>3} {:>10} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>10}",
         "n", "disp (mm)", "d (mm)", "L (mm)", "K_i", "K_ts", "K_b", "K", "p (Pa)"
@@ -398,7 +496,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 /// the surface's highest point), or the one profile (detrended, a line, first contact
 /// extrapolated from its summits).
 pub fn bearing_of_input(
-    loaded: &tyre_contact::input::LoadedInput,
+    loaded: &crate::input::LoadedInput,
     profile: &profile_core::Profile,
     tyre: &TyreParams,
 ) -> anyhow::Result<BearingCurve> {

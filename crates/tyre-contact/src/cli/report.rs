@@ -4,9 +4,9 @@
 
 use std::path::PathBuf;
 
+use crate::input::InputArgs;
+use crate::report::{ReportOptions, generate};
 use anyhow::Context;
-use tyre_contact::input::InputArgs;
-use tyre_contact::report::{ReportOptions, generate};
 
 /// Options of `tyre-contact report`.
 #[derive(Debug, clap::Args)]
@@ -63,9 +63,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("json"));
         let tyre = if is_json {
-            tyre_contact::contact_mech::TyreParams::from_json_str(&text)
+            crate::contact_mech::TyreParams::from_json_str(&text)
         } else {
-            tyre_contact::contact_mech::TyreParams::from_toml_str(&text)
+            crate::contact_mech::TyreParams::from_toml_str(&text)
         };
         opts.tyre = tyre.with_context(|| path.display().to_string())?;
     }

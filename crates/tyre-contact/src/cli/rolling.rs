@@ -15,13 +15,13 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use super::RoadLawArg;
+use crate::input::{InputArgs, LoadedInput};
 use anyhow::Context;
 use contact_mech::{ContactCurve, DEFAULT_OPERATING_PRESSURE, TyreParams};
 use indicatif::{ProgressBar, ProgressStyle};
 use profile_core::Profile;
 use profile_core::read::SurfaceData;
 use serde_json::json;
-use tyre_contact::input::InputArgs;
 use tyre_fd::forces::full_pass_mean_force;
 use tyre_fd::road_law::RoadLawKind;
 use tyre_fd::rolling::{
@@ -33,52 +33,53 @@ use tyre_fd::tracks::{TrackSource, build_tracks};
 /// Options of `tyre-contact rolling`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    /// Input data.
     #[command(flatten)]
-    input: InputArgs,
+    pub input: InputArgs,
     /// Tyre parameter file, TOML (`.toml`) or JSON (`.json`); fields not named keep the
     /// paper's defaults (contact_mech::TyreParams).
     #[arg(long, value_name = "FILE")]
-    tyre: Option<PathBuf>,
+    pub tyre: Option<PathBuf>,
     /// Wheel load F (N); the approach is found so that b * integral(p dx) = F.
     /// Default 2500 N (the paper's).
     #[arg(long, value_name = "F", conflicts_with = "approach")]
-    load: Option<f64>,
+    pub load: Option<f64>,
     /// Approach delta (m) of the undeformed tyre into the road, instead of a load.
     #[arg(long, value_name = "DELTA")]
-    approach: Option<f64>,
+    pub approach: Option<f64>,
     /// Rolling speed in km/h (50 km/h = 13.89 m/s; the paper gives no speed). Must stay below the
     /// belt wave speed sqrt(N/M) (197 km/h with the defaults).
     #[arg(long, value_name = "KM/H", default_value_t = 50.0)]
-    speed: f64,
+    pub speed: f64,
     /// Number of tracks across the tyre: for a surface, the central Q of its floor(b/D)
     /// adjacent strip profiles; for a single profile, Q copies with seeded random shifts.
     /// Default floor(b/D) (14 for b = 0.14 m, D = 0.01 m).
     #[arg(long, value_name = "Q")]
-    tracks: Option<usize>,
+    pub tracks: Option<usize>,
     /// Seed of the random track shifts (single-profile input).
     #[arg(long, value_name = "SEED", default_value_t = 1)]
-    track_seed: u64,
+    pub track_seed: u64,
     /// Simulated time (s); default one pass over the profile (length / speed).
     #[arg(long, value_name = "T")]
-    duration: Option<f64>,
+    pub duration: Option<f64>,
     /// The paper's fixed patch |x| <= Ls/2 instead of the contact patch found from the
     /// pressure (the load case then sets Ls).
     #[arg(long)]
-    fixed_patch: bool,
+    pub fixed_patch: bool,
     /// Static contact stiffness K_s0 (N/m^3) instead of the road curve's secant stiffness at
     /// 2e5 Pa.
     #[arg(long, value_name = "K")]
-    static_contact_stiffness: Option<f64>,
+    pub static_contact_stiffness: Option<f64>,
     /// Static grid spacing (m) of the belt solution.
     #[arg(long, value_name = "H", default_value_t = 2.5e-4)]
-    grid_spacing: f64,
+    pub grid_spacing: f64,
     /// Print one JSON object instead of the summary.
     #[arg(long)]
-    json: bool,
+    pub json: bool,
     /// Folder for CSV files: static.csv (x, w, pressure, static envelope, K_s, K_d),
     /// forces.csv (t, total, long wave, contacts, stiffness, per track), third_octave.csv.
     #[arg(long, value_name = "DIR")]
-    out: Option<PathBuf>,
+    pub out: Option<PathBuf>,
     /// The road law of the rolling model: `consistent` (default: the law the force pass of
     /// eq. 22 implies on its own tracks, p_c(w) = (E* Q/b) mean_q g_q(w), so that the mean
     /// contact force over a whole pass is the wheel load; K_s0 its secant at 2e5 Pa),
@@ -86,16 +87,18 @@ pub struct Args {
     /// tangent stiffness K_n; the paper's construction, a few times the load) or `fit`
     /// (eq. 15 and eq. 13 fits, the first reading).
     #[arg(long = "road-law", value_enum, default_value_t = RoadLawArg::Consistent)]
-    road_law: RoadLawArg,
+    pub road_law: RoadLawArg,
     /// Budget of time steps times tracks of the run (and of the belt dynamics); a longer
     /// run is refused before it starts, saying what it would need.
     #[arg(long, value_name = "N", default_value_t = tyre_fd::limits::DEFAULT_MAX_STEPS)]
-    max_steps: u64,
+    pub max_steps: u64,
+    /// Belt dynamics.
     #[command(flatten)]
-    dynamics: super::dynamics::DynamicsArgs,
+    pub dynamics: super::dynamics::DynamicsArgs,
 }
 
-fn read_tyre(path: Option<&Path>) -> anyhow::Result<TyreParams> {
+/// The tyre of `--tyre`, or the paper's defaults.
+pub fn read_tyre(path: Option<&Path>) -> anyhow::Result<TyreParams> {
     let Some(path) = path else {
         return Ok(TyreParams::default());
     };
@@ -112,9 +115,90 @@ fn read_tyre(path: Option<&Path>) -> anyhow::Result<TyreParams> {
     tyre.with_context(|| format!("tyre file {}", path.display()))
 }
 
+/// A computed run: what the summary and the `--json` object are made of.
+pub struct Rolled {
+    /// The parameters of the run.
+    pub params: RollingParams,
+    /// The static patch and the forces.
+    pub result: RollingResult,
+    law_info: LawInfo,
+    /// The belt dynamics' JSON (`--dynamics`).
+    pub dynamics: Option<serde_json::Value>,
+    /// What the tracks are.
+    pub track_kind: String,
+    /// Where `K_s0` comes from.
+    pub k_s0_source: String,
+}
+
+impl Rolled {
+    /// The `--json` object: the one the command prints.
+    pub fn json(&self) -> serde_json::Value {
+        let mut j = to_json(&self.params, &self.result, &self.law_info);
+        if let Some(d) = &self.dynamics {
+            j["dynamics"] = d.clone();
+        }
+        j
+    }
+}
+
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let tyre = read_tyre(args.tyre.as_deref())?;
+    check_speed_arg(&args)?;
+    let input = args.input.load()?;
+    let rolled = compute(&args, tyre, &input, true)?;
+    let Rolled {
+        params,
+        result,
+        law_info,
+        dynamics: _,
+        track_kind,
+        k_s0_source,
+    } = &rolled;
+    if let Some(dir) = &args.out {
+        write_csv(dir, result)?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string(&rolled.json())?);
+    } else {
+        print!(
+            "{}",
+            summary(
+                &input.name,
+                &input.describe(),
+                params,
+                result,
+                track_kind,
+                k_s0_source,
+                law_info
+            )
+        );
+        if let Some(dir) = &args.out {
+            println!(
+                "wrote {}/static.csv, forces.csv, third_octave.csv",
+                dir.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+fn check_speed_arg(args: &Args) -> anyhow::Result<()> {
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        anyhow::bail!("--speed {} km/h: must be positive and finite", args.speed);
+    }
+    Ok(())
+}
+
+/// The run of the command on loaded input with the options of `args` (its `input.input`
+/// and `tyre` are not read; `out` is where the dynamics writes its CSV) and `tyre`;
+/// `progress` shows a bar on stderr for a long run.
+pub fn compute(
+    args: &Args,
+    tyre: TyreParams,
+    input: &LoadedInput,
+    progress: bool,
+) -> anyhow::Result<Rolled> {
     if !(args.speed.is_finite() && args.speed > 0.0) {
         anyhow::bail!("--speed {} km/h: must be positive and finite", args.speed);
     }
@@ -143,7 +227,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     statics.validate()?;
     tyre_fd::limits::check_speed(statics.speed)?;
 
-    let input = args.input.load()?;
     let variant = args.input.strip;
     let strip_width = args.input.strip_width;
     let strips: Vec<Profile> = input.strips(tyre.width, strip_width, variant)?;
@@ -240,7 +323,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         if args.dynamics.dynamics.is_some() && tracks.dx < dyn_dx * (1.0 - 1e-9) {
             let profiles: Vec<Profile> = strips
                 .iter()
-                .map(|p| tyre_contact::report::coarsen_max(p, dyn_dx))
+                .map(|p| crate::report::coarsen_max(p, dyn_dx))
                 .collect();
             // the coarser road of the dynamics, split as the force pass's, and the static
             // envelope of its own law (the consistent law of the road the belt reads)
@@ -266,7 +349,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let patch_nodes = (solution.contact_length / tracks.dx).ceil() as u64;
     let work = steps as u64 * tracks.len() as u64;
     // About 1e9 node updates a second on one core: show a bar beyond a second of work.
-    let bar = if work * patch_nodes > 5e8 as u64 {
+    let bar = if progress && work * patch_nodes > 5e8 as u64 {
         let b = ProgressBar::new(work);
         b.set_style(
             ProgressStyle::with_template("rolling {bar:40} {percent:>3}% eta {eta}")
@@ -295,37 +378,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-
-    if let Some(dir) = &args.out {
-        write_csv(dir, &result)?;
-    }
-    if args.json {
-        let mut j = to_json(&params, &result, &law_info);
-        if let Some(d) = dynamics {
-            j["dynamics"] = d;
-        }
-        println!("{}", serde_json::to_string(&j)?);
-    } else {
-        print!(
-            "{}",
-            summary(
-                &input.name,
-                &input.describe(),
-                &params,
-                &result,
-                &track_kind,
-                &k_s0_source,
-                &law_info
-            )
-        );
-        if let Some(dir) = &args.out {
-            println!(
-                "wrote {}/static.csv, forces.csv, third_octave.csv",
-                dir.display()
-            );
-        }
-    }
-    Ok(())
+    Ok(Rolled {
+        params,
+        result,
+        law_info,
+        dynamics,
+        track_kind,
+        k_s0_source,
+    })
 }
 
 /// The road law of a run and what it implies for the mean force.

@@ -8,8 +8,8 @@ use std::path::Path;
 use std::sync::atomic::Ordering;
 use std::sync::mpsc::sync_channel;
 
+use crate::input::InputArgs;
 use profile_core::read::stream::{ProfileStream, StreamReport};
-use tyre_contact::input::InputArgs;
 
 use super::dynamics::{cancel_flag, install_ctrlc};
 

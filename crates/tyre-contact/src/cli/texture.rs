@@ -26,6 +26,7 @@
 
 use std::io::Write;
 
+use crate::input::{InputArgs, LoadedInput};
 use anyhow::Context;
 use profile_core::read::captif::read_captif_raw;
 use profile_core::read::stream::ProfileStream;
@@ -36,7 +37,6 @@ use profile_core::texture::{
     mean_profile_depth_profile, mean_profile_depth_window, summarise_segments,
 };
 use rayon::prelude::*;
-use tyre_contact::input::InputArgs;
 
 /// MPD parameter presets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -230,8 +230,8 @@ fn write_out(args: &Args, name: &str, what: &str, result: &MpdResult) -> anyhow:
     }
 }
 
-/// Runs the command.
-pub fn run(args: Args) -> anyhow::Result<()> {
+/// The MPD parameters of the preset with the overrides of `args`.
+pub fn params_of(args: &Args) -> MpdParams {
     let mut params = match args.preset {
         Preset::Iso => MpdParams::iso(),
         Preset::Captif => MpdParams::captif(),
@@ -248,9 +248,33 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(l) = args.segment_length {
         params.segment_length = l;
     }
+    params
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let params = params_of(&args);
     if let Some(stream) = super::survey::open(&args.input, args.stream)? {
         return run_stream(&args, &params, stream);
     }
+    let (name, what, result) = in_memory(&args, params, None)?;
+    write_out(&args, &name, &what, &result)
+}
+
+/// The `--json` object of a result: the one the command prints.
+pub fn json(result: &MpdResult) -> serde_json::Value {
+    serde_json::to_value(result).unwrap_or_default()
+}
+
+/// The in-memory analysis (module documentation): the input's name, what was analysed,
+/// and the result. A CAPTIF file named by `args.input` is read raw; other input is
+/// `loaded` when given (data already read from `args.input`, or made in memory), else
+/// loaded from `args.input`.
+pub fn in_memory(
+    args: &Args,
+    mut params: MpdParams,
+    loaded: Option<&LoadedInput>,
+) -> anyhow::Result<(String, String, MpdResult)> {
     let format = match (&args.input.input, args.input.format.format()) {
         (Some(_), Some(f)) => Some(f),
         (Some(p), None) => Some(detect_format(p)?),
@@ -272,7 +296,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             );
             (path.display().to_string(), what, r)
         } else {
-            let loaded = args.input.load()?;
+            let owned;
+            let loaded = match loaded {
+                Some(l) => l,
+                None => {
+                    owned = args.input.load()?;
+                    &owned
+                }
+            };
             let (profile, what) = match &loaded.data {
                 SurfaceData::Profile(m) => (m.profile.clone(), loaded.describe()),
                 SurfaceData::Surface(s) => {
@@ -289,9 +320,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             };
             let r = mean_profile_depth_profile(&profile, &params)
                 .with_context(|| format!("{}: MPD", loaded.name))?;
-            (loaded.name, what, r)
+            (loaded.name.clone(), what, r)
         };
-    write_out(&args, &name, &what, &result)
+    Ok((name, what, result))
 }
 
 /// The human-readable report.

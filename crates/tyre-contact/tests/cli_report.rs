@@ -90,3 +90,160 @@ fn missing_input_is_a_one_line_error_with_exit_code_2() {
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains("/nonexistent/road.csv"), "{err}");
 }
+
+/// Rows of a CSV file with a header, split at commas (the report's names hold none).
+fn csv_rows(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect::<Vec<_>>();
+    let rows = lines
+        .map(|l| l.split(',').map(str::to_string).collect::<Vec<_>>())
+        .inspect(|r| assert_eq!(r.len(), header.len(), "{r:?}"))
+        .collect();
+    (header, rows)
+}
+
+/// The report of the default surface: the laws against the exact contact of its centred
+/// window and of the seeded gradings, read back from what the report writes.
+#[test]
+fn report_on_the_default_surface_compares_the_laws_with_exact_contact() {
+    use tyre_contact::contact_mech::exact::{ExactParams, ExactSolver, centred_window};
+    use tyre_contact::report::{ReportOptions, exact::ExactOptions, generate};
+    let dir = std::env::temp_dir().join(format!("report-exact-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let input = tyre_contact::input::InputArgs::default().load().unwrap();
+    // A 64 mm window (the default is 100 mm) keeps the test short.
+    let eo = ExactOptions {
+        window: 0.064,
+        ..ExactOptions::default()
+    };
+    let opts = ReportOptions {
+        duration: Some(0.02),
+        dynamics_duration: None,
+        exact: Some(eo.clone()),
+        ..ReportOptions::default()
+    };
+    let summary = generate(&input, &opts, &dir).unwrap();
+    for (stage, secs) in &summary.timings {
+        eprintln!("{stage}: {secs:.1} s");
+    }
+    // Only the belt dynamics, not asked for here, are missing.
+    assert!(
+        summary
+            .missing
+            .iter()
+            .all(|m| m.starts_with("belt dynamics")),
+        "missing: {:?}",
+        summary.missing
+    );
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    for needle in [
+        "## Pressure laws against the exact contact",
+        "### This surface",
+        "### Stone gradings",
+        "RMS vs exact (%)",
+        "model (default): RMS vs exact (%)",
+        "mean force / wheel load = ",
+    ] {
+        assert!(md.contains(needle), "report.md lacks {needle:?}");
+    }
+
+    // The exact curve of the report is the solver's on the centred window of the surface.
+    let surface = match &input.data {
+        tyre_contact::profile_core::read::SurfaceData::Surface(s) => s.clone(),
+        _ => panic!("the default input is a surface"),
+    };
+    let window = centred_window(&surface, eo.window, eo.window).unwrap();
+    let params = ExactParams {
+        e_star: opts.tyre.e_star(),
+        ..ExactParams::default()
+    };
+    let direct = ExactSolver::new(&window, params)
+        .unwrap()
+        .curve(&eo.pressures)
+        .unwrap();
+
+    // Fig. 9's data hold the exact curve (approach against pressure) beside the models.
+    let (header, rows) = csv_rows(&dir.join("fig09_pressure.csv"));
+    assert_eq!(header, ["series", "displacement_m", "pressure_pa"]);
+    let exact: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r[0].starts_with("exact contact"))
+        .map(|r| (r[1].parse().unwrap(), r[2].parse().unwrap()))
+        .collect();
+    assert_eq!(exact.len(), direct.points.len());
+    for ((w, p), d) in exact.iter().zip(&direct.points) {
+        assert!(
+            (p / d.pressure - 1.0).abs() < 1e-8,
+            "{p} against {}",
+            d.pressure
+        );
+        assert!(
+            (w / d.approach - 1.0).abs() < 1e-8,
+            "{w} against {}",
+            d.approach
+        );
+    }
+    for name in [
+        "single strip profile",
+        "triple strip profile",
+        "full strip profile",
+    ] {
+        assert!(rows.iter().any(|r| r[0] == name), "fig09 lacks {name}");
+    }
+    assert!(rows.iter().any(|r| r[0].starts_with("default law")));
+
+    // The table: every law's RMS is finite and is the RMS of its own rows.
+    let (header, rows) = csv_rows(&dir.join("model_vs_exact.csv"));
+    assert_eq!(header[0], "case");
+    let mut laws: Vec<(String, String)> =
+        rows.iter().map(|r| (r[0].clone(), r[1].clone())).collect();
+    laws.dedup();
+    // window: 3 paper + 3 default; gradings: 3 x (paper, default)
+    assert_eq!(laws.len(), 12, "{laws:?}");
+    let mut rms_of = std::collections::HashMap::new();
+    for (case, law) in &laws {
+        let mine: Vec<&Vec<String>> = rows
+            .iter()
+            .filter(|r| &r[0] == case && &r[1] == law)
+            .collect();
+        let rel: Vec<f64> = mine
+            .iter()
+            .filter(|r| !r[5].is_empty())
+            .map(|r| {
+                let (a, w): (f64, f64) = (r[3].parse().unwrap(), r[4].parse().unwrap());
+                (w - a) / a
+            })
+            .collect();
+        assert!(rel.len() >= 4, "{case} {law}: {} pressures", rel.len());
+        let rms = (rel.iter().map(|v| v * v).sum::<f64>() / rel.len() as f64).sqrt();
+        let stated: f64 = mine[0][6].parse().unwrap();
+        assert!(stated.is_finite() && stated > 0.0, "{case} {law}: {stated}");
+        assert!(
+            (stated - rms).abs() < 1e-6 * rms,
+            "{case} {law}: {stated} vs {rms}"
+        );
+        eprintln!("{case}, {law}: {:.1} %", rms * 100.0);
+        rms_of.insert((case.clone(), law.clone()), rms);
+    }
+    // Per grading the default law is within the bound of the fidelity suite and better
+    // than the paper's.
+    for case in ["grading 2-6 mm", "grading 4-10 mm", "grading 6-14 mm"] {
+        let paper = rms_of[&(case.into(), "paper (eq. 9-14): centre triple strip".into())];
+        let default = rms_of[&(
+            case.into(),
+            "default (bearing): full strips tiling the area".into(),
+        )];
+        assert!(default < 0.15, "{case}: default law {default}");
+        assert!(
+            default < paper,
+            "{case}: default {default} against paper {paper}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -280,13 +280,19 @@ pub fn fig08_stiffness(dir: &Path, d: &StiffnessData) -> Result<(PathBuf, PathBu
     .save(dir)
 }
 
+/// A further curve of fig. 9 beside the strip variants: name, displacement (m), pressure
+/// (Pa) and how it is drawn (the default law, the exact contact).
+pub type ReferenceCurve = (String, Vec<f64>, Vec<f64>, Style);
+
 /// Fig. 9: pressure against displacement, one curve a strip variant (name, displacement m,
-/// pressure Pa), the operating pressure and the eq. 15 fit (displacement, pressure).
+/// pressure Pa), the operating pressure, the eq. 15 fit (displacement, pressure) and the
+/// `references` (the default law and the exact contact where the input is a surface).
 pub fn fig09_pressure(
     dir: &Path,
     curves: &[(String, Vec<f64>, Vec<f64>)],
     operating_pressure: f64,
     fit: Option<(&[f64], &[f64])>,
+    references: &[ReferenceCurve],
 ) -> Result<(PathBuf, PathBuf), PlotError> {
     let mut p = Panel::new(
         "",
@@ -310,6 +316,15 @@ pub fn fig09_pressure(
             pr.to_vec(),
             Style::Dashed(3),
             4,
+        ));
+    }
+    for (k, (name, w, pr, style)) in references.iter().enumerate() {
+        p = p.with(Series::new(
+            name.clone(),
+            w.clone(),
+            pr.clone(),
+            *style,
+            5 + k,
         ));
     }
     p = p.hline(

@@ -23,6 +23,7 @@
 //! [`ReportSummary::missing`]; the figures that need it are left out.
 
 pub mod doc;
+pub mod exact;
 pub mod figures;
 pub mod plot;
 
@@ -84,6 +85,9 @@ pub struct ReportOptions {
     /// ([`tyre_fd::road_law::TableRoadLaw`], the paper's construction) or the fits of eq. 15
     /// and eq. 13.
     pub road_law: RoadLawKind,
+    /// The sections of the laws against the exact contact ([`exact`]): the centred window of
+    /// an areal input and the seeded stone gradings; `None` skips them.
+    pub exact: Option<exact::ExactOptions>,
 }
 
 impl Default for ReportOptions {
@@ -104,6 +108,7 @@ impl Default for ReportOptions {
             force_dx: 0.25e-3,
             dynamics_dx: 1e-3,
             road_law: RoadLawKind::Consistent,
+            exact: Some(exact::ExactOptions::default()),
         }
     }
 }
@@ -241,6 +246,7 @@ pub fn generate(
         "decomposition and contact curves".to_string(),
         t0.elapsed().as_secs_f64(),
     )];
+    let exact_results = exact_comparisons(input, opts, &mut timings);
     let rolling = run_chain(input, opts, main, &fits, &secant, &mut timings);
     if let Err(e) = &rolling {
         missing.push(format!(
@@ -248,7 +254,8 @@ pub fn generate(
         ));
     }
 
-    // Figures.
+    // Figures, and the data files written beside them.
+    let mut data_files = Vec::new();
     let mut save = |r: Result<(PathBuf, PathBuf), plot::PlotError>,
                     what: &str,
                     missing: &mut Vec<String>| match r {
@@ -271,38 +278,23 @@ pub fn generate(
         }
         Err(e) => missing.push(format!("fig08: contact curve: {e}")),
     }
-    let curves: Vec<(String, Vec<f64>, Vec<f64>)> = variants
-        .iter()
-        .filter_map(|v| v.curve.as_ref().ok().map(|c| (v, c)))
-        .map(|(v, c)| {
-            (
-                format!("{} strip profile", v.name),
-                c.levels.iter().map(|l| l.displacement).collect(),
-                c.levels.iter().map(|l| l.pressure).collect(),
-            )
-        })
-        .collect();
-    if curves.is_empty() {
-        missing.push("fig09: no contact curve".into());
-    } else {
-        let fit15 = fits.as_ref().ok().map(|f| {
-            let pmax = f.1.p_sat;
-            let ps: Vec<f64> = (0..=80)
-                .map(|k| pmax * 10f64.powf(-4.0 + 4.0 * k as f64 / 80.0))
-                .collect();
-            let ws: Vec<f64> = ps.iter().map(|&p| f.1.displacement(p)).collect();
-            (ws, ps)
-        });
-        save(
-            figures::fig09_pressure(
-                out_dir,
-                &curves,
-                opts.operating_pressure,
-                fit15.as_ref().map(|(w, p)| (w.as_slice(), p.as_slice())),
-            ),
-            "fig09",
-            &mut missing,
-        );
+    match fig09(
+        out_dir,
+        &variants,
+        &fits,
+        opts,
+        exact_results.window.as_ref(),
+    ) {
+        Ok((figure, csv)) => {
+            save(figure, "fig09", &mut missing);
+            data_files.push(csv);
+        }
+        Err(e) => missing.push(format!("fig09: {e}")),
+    }
+    match exact_results.write_csv(out_dir) {
+        Ok(Some(path)) => data_files.push(path),
+        Ok(None) => {}
+        Err(e) => missing.push(format!("model_vs_exact.csv: {e}")),
     }
     let contact_length = rolling
         .as_ref()
@@ -403,6 +395,8 @@ pub fn generate(
         }
     }
 
+    files.extend(data_files);
+
     // Report.
     let summary_numbers = (
         main.operating(opts.operating_pressure).ok(),
@@ -417,7 +411,16 @@ pub fn generate(
             .map(|r| (r.forces.mean, r.forces.rms)),
     );
     let doc = write_report(
-        input, opts, &variants, main_idx, &fits, &secant, &rolling, &files, &missing,
+        input,
+        opts,
+        &variants,
+        main_idx,
+        &fits,
+        &secant,
+        &rolling,
+        &exact_results,
+        &files,
+        &missing,
     );
     let md = out_dir.join("report.md");
     std::fs::write(&md, doc.markdown()).with_context(|| format!("writing {}", md.display()))?;
@@ -435,6 +438,165 @@ pub fn generate(
         force_mean_rms: summary_numbers.2,
         timings,
     })
+}
+
+/// The laws against the exact contact ([`exact`]): the window of an areal input (`None`
+/// for a profile or when not asked for) and the seeded gradings.
+struct ExactResults {
+    window: Option<Result<exact::WindowComparison, String>>,
+    gradings: Vec<Result<exact::GradingComparison, String>>,
+}
+
+/// Runs the comparisons of [`ReportOptions::exact`].
+fn exact_comparisons(
+    input: &LoadedInput,
+    opts: &ReportOptions,
+    timings: &mut Vec<(String, f64)>,
+) -> ExactResults {
+    let Some(eo) = &opts.exact else {
+        return ExactResults {
+            window: None,
+            gradings: Vec::new(),
+        };
+    };
+    let t = Instant::now();
+    let window = match &input.data {
+        SurfaceData::Surface(s) => {
+            let w = exact::window_comparison(s, eo, &opts.envelope, &opts.tyre);
+            timings.push((
+                "exact contact of the surface window".into(),
+                t.elapsed().as_secs_f64(),
+            ));
+            Some(w)
+        }
+        SurfaceData::Profile(_) => None,
+    };
+    let t = Instant::now();
+    let gradings = exact::grading_comparisons(eo, &opts.envelope, &opts.tyre);
+    if !eo.gradings.is_empty() {
+        timings.push((
+            "exact contact of the stone gradings".into(),
+            t.elapsed().as_secs_f64(),
+        ));
+    }
+    ExactResults { window, gradings }
+}
+
+impl ExactResults {
+    /// Writes `model_vs_exact.csv` when there is a comparison.
+    fn write_csv(&self, dir: &Path) -> std::io::Result<Option<PathBuf>> {
+        let window = self.window.as_ref().and_then(|w| w.as_ref().ok());
+        let gradings: Vec<&exact::GradingComparison> = self
+            .gradings
+            .iter()
+            .filter_map(|g| g.as_ref().ok())
+            .collect();
+        if window.is_none() && gradings.is_empty() {
+            return Ok(None);
+        }
+        exact::write_csv(dir, window, &gradings).map(Some)
+    }
+
+    /// The section "Pressure laws against the exact contact".
+    fn section(&self, d: &mut Doc, opts: &ReportOptions, rolling: &Result<Rolling, String>) {
+        let Some(eo) = &opts.exact else {
+            return;
+        };
+        d.h(2, "Pressure laws against the exact contact");
+        d.p("The mean displacement of each pressure law against the approach of the exact elastic contact of the tread (a flat half-space) on the rigid road (docs/method.md, sections 10 and 12); the rows are in model_vs_exact.csv.");
+        if let Some(w) = &self.window {
+            exact::window_section(d, w);
+        }
+        if !self.gradings.is_empty() {
+            let force = rolling.as_ref().ok().and_then(|r| {
+                r.result.as_ref().map(|res| exact::ForceBalance {
+                    mean_force: res.forces.mean,
+                    load: r.statics.load,
+                })
+            });
+            exact::grading_section(d, eo, &self.gradings, force, &opts.road_law.to_string());
+        }
+    }
+}
+
+/// Fig. 9 (the paper's curves of the variants, the eq. 15 fit of the main one, the default
+/// law and the exact contact of a surface's window) and its data, `fig09_pressure.csv`.
+#[allow(clippy::type_complexity)]
+fn fig09(
+    dir: &Path,
+    variants: &[Variant],
+    fits: &Result<(Eq13Fit, Eq15Fit), String>,
+    opts: &ReportOptions,
+    window: Option<&Result<exact::WindowComparison, String>>,
+) -> Result<(Result<(PathBuf, PathBuf), plot::PlotError>, PathBuf), String> {
+    let curves: Vec<(String, Vec<f64>, Vec<f64>)> = variants
+        .iter()
+        .filter_map(|v| v.curve.as_ref().ok().map(|c| (v, c)))
+        .map(|(v, c)| {
+            (
+                format!("{} strip profile", v.name),
+                c.levels.iter().map(|l| l.displacement).collect(),
+                c.levels.iter().map(|l| l.pressure).collect(),
+            )
+        })
+        .collect();
+    if curves.is_empty() {
+        return Err("no contact curve".into());
+    }
+    let fit15 = fits.as_ref().ok().map(|f| {
+        let pmax = f.1.p_sat;
+        let ps: Vec<f64> = (0..=80)
+            .map(|k| pmax * 10f64.powf(-4.0 + 4.0 * k as f64 / 80.0))
+            .collect();
+        let ws: Vec<f64> = ps.iter().map(|&p| f.1.displacement(p)).collect();
+        (ws, ps)
+    });
+    let mut references: Vec<figures::ReferenceCurve> = Vec::new();
+    if let Some(Ok(w)) = window {
+        let side = format!(
+            "{:.0} x {:.0} mm window",
+            w.exact.nx as f64 * w.exact.dx * 1e3,
+            w.exact.ny as f64 * w.exact.dy * 1e3
+        );
+        if let Some(law) = w.default_law().filter(|l| l.error.is_none()) {
+            // The law's fine grid thinned to about 100 points, from the first positive one.
+            let pts: Vec<_> = law.points.iter().filter(|p| p.pressure > 0.0).collect();
+            let step = (pts.len() / 100).max(1);
+            let pts: Vec<_> = pts.into_iter().step_by(step).collect();
+            references.push((
+                format!("default law, full strips of the {side}"),
+                pts.iter().map(|p| p.displacement).collect(),
+                pts.iter().map(|p| p.pressure).collect(),
+                plot::Style::Dashed(2),
+            ));
+        }
+        references.push((
+            format!("exact contact, {side}"),
+            w.exact.points.iter().map(|p| p.approach).collect(),
+            w.exact.points.iter().map(|p| p.pressure).collect(),
+            plot::Style::Points(4),
+        ));
+    }
+    let mut data = curves.clone();
+    if let Some((w, p)) = &fit15 {
+        data.push(("eq. 15 fit".into(), w.clone(), p.clone()));
+    }
+    data.extend(
+        references
+            .iter()
+            .map(|(n, w, p, _)| (n.clone(), w.clone(), p.clone())),
+    );
+    let csv = dir.join("fig09_pressure.csv");
+    exact::write_series_csv(&csv, "displacement_m", "pressure_pa", &data)
+        .map_err(|e| format!("writing {}: {e}", csv.display()))?;
+    let figure = figures::fig09_pressure(
+        dir,
+        &curves,
+        opts.operating_pressure,
+        fit15.as_ref().map(|(w, p)| (w.as_slice(), p.as_slice())),
+        &references,
+    );
+    Ok((figure, csv))
 }
 
 /// The profile coarsened to at least `dx` by the maximum over bins of `floor(dx / p.dx)`
@@ -763,6 +925,7 @@ fn write_report(
     fits: &Result<(Eq13Fit, Eq15Fit), String>,
     secant: &Result<f64, String>,
     rolling: &Result<Rolling, String>,
+    exact_results: &ExactResults,
     files: &[PathBuf],
     missing: &[String],
 ) -> Doc {
@@ -1125,6 +1288,8 @@ fn write_report(
         Err(e) => d.p(format!("Not computed: {e}")),
     }
 
+    exact_results.section(&mut d, opts, rolling);
+
     d.h(2, "Comparison with the paper");
     d.p(
         "The paper's road (the B56 near Düren) is not available, so the surface differs: the numbers below are not expected to agree, and the differences say how this surface and the paper's differ, not whether the method is right. The tyre values are the paper's inputs (not fitted).",
@@ -1299,7 +1464,11 @@ fn write_report(
         ),
         (
             "fig09_pressure",
-            "Fig. 9: pressure against mean displacement of the strip variants, the operating pressure and the eq. 15 fit.",
+            if exact_results.window.as_ref().is_some_and(|w| w.is_ok()) {
+                "Fig. 9: pressure against mean displacement of the strip variants (the paper's law, eq. 9-14), the operating pressure, the eq. 15 fit, and on the centred window of the exact solution the default law of its full strips and the exact approach (points). The data are in fig09_pressure.csv."
+            } else {
+                "Fig. 9: pressure against mean displacement of the strip variants, the operating pressure and the eq. 15 fit. The data are in fig09_pressure.csv."
+            },
         ),
         (
             "fig11_static",

@@ -372,3 +372,44 @@ fn papers_road_law_shows_its_factor() {
     assert_eq!(v["forces"]["road_law"], "table");
     assert!(ratio > 2.0, "table: mean / load {ratio}");
 }
+
+/// The belt dynamics follow the consistent road law: over one whole pass (the default
+/// duration) the time mean of the total contact force on the belt is the wheel load within
+/// 2 % for the 1-D belt (track 0 and its own law), the 2-D belt with the moving stiffness and
+/// the linear belt with K_d, and the fluctuation about it is reported.
+#[test]
+fn dynamics_mean_force_over_a_whole_pass_is_the_wheel_load() {
+    for variant in ["1d", "2d", "linear"] {
+        let v = json_of(&run(&["--load", "2500", "--json", "--dynamics", variant]));
+        let d = &v["dynamics"];
+        let load = d["load"].as_f64().unwrap();
+        assert!(
+            (load - 2500.0).abs() < 2500.0 * 1e-6,
+            "{variant}: load {load}"
+        );
+        let force: Vec<f64> = d["force"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let mean = force.iter().sum::<f64>() / force.len() as f64;
+        let ratio = d["mean_over_load"].as_f64().unwrap();
+        assert!((ratio - mean / load).abs() < 1e-12, "{variant}");
+        let static_force = d["static_force"].as_f64().unwrap();
+        eprintln!(
+            "{variant}: {} steps, mean / load {ratio:.5}, static force / load {:.5}, RMS {:.1} N",
+            force.len(),
+            static_force / load,
+            d["rms"].as_f64().unwrap()
+        );
+        assert!((ratio - 1.0).abs() < 0.02, "{variant}: mean / load {ratio}");
+        // the static pressure on the belt grid carries the load to its quadrature
+        assert!(
+            (static_force / load - 1.0).abs() < 0.01,
+            "{variant}: {static_force}"
+        );
+        assert!(d["rms"].as_f64().unwrap() > 0.01 * load, "{variant}: RMS");
+        assert_eq!(d["completed"], true);
+    }
+}

@@ -243,6 +243,7 @@ fn bench(c: &mut Criterion) {
         static_x: &sx,
         static_envelope: &sws,
         k_dynamic: &skd,
+        static_pressure: &[],
         duration: 0.1,
         probes: vec![0.0],
         snapshots: vec![],

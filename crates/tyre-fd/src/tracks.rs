@@ -66,6 +66,22 @@ impl Tracks {
         self.profile_of.is_empty()
     }
 
+    /// `len()` copies of track `track` (its profile and shift): the road under a belt whose
+    /// whole width stands on that one track, as the 1-D belt of eq. 23 does. Its consistent
+    /// road law ([`crate::road_law::ConsistentRoadLaw::from_tracks`]) is then that track's own,
+    /// with the same width per track `b / Q`. `None` when `track` is out of range.
+    pub fn repeated(&self, track: usize) -> Option<Tracks> {
+        let (&p, &s) = (self.profile_of.get(track)?, self.shifts.get(track)?);
+        Some(Tracks {
+            dx: self.dx,
+            w_nl: vec![self.w_nl[p].clone()],
+            profile_of: vec![0; self.len()],
+            shifts: vec![s; self.len()],
+            w_l: self.w_l.clone(),
+            levels: vec![self.levels[p]],
+        })
+    }
+
     /// Samples of the longest profile.
     pub fn max_samples(&self) -> usize {
         self.w_nl.iter().map(Vec::len).max().unwrap_or(0)

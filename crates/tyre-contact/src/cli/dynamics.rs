@@ -135,8 +135,10 @@ pub fn install_ctrlc() {
 /// Runs the belt dynamics if `--dynamics` was given; returns the JSON object for
 /// `"dynamics"`: `{"variant", "dt", "force", "displacement_probe": [{"x", "w"}],
 /// "third_octave": [{"centre_hz", "level_db"}], "snapshots": [{"time", "w"}], "x", "y",
-/// "mean", "rms", "steps", "completed", "solver", "factorizations"}` (forces in N over the
-/// tyre width, displacements in m). Prints a one-line summary on stderr.
+/// "mean", "rms", "static_force", "load", "mean_over_load", "steps", "completed", "solver",
+/// "factorizations"}` (forces in N over the tyre width, displacements in m; `force` is the
+/// total contact force, `rms` its fluctuation about `mean`, `load` the wheel load of the static
+/// solution). Prints a one-line summary on stderr.
 pub fn run(
     args: &DynamicsArgs,
     ctx: &DynamicsContext<'_>,
@@ -204,9 +206,9 @@ pub fn run(
     )
     .context("belt dynamics")?;
     bar.finish_and_clear();
-    let value = to_json(&result);
+    let value = to_json(&result, ctx.statics.load);
     eprintln!(
-        "belt dynamics ({}): {} steps of {:.3e} s{}, force mean {:.1} N, RMS {:.1} N",
+        "belt dynamics ({}): {} steps of {:.3e} s{}, force mean {:.1} N ({:.5} x load), RMS {:.1} N",
         value["variant"].as_str().unwrap_or(""),
         result.steps,
         result.dt,
@@ -216,6 +218,7 @@ pub fn run(
             " (stopped by Ctrl-C)"
         },
         value["mean"].as_f64().unwrap_or(f64::NAN),
+        value["mean_over_load"].as_f64().unwrap_or(f64::NAN),
         value["rms"].as_f64().unwrap_or(f64::NAN),
     );
     if let Some(dir) = ctx.out_dir {
@@ -224,8 +227,8 @@ pub fn run(
     Ok(Some(value))
 }
 
-/// The JSON object of a run (see [`run`]).
-pub fn to_json(r: &DynamicsResult) -> serde_json::Value {
+/// The JSON object of a run (see [`run`]) under the wheel load `load` (N).
+pub fn to_json(r: &DynamicsResult, load: f64) -> serde_json::Value {
     let n = r.force.len().max(1) as f64;
     let mean = r.force.iter().sum::<f64>() / n;
     let rms = (r.force.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / n).sqrt();
@@ -248,6 +251,9 @@ pub fn to_json(r: &DynamicsResult) -> serde_json::Value {
         "y": r.y,
         "mean": mean,
         "rms": rms,
+        "static_force": r.static_force,
+        "load": load,
+        "mean_over_load": mean / load,
         "steps": r.steps,
         "completed": r.completed,
         "solver": r.solver,

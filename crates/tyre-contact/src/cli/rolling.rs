@@ -235,26 +235,47 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !(dyn_dx.is_finite() && dyn_dx > 0.0) {
         anyhow::bail!("--dynamics-dx {dyn_dx}: must be a positive length in metres");
     }
+    let variant = args.dynamics.dynamics;
     let coarse;
-    let (dyn_tracks, dyn_statics) =
-        if args.dynamics.dynamics.is_some() && tracks.dx < dyn_dx * (1.0 - 1e-9) {
-            let profiles: Vec<Profile> = strips
-                .iter()
-                .map(|p| tyre_contact::report::coarsen_max(p, dyn_dx))
-                .collect();
-            // the coarser road of the dynamics, split as the force pass's, and the static
-            // envelope of its own law (the consistent law of the road the belt reads)
-            let t = make_tracks(&profiles, solution.contact_length)?;
-            let s = prepared.statics_for(&t)?;
-            coarse = (t, s);
-            (&coarse.0, &coarse.1)
-        } else {
-            (tracks, &solution)
-        };
+    let dyn_tracks = if variant.is_some() && tracks.dx < dyn_dx * (1.0 - 1e-9) {
+        let profiles: Vec<Profile> = strips
+            .iter()
+            .map(|p| tyre_contact::report::coarsen_max(p, dyn_dx))
+            .collect();
+        // the coarser road of the dynamics, split as the force pass's
+        coarse = make_tracks(&profiles, solution.contact_length)?;
+        &coarse
+    } else {
+        tracks
+    };
+    // The static envelope and K_d of the law of the road the belt reads (the consistent law
+    // of its tracks; the 1-D belt's whole width stands on track 0), so that the time mean of
+    // its contact force over a pass is the load; each track stands for b / Q of the belt.
+    let one_d;
+    let law_tracks = match variant {
+        Some(super::dynamics::VariantArg::OneD) => {
+            one_d = dyn_tracks
+                .repeated(0)
+                .context("dynamics: the force pass has no track")?;
+            &one_d
+        }
+        _ => dyn_tracks,
+    };
+    let own;
+    let dyn_statics = if std::ptr::eq(law_tracks, tracks) {
+        &solution
+    } else {
+        own = prepared.statics_for(law_tracks)?;
+        &own
+    };
+    let dyn_tyre = TyreParams {
+        strip_width: params.statics.tyre.width / dyn_tracks.len().max(1) as f64,
+        ..params.statics.tyre.clone()
+    };
     let dynamics = super::dynamics::run(
         &args.dynamics,
         &super::dynamics::DynamicsContext {
-            tyre: &params.statics.tyre,
+            tyre: &dyn_tyre,
             statics: dyn_statics,
             tracks: dyn_tracks,
             speed: params.statics.speed,

@@ -32,6 +32,35 @@
 //! (default 0: the belt ends at the tread edges; the free edge has $N_y w_y = 0$). The 1-D
 //! belt carries the tyre width $b$ (`TyreParams::width`) and reads track 0.
 //!
+//! ## Static preload: the belt moves about its static position
+//!
+//! The printed eq. 23 drives a flat, unloaded belt with the whole contact pressure
+//! $(E^\ast /D)\ w_r$; only the sidewall foundation $K_w$ and the tension hold it, so the belt
+//! wraps itself round the road and the contact force it transmits is what $K_w$ and the
+//! tension carry, a few per cent of the wheel load (53 N for a 2500 N wheel on the embedded
+//! default surface). The static belt of eq. 16-19 already carries the static pressure
+//! $p_s(x)$ (inflation against the road, `static_patch`), so by linearity the belt displacement
+//! is the static one plus $w$, and $w$ obeys
+//!
+//! $$ M w_{tt} + c\ \dot w + K_0 w + K_c w = \frac{E^\ast}{D} w_r - p_s(x) , $$
+//!
+//! with $w_r$ the penetration of eq. 22 at the static envelope $w_s(x)$ and the contact
+//! force per area $(E^\ast /D)\ w_r - K_c w$ (the linearised $(E^\ast /D)\max(0, w_{NL} + w_s -
+//! w)$). [`DynamicsInput::static_pressure`] is that $p_s$ ([`DynamicsInput::from_tracks`]
+//! takes the static solution's); empty, the printed form. Over a whole pass every patch node
+//! meets every road sample once, so the time mean of the load on node $x_i$ of strip $q$ is
+//! $(E^\ast /D)\ g_q(w_s(x_i)) - p_s(x_i)$, $g_q$ the mean penetration of track $q$. Under the
+//! consistent road law (`road_law::ConsistentRoadLaw`, `docs/method.md` section 9) the mean over
+//! the strips of $(E^\ast /D)\ g_q(w_s)$ is $p_s$ itself, the mean load is zero, the belt's mean
+//! displacement is zero up to the strips' differences and the nonlinearity of the moving
+//! stiffness, and the time mean of the total contact force is the wheel load. The 1-D belt
+//! stands on track 0 alone, so it reads the static envelope of track 0's own law
+//! (`Tracks::repeated`, `rolling::Prepared::statics_for`); each strip stands for $b/Q$ of the
+//! belt, the width the force pass gives a track. `tyre-contact rolling --load 2500
+//! --dynamics 1d|2d|linear --json` on the embedded default, one whole pass: mean contact force
+//! over the load (`dynamics.mean_over_load`) MEAS (`crates/tyre-contact/tests/cli_rolling.rs`,
+//! asserted within 2 %).
+//!
 //! Sign: $w$ is positive into the tyre, as in the static solution; the road moves towards
 //! $-x$ (the node at $x_i = i\ \Delta x$ reads road sample `start_q + i + n` at step $n$,
 //! wrapping around), so the leading edge is at $+x$.
@@ -100,7 +129,9 @@
 //!
 //! [`DynamicsResult`]: the total contact force transmitted to the belt,
 //! $F(t) = \sum_{\text{nodes}} \Delta x\ \Delta y\ \bigl(\frac{E^\ast}{D} w_r - K_c w\bigr)$
-//! (N over the tyre width, $K_c$ the moving or linear contact stiffness), the displacement
+//! (N over the tyre width, $K_c$ the moving or linear contact stiffness; with a static
+//! preload the sum of the belt's load and $p_s$, [`DynamicsResult::static_force`] the
+//! latter's share), the displacement
 //! at probe points (mean over the contact strips at the node nearest the probe), snapshots
 //! of $w(x, y)$ and the one-third-octave spectrum of the force
 //! (`profile_core::spectrum::third_octave(force, dt, 1.0)`, dB re 1 N).
@@ -352,6 +383,11 @@ pub struct DynamicsInput<'a> {
     pub static_envelope: &'a [f64],
     /// Steady dynamic contact stiffness K_d(x) on `static_x` (N/m^3), for the linear variant.
     pub k_dynamic: &'a [f64],
+    /// Static pressure p_s(x) on `static_x` (Pa), the pressure the static belt carries: the
+    /// belt then moves about its static position under the contact pressure less p_s
+    /// (module doc, "Static preload"). Empty: the printed eq. 23, the belt starting flat and
+    /// unloaded.
+    pub static_pressure: &'a [f64],
     /// Simulated time (s).
     pub duration: f64,
     /// Probe positions (m from the patch centre).
@@ -385,6 +421,7 @@ impl<'a> DynamicsInput<'a> {
             static_x: &statics.x,
             static_envelope: &statics.static_envelope,
             k_dynamic: &statics.k_dynamic,
+            static_pressure: &statics.pressure,
             duration,
             probes: Vec::new(),
             snapshots: Vec::new(),
@@ -423,6 +460,10 @@ pub struct DynamicsResult {
     pub y: Vec<f64>,
     /// Total contact force transmitted to the belt, over the tyre width (N), per step.
     pub force: Vec<f64>,
+    /// The force the static pressure carries on the belt grid, `sum dx dy p_s` (N); 0
+    /// without a static pressure. The time mean of `force` over a whole pass equals it
+    /// when the road law is the one the force pass implies (module doc).
+    pub static_force: f64,
     /// Probe positions used (m, the nodes nearest to those asked for).
     pub probe_x: Vec<f64>,
     /// Displacement at each probe (m), `displacement_probe[p][n]`.
@@ -555,10 +596,18 @@ pub fn run_dynamics(
             reason: "needs one value per static x node",
         });
     }
+    if !input.static_pressure.is_empty() && input.static_pressure.len() != sx.len() {
+        return Err(FdError::InvalidParameter {
+            name: "static_pressure",
+            value: input.static_pressure.len() as f64,
+            reason: "needs one value per static x node, or none",
+        });
+    }
     for (what, s) in [
         ("static x", sx),
         ("static envelope", input.static_envelope),
         ("k_dynamic", input.k_dynamic),
+        ("static pressure", input.static_pressure),
     ] {
         if let Some(index) = s.iter().position(|v| !v.is_finite()) {
             return Err(FdError::NonFinite { what, index });
@@ -687,6 +736,18 @@ pub fn run_dynamics(
     let mut load = vec![0.0; n];
     let mut kc_var = vec![0.0; n];
     let ws_patch = &ws[i0..i1];
+    // The static preload on the patch rows: the belt moves about its static position, so
+    // its load is the contact pressure less the static pressure the static belt carries.
+    let ps_patch: Vec<f64> = if input.static_pressure.is_empty() {
+        vec![0.0; np]
+    } else {
+        x[i0..i1]
+            .iter()
+            .map(|&xi| interp(sx, input.static_pressure, xi).max(0.0))
+            .collect()
+    };
+    // contact force = belt load + preload: the preload's share of every step's force
+    let static_force = ps_patch.iter().sum::<f64>() * nq as f64 * grid.cell_area();
     // Road sample under belt node 0 at t = 0, per track (node nx/2 is the patch centre).
     let node0: Vec<usize> = input
         .tracks
@@ -709,7 +770,7 @@ pub fn run_dynamics(
             }
             for (k, &r) in wr.iter().enumerate() {
                 let node = (i0 + k) * ny + q + margin;
-                load[node] = kd_e * r;
+                load[node] = kd_e * r - ps_patch[k];
                 if moving {
                     kc_var[node] = if r > 0.0 { kd_e } else { 0.0 };
                 }
@@ -806,7 +867,7 @@ pub fn run_dynamics(
                 }
             }
         }
-        force.push(f * area);
+        force.push(f * area + static_force);
         for (p, &i) in probe_idx.iter().enumerate() {
             let mean = match &solver {
                 StepSolver::General(b) => {
@@ -844,6 +905,7 @@ pub fn run_dynamics(
         x,
         y,
         force,
+        static_force,
         probe_x: probe_idx
             .iter()
             .map(|&i| (i as f64 - (nx / 2) as f64) * dx)

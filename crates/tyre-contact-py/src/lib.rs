@@ -161,6 +161,9 @@ impl Profile {
         dx: f64,
         name: Option<String>,
     ) -> PyResult<Self> {
+        if z.as_array().is_empty() {
+            return Err(input_err("Profile: z has no samples".into()));
+        }
         let z: Vec<f64> = z.as_array().iter().copied().collect();
         let profile = CoreProfile::new(dx, z).map_err(|e| input_err(format!("Profile: {e}")))?;
         Ok(Self::of(name.unwrap_or_else(|| "array".into()), profile))
@@ -389,7 +392,18 @@ fn read<'py>(
         max_dropouts,
         ..InputArgs::default()
     };
-    let loaded = py.detach(|| args.load()).map_err(py_err)?;
+    let loaded = py.detach(|| args.load()).map_err(|e| {
+        // The reader's error names the file; a file that cannot be opened is an OSError.
+        let unreadable = args
+            .input
+            .as_deref()
+            .is_some_and(|p| std::fs::File::open(p).is_err());
+        if unreadable {
+            ReadError::new_err(format!("{e:#}").replace('\n', " "))
+        } else {
+            py_err(e)
+        }
+    })?;
     wrap(py, Data { loaded, read: args })
 }
 

@@ -10,8 +10,8 @@
 //! - [`window_comparison`]: where the input is a surface, the exact curve of its centred
 //!   square window of side [`ExactOptions::window`] and, on the same window, the paper's law
 //!   (eq. 9-14) of the centre strip of each variant and the default bearing law of the strips
-//!   of each variant tiling the window: what `tyre-contact pressure --compare-exact --window`
-//!   computes.
+//!   of each variant tiling the window: the laws of `tyre-contact pressure --compare-exact
+//!   --window`.
 //! - [`grading_comparisons`]: seeded particulate surfaces of the stone gradings of
 //!   [`ExactOptions::gradings`] (fine, medium, coarse); the paper's law of the centre triple
 //!   strip (what `tyre-contact pressure` reads from a surface), the default law of the full
@@ -333,7 +333,7 @@ pub fn window_section(d: &mut Doc, window: &Result<WindowComparison, String>) {
     };
     let e = &w.exact;
     d.p(format!(
-        "The exact contact (contact_mech::exact: periodic FFT boundary elements, E* = {:.4e} Pa) of the centred window of {:.1} x {:.1} mm ({} x {} cells), and on the same window the paper's law of the centre strip of each variant and the default law of the strips tiling it: the figures of `tyre-contact pressure --compare-exact --window {:.3}x{:.3}`. Per pressure the signed difference of the law's displacement from the exact approach (%), then the RMS over the pressures the law reaches.",
+        "The exact contact (contact_mech::exact: periodic FFT boundary elements, E* = {:.4e} Pa) of the centred window of {:.1} x {:.1} mm ({} x {} cells), and on the same window the paper's law of the centre strip of each variant and the default law of the strips tiling it: the laws of `tyre-contact pressure --compare-exact --window {:.3}x{:.3}`. Per pressure the signed difference of the law's displacement from the exact approach (%), then the RMS over the pressures the law reaches.",
         e.e_star,
         e.nx as f64 * e.dx * 1e3,
         e.ny as f64 * e.dy * 1e3,
@@ -487,12 +487,12 @@ pub fn write_csv(
     }
     for (case, exact, laws) in cases {
         for l in laws {
+            let law = l.name.replace(',', ";");
             for (e, w) in exact.points.iter().zip(&l.displacement) {
                 let opt = |v: Option<f64>| v.map_or_else(String::new, |v| format!("{v:.9e}"));
                 writeln!(
                     f,
-                    "{case},{},{:.6e},{:.9e},{},{},{}",
-                    l.name,
+                    "{case},{law},{:.6e},{:.9e},{},{},{}",
                     e.pressure,
                     e.approach,
                     opt(*w),
@@ -506,7 +506,8 @@ pub fn write_csv(
     Ok(path)
 }
 
-/// Writes the data of a figure as CSV, `series,x,y` (one row per point).
+/// Writes the data of a figure as CSV, `series,x,y` (one row per point); a comma in a
+/// series name becomes a semicolon, so that every row has three fields.
 pub fn write_series_csv(
     path: &Path,
     x_name: &str,
@@ -516,6 +517,7 @@ pub fn write_series_csv(
     let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
     writeln!(f, "series,{x_name},{y_name}")?;
     for (name, x, y) in series {
+        let name = name.replace(',', ";");
         for (a, b) in x.iter().zip(y) {
             writeln!(f, "{name},{a:.9e},{b:.9e}")?;
         }

@@ -14,10 +14,15 @@
 //! 4. the contact forces of one short pass (eq. 20-22, 24b): the adjacent strips of a surface
 //!    across the tyre width, or the one profile repeated on seeded shifted tracks;
 //! 5. the belt dynamics (eq. 24a, linear variant) driven by the same tracks, when asked;
+//! 6. the pressure laws against the exact contact ([`exact`], [`ReportOptions::exact`]): on
+//!    the centred window of a surface (the paper's law and the default law per strip
+//!    variant) and on seeded fine, medium and coarse particulate surfaces, with the mean
+//!    contact force of the pass over the wheel load;
 //!
-//! and writes into the output folder the figures ([`figures`], SVG and PNG) and `report.md`
-//! and `report.html` with the parameters, the per-level table, the operating point, the fit
-//! constants, the static solution, the force statistics and the comparison with the values
+//! and writes into the output folder the figures ([`figures`], SVG and PNG; the data of
+//! fig. 9 also as `fig09_pressure.csv`, the comparisons with the exact contact as
+//! `model_vs_exact.csv`) and `report.md` and `report.html` with the parameters, the
+//! per-level table, the operating point, the fit constants, the static solution, the force statistics and the comparison with the values
 //! the paper quotes. A stage that cannot run on the data (for example an operating pressure
 //! beyond what the profile supports) is reported, with its reason, in the report and in
 //! [`ReportSummary::missing`]; the figures that need it are left out.
@@ -564,14 +569,14 @@ fn fig09(
             let step = (pts.len() / 100).max(1);
             let pts: Vec<_> = pts.into_iter().step_by(step).collect();
             references.push((
-                format!("default law, full strips of the {side}"),
+                format!("default law: full strips of the {side}"),
                 pts.iter().map(|p| p.displacement).collect(),
                 pts.iter().map(|p| p.pressure).collect(),
                 plot::Style::Dashed(2),
             ));
         }
         references.push((
-            format!("exact contact, {side}"),
+            format!("exact contact: {side}"),
             w.exact.points.iter().map(|p| p.approach).collect(),
             w.exact.points.iter().map(|p| p.pressure).collect(),
             plot::Style::Points(4),

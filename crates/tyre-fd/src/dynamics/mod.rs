@@ -53,13 +53,20 @@
 //! consistent road law (`road_law::ConsistentRoadLaw`, `docs/method.md` section 9) the mean over
 //! the strips of $(E^\ast /D)\ g_q(w_s)$ is $p_s$ itself, the mean load is zero, the belt's mean
 //! displacement is zero up to the strips' differences and the nonlinearity of the moving
-//! stiffness, and the time mean of the total contact force is the wheel load. The 1-D belt
+//! stiffness, and the time mean of the total contact force is the wheel load for the linear
+//! belt. The moving stiffness is not linear in that sense: the belt lifts off the contacts it
+//! meets (its displacement is largest where $w_{r0} = 1$), so at the static approach, with the
+//! axle held where the static solution puts it, the mean contact force falls short of the
+//! load; a wheel free to settle under its load would close the gap by a uniform approach,
+//! which is not modelled. The 1-D belt
 //! stands on track 0 alone, so it reads the static envelope of track 0's own law
 //! (`Tracks::repeated`, `rolling::Prepared::statics_for`); each strip stands for $b/Q$ of the
 //! belt, the width the force pass gives a track. `tyre-contact rolling --load 2500
-//! --dynamics 1d|2d|linear --json` on the embedded default, one whole pass: mean contact force
-//! over the load (`dynamics.mean_over_load`) MEAS (`crates/tyre-contact/tests/cli_rolling.rs`,
-//! asserted within 2 %).
+//! --dynamics 1d|2d|linear --json` on the embedded default, one whole pass (1000 steps): mean
+//! contact force over the load (`dynamics.mean_over_load`) 0.99964 (linear), 0.955 (2-D) and
+//! 0.866 (1-D, track 0 across the whole width), against 53 N / 2500 N = 0.021 for the printed
+//! form; the static pressure on the belt grid carries 0.99960 of the load
+//! (`crates/tyre-contact/tests/cli_rolling.rs`, asserted within 2 %, 6 % and 16 %).
 //!
 //! Sign: $w$ is positive into the tyre, as in the static solution; the road moves towards
 //! $-x$ (the node at $x_i = i\ \Delta x$ reads road sample `start_q + i + n` at step $n$,

@@ -9,6 +9,9 @@
 //!
 //! `cargo xtask doc [--open]` builds the API docs with the equations rendered (module
 //! [`doc`]).
+//!
+//! `cargo xtask survey --samples N --out FILE [--dx M] [--seed S]` writes a seeded
+//! particulate road survey as CSV, streaming (module [`survey`]).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -18,6 +21,7 @@ use tyre_contact::input::InputArgs;
 use tyre_contact::report::{ReportOptions, generate};
 
 mod doc;
+mod survey;
 
 /// Project tasks.
 #[derive(Debug, Parser)]
@@ -48,6 +52,22 @@ enum Command {
         /// Further arguments of `cargo doc` (after `--`).
         #[arg(last = true, value_name = "CARGO_DOC_ARGS")]
         extra: Vec<String>,
+    },
+    /// Write a seeded particulate road survey as `x_mm,z_mm` CSV, streaming in bounded
+    /// memory, to measure the streamed `envelope` and `texture` runs.
+    Survey {
+        /// Samples to write.
+        #[arg(long, default_value_t = 10_000_000)]
+        samples: u64,
+        /// Output file (a 10^7-sample survey is about 190 MB).
+        #[arg(long, value_name = "FILE")]
+        out: PathBuf,
+        /// Sample spacing (m).
+        #[arg(long, default_value_t = 1e-4)]
+        dx: f64,
+        /// Seed of the random numbers.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
     },
 }
 
@@ -130,6 +150,20 @@ fn main() -> std::process::ExitCode {
             })
         }
         Command::Doc { open, extra } => doc::run(&workspace_root(), open, &extra),
+        Command::Survey {
+            samples,
+            out,
+            dx,
+            seed,
+        } => survey::write(
+            &survey::SurveyParams {
+                samples,
+                dx,
+                seed,
+                ..survey::SurveyParams::default()
+            },
+            &out,
+        ),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -245,8 +245,8 @@ pub fn decompose(
         profile_core::clean::remove_trend(&mut z);
     }
     let dx = profile.dx;
-    let scan = Scan::new(&z);
-    let pyramid = Pyramid::new(&z, &scan.block_max, big_n);
+    let mut scan = Scan::new(&z);
+    let pyramid = Pyramid::new(std::mem::take(&mut scan.block_max), big_n);
 
     // registered_at: every sample is registered at N unless an earlier level took it.
     let mut registered_at = vec![big_n as u8; r_len];
@@ -419,10 +419,10 @@ struct Pyramid {
 }
 
 impl Pyramid {
-    fn new(_z: &[f64], base: &[f64], big_n: usize) -> Self {
+    fn new(base: Vec<f64>, big_n: usize) -> Self {
         let mut maxima: Vec<Vec<f64>> = Vec::new();
         if big_n > BLOCK_LOG2 {
-            maxima.push(base.to_vec());
+            maxima.push(base);
             for _ in BLOCK_LOG2 + 1..big_n {
                 let below = maxima.last().expect("base level");
                 let up: Vec<f64> = below
@@ -472,11 +472,19 @@ impl Pyramid {
     }
 }
 
-/// Index of the highest sample of a window, the lowest index on ties.
+/// Index of the highest sample of a (non-empty) window, the lowest index on ties: one pass
+/// with a strict comparison, so a later equal value (`0.0` after `-0.0` included) never
+/// replaces the first; the reference's first position equal to the maximum.
 #[inline]
 fn window_argmax(w: &[f64]) -> usize {
-    let max = w.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    w.iter().position(|&v| v == max).unwrap_or(0)
+    let mut best = 0;
+    let mut max = w[0];
+    for (k, &v) in w.iter().enumerate().skip(1) {
+        let higher = v > max;
+        best = if higher { k } else { best };
+        max = if higher { v } else { max };
+    }
+    best
 }
 
 /// Registration at the level with windows of `2^k` samples (`k >= 1`) against the previous

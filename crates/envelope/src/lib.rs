@@ -53,8 +53,25 @@
 //! | 10^5 | 59.9 ms | 145 ms | 0.34 ms | 178 |
 //! | 10^7 | 9.5 s | (19 s, estimate from warm-up) | not measured | |
 //!
-//! So the shared-work decomposition is 2 to 2.4 times faster than the reference, far from
-//! the goal of 10 vectorised passes; where the rest of the time goes has not been profiled.
+//! Measured again with
+//! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3 'envelope_search/(decompose|vector_max)/(1000000|10000000)$'`,
+//! with the machine at load average 12 to 14 on its 2 cores (`uptime`; four other helpers
+//! building), so again only the ratios mean something, and those only to a factor of about 2:
+//!
+//! | samples | decompose | vector_max | decompose / vector_max |
+//! |---|---|---|---|
+//! | 10^6, before the one-pass window maximum | 330 ms | 5.4 ms | 61 |
+//! | 10^7, before | 6.99 s | 112 ms | 62 |
+//! | 10^6, after | 223 ms | 9.1 ms | 24 (vector_max noisy) |
+//! | 10^7, after | 2.68 s | 47.7 ms | 56 |
+//!
+//! Where the time goes (10^6 samples, 12 levels, one loaded run timed per phase): copying the
+//! profile 9 %, the first scan (block maxima and the last level's sum) 6 %, the pyramid 4 %,
+//! the registrations of the levels 40 %, the per-level closed-form sums 13 %, the one-pass
+//! contact counter 9 %, the rest allocation and page faults. The registration is branchy
+//! (whether a window's highest sample lies in a gap's middle third depends on the data), and
+//! the closed-form sums are chains of dependent additions that must keep the reference's
+//! order to stay bit for bit equal. The goal of 10 vectorised passes is not met.
 
 mod decompose;
 mod long_wave;

@@ -375,7 +375,8 @@ fn mutated_profiles_through_the_chain_give_typed_errors_or_finite_results() {
 #[test]
 fn fuzz_corpus_tyre_files_give_typed_errors_or_finite_parameters() {
     use tyre_contact::contact_mech::{ContactError, TyreParams};
-    let dir = test_fixtures::path("fuzz/tyre_file");
+    // A folder: `test_fixtures::path` finds files.
+    let dir = test_fixtures::root().join("fuzz/tyre_file");
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|e| e.unwrap().path())
@@ -410,4 +411,37 @@ fn fuzz_corpus_tyre_files_give_typed_errors_or_finite_parameters() {
         }
     }
     eprintln!("fuzz corpus tyre_file: {accepted} accepted, {refused} refused");
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+    /// Arbitrary text and TOML-like lines with wild numbers as a tyre file, TOML and JSON: a
+    /// typed error of one short line or parameters with finite derived values, never a panic.
+    #[test]
+    fn arbitrary_tyre_files_give_typed_errors_or_finite_parameters(
+        bytes in proptest::collection::vec(proptest::prelude::any::<u8>(), 0..512),
+        toml in "([a-z_]{1,20} = [-+0-9eE.naif\"\\[\\]]{0,12}\n){0,6}",
+    ) {
+        use tyre_contact::contact_mech::TyreParams;
+        let text = String::from_utf8_lossy(&bytes).into_owned();
+        for t in [text.as_str(), toml.as_str()] {
+            for parsed in [TyreParams::from_toml_str(t), TyreParams::from_json_str(t)] {
+                match parsed {
+                    Ok(p) => {
+                        for v in [p.tread_stiffness(), p.wave_speed(), p.e_star()] {
+                            proptest::prop_assert!(v.is_finite() && v >= 0.0, "{t:?}: {v}");
+                        }
+                    }
+                    Err(e) => {
+                        let msg = e.to_string();
+                        proptest::prop_assert!(
+                            !msg.is_empty() && !msg.contains('\n') && msg.len() < 400,
+                            "{t:?}: {msg}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 }

@@ -23,7 +23,8 @@ const TARGETS: &[(&str, Format)] = &[
 #[test]
 fn fuzz_corpus_gives_typed_errors_or_plausible_data() {
     for &(target, format) in TARGETS {
-        let dir = test_fixtures::path(&format!("fuzz/{target}"));
+        // A folder: `test_fixtures::path` finds files.
+        let dir = test_fixtures::root().join(format!("fuzz/{target}"));
         let mut files: Vec<_> = std::fs::read_dir(&dir)
             .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
             .map(|e| e.unwrap().path())

@@ -1,4 +1,4 @@
-//! Belt dynamics bench (issue 5): 50 km/h on a belt grid of 1 mm along x over 1 m (1001
+//! Belt dynamics bench: 50 km/h on a belt grid of 1 mm along x over 1 m (1001
 //! nodes) and 14 strips across (14,014 unknowns), dt = 1 mm / c_r = 72 us, so 1 s of
 //! rolling is 13,889 steps. Per-step costs of the linear 2-D variant (constant factor), the
 //! moving-stiffness 2-D and 1-D variants (numeric refactorization per step), and the floor:

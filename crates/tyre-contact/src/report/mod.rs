@@ -1,4 +1,4 @@
-//! Figures and a report of the whole chain (issue 6).
+//! Figures and a report of the whole chain.
 //!
 //! [`generate`] runs, on a loaded surface or profile:
 //!

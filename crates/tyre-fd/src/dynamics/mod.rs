@@ -188,8 +188,7 @@
 //!
 //! `cargo bench -p tyre-fd --bench belt_dynamics` (1 mm grid over 1 m, 14 strips: 14,014
 //! unknowns; 50 km/h, $\Delta t = 72\ \mu$s, 13,889 steps a simulated second; one core,
-//! faer sequential), measured on the 2-core build machine with nothing else running
-//! (2026-12-14):
+//! faer sequential), measured on the 2-core build machine with nothing else running:
 //!
 //! | step | time per step | steps/s |
 //! |---|---|---|

@@ -1,4 +1,4 @@
-//! Verification of the belt dynamics (issue 5): free vibration against the dispersion
+//! Verification of the belt dynamics: free vibration against the dispersion
 //! relation, the static limit, energy conservation and decay, 2-D reducing to 1-D, the
 //! absorbing sponge, and typed errors.
 

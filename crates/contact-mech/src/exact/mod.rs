@@ -80,17 +80,16 @@
 //! ## Speed
 //! `cargo bench -p contact-mech --bench exact_contact -- --warm-up-time 1 --measurement-time 3`
 //! (seeded 512 x 512 particulate surface at 0.2 mm, 102.4 mm square; release; criterion mean
-//! and its 95 % interval), measured on the project's 2-core machine while other builds ran
-//! on it (`uptime` load average 12-14 before and 14.4-14.8 after the run):
+//! and its 95 % interval), on the project's 2-core machine, idle (load average 1.8):
 //!
-//! | case | rayon | serial |
-//! | --- | --- | --- |
-//! | one load, 2e5 Pa from a uniform start | 2.34 s (2.10-2.67) | 8.29 s (7.95-8.63) |
-//! | the 7-pressure curve 1e4..2e6 Pa, warm-started | 20.6 s (16.2-25.2) | not measured |
+//! | case | rayon (2 threads) |
+//! | --- | --- |
+//! | one load, 2e5 Pa from a uniform start | 0.53 s (0.49-0.57) |
+//! | the 7-pressure curve 1e4..2e6 Pa, warm-started | 3.83 s (3.54-4.13) |
 //!
-//! On that shared machine the goal of a 7-pressure curve under 6 s is **not** shown: the
-//! figure on an idle machine has not been measured. The serial curve (about 52 s per run
-//! under that load) was stopped to leave the machine to the other builds.
+//! The 7-pressure curve is under the 6 s aimed at. With other builds loading the same machine
+//! (load average 12-15) the figures were 2.34 s and 20.6 s, and the serial one-load case
+//! 8.29 s (7.95-8.63).
 
 mod compare;
 mod fft;

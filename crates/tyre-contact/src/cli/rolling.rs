@@ -136,15 +136,7 @@ impl Rolled {
         let mut j = self.json_head();
         let f = &self.result.forces;
         let rest = j["forces"].take();
-        j["forces"] = serde_json::to_value(SeriesJson {
-            total: &f.total,
-            long_wave: &f.long_wave,
-            contacts: &f.contacts,
-            stiffness: &f.stiffness,
-            per_track: &f.per_track,
-            rest,
-        })
-        .unwrap_or_default();
+        j["forces"] = serde_json::to_value(SeriesJson::of(f, rest)).unwrap_or_default();
         j
     }
 
@@ -452,6 +444,20 @@ struct SeriesJson<'a> {
     rest: serde_json::Value,
 }
 
+impl<'a> SeriesJson<'a> {
+    /// The series of `f` beside the other fields of `forces` (`rest`).
+    fn of(f: &'a tyre_fd::rolling::ForceSeries, rest: serde_json::Value) -> Self {
+        Self {
+            total: &f.total,
+            long_wave: &f.long_wave,
+            contacts: &f.contacts,
+            stiffness: &f.stiffness,
+            per_track: &f.per_track,
+            rest,
+        }
+    }
+}
+
 /// The JSON of a run: `j` (from [`to_json`], without the series) with the force series of `f`
 /// in `forces`.
 #[derive(serde::Serialize)]
@@ -469,14 +475,7 @@ fn write_json(mut j: serde_json::Value, f: &tyre_fd::rolling::ForceSeries) -> an
         .and_then(|o| o.remove("forces"))
         .unwrap_or_default();
     let run = RunJson {
-        forces: SeriesJson {
-            total: &f.total,
-            long_wave: &f.long_wave,
-            contacts: &f.contacts,
-            stiffness: &f.stiffness,
-            per_track: &f.per_track,
-            rest,
-        },
+        forces: SeriesJson::of(f, rest),
         rest: j,
     };
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());

@@ -4,8 +4,10 @@
 //! [`ReadOptions::dx`], or `x,z` columns binned to [`ReadOptions::dx`]) and hands out the
 //! uniform, dropout-filled heights in pieces, identical to the profile the in-memory reader
 //! returns. The head of the file (its first 256 KiB) goes through the in-memory table reader,
-//! which finds the separator, decimal mark, header, units and columns; the lines after it are
-//! parsed one by one with those settings. Dropout gaps are filled as they close, with the
+//! which finds the separator, decimal mark, header, units and columns; the rest is read in
+//! blocks of [`BLOCK`] bytes cut at a line end, whose lines are parsed with those settings
+//! (each field once, nothing allocated a line), the pieces of a block in parallel (rayon),
+//! then handed out in order. Dropout gaps are filled as they close, with the
 //! same interpolation; the limit on the dropout fraction, a property of the whole file, is
 //! checked by [`ProfileStream::finish`].
 //!
@@ -22,6 +24,8 @@ use std::path::{Path, PathBuf};
 
 use super::csv_text::{Layout, layout, scale};
 use super::report::ReadReport;
+use rayon::prelude::*;
+
 use super::table::{Separator, parse_number, parse_table, strip_comment};
 use super::units::split_name_unit;
 use super::{ReadOptions, check_spacing};
@@ -29,6 +33,157 @@ use crate::{ProfileError, Result};
 
 /// Bytes of the head read by the in-memory table reader.
 const HEAD: usize = 256 * 1024;
+
+/// Bytes of text parsed at a time after the head (more when a line is longer).
+pub const BLOCK: usize = 4 << 20;
+
+/// Bytes of a block parsed by one task.
+const PIECE_BYTES: usize = 256 * 1024;
+
+/// One line of the body, parsed.
+#[derive(Debug, Clone, Copy)]
+enum Line {
+    /// Blank or a comment.
+    Skip,
+    /// All numbers, with the table's field count: `x` (0 without an `x` column) and `z`,
+    /// in the file's units.
+    Row(f64, f64),
+    /// Not a line of numbers.
+    Text,
+}
+
+/// How the lines of the body are parsed: the head's separator, decimal mark and columns.
+#[derive(Debug, Clone, Copy)]
+struct LineFormat {
+    separator: Separator,
+    decimal_comma: bool,
+    ncols: usize,
+    x_col: Option<usize>,
+    z_col: usize,
+}
+
+impl LineFormat {
+    /// One line, as the in-memory table reader reads a data line: `ncols` fields that are
+    /// all numbers (or one more that is empty, a trailing separator).
+    fn parse(&self, line: &str) -> Line {
+        if let Some(parsed) = self.parse_plain(line) {
+            return parsed;
+        }
+        let text = strip_comment(line);
+        if text.is_empty() {
+            return Line::Skip;
+        }
+        let (mut x, mut z) = (0.0, f64::NAN);
+        let mut all_numbers = true;
+        let mut extra_empty = true;
+        let mut k = 0;
+        let count = self.separator.each_field(text, |f| {
+            if k < self.ncols {
+                match parse_number(f, self.decimal_comma) {
+                    Some(v) => {
+                        if k == self.z_col {
+                            z = v;
+                        }
+                        if Some(k) == self.x_col {
+                            x = v;
+                        }
+                    }
+                    None => all_numbers = false,
+                }
+            } else if k == self.ncols {
+                extra_empty = f.is_empty();
+            }
+            k += 1;
+        });
+        let count_ok = count == self.ncols || (count == self.ncols + 1 && extra_empty);
+        if count_ok && all_numbers {
+            Line::Row(x, z)
+        } else {
+            Line::Text
+        }
+    }
+
+    /// The common line, parsed byte by byte: `ncols` fields of digits, signs, points and
+    /// exponents, with a decimal point, between single separators (or runs of blanks for a
+    /// whitespace table), nothing else but a final `\r`, the numbers parsed by
+    /// `lexical-core` (correctly rounded, as `str::parse`). `None` for any other line,
+    /// which [`Self::parse`] then reads the general way; on the lines it takes, both give
+    /// the same numbers.
+    fn parse_plain(&self, line: &str) -> Option<Line> {
+        let sep = match self.separator {
+            _ if self.decimal_comma => return None,
+            Separator::Comma => b',',
+            Separator::Semicolon => b';',
+            Separator::Tab => b'\t',
+            Separator::Whitespace => b' ',
+            Separator::Mixed => return None,
+        };
+        let blanks = self.separator == Separator::Whitespace;
+        let bytes = line.as_bytes();
+        let end = bytes.len() - usize::from(bytes.last() == Some(&b'\r'));
+        let (mut x, mut z) = (0.0, f64::NAN);
+        let mut k = 0;
+        let mut i = 0;
+        while i < end {
+            if blanks && matches!(bytes[i], b' ' | b'\t') {
+                i += 1;
+                continue;
+            }
+            let start = i;
+            while i < end && matches!(bytes[i], b'0'..=b'9' | b'.' | b'-' | b'+' | b'e' | b'E') {
+                i += 1;
+            }
+            if i == start || k == self.ncols {
+                return None;
+            }
+            let v: f64 = lexical_core::parse(&bytes[start..i]).ok()?;
+            if k == self.z_col {
+                z = v;
+            }
+            if Some(k) == self.x_col {
+                x = v;
+            }
+            k += 1;
+            if i < end {
+                match bytes[i] {
+                    b' ' | b'\t' if blanks => {}
+                    b if b == sep && !blanks => {
+                        i += 1;
+                        if i == end {
+                            return None;
+                        }
+                    }
+                    _ => return None,
+                }
+            }
+        }
+        (k == self.ncols).then_some(Line::Row(x, z))
+    }
+
+    /// The lines of a block of whole lines, in order; pieces of [`PIECE_BYTES`] cut at line
+    /// ends are parsed in parallel.
+    fn parse_block(&self, text: &str) -> Vec<Line> {
+        let mut pieces = Vec::with_capacity(text.len() / PIECE_BYTES + 1);
+        let mut rest = text;
+        while rest.len() > PIECE_BYTES {
+            let cut = rest.as_bytes()[PIECE_BYTES..]
+                .iter()
+                .position(|&b| b == b'\n')
+                .map_or(rest.len(), |i| PIECE_BYTES + i + 1);
+            let (a, b) = rest.split_at(cut);
+            pieces.push(a);
+            rest = b;
+        }
+        if !rest.is_empty() {
+            pieces.push(rest);
+        }
+        let parsed: Vec<Vec<Line>> = pieces
+            .par_iter()
+            .map(|piece| piece.lines().map(|l| self.parse(l)).collect())
+            .collect();
+        parsed.concat()
+    }
+}
 
 /// What [`ProfileStream::finish`] reports about the whole file.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,9 +205,13 @@ pub struct ProfileStream {
     bytes_read: u64,
     /// Line number of the next line to read (one-based).
     line_no: usize,
-    separator: Separator,
-    decimal_comma: bool,
-    ncols: usize,
+    format: LineFormat,
+    /// Parsed lines of the current block not yet handed out.
+    lines: std::vec::IntoIter<Line>,
+    /// The start of a line whose end is in the next block.
+    carry: Vec<u8>,
+    /// Set once the file's last byte was read.
+    eof: bool,
     /// Column of `x` (for `x,z`), column of `z`, and their scales to metres.
     x_col: Option<(usize, f64)>,
     z_col: (usize, f64),
@@ -75,7 +234,6 @@ pub struct ProfileStream {
     longest: usize,
     /// Set once a line that is not numbers was met (the trailer).
     trailer: Option<usize>,
-    line: String,
 }
 
 impl ProfileStream {
@@ -180,9 +338,16 @@ impl ProfileStream {
             total_bytes,
             bytes_read,
             line_no: head_lines + 1,
-            separator: table.separator,
-            decimal_comma: table.decimal_comma,
-            ncols: table.ncols,
+            format: LineFormat {
+                separator: table.separator,
+                decimal_comma: table.decimal_comma,
+                ncols: table.ncols,
+                x_col: x_col.map(|c| c.0),
+                z_col: z_col.0,
+            },
+            lines: Vec::new().into_iter(),
+            carry: Vec::new(),
+            eof: false,
             x_col,
             z_col,
             dx,
@@ -200,7 +365,6 @@ impl ProfileStream {
             missing: 0,
             longest: 0,
             trailer,
-            line: String::new(),
         }))
     }
 
@@ -239,39 +403,17 @@ impl ProfileStream {
             return Ok(Some(r));
         }
         loop {
-            self.line.clear();
-            let n = self
-                .reader
-                .read_line(&mut self.line)
-                .map_err(|e| ProfileError::Io {
-                    path: self.path.clone(),
-                    source: e,
-                })?;
-            if n == 0 {
-                return Ok(None);
-            }
-            self.bytes_read += n as u64;
+            let Some(line) = self.lines.next() else {
+                if !self.next_block()? {
+                    return Ok(None);
+                }
+                continue;
+            };
             let line_no = self.line_no;
             self.line_no += 1;
-            let text = strip_comment(&self.line);
-            if text.is_empty() {
-                continue;
-            }
-            let fields = self.separator.split(text);
-            let count_ok = fields.len() == self.ncols
-                || (fields.len() == self.ncols + 1 && fields[self.ncols].is_empty());
-            let parse = |c: usize| parse_number(fields[c], self.decimal_comma);
-            let z = count_ok.then(|| parse(self.z_col.0)).flatten();
-            let x = match self.x_col {
-                Some((cx, _)) => count_ok.then(|| parse(cx)).flatten(),
-                None => Some(0.0),
-            };
-            let numbers = count_ok
-                && fields[..self.ncols]
-                    .iter()
-                    .all(|f| parse_number(f, self.decimal_comma).is_some());
-            match (self.trailer, x, z) {
-                (None, Some(x), Some(z)) if numbers => {
+            match (self.trailer, line) {
+                (_, Line::Skip) => {}
+                (None, Line::Row(x, z)) => {
                     check_value(&self.path, line_no, z, self.z_col.0, "z", true)?;
                     if let Some((cx, _)) = self.x_col {
                         check_value(&self.path, line_no, x, cx, "x", false)?;
@@ -281,17 +423,64 @@ impl ProfileStream {
                         z * self.z_col.1,
                     )));
                 }
-                (Some(_), _, _) if numbers => {
+                (Some(trailer), Line::Row(..)) => {
                     return Err(ProfileError::Parse {
                         path: self.path.clone(),
-                        line: self.trailer.unwrap_or(line_no),
+                        line: trailer,
                         message: "a line that is not numbers amid the data".into(),
                     });
                 }
-                (None, _, _) => self.trailer = Some(line_no),
-                _ => {}
+                (None, Line::Text) => self.trailer = Some(line_no),
+                (Some(_), Line::Text) => {}
             }
         }
+    }
+
+    /// Reads and parses the next block of whole lines; `false` at the end of the file.
+    fn next_block(&mut self) -> Result<bool> {
+        if self.eof {
+            return Ok(false);
+        }
+        let io = |path: &Path, e: std::io::Error| ProfileError::Io {
+            path: path.to_path_buf(),
+            source: e,
+        };
+        let mut buf = std::mem::take(&mut self.carry);
+        loop {
+            let before = buf.len();
+            let n = (&mut self.reader)
+                .take(BLOCK as u64)
+                .read_to_end(&mut buf)
+                .map_err(|e| io(&self.path, e))?;
+            self.bytes_read += n as u64;
+            if n < BLOCK {
+                self.eof = true;
+                break;
+            }
+            // Whole lines only: the start of the last one waits for the next block.
+            if let Some(i) = buf[before..].iter().rposition(|&b| b == b'\n') {
+                self.carry = buf.split_off(before + i + 1);
+                break;
+            }
+        }
+        let text = std::str::from_utf8(&buf).map_err(|e| {
+            io(
+                &self.path,
+                std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    format!(
+                        "line {} is not UTF-8 text",
+                        self.line_no
+                            + buf[..e.valid_up_to()]
+                                .iter()
+                                .filter(|&&b| b == b'\n')
+                                .count()
+                    ),
+                ),
+            )
+        })?;
+        self.lines = self.format.parse_block(text).into_iter();
+        Ok(true)
     }
 
     /// One row into the uniform profile: binning, then gap filling.

@@ -77,6 +77,27 @@ impl std::fmt::Display for Separator {
     }
 }
 
+impl Separator {
+    /// Calls `f` on each field of a line, trimmed and unquoted, as [`Self::split`] returns
+    /// them, without collecting them; returns the number of fields.
+    pub fn each_field<'a>(self, line: &'a str, mut f: impl FnMut(&'a str)) -> usize {
+        let mut n = 0;
+        let mut visit = |s: &'a str| {
+            n += 1;
+            f(field(s));
+        };
+        match self {
+            Self::Tab => line.split('\t').for_each(&mut visit),
+            Self::Semicolon => line.split(';').for_each(&mut visit),
+            Self::Comma => line.split(',').for_each(&mut visit),
+            Self::Whitespace => line.split_whitespace().for_each(&mut visit),
+            Self::Mixed if line.contains([',', ';']) => line.split([',', ';']).for_each(&mut visit),
+            Self::Mixed => line.split_whitespace().for_each(&mut visit),
+        }
+        n
+    }
+}
+
 /// A field trimmed and without surrounding quotes.
 fn field(f: &str) -> &str {
     let t = f.trim();

@@ -5,5 +5,6 @@ mod formats;
 mod fuzz_corpus;
 mod limits;
 mod readers;
+mod stream;
 mod surface;
 mod texture;

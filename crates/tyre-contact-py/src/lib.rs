@@ -28,10 +28,11 @@ use profile_core::read::{MeasuredProfile, SurfaceData};
 use profile_core::strip::StripVariant;
 use profile_core::{Profile as CoreProfile, ProfileError, Surface as CoreSurface};
 use pyo3::create_exception;
-use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyKeyError, PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use tyre_contact::cli;
 use tyre_contact::contact_mech::{PressureModel, TyreParams};
+use tyre_contact::envelope::Level;
 use tyre_contact::input::{FormatArg, InputArgs, LoadedInput, UnitsArg};
 
 create_exception!(
@@ -157,15 +158,13 @@ impl Profile {
     #[new]
     #[pyo3(signature = (z, dx, name = None))]
     fn new(
+        py: Python<'_>,
         z: PyArrayLike1<'_, f64, AllowTypeChange>,
         dx: f64,
         name: Option<String>,
     ) -> PyResult<Self> {
-        if z.as_array().is_empty() {
-            return Err(input_err("Profile: z has no samples".into()));
-        }
-        let z: Vec<f64> = z.as_array().iter().copied().collect();
-        let profile = CoreProfile::new(dx, z).map_err(|e| input_err(format!("Profile: {e}")))?;
+        let z = heights_of(&z)?;
+        let profile = py.detach(|| core_profile(dx, z))?;
         Ok(Self::of(name.unwrap_or_else(|| "array".into()), profile))
     }
 
@@ -240,17 +239,41 @@ impl Profile {
 
 impl Profile {
     fn of(name: String, profile: CoreProfile) -> Self {
-        let m = MeasuredProfile {
-            profile,
-            x0: 0.0,
-            dropout_fraction: 0.0,
-            longest_gap: 0.0,
-            trimmed: None,
-        };
         Self {
-            data: Arc::new(Data::in_memory(name, SurfaceData::Profile(m))),
+            data: Arc::new(profile_data(name, profile)),
         }
     }
+}
+
+/// The heights of a 1-D array: one copy (a `memcpy` when the array is contiguous float64),
+/// made while the GIL is held so that no Python thread writes to them during it.
+fn heights_of(z: &PyArrayLike1<'_, f64, AllowTypeChange>) -> PyResult<Vec<f64>> {
+    let z = match z.as_slice() {
+        Ok(s) => s.to_vec(),
+        Err(_) => z.as_array().iter().copied().collect(),
+    };
+    if z.is_empty() {
+        return Err(input_err("Profile: z has no samples".into()));
+    }
+    Ok(z)
+}
+
+/// The profile of heights `z` at spacing `dx`, checked once (`dx` positive and finite, every
+/// height finite): the error of `Profile(z, dx)`.
+fn core_profile(dx: f64, z: Vec<f64>) -> PyResult<CoreProfile> {
+    CoreProfile::new(dx, z).map_err(|e| input_err(format!("Profile: {e}")))
+}
+
+/// The data of a profile made in memory (no dropouts, no trimming).
+fn profile_data(name: String, profile: CoreProfile) -> Data {
+    let m = MeasuredProfile {
+        profile,
+        x0: 0.0,
+        dropout_fraction: 0.0,
+        longest_gap: 0.0,
+        trimmed: None,
+    };
+    Data::in_memory(name, SurfaceData::Profile(m))
 }
 
 /// An areal surface: heights `z[j, i]` (m), row `j` across the travel direction (spacing
@@ -445,10 +468,139 @@ fn strip(
     ))
 }
 
-/// `tyre-contact envelope`: the `--json` object, and with `keep_envelopes` the analysed
-/// heights and the envelopes (levels by samples) of every segment.
+/// What `envelope` analyses: a `Profile` or `Surface`, or the heights of a 1-D array with
+/// their spacing, made into the profile `Profile(z, dx)` would hold (checked once, inside the
+/// call).
+enum EnvelopeInput {
+    Data(Arc<Data>),
+    Heights { z: Vec<f64>, dx: f64 },
+}
+
+impl EnvelopeInput {
+    fn of(obj: &Bound<'_, PyAny>, dx: Option<f64>) -> PyResult<Self> {
+        if obj.is_instance_of::<Profile>() || obj.is_instance_of::<Surface>() {
+            if dx.is_some() {
+                return Err(PyTypeError::new_err(
+                    "dx is given with an array of heights, not with a Profile or Surface",
+                ));
+            }
+            return Ok(Self::Data(data_of(obj)?));
+        }
+        let Ok(z) = obj.extract::<PyArrayLike1<'_, f64, AllowTypeChange>>() else {
+            return Err(PyTypeError::new_err(format!(
+                "expected a tyre_contact.Profile, a tyre_contact.Surface or a 1-D array of heights, got {}",
+                obj.get_type().name()?
+            )));
+        };
+        let Some(dx) = dx else {
+            return Err(PyTypeError::new_err(
+                "an array of heights needs its sample spacing: envelope(z, dx=...)",
+            ));
+        };
+        Ok(Self::Heights {
+            z: heights_of(&z)?,
+            dx,
+        })
+    }
+
+    /// The loaded data, made from the heights when they were given (without the GIL).
+    fn loaded(self) -> PyResult<Arc<Data>> {
+        match self {
+            Self::Data(d) => Ok(d),
+            Self::Heights { z, dx } => {
+                Ok(Arc::new(profile_data("array".into(), core_profile(dx, z)?)))
+            }
+        }
+    }
+}
+
+/// The result of `envelope`: the in-memory run of `tyre-contact envelope` without the heights
+/// (the profile analysed and the segments' copies are freed inside the call). The level
+/// arrays are read from its levels; the command's JSON object is built only when asked for.
+#[pyclass(module = "tyre_contact._native", frozen)]
+struct EnvelopeRun {
+    run: cli::envelope::InMemory,
+    input: String,
+}
+
+#[pymethods]
+impl EnvelopeRun {
+    /// A column of the per-level table (the JSON's `levels`, the mean across segments when
+    /// there are several): int64 for `n`, `q`, `peaks`, `contacts`, float64 (SI units) for
+    /// `search_length`, `mean_envelope`, `step`, `displacement`, `contact_diameter`,
+    /// `mean_interval`.
+    fn level<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+        let levels = &self.run.decomposition.mean;
+        let count = |f: fn(&Level) -> usize| {
+            PyArray1::from_iter(py, levels.iter().map(|l| f(l) as i64)).into_any()
+        };
+        let length =
+            |f: fn(&Level) -> f64| PyArray1::from_iter(py, levels.iter().map(f)).into_any();
+        Ok(match key {
+            "n" => count(|l| l.n),
+            "q" => count(|l| l.q),
+            "peaks" => count(|l| l.peaks),
+            "contacts" => count(|l| l.contacts),
+            "search_length" => length(|l| l.search_length),
+            "mean_envelope" => length(|l| l.mean_envelope),
+            "step" => length(|l| l.step),
+            "displacement" => length(|l| l.displacement),
+            "contact_diameter" => length(|l| l.contact_diameter),
+            "mean_interval" => length(|l| l.mean_interval),
+            _ => return Err(PyKeyError::new_err(key.to_string())),
+        })
+    }
+
+    /// The command's `--json` object as JSON text (built on each call).
+    fn json_text(&self) -> PyResult<String> {
+        serde_json::to_string(&self.run.json()).map_err(|e| input_err(e.to_string()))
+    }
+
+    /// Sample spacing (m).
+    #[getter]
+    fn dx(&self) -> f64 {
+        self.run.profile.dx
+    }
+
+    /// Samples analysed.
+    #[getter]
+    fn samples(&self) -> usize {
+        self.run
+            .decomposition
+            .segments
+            .iter()
+            .map(|s| s.samples)
+            .sum()
+    }
+
+    /// Segment length used (m).
+    #[getter]
+    fn segment_length(&self) -> f64 {
+        self.run.decomposition.segment_length
+    }
+
+    /// Number of segments.
+    #[getter]
+    fn segments(&self) -> usize {
+        self.run.decomposition.segments.len()
+    }
+
+    /// The input's name (the JSON's `input`).
+    #[getter]
+    fn input(&self) -> String {
+        self.input.clone()
+    }
+}
+
+/// The envelopes kept by a run, one `(z, w)` a segment: the analysed heights and the
+/// envelopes (levels by samples).
+type Envelopes = Vec<(Vec<f64>, Vec<Vec<f64>>)>;
+
+/// `tyre-contact envelope` on a `Profile`, a `Surface` or a 1-D array of heights with `dx`:
+/// the run (levels, and the `--json` object on request), and with `keep_envelopes` the
+/// analysed heights and the envelopes of every segment.
 #[pyfunction]
-#[pyo3(signature = (data, coarsest = 0.2, levels = None, segment = None, strip = "triple", strip_width = 0.01, keep_envelopes = false))]
+#[pyo3(signature = (data, coarsest = 0.2, levels = None, segment = None, strip = "triple", strip_width = 0.01, keep_envelopes = false, dx = None))]
 fn envelope<'py>(
     py: Python<'py>,
     data: &Bound<'py, PyAny>,
@@ -458,30 +610,42 @@ fn envelope<'py>(
     strip: &str,
     strip_width: f64,
     keep_envelopes: bool,
-) -> PyResult<(Bound<'py, PyAny>, Vec<Bound<'py, PyAny>>)> {
-    let data = data_of(data)?;
-    let args = cli::envelope::Args {
-        input: data.input_args(strip, strip_width)?,
-        coarsest,
-        levels,
-        segment,
-        json: true,
-        jsonl: false,
-        stream: false,
-    };
-    let (json, segments) = py
-        .detach(|| {
-            let run = cli::envelope::in_memory(&args, &data.loaded, keep_envelopes)?;
-            let json = run.json();
-            let segments: Vec<(Vec<f64>, Vec<Vec<f64>>)> = run
-                .decomposition
-                .segments
-                .into_iter()
-                .filter_map(|s| s.envelopes.map(|e| (s.z, e)))
-                .collect();
-            anyhow::Ok((json, segments))
-        })
-        .map_err(py_err)?;
+    dx: Option<f64>,
+) -> PyResult<(EnvelopeRun, Vec<Bound<'py, PyAny>>)> {
+    let input = EnvelopeInput::of(data, dx)?;
+    let strip = strip_variant(strip)?;
+    let (run, segments) = py.detach(|| {
+        let data = input.loaded()?;
+        let args = cli::envelope::Args {
+            input: InputArgs {
+                strip,
+                strip_width,
+                ..data.read.clone()
+            },
+            coarsest,
+            levels,
+            segment,
+            json: true,
+            jsonl: false,
+            stream: false,
+        };
+        let mut run =
+            cli::envelope::in_memory(&args, &data.loaded, keep_envelopes).map_err(py_err)?;
+        // Only the levels are kept: free the copies of the heights the run made (the
+        // profile analysed and every segment's), unless their envelopes were asked for.
+        run.profile.z = Vec::new();
+        let segments: Envelopes = run
+            .decomposition
+            .segments
+            .iter_mut()
+            .filter_map(|s| {
+                let z = std::mem::take(&mut s.z);
+                s.envelopes.take().map(|e| (z, e))
+            })
+            .collect();
+        let input = data.loaded.name.clone();
+        PyResult::Ok((EnvelopeRun { run, input }, segments))
+    })?;
     let mut out = Vec::with_capacity(segments.len());
     for (z, e) in segments {
         let z = PyArray1::from_vec(py, z).into_any();
@@ -490,7 +654,7 @@ fn envelope<'py>(
             .into_any();
         out.push(pyo3::types::PyTuple::new(py, [z, e])?.into_any());
     }
-    Ok((to_py(py, &json)?, out))
+    Ok((run, out))
 }
 
 /// `tyre-contact pressure`: the `--json` object.
@@ -672,20 +836,31 @@ fn texture<'py>(
     to_py(py, &json)
 }
 
-/// Seconds per call of the Rust side of `envelope` alone (`cli::envelope::in_memory` and
-/// its JSON object, what the command computes), the median of `repeats` calls: the
-/// reference that the binding's overhead is measured against (package README).
+/// Seconds per call of what a Rust program does for `envelope` with the same data, the
+/// median of `repeats` calls: the reference that the binding's overhead is measured against
+/// (package README).
+///
+/// - `data` a 1-D array of heights with `dx`: the Rust program holds the heights as a slice
+///   (`&[f64]`, copied from the array once before the timing); one call builds the profile
+///   from it (`Profile::new(dx, z.to_vec())`, its checks, the `LoadedInput`), runs
+///   `cli::envelope::in_memory` (the decomposition and the result structure the binding
+///   returns) and drops it all. Compare with `envelope(z, dx=dx)` or
+///   `envelope(Profile(z, dx))`.
+/// - `data` a `Profile` or `Surface`: the profile is loaded already; one call is
+///   `cli::envelope::in_memory` on it and the drop of its result. Compare with
+///   `envelope(p)`.
 #[pyfunction]
-#[pyo3(signature = (data, repeats = 5, coarsest = 0.2))]
+#[pyo3(signature = (data, repeats = 5, coarsest = 0.2, dx = None))]
 fn rust_envelope_seconds(
     py: Python<'_>,
     data: &Bound<'_, PyAny>,
     repeats: usize,
     coarsest: f64,
+    dx: Option<f64>,
 ) -> PyResult<f64> {
-    let data = data_of(data)?;
+    let input = EnvelopeInput::of(data, dx)?;
     let args = cli::envelope::Args {
-        input: data.read.clone(),
+        input: InputArgs::default(),
         coarsest,
         levels: None,
         segment: None,
@@ -693,18 +868,38 @@ fn rust_envelope_seconds(
         jsonl: false,
         stream: false,
     };
-    let mut times = py
-        .detach(|| {
-            (0..repeats.max(1))
-                .map(|_| {
-                    let start = std::time::Instant::now();
-                    let run = cli::envelope::in_memory(&args, &data.loaded, false)?;
-                    std::hint::black_box(run.json());
-                    anyhow::Ok(start.elapsed().as_secs_f64())
-                })
-                .collect::<anyhow::Result<Vec<f64>>>()
-        })
-        .map_err(py_err)?;
+    let call = |loaded: &LoadedInput| -> PyResult<()> {
+        let run = cli::envelope::in_memory(&args, loaded, false).map_err(py_err)?;
+        drop(std::hint::black_box(run));
+        Ok(())
+    };
+    let mut times = py.detach(|| {
+        (0..repeats.max(1))
+            .map(|_| {
+                let start = std::time::Instant::now();
+                match &input {
+                    EnvelopeInput::Data(data) => call(&data.loaded)?,
+                    EnvelopeInput::Heights { z, dx } => {
+                        let z: &[f64] = std::hint::black_box(z);
+                        let profile = CoreProfile::new(*dx, z.to_vec())
+                            .map_err(|e| input_err(format!("Profile: {e}")))?;
+                        let loaded = LoadedInput {
+                            name: "array".into(),
+                            data: SurfaceData::Profile(MeasuredProfile {
+                                profile,
+                                x0: 0.0,
+                                dropout_fraction: 0.0,
+                                longest_gap: 0.0,
+                                trimmed: None,
+                            }),
+                        };
+                        call(&loaded)?;
+                    }
+                }
+                PyResult::Ok(start.elapsed().as_secs_f64())
+            })
+            .collect::<PyResult<Vec<f64>>>()
+    })?;
     times.sort_by(f64::total_cmp);
     Ok(times[times.len() / 2])
 }
@@ -726,6 +921,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ReadError", py.get_type::<ReadError>())?;
     m.add_class::<Profile>()?;
     m.add_class::<Surface>()?;
+    m.add_class::<EnvelopeRun>()?;
     m.add_function(wrap_pyfunction!(read, m)?)?;
     m.add_function(wrap_pyfunction!(default_surface, m)?)?;
     m.add_function(wrap_pyfunction!(strip, m)?)?;

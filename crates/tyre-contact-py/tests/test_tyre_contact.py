@@ -114,6 +114,49 @@ def test_envelope_equals_cli(captif):
     # the search interval halves from level to level (q_n = 2^(N - n))
     assert np.all(r.q[:-1] == 2 * r.q[1:]) and r.q[-1] == 1
     assert r.displacement[0] == 0.0
+    # the arrays are the JSON's numbers, read from the Rust levels
+    levels = r.to_dict()["levels"]
+    for key in ("n", "q", "peaks", "contacts", "search_length", "mean_envelope", "step",
+                "displacement", "contact_diameter", "mean_interval"):
+        column = getattr(r, key)
+        assert column.dtype == (np.int64 if key in ("n", "q", "peaks", "contacts") else np.float64)
+        np.testing.assert_array_equal(column, [level[key] for level in levels])
+    assert (r.dx, r.samples, r["input"]) == (captif.dx, len(captif), str(CAPTIF))
+
+
+def test_envelope_of_an_array_is_that_of_its_profile(captif):
+    # 10 m of the CAPTIF profile's heights, repeated: several 1 m segments
+    z = np.tile(captif.z, 1 + int(10.0 / captif.length))
+    dx = captif.dx
+    from_array = tc.envelope(z, dx=dx)
+    from_profile = tc.envelope(tc.Profile(z, dx))
+    assert from_array.segments == from_profile.segments > 1
+    assert from_array.to_dict() == from_profile.to_dict()
+    for key in ("n", "q", "peaks", "contacts", "mean_envelope", "displacement", "mean_interval"):
+        np.testing.assert_array_equal(getattr(from_array, key), getattr(from_profile, key))
+    # the options reach the run the same way; a strided view and a list are read as their
+    # elements
+    kw = dict(coarsest=0.05, segment=0.5, envelopes=True)
+    a, b = tc.envelope(z[::2], dx=2 * dx, **kw), tc.envelope(tc.Profile(z[::2], 2 * dx), **kw)
+    assert a.to_dict() == b.to_dict() and len(a.envelopes) == len(b.envelopes) == a.segments
+    for (za, wa), (zb, wb) in zip(a.envelopes, b.envelopes):
+        np.testing.assert_array_equal(za, zb)
+        np.testing.assert_array_equal(wa, wb)
+    short = list(z[:4000])
+    assert tc.envelope(short, dx=dx).to_dict() == tc.envelope(tc.Profile(short, dx)).to_dict()
+    # the array is read, not kept or changed
+    before = z.copy()
+    tc.envelope(z, dx=dx)
+    np.testing.assert_array_equal(z, before)
+    # the same errors, with the same messages
+    bad = z.copy()
+    bad[1234] = np.nan
+    for args in ((bad, dx), (z, -dx), (z, float("nan")), (z[:10], dx), ([], dx)):
+        with pytest.raises(tc.InputError) as from_array:
+            tc.envelope(args[0], dx=args[1])
+        with pytest.raises(tc.InputError) as from_profile:
+            tc.envelope(tc.Profile(*args))
+        assert str(from_array.value) == str(from_profile.value)
 
 
 def test_pressure_equals_cli(captif):
@@ -229,8 +272,16 @@ def test_bad_arguments_raise():
         tc.Profile([], 1e-3)
     with pytest.raises(tc.InputError):
         tc.Surface(np.zeros((0, 3)), 1e-3, 1e-3)
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match="dx"):
         tc.envelope(np.zeros(100))
+    with pytest.raises(TypeError, match="dx"):
+        tc.envelope(p, dx=1e-3)
+    with pytest.raises(TypeError, match="1-D array"):
+        tc.envelope(np.zeros((10, 10)), dx=1e-3)
+    with pytest.raises(TypeError):
+        tc.envelope("profile.csv", dx=1e-3)
+    with pytest.raises(tc.InputError):
+        tc.envelope(np.zeros(20), dx=1e-3)  # too short to be a road
     with pytest.raises(tc.InputError):
         tc.envelope(p)  # too short to be a road
     with pytest.raises(tc.InputError, match="strip"):

@@ -24,6 +24,7 @@ import json as _json
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _native
 from ._native import (
@@ -127,30 +128,48 @@ class EnvelopeResult(_Result):
 
     Level arrays (SI units): ``n``, ``q`` (samples), ``search_length``, ``peaks``,
     ``mean_envelope``, ``step``, ``displacement``, ``contacts``, ``contact_diameter``,
-    ``mean_interval`` (the mean across segments when there are several). With
-    ``envelope(..., envelopes=True)``, ``envelopes`` holds per segment ``(z, w)``: the
-    analysed heights and the envelopes, one row a level.
+    ``mean_interval`` (the mean across segments when there are several), read from the Rust
+    result (new arrays on each access, equal to the JSON's numbers). ``to_dict()`` builds the
+    command's JSON object when called. With ``envelope(..., envelopes=True)``,
+    ``envelopes`` holds per segment ``(z, w)``: the analysed heights and the envelopes, one
+    row a level.
     """
 
-    def __init__(self, d: Dict[str, Any], envelopes: List[Tuple[np.ndarray, np.ndarray]]):
-        super().__init__(d)
+    def __init__(self, run: "_native.EnvelopeRun", envelopes: List[Tuple[np.ndarray, np.ndarray]]):
+        self._run = run
+        self._cached: Optional[Dict[str, Any]] = None
         self.envelopes = envelopes
 
-    def _levels(self, key: str, dtype: Any = float) -> np.ndarray:
-        return _column(self._d["levels"], key, dtype)
+    @property
+    def _d(self) -> Dict[str, Any]:  # type: ignore[override]
+        if self._cached is None:
+            self._cached = _json.loads(self._run.json_text())
+        return self._cached
 
-    n = property(lambda self: self._levels("n", np.int64), doc="Level index.")
-    q = property(lambda self: self._levels("q", np.int64), doc="Search interval (samples).")
+    def to_dict(self) -> Dict[str, Any]:
+        """The command's ``--json`` object on the same input (a new object on each call)."""
+        return _json.loads(self._run.json_text())
+
+    def __repr__(self) -> str:
+        return f"EnvelopeResult(input={self._run.input!r})"
+
+    def _levels(self, key: str) -> np.ndarray:
+        return self._run.level(key)
+
+    n = property(lambda self: self._levels("n"), doc="Level index.")
+    q = property(lambda self: self._levels("q"), doc="Search interval (samples).")
     search_length = property(lambda self: self._levels("search_length"), doc="q dx (m).")
-    peaks = property(lambda self: self._levels("peaks", np.int64), doc="Registered peaks.")
+    peaks = property(lambda self: self._levels("peaks"), doc="Registered peaks.")
     mean_envelope = property(lambda self: self._levels("mean_envelope"), doc="wbar_n (m).")
     step = property(lambda self: self._levels("step"), doc="W_n (m).")
     displacement = property(lambda self: self._levels("displacement"), doc="eq. 11 (m).")
-    contacts = property(lambda self: self._levels("contacts", np.int64), doc="Contacts.")
+    contacts = property(lambda self: self._levels("contacts"), doc="Contacts.")
     contact_diameter = property(lambda self: self._levels("contact_diameter"), doc="d_n (m).")
     mean_interval = property(lambda self: self._levels("mean_interval"), doc="L_n (m).")
-    dx = property(lambda self: self._d["dx"], doc="Sample spacing (m).")
-    samples = property(lambda self: self._d["samples"], doc="Samples analysed.")
+    dx = property(lambda self: self._run.dx, doc="Sample spacing (m).")
+    samples = property(lambda self: self._run.samples, doc="Samples analysed.")
+    segment_length = property(lambda self: self._run.segment_length, doc="Segment length (m).")
+    segments = property(lambda self: self._run.segments, doc="Number of segments.")
 
 
 class PressureResult(_Result):
@@ -254,9 +273,10 @@ class TextureResult(_Result):
 
 
 def envelope(
-    data: Data,
+    data: Union[Data, "npt.ArrayLike"],
     coarsest: float = 0.2,
     *,
+    dx: Optional[float] = None,
     levels: Optional[int] = None,
     segment: Optional[float] = None,
     strip: str = "triple",
@@ -266,10 +286,15 @@ def envelope(
     """Peak-envelope decomposition of a profile, or of the centre strip profile of a surface.
 
     As ``tyre-contact envelope --coarsest C [--levels N] [--segment L] [--strip S]
-    [--strip-width D] --json``. ``envelopes=True`` keeps the envelopes of every level.
+    [--strip-width D] --json``. ``data`` is a :class:`Profile`, a :class:`Surface`, or a
+    1-D array of heights (m) with their spacing ``dx`` (m): ``envelope(z, dx=dx)`` gives
+    the result of ``envelope(Profile(z, dx))`` (the same checks and errors) without keeping a
+    ``Profile``. ``envelopes=True`` keeps the envelopes of every level.
     """
-    d, env = _native.envelope(data, coarsest, levels, segment, strip, strip_width, envelopes)
-    return EnvelopeResult(d, [tuple(e) for e in env])
+    run, env = _native.envelope(
+        data, coarsest, levels, segment, strip, strip_width, envelopes, dx
+    )
+    return EnvelopeResult(run, [tuple(e) for e in env])
 
 
 def pressure(

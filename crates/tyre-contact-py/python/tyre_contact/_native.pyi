@@ -78,15 +78,32 @@ def default_surface(seed: int = 1) -> Surface:
 def strip(surface: Surface, variant: str = "triple", width: float = 0.01) -> Profile:
     """The strip profile (single, triple or full) of the centre strip of a surface."""
 
+class EnvelopeRun:
+    """The result of ``envelope``: the levels, and the command's JSON object on request."""
+
+    def level(self, key: str) -> npt.NDArray[Any]: ...
+    def json_text(self) -> str: ...
+    @property
+    def dx(self) -> float: ...
+    @property
+    def samples(self) -> int: ...
+    @property
+    def segment_length(self) -> float: ...
+    @property
+    def segments(self) -> int: ...
+    @property
+    def input(self) -> str: ...
+
 def envelope(
-    data: Union[Profile, Surface],
+    data: Union[Profile, Surface, npt.ArrayLike],
     coarsest: float = 0.2,
     levels: Optional[int] = None,
     segment: Optional[float] = None,
     strip: str = "triple",
     strip_width: float = 0.01,
     keep_envelopes: bool = False,
-) -> Tuple[Dict[str, Any], List[Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]]]: ...
+    dx: Optional[float] = None,
+) -> Tuple[EnvelopeRun, List[Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]]]: ...
 def pressure(
     data: Union[Profile, Surface],
     tyre: Optional[str] = None,
@@ -138,5 +155,11 @@ def texture(
 ) -> Dict[str, Any]: ...
 def tyre_json(json: Optional[str] = None) -> str: ...
 def rust_envelope_seconds(
-    data: Union[Profile, Surface], repeats: int = 5, coarsest: float = 0.2
-) -> float: ...
+    data: Union[Profile, Surface, npt.ArrayLike],
+    repeats: int = 5,
+    coarsest: float = 0.2,
+    dx: Optional[float] = None,
+) -> float:
+    """Seconds per call of the Rust program that ``envelope`` is measured against: on an
+    array with ``dx``, building the profile from a slice (copy and checks) and
+    ``cli::envelope::in_memory``; on a Profile or Surface, ``in_memory`` alone."""

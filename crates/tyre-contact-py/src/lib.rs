@@ -3,22 +3,27 @@
 //! chain of the `tyre-contact` command (read, strip profile, envelope decomposition, pressure
 //! law, exact contact, rolling forces, texture) on numpy arrays.
 //!
-//! Every computation calls the function of [`tyre_contact::cli`] that the command calls, and
-//! returns that function's JSON object (the command's `--json` output) as a Python `dict`;
-//! the pure-Python layer (`python/tyre_contact/__init__.py`) wraps it in result classes whose
-//! array attributes are read from that `dict`, so `to_dict()` is the command's JSON by
-//! construction.
+//! Every computation calls the function of [`tyre_contact::cli`] that the command calls.
+//! `pressure`, `exact`, `rolling` and `texture` return that function's JSON object (the
+//! command's `--json` output) as a Python `dict`; the pure-Python layer
+//! (`python/tyre_contact/__init__.py`) wraps it in result classes whose array attributes are
+//! read from that `dict`, so `to_dict()` is the command's JSON by construction. `envelope`
+//! returns the Rust run itself (`EnvelopeRun`): its level arrays are built from the Rust
+//! levels, and the JSON object (the same function as the command's) only when `to_dict()`
+//! asks for it.
 //!
 //! The boundary:
 //! - errors are `tyre_contact.InputError` (a `ValueError`) or, when the cause is a file
 //!   system error, `tyre_contact.ReadError` (an `OSError`), with the command's one-line
 //!   message (the chain of causes joined by `": "`);
 //! - the computations run with the GIL released ([`Python::detach`]);
-//! - arrays come in through numpy without a copy of the caller's data beyond the one the
-//!   profile owns, and go out as new numpy arrays.
+//! - arrays come in through numpy with one copy into the profile (a `memcpy` for a
+//!   contiguous float64 array, made while the GIL is held), checked once; `envelope` takes a
+//!   1-D array with `dx` directly, as `Profile(z, dx)` would hold it. Arrays go out as new
+//!   numpy arrays.
 //!
-//! The overhead of the binding over the Rust call is measured on the envelope of a
-//! 10^6-sample profile (see the package README and `docs/architecture.md`).
+//! The overhead of the binding over the Rust program it wraps is measured on the envelope of
+//! a 10^6-sample profile against `rust_envelope_seconds` (see the package README).
 
 use std::path::PathBuf;
 use std::sync::Arc;

@@ -578,6 +578,7 @@ fn exact<'py>(
     static_contact_stiffness = None, grid_spacing = 2.5e-4, road_law = "consistent",
     max_steps = None, strip = "triple", strip_width = 0.01, probes = Vec::new(),
     snapshots = Vec::new(), dynamics_dx = 1e-3, dynamics_dt = None, dynamics_solver = "auto",
+    dynamics_axle = "settled",
 ))]
 fn rolling<'py>(
     py: Python<'py>,
@@ -602,6 +603,7 @@ fn rolling<'py>(
     dynamics_dx: f64,
     dynamics_dt: Option<f64>,
     dynamics_solver: &str,
+    dynamics_axle: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
     let data = data_of(data)?;
     if load.is_some() && approach.is_some() {
@@ -632,6 +634,7 @@ fn rolling<'py>(
             dynamics_dx,
             dynamics_dt,
             dynamics_solver: choice("dynamics_solver", dynamics_solver)?,
+            dynamics_axle: choice("dynamics_axle", dynamics_axle)?,
         },
     };
     let tyre = tyre_of(tyre)?;

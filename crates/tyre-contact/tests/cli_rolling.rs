@@ -373,53 +373,80 @@ fn papers_road_law_shows_its_factor() {
     assert!(ratio > 2.0, "table: mean / load {ratio}");
 }
 
-/// The belt dynamics follow the consistent road law and move about the static belt: over one
-/// whole pass (the default duration) the time mean of the total contact force on the belt is
-/// the wheel load within 2 % for the linear belt (K_d). With the moving stiffness of eq. 23
-/// the belt lifts off the contacts it meets and, at the static approach (the axle held where
-/// the static solution puts it), the mean falls short: measured 0.955 (2-D) and 0.866 (1-D,
-/// track 0 across the whole width), asserted within 6 % and 16 % (`docs/method.md`, section 8).
+/// The belt dynamics follow the consistent road law and move about the static belt, and the
+/// axle settles under the wheel load (`--dynamics-axle settled`, the default): over one whole
+/// pass (the default duration) the time mean of the total contact force on the belt is the
+/// wheel load within 2 % for every variant. With the axle held at the static approach
+/// (`--dynamics-axle held`, the first reading) the moving stiffness of eq. 23 falls short
+/// (measured 0.955 for 2-D and 0.866 for 1-D) and the linear belt stays at the load
+/// (`docs/method.md`, section 8).
 #[test]
 fn dynamics_mean_force_over_a_whole_pass_is_the_wheel_load() {
     for variant in ["1d", "2d", "linear"] {
-        let v = json_of(&run(&["--load", "2500", "--json", "--dynamics", variant]));
-        let d = &v["dynamics"];
-        let load = d["load"].as_f64().unwrap();
-        assert!(
-            (load - 2500.0).abs() < 2500.0 * 1e-6,
-            "{variant}: load {load}"
-        );
-        let force: Vec<f64> = d["force"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_f64().unwrap())
-            .collect();
-        let mean = force.iter().sum::<f64>() / force.len() as f64;
-        let ratio = d["mean_over_load"].as_f64().unwrap();
-        assert!((ratio - mean / load).abs() < 1e-12, "{variant}");
-        let static_force = d["static_force"].as_f64().unwrap();
-        eprintln!(
-            "{variant}: {} steps, mean / load {ratio:.5}, static force / load {:.5}, RMS {:.1} N",
-            force.len(),
-            static_force / load,
-            d["rms"].as_f64().unwrap()
-        );
-        let bound = match variant {
-            "linear" => 0.02,
-            "2d" => 0.06,
-            _ => 0.16,
-        };
-        assert!(
-            (ratio - 1.0).abs() < bound,
-            "{variant}: mean / load {ratio}"
-        );
-        // the static pressure on the belt grid carries the load to its quadrature
-        assert!(
-            (static_force / load - 1.0).abs() < 0.01,
-            "{variant}: {static_force}"
-        );
-        assert!(d["rms"].as_f64().unwrap() > 0.01 * load, "{variant}: RMS");
-        assert_eq!(d["completed"], true);
+        let mut held_ratio = f64::NAN;
+        for axle in ["held", "settled"] {
+            let v = json_of(&run(&[
+                "--load",
+                "2500",
+                "--json",
+                "--dynamics",
+                variant,
+                "--dynamics-axle",
+                axle,
+            ]));
+            let d = &v["dynamics"];
+            let load = d["load"].as_f64().unwrap();
+            assert!(
+                (load - 2500.0).abs() < 2500.0 * 1e-6,
+                "{variant}: load {load}"
+            );
+            let force: Vec<f64> = d["force"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
+            let mean = force.iter().sum::<f64>() / force.len() as f64;
+            let ratio = d["mean_over_load"].as_f64().unwrap();
+            assert!((ratio - mean / load).abs() < 1e-12, "{variant}");
+            let static_force = d["static_force"].as_f64().unwrap();
+            let approach = d["approach"].as_f64().unwrap();
+            eprintln!(
+                "{variant} {axle}: {} steps, mean / load {ratio:.5}, static force / load {:.5}, RMS {:.1} N, approach {:.4} mm, {} runs",
+                force.len(),
+                static_force / load,
+                d["rms"].as_f64().unwrap(),
+                approach * 1e3,
+                d["settle_rounds"]
+            );
+            assert_eq!(d["axle"], axle);
+            // the static pressure on the belt grid carries the load to its quadrature
+            assert!(
+                (static_force / load - 1.0).abs() < 0.01,
+                "{variant}: {static_force}"
+            );
+            assert!(d["rms"].as_f64().unwrap() > 0.01 * load, "{variant}: RMS");
+            assert_eq!(d["completed"], true);
+            if axle == "held" {
+                assert_eq!(approach, 0.0, "{variant}");
+                held_ratio = ratio;
+                continue;
+            }
+            assert_eq!(d["settle_converged"], true, "{variant}");
+            assert!((ratio - 1.0).abs() < 0.02, "{variant}: mean / load {ratio}");
+            // the settled mean is the load the static pressure carries, to the tolerance
+            assert!(
+                (mean / static_force - 1.0).abs() < 1e-3,
+                "{variant}: mean {mean}, static force {static_force}"
+            );
+            if variant == "linear" {
+                // the linear belt carries the load at the static approach already
+                assert!((held_ratio - 1.0).abs() < 0.02, "linear held {held_ratio}");
+            } else {
+                // the moving stiffness needs the axle to settle: the held axle falls short
+                assert!(held_ratio < 0.98, "{variant}: held {held_ratio}");
+                assert!(approach > 0.0, "{variant}: approach {approach}");
+            }
+        }
     }
 }

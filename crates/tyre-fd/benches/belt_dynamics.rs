@@ -244,6 +244,7 @@ fn bench(c: &mut Criterion) {
         static_envelope: &sws,
         k_dynamic: &skd,
         static_pressure: &[],
+        approach: 0.0,
         duration: 0.1,
         probes: vec![0.0],
         snapshots: vec![],

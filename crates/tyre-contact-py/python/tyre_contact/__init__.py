@@ -345,6 +345,7 @@ def rolling(
     dynamics_dx: float = 1e-3,
     dynamics_dt: Optional[float] = None,
     dynamics_solver: str = "auto",
+    dynamics_axle: str = "settled",
 ) -> RollingResult:
     """Static contact patch and time-varying contact forces of a rolling tyre.
 
@@ -374,6 +375,7 @@ def rolling(
         dynamics_dx,
         dynamics_dt,
         dynamics_solver,
+        dynamics_axle,
     )
     return RollingResult(d)
 

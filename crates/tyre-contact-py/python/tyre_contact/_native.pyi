@@ -128,6 +128,7 @@ def rolling(
     dynamics_dx: float = 1e-3,
     dynamics_dt: Optional[float] = None,
     dynamics_solver: str = "auto",
+    dynamics_axle: str = "settled",
 ) -> Dict[str, Any]: ...
 def texture(
     data: Union[Profile, Surface],

@@ -14,7 +14,7 @@ use anyhow::Context;
 use contact_mech::TyreParams;
 use serde_json::json;
 use tyre_fd::dynamics::{
-    BeltSolver, DynamicsInput, DynamicsParams, DynamicsResult, DynamicsVariant, run_dynamics,
+    Axle, BeltSolver, DynamicsInput, DynamicsParams, DynamicsResult, DynamicsVariant, run_dynamics,
 };
 use tyre_fd::static_patch::StaticSolution;
 use tyre_fd::tracks::Tracks;
@@ -66,6 +66,26 @@ impl From<SolverArg> for BeltSolver {
     }
 }
 
+/// Where the axle stands during the belt dynamics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AxleArg {
+    /// The axle settles under the wheel load: a uniform approach, found by iterating whole
+    /// passes, makes the mean contact force the load.
+    Settled,
+    /// The axle held at the static approach (the first reading: under the moving stiffness
+    /// the mean contact force falls short of the load).
+    Held,
+}
+
+impl From<AxleArg> for Axle {
+    fn from(v: AxleArg) -> Self {
+        match v {
+            AxleArg::Settled => Axle::Settled,
+            AxleArg::Held => Axle::Held,
+        }
+    }
+}
+
 /// Belt-dynamics options flattened into `tyre-contact rolling`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct DynamicsArgs {
@@ -96,6 +116,10 @@ pub struct DynamicsArgs {
     /// Linear solver of a step: auto (modal for linear, else block), sparse, block or modal.
     #[arg(long = "dynamics-solver", value_enum, default_value_t = SolverArg::Auto)]
     pub dynamics_solver: SolverArg,
+    /// Axle of the dynamics: settled (a uniform approach carries the wheel load, the mean
+    /// contact force over a pass is the load) or held (at the static approach).
+    #[arg(long = "dynamics-axle", value_enum, default_value_t = AxleArg::Settled)]
+    pub dynamics_axle: AxleArg,
 }
 
 /// What the rolling command passes: the tyre, its static solution, the tracks and the run.
@@ -136,9 +160,11 @@ pub fn install_ctrlc() {
 /// `"dynamics"`: `{"variant", "dt", "force", "displacement_probe": [{"x", "w"}],
 /// "third_octave": [{"centre_hz", "level_db"}], "snapshots": [{"time", "w"}], "x", "y",
 /// "mean", "rms", "static_force", "load", "mean_over_load", "steps", "completed", "solver",
-/// "factorizations"}` (forces in N over the tyre width, displacements in m; `force` is the
-/// total contact force, `rms` its fluctuation about `mean`, `load` the wheel load of the static
-/// solution). Prints a one-line summary on stderr.
+/// "factorizations", "axle", "approach", "settle_rounds", "settle_converged"}` (forces in N
+/// over the tyre width, displacements in m; `force` is the total contact force, `rms` its
+/// fluctuation about `mean`, `load` the wheel load of the static solution, `approach` the
+/// road's approach towards the rim beyond the static one). Prints a one-line summary on
+/// stderr.
 pub fn run(
     args: &DynamicsArgs,
     ctx: &DynamicsContext<'_>,
@@ -191,6 +217,7 @@ pub fn run(
         time_step: args.dynamics_dt,
         solver: args.dynamics_solver.into(),
         max_steps: ctx.max_steps,
+        axle: args.dynamics_axle.into(),
         ..DynamicsParams::default()
     };
     let result = run_dynamics(
@@ -208,7 +235,7 @@ pub fn run(
     bar.finish_and_clear();
     let value = to_json(&result, ctx.statics.load);
     eprintln!(
-        "belt dynamics ({}): {} steps of {:.3e} s{}, force mean {:.1} N ({:.5} x load), RMS {:.1} N",
+        "belt dynamics ({}): {} steps of {:.3e} s{}, force mean {:.1} N ({:.5} x load), RMS {:.1} N, axle {} (approach {:.4} mm, {} runs)",
         value["variant"].as_str().unwrap_or(""),
         result.steps,
         result.dt,
@@ -220,6 +247,9 @@ pub fn run(
         value["mean"].as_f64().unwrap_or(f64::NAN),
         value["mean_over_load"].as_f64().unwrap_or(f64::NAN),
         value["rms"].as_f64().unwrap_or(f64::NAN),
+        value["axle"].as_str().unwrap_or(""),
+        result.approach * 1e3,
+        result.settle_rounds,
     );
     if let Some(dir) = ctx.out_dir {
         write_csv(dir, &result)?;
@@ -258,6 +288,10 @@ pub fn to_json(r: &DynamicsResult, load: f64) -> serde_json::Value {
         "completed": r.completed,
         "solver": r.solver,
         "factorizations": r.factorizations,
+        "axle": r.axle,
+        "approach": r.approach,
+        "settle_rounds": r.settle_rounds,
+        "settle_converged": r.settle_converged,
     })
 }
 

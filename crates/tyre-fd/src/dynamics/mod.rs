@@ -256,6 +256,21 @@ pub enum BeltSolver {
     Modal,
 }
 
+/// Where the axle stands during a run (module doc, "The axle settles under its load").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axle {
+    /// The axle carries the wheel load: a uniform approach of the road towards the rim,
+    /// constant over the run, is found so that the time mean of the contact force over the
+    /// run (at most one whole pass) is the load the static pressure carries (default; needs
+    /// a static pressure, [`DynamicsInput::static_pressure`]).
+    #[default]
+    Settled,
+    /// The axle held at the static approach ([`DynamicsInput::approach`] added): the first
+    /// reading, whose mean force falls short of the load under the moving stiffness.
+    Held,
+}
+
 /// Numerical and damping parameters of the belt dynamics (the tyre itself is
 /// [`TyreParams`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -279,6 +294,13 @@ pub struct DynamicsParams {
     pub solver: BeltSolver,
     /// Budget of time steps times tracks ([`crate::limits::DEFAULT_MAX_STEPS`]).
     pub max_steps: u64,
+    /// Where the axle stands. Default [`Axle::Settled`].
+    pub axle: Axle,
+    /// Settled axle: the relative tolerance on the mean contact force over the load it must
+    /// carry. Default 1e-4.
+    pub settle_tolerance: f64,
+    /// Settled axle: the most runs spent on finding the approach. Default 8.
+    pub settle_max_rounds: usize,
 }
 
 impl Default for DynamicsParams {
@@ -293,6 +315,9 @@ impl Default for DynamicsParams {
             time_step: None,
             solver: BeltSolver::Auto,
             max_steps: crate::limits::DEFAULT_MAX_STEPS,
+            axle: Axle::Settled,
+            settle_tolerance: 1e-4,
+            settle_max_rounds: 8,
         }
     }
 }
@@ -350,6 +375,20 @@ impl DynamicsParams {
                 reason: "the two sponges must leave part of the domain free",
             });
         }
+        if !(self.settle_tolerance.is_finite() && self.settle_tolerance > 0.0) {
+            return Err(FdError::InvalidParameter {
+                name: "settle_tolerance",
+                value: self.settle_tolerance,
+                reason: "must be positive and finite",
+            });
+        }
+        if self.settle_max_rounds == 0 {
+            return Err(FdError::InvalidParameter {
+                name: "settle_max_rounds",
+                value: 0.0,
+                reason: "at least one run is needed",
+            });
+        }
         if let Some(dt) = self.time_step {
             if !(dt.is_finite() && dt > 0.0) {
                 return Err(FdError::InvalidParameter {
@@ -394,6 +433,11 @@ pub struct DynamicsInput<'a> {
     /// (module doc, "Static preload"). Empty: the printed eq. 23, the belt starting flat and
     /// unloaded.
     pub static_pressure: &'a [f64],
+    /// Approach of the road towards the rim beyond the static one (m, uniform over the
+    /// static patch): the static envelope the penetration reads is `w_s(x) + approach` on
+    /// the patch nodes. 0 in [`DynamicsInput::from_tracks`]; with [`Axle::Settled`] the run
+    /// starts its search from it.
+    pub approach: f64,
     /// Simulated time (s).
     pub duration: f64,
     /// Probe positions (m from the patch centre).
@@ -428,6 +472,7 @@ impl<'a> DynamicsInput<'a> {
             static_envelope: &statics.static_envelope,
             k_dynamic: &statics.k_dynamic,
             static_pressure: &statics.pressure,
+            approach: 0.0,
             duration,
             probes: Vec::new(),
             snapshots: Vec::new(),
@@ -488,6 +533,16 @@ pub struct DynamicsResult {
     /// The solver that ran ([`BeltSolver::Sparse`], [`BeltSolver::Block`] or
     /// [`BeltSolver::Modal`]).
     pub solver: BeltSolver,
+    /// Where the axle stood: [`Axle::Held`] also when a settled axle was asked for without
+    /// a static pressure (the printed form carries no load to settle under).
+    pub axle: Axle,
+    /// The approach of the road towards the rim beyond the static one that the run used (m).
+    pub approach: f64,
+    /// Runs spent on the approach (1 with a held axle).
+    pub settle_rounds: usize,
+    /// Whether the mean contact force reached the load within
+    /// [`DynamicsParams::settle_tolerance`] (true with a held axle).
+    pub settle_converged: bool,
 }
 
 /// The belt a run steps: the general one (sparse or block factor) or the modal fast path.
@@ -554,8 +609,15 @@ pub fn sponge_profile(x: &[f64], params: &DynamicsParams, wave_speed: f64) -> Ve
 
 /// Integrates the belt under the moving contact forces (see the module docs).
 ///
+/// With [`Axle::Settled`] (the default) and a static pressure the run is repeated at
+/// approaches found by a secant iteration until the mean contact force over the run (over
+/// one whole pass of the longest track if the run is longer; the run itself then follows at
+/// the approach found) is the load the static pressure carries, to
+/// [`DynamicsParams::settle_tolerance`]; [`DynamicsResult::approach`] is the approach used.
+///
 /// `cancel` is polled every step: when set, the run stops and returns what it has, with
-/// `completed = false`. `progress(done, total)` is called every 64 steps and at the end.
+/// `completed = false`. `progress(done, total)` is called every 64 steps and at the end of
+/// every run.
 pub fn run_dynamics(
     variant: DynamicsVariant,
     tyre: &TyreParams,
@@ -564,6 +626,86 @@ pub fn run_dynamics(
     cancel: &AtomicBool,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<DynamicsResult, FdError> {
+    if params.axle == Axle::Held || input.static_pressure.is_empty() {
+        let (mut r, _) = run_once(variant, tyre, params, input, false, cancel, progress)?;
+        r.axle = Axle::Held;
+        return Ok(r);
+    }
+    if !input.approach.is_finite() {
+        return Err(FdError::InvalidParameter {
+            name: "approach",
+            value: input.approach,
+            reason: "must be finite",
+        });
+    }
+    // The approach that carries the load over a whole pass: every patch node then meets
+    // every road sample once, so a longer run repeats what the pass holds.
+    let dt = params.time_step.unwrap_or(input.road_dx / input.speed);
+    let samples = input.tracks.iter().map(|t| t.w_nl.len()).max().unwrap_or(0);
+    let pass = samples as f64 * input.road_dx / input.speed;
+    let whole = input.duration <= pass + dt;
+    let window = DynamicsInput {
+        duration: if whole {
+            input.duration
+        } else {
+            pass + 0.5 * dt
+        },
+        ..input.clone()
+    };
+    let mean = |r: &DynamicsResult| r.force.iter().sum::<f64>() / r.force.len().max(1) as f64;
+    let (mut last, slope) = run_once(variant, tyre, params, &window, true, cancel, progress)?;
+    let target = last.static_force;
+    let tolerance = params.settle_tolerance * target.abs();
+    let (mut a0, mut f0) = (input.approach, mean(&last));
+    let mut k = slope;
+    let mut rounds = 1;
+    while last.completed && (f0 - target).abs() > tolerance && rounds < params.settle_max_rounds {
+        if !(k.is_finite() && k > 0.0) {
+            break;
+        }
+        let a1 = a0 + (target - f0) / k;
+        let trial = DynamicsInput {
+            approach: a1,
+            ..window.clone()
+        };
+        let (r1, _) = run_once(variant, tyre, params, &trial, false, cancel, progress)?;
+        rounds += 1;
+        let f1 = mean(&r1);
+        let secant = (f1 - f0) / (a1 - a0);
+        if secant.is_finite() && secant > 0.0 {
+            k = secant;
+        }
+        (a0, f0, last) = (a1, f1, r1);
+    }
+    let converged = last.completed && (f0 - target).abs() <= tolerance;
+    let mut out = if whole || !last.completed {
+        last
+    } else {
+        let run = DynamicsInput {
+            approach: a0,
+            ..input.clone()
+        };
+        run_once(variant, tyre, params, &run, false, cancel, progress)?.0
+    };
+    out.axle = Axle::Settled;
+    out.approach = a0;
+    out.settle_rounds = rounds;
+    out.settle_converged = converged;
+    Ok(out)
+}
+
+/// One run at the approach of `input` (see [`run_dynamics`]); with `want_slope` also the
+/// derivative of the contact force by the approach at the first instant, from the static
+/// belt under the first instant's contact set (0 otherwise).
+fn run_once(
+    variant: DynamicsVariant,
+    tyre: &TyreParams,
+    params: &DynamicsParams,
+    input: &DynamicsInput<'_>,
+    want_slope: bool,
+    cancel: &AtomicBool,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<(DynamicsResult, f64), FdError> {
     tyre.validate()?;
     params.validate()?;
     let dx = input.road_dx;
@@ -741,7 +883,15 @@ pub fn run_dynamics(
     let mut wr = vec![0.0; np];
     let mut load = vec![0.0; n];
     let mut kc_var = vec![0.0; n];
-    let ws_patch = &ws[i0..i1];
+    // The road's approach towards the rim beyond the static one, uniform over the patch.
+    if !input.approach.is_finite() {
+        return Err(FdError::InvalidParameter {
+            name: "approach",
+            value: input.approach,
+            reason: "must be finite",
+        });
+    }
+    let ws_patch: Vec<f64> = ws[i0..i1].iter().map(|w| w + input.approach).collect();
     // The static preload on the patch rows: the belt moves about its static position, so
     // its load is the contact pressure less the static pressure the static belt carries.
     let ps_patch: Vec<f64> = if input.static_pressure.is_empty() {
@@ -767,7 +917,7 @@ pub fn run_dynamics(
         for q in 0..nq {
             let t = &input.tracks[q];
             if integer_shift {
-                penetration(t.w_nl, node0[q] + step + i0, ws_patch, &mut wr);
+                penetration(t.w_nl, node0[q] + step + i0, &ws_patch, &mut wr);
             } else {
                 let base = node0[q] as f64 + step as f64 * shift + i0 as f64;
                 for (k, o) in wr.iter_mut().enumerate() {
@@ -806,6 +956,24 @@ pub fn run_dynamics(
         .map(|k| kc_var[k] + kc_fixed.as_ref().map_or(0.0, |f| f[k]))
         .collect();
     let u0 = belt::static_displacement(&grid, &phys, &kc_total0, &load)?;
+    // d(force)/d(approach) of the static belt under the first instant's contacts: the load
+    // grows by E*/D on every node in contact, less what the belt's yield gives back.
+    let slope = if want_slope {
+        let mut dload = vec![0.0; n];
+        for i in i0..i1 {
+            for q in 0..nq {
+                let node = i * ny + q + margin;
+                // load = (E*/D) w_r - p_s: in contact where it exceeds -p_s
+                if load[node] + ps_patch[i - i0] > 0.0 {
+                    dload[node] = kd_e;
+                }
+            }
+        }
+        let du = belt::static_displacement(&grid, &phys, &kc_total0, &dload)?;
+        (0..n).map(|k| dload[k] - kc_total0[k] * du[k]).sum::<f64>() * grid.cell_area()
+    } else {
+        0.0
+    };
     let zero = vec![0.0; n];
     let kd_x: Vec<f64> = kc_total0.iter().step_by(ny).copied().collect();
     let mut solver = match solver_used {
@@ -905,26 +1073,33 @@ pub fn run_dynamics(
             level_db: b.level_db,
         })
         .collect();
-    Ok(DynamicsResult {
-        variant,
-        dt,
-        x,
-        y,
-        force,
-        static_force,
-        probe_x: probe_idx
-            .iter()
-            .map(|&i| (i as f64 - (nx / 2) as f64) * dx)
-            .collect(),
-        displacement_probe: probes,
-        snapshots,
-        third_octave,
-        steps,
-        completed,
-        factorizations: match &solver {
-            StepSolver::General(b) => b.refactorizations(),
-            StepSolver::Modal(_) => 1,
+    Ok((
+        DynamicsResult {
+            variant,
+            dt,
+            x,
+            y,
+            force,
+            static_force,
+            probe_x: probe_idx
+                .iter()
+                .map(|&i| (i as f64 - (nx / 2) as f64) * dx)
+                .collect(),
+            displacement_probe: probes,
+            snapshots,
+            third_octave,
+            steps,
+            completed,
+            factorizations: match &solver {
+                StepSolver::General(b) => b.refactorizations(),
+                StepSolver::Modal(_) => 1,
+            },
+            solver: solver_used,
+            axle: Axle::Held,
+            approach: input.approach,
+            settle_rounds: 1,
+            settle_converged: true,
         },
-        solver: solver_used,
-    })
+        slope,
+    ))
 }

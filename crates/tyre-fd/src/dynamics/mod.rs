@@ -54,19 +54,33 @@
 //! the strips of $(E^\ast /D)\ g_q(w_s)$ is $p_s$ itself, the mean load is zero, the belt's mean
 //! displacement is zero up to the strips' differences and the nonlinearity of the moving
 //! stiffness, and the time mean of the total contact force is the wheel load for the linear
-//! belt. The moving stiffness is not linear in that sense: the belt lifts off the contacts it
-//! meets (its displacement is largest where $w_{r0} = 1$), so at the static approach, with the
-//! axle held where the static solution puts it, the mean contact force falls short of the
-//! load; a wheel free to settle under its load would close the gap by a uniform approach,
-//! which is not modelled. The 1-D belt
+//! belt. The moving stiffness is not linear in that sense: the belt yields where it meets
+//! contacts (its displacement is largest where $w_{r0} = 1$), so with the axle held where the
+//! static solution puts it the mean contact force falls short of the load. The 1-D belt
 //! stands on track 0 alone, so it reads the static envelope of track 0's own law
 //! (`Tracks::repeated`, `rolling::Prepared::statics_for`); each strip stands for $b/Q$ of the
-//! belt, the width the force pass gives a track. `tyre-contact rolling --load 2500
-//! --dynamics 1d|2d|linear --json` on the embedded default, one whole pass (1000 steps): mean
-//! contact force over the load (`dynamics.mean_over_load`) 0.99964 (linear), 0.955 (2-D) and
-//! 0.866 (1-D, track 0 across the whole width), against 53 N / 2500 N = 0.021 for the printed
-//! form; the static pressure on the belt grid carries 0.99960 of the load
-//! (`crates/tyre-contact/tests/cli_rolling.rs`, asserted within 2 %, 6 % and 16 %).
+//! belt, the width the force pass gives a track.
+//!
+//! ## The axle settles under its load ([`Axle::Settled`], the default)
+//!
+//! The axle carries the wheel load. Lowering it by $a$ moves the road a uniform $a$ towards
+//! the rim in the rim's frame, where $w$ is measured: the penetration reads
+//! $\max(0, w_{NL} + w_s(x) + a)$ on the static patch's nodes ([`DynamicsInput::approach`]).
+//! The wheel's own motion on the tyre (wheel hop, 10-15 Hz) is far below the texture
+//! frequencies the belt resolves, so over a pass the axle stands still where the load is
+//! carried: $a$ is constant over the run, found by a secant iteration on the mean contact
+//! force over one whole pass of the longest track (the run itself when it is no longer;
+//! a longer run then follows at that $a$), started from $dF/da$ of the static belt under the
+//! first instant's contacts, until the mean is [`DynamicsResult::static_force`] (the load
+//! the static pressure carries on the belt grid) to [`DynamicsParams::settle_tolerance`].
+//! [`Axle::Held`] keeps $a$ = [`DynamicsInput::approach`] (0 by default, the first reading).
+//! `tyre-contact rolling --load 2500 --dynamics 1d|2d|linear --json` on the embedded
+//! default, one whole pass (1000 steps): mean contact force over the load
+//! (`dynamics.mean_over_load`) held 0.86632 (1-D), 0.95461 (2-D), 0.99964 (linear); settled
+//! 0.99966 (a = 0.504 mm, 6 runs), 0.99960 (a = 0.251 mm, 5 runs), 0.99964 (a = 0, 1 run),
+//! against 53 N / 2500 N = 0.021 for the printed form; the static pressure on the belt grid
+//! carries 0.99960 of the load (`crates/tyre-contact/tests/cli_rolling.rs`, asserted within
+//! 2 % for every variant).
 //!
 //! Sign: $w$ is positive into the tyre, as in the static solution; the road moves towards
 //! $-x$ (the node at $x_i = i\ \Delta x$ reads road sample `start_q + i + n` at step $n$,

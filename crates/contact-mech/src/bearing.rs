@@ -68,6 +68,14 @@
 //! follows the Greenwood-Williamson tail of Hertzian summits of uniform height density,
 //! `K ~ w^{3/2}` (`p ~ w^{5/2}`), joined continuously to the counted stiffness.
 //!
+//! [`Reference::AreaSummit`] (an alternative, not the default) puts first contact at the
+//! expected highest summit of the area the profile stands for (as wide as the profile is
+//! long unless given): with `a` summits per metre of height at the top of the strip (from
+//! the depth at which its run count reaches [`BearingParams::summits`]) and the area `R`
+//! times the band of rows that sees a stone's top, `(1 - 1/R)/a` above the strip's highest
+//! sample. On the fidelity surfaces it lowers the seed-mean error of one strip on fine and
+//! coarse stones and raises its scatter (`docs/method.md`, section 12).
+//!
 //! ## Cost
 //! Sorting each strip once, then `O(M log R)` for `M` depths of a strip of `R` samples; the
 //! table of `W(d)`, `A(d)` is `O(T (G log J))` for `T` diameters, `G` offsets and `J` rows.
@@ -148,8 +156,17 @@ pub enum Reference {
     Height(f64),
     /// The strips' own highest sample.
     Highest,
-    /// Extrapolated from the strips' summits with a Hertzian tail (module doc).
+    /// Extrapolated from the strips' summits with a Hertzian tail: the upper edge of their
+    /// summit heights, the zero of `sqrt(phi)` (module doc).
     Extrapolated,
+    /// The expected highest summit of the area the strips stand for, `area_width` (m) wide
+    /// (`None`: as wide as the strips are long, a square) and as long as the strips, from the
+    /// density of the strips' own highest summits, with the Hertzian tail of
+    /// [`Reference::Extrapolated`] (module doc).
+    AreaSummit {
+        /// Width of the area across the strips (m); `None`: the strips' length.
+        area_width: Option<f64>,
+    },
 }
 
 /// Parameters of [`bearing_curve`].
@@ -169,6 +186,9 @@ pub struct BearingParams {
     /// Bearing fractions between which `sqrt(phi)` is fitted for
     /// [`Reference::Extrapolated`]; default `[0.003, 0.03]`.
     pub tail_bearing: [f64; 2],
+    /// Summits from which [`Reference::AreaSummit`] estimates the density of summit heights
+    /// at the top: the strips' highest and the next `summits - 1`; default 4.
+    pub summits: usize,
 }
 
 impl Default for BearingParams {
@@ -179,6 +199,7 @@ impl Default for BearingParams {
             depth_points: 2048,
             belt: true,
             tail_bearing: [0.003, 0.03],
+            summits: 4,
         }
     }
 }
@@ -215,6 +236,13 @@ impl BearingParams {
                 "tail_bearing",
                 lo,
                 "needs 0 < lower < upper < 1 bearing fractions",
+            );
+        }
+        if !(2..=1000).contains(&self.summits) {
+            return bad(
+                "summits",
+                self.summits as f64,
+                "the summit density needs 2 to 1000 summits",
             );
         }
         Ok(())
@@ -326,6 +354,28 @@ pub fn bearing_curve(
         }
         Reference::Highest => (top, None),
         Reference::Extrapolated => extrapolate_top(&sorted, top, params.tail_bearing),
+        Reference::AreaSummit { area_width } => {
+            if let Some(b) = area_width {
+                if !(b.is_finite() && b > 0.0) {
+                    return Err(ContactError::InvalidArgument {
+                        name: "area_width",
+                        value: b,
+                        reason: "the area's width must be positive and finite",
+                    });
+                }
+            }
+            let (_, join) = extrapolate_top(&sorted, top, params.tail_bearing);
+            let offset = area_summit_offset(
+                strips,
+                &sorted,
+                rows,
+                top,
+                bottom,
+                area_width,
+                params.summits,
+            );
+            (top + offset, join)
+        }
     };
     if first_contact.is_nan() || bottom.is_nan() || first_contact <= bottom {
         return Err(ContactError::BadLevels {
@@ -444,6 +494,61 @@ fn extrapolate_top(sorted: &[Vec<f64>], top: f64, [lo, hi]: [f64; 2]) -> (f64, O
     }
     let zero = -b / a;
     (zero.max(top), Some(all[i1]))
+}
+
+/// How far the expected highest summit of an area `area_width` wide (default: the strips'
+/// length) and as long as the strips lies above the strips' highest sample `top`.
+///
+/// Near the top the summits' heights have a locally uniform density, `a` per metre of
+/// height in the strips (the assumption of the Hertzian tail): the `k`-th highest summit of
+/// the strips lies `(k - 1)/a` below the highest, found where the pooled run count first
+/// reaches `k`. The strips see the summits of the stones whose tops lie within the band
+/// `W(d)` of their rows (`d` the mean chord there), a fraction `1/R` of the area, so the
+/// area holds `R a` summits per metre of height. Summits of uniform density `a` up to an
+/// edge lie on average `1/a` below it, so the edge stands `1/a` above the strips' highest and
+/// the area's highest lies `1/(R a)` below the edge: `(1 - 1/R)/a` above `top`. 0 when the
+/// strips hold fewer than `k` summits or the area is no larger than the band.
+fn area_summit_offset(
+    strips: &[Profile],
+    sorted: &[Vec<f64>],
+    rows: &[f64],
+    top: f64,
+    bottom: f64,
+    area_width: Option<f64>,
+    k: usize,
+) -> f64 {
+    const DEPTHS: usize = 4096;
+    let thresholds: Vec<f64> = (0..DEPTHS)
+        .map(|j| top - (top - bottom) * j as f64 / DEPTHS as f64)
+        .collect();
+    let mut runs = vec![0usize; DEPTHS];
+    let mut above = vec![0usize; DEPTHS];
+    for (s, v) in strips.iter().zip(sorted) {
+        count_runs(&s.z, &thresholds, &mut runs);
+        count_above(v, &thresholds, &mut above);
+    }
+    let Some(j) = runs.iter().position(|&r| r >= k) else {
+        return 0.0;
+    };
+    let depth = top - thresholds[j];
+    if !(depth > 0.0) {
+        return 0.0;
+    }
+    let dx = strips[0].dx;
+    let chord = above[j] as f64 * dx / runs[j] as f64;
+    let mut y: Vec<f64> = rows.to_vec();
+    y.sort_unstable_by(f64::total_cmp);
+    y.dedup();
+    let band = seen_by_rows(&y, chord).0;
+    let length = strips.iter().map(|s| s.len()).max().unwrap_or(0) as f64 * dx;
+    let total: f64 = strips.iter().map(|s| s.len() as f64 * dx).sum();
+    let width = area_width.unwrap_or(length);
+    let ratio = width * length / (band * total);
+    if !(ratio > 1.0) {
+        return 0.0;
+    }
+    let spacing = depth / (k - 1) as f64;
+    (1.0 - 1.0 / ratio) * spacing
 }
 
 /// Adds to `out[k]` the number of samples above `thresholds[k]` (strictly).
@@ -735,9 +840,29 @@ pub fn strip_bearing_curve(
     tyre: &TyreParams,
     params: &BearingParams,
 ) -> Result<BearingCurve, ContactError> {
+    strip_bearing_curve_from(
+        surface,
+        centre,
+        variant,
+        Reference::Extrapolated,
+        tyre,
+        params,
+    )
+}
+
+/// [`strip_bearing_curve`] with first contact at `reference` (e.g.
+/// [`Reference::AreaSummit`]).
+pub fn strip_bearing_curve_from(
+    surface: &profile_core::Surface,
+    centre: f64,
+    variant: profile_core::strip::StripVariant,
+    reference: Reference,
+    tyre: &TyreParams,
+    params: &BearingParams,
+) -> Result<BearingCurve, ContactError> {
     let strip = profile_core::strip::strip_profile(surface, centre, tyre.strip_width, variant)?;
     let rows = row_offsets(surface, centre, tyre.strip_width, variant)?;
-    bearing_curve(&[strip], &rows, Reference::Extrapolated, tyre, params)
+    bearing_curve(&[strip], &rows, reference, tyre, params)
 }
 
 /// Any [`PressureLaw`] against an exact curve at its pressures: the same figure as

@@ -98,7 +98,7 @@ mod strips;
 pub use bearing::{
     BearingCurve, BearingParams, BearingPoint, HERTZ_DIAMETER_FACTOR, INTERACTION,
     MAX_DEPTH_POINTS, PressureLaw, PressureModel, Reference, bearing_curve, compare_law,
-    row_offsets, strip_bearing_curve, surface_bearing_curve,
+    row_offsets, strip_bearing_curve, strip_bearing_curve_from, surface_bearing_curve,
 };
 pub use curve::{
     ContactCurve, DEFAULT_OPERATING_PRESSURE, LevelContact, OperatingPoint, contact_curve,

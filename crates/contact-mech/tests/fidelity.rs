@@ -15,7 +15,8 @@ use contact_mech::exact::{
     ExactCurve, ExactParams, ExactSolver, centred_window, compare, model_curve,
 };
 use contact_mech::{
-    BearingParams, INTERACTION, PressureLaw, TyreParams, strip_bearing_curve, surface_bearing_curve,
+    BearingParams, INTERACTION, PressureLaw, Reference, TyreParams, strip_bearing_curve_from,
+    surface_bearing_curve,
 };
 use envelope::EnvelopeParams;
 use profile_core::Surface;
@@ -134,24 +135,38 @@ fn figures(grading: usize, params: &BearingParams) -> Figures {
 }
 
 /// Signed differences of the single-strip bearing law (the centre full strip alone, first
-/// contact extrapolated from its own summits) on each seed of `seeds`.
-fn strip_errors(grading: usize, seeds: &[u64]) -> Vec<Vec<f64>> {
+/// contact at `reference`) on each seed of `seeds`, with the first contact's height above
+/// the strip's highest sample, modelled and true (the area's highest point).
+fn strip_errors(
+    grading: usize,
+    seeds: &[u64],
+    reference: Reference,
+) -> (Vec<Vec<f64>>, Vec<(f64, f64)>) {
     let tyre = TyreParams::default();
-    cases_of(grading, seeds)
-        .iter()
-        .map(|c| {
-            let centre = (c.surface.ny() as f64 - 1.0) * c.surface.dy / 2.0;
-            let strip = strip_bearing_curve(
-                &c.surface,
-                centre,
-                StripVariant::Full,
-                &tyre,
-                &BearingParams::default(),
-            )
-            .unwrap();
-            errors(&strip, &c.exact).0
-        })
-        .collect()
+    let mut errs = vec![];
+    let mut offsets = vec![];
+    for c in cases_of(grading, seeds) {
+        let centre = (c.surface.ny() as f64 - 1.0) * c.surface.dy / 2.0;
+        let strip = strip_bearing_curve_from(
+            &c.surface,
+            centre,
+            StripVariant::Full,
+            reference,
+            &tyre,
+            &BearingParams::default(),
+        )
+        .unwrap();
+        let area_top = c
+            .surface
+            .z
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let strip_top = strip.first_contact - strip.first_contact_offset;
+        offsets.push((strip.first_contact_offset, area_top - strip_top));
+        errs.push(errors(&strip, &c.exact).0);
+    }
+    (errs, offsets)
 }
 
 fn check_grading(grading: usize) {
@@ -182,18 +197,21 @@ fn check_grading(grading: usize) {
     }
 }
 
-/// Single strip: the seed-mean curve over six seeds within `bound`; the per-seed figures are
-/// printed (`docs/method.md`, section 12: the single-profile floor).
-fn check_single_strip(grading: usize, bound: f64) {
-    let e = strip_errors(grading, &STRIP_SEEDS);
+/// Single strip: the seed-mean curve over six seeds within `bound`; the per-seed figures and
+/// the first contact's offsets are printed (`docs/method.md`, section 12: the single-profile
+/// floor).
+fn check_single_strip(grading: usize, reference: Reference, bound: f64) {
+    let (e, offsets) = strip_errors(grading, &STRIP_SEEDS, reference);
     let per_seed: Vec<f64> = e.iter().map(|v| rms(v)).collect();
     let seed_mean = rms_of_mean(&e);
     let first_half = rms_of_mean(&e[..3]);
     let (d_min, d_max) = GRADINGS[grading];
+    let mm: Vec<(f64, f64)> = offsets.iter().map(|(a, b)| (a * 1e3, b * 1e3)).collect();
     println!(
-        "grading {:.0}-{:.0} mm, single strip: per seed {per_seed:.3?}; seed-mean curve {seed_mean:.3} (seeds 1-3 alone {first_half:.3})",
+        "grading {:.0}-{:.0} mm, single strip, {reference:?}: per seed {per_seed:.3?} (mean {:.3}); seed-mean curve {seed_mean:.3} (seeds 1-3 alone {first_half:.3}); first contact above the strip's top, model and true (mm) {mm:.3?}",
         d_min * 1e3,
         d_max * 1e3,
+        per_seed.iter().sum::<f64>() / per_seed.len() as f64,
     );
     assert!(seed_mean <= bound, "{seed_mean} {e:?}");
 }
@@ -215,20 +233,32 @@ fn coarse_stones_6_14_mm() {
 
 #[test]
 fn fine_stones_single_strip() {
-    check_single_strip(0, 0.15);
+    check_single_strip(0, Reference::Extrapolated, 0.15);
 }
 
 #[test]
 fn medium_stones_single_strip() {
-    check_single_strip(1, 0.15);
+    check_single_strip(1, Reference::Extrapolated, 0.15);
 }
 
 /// Coarse stones: 6-14 mm stones on a 64 mm window, a few dozen stones, and a 10 mm strip
-/// that misses most of the highest: the seed-mean over six seeds is not within 15 %
-/// (`docs/method.md`, section 12).
+/// that misses most of the highest: with the default first contact (the edge of the strip's
+/// own summits) the seed-mean over six seeds is not within 15 % (`docs/method.md`,
+/// section 12).
 #[test]
 fn coarse_stones_single_strip() {
-    check_single_strip(2, 0.20);
+    check_single_strip(2, Reference::Extrapolated, 0.20);
+}
+
+/// First contact at the expected highest summit of the square the strip stands for
+/// (`Reference::AreaSummit`, no fitted constant): the seed-mean over six seeds within 15 % on
+/// every grading, coarse stones included; the per-seed scatter is larger than the default's
+/// on medium and coarse stones (printed; `docs/method.md`, section 12).
+#[test]
+fn area_summit_single_strip_every_grading() {
+    for grading in 0..GRADINGS.len() {
+        check_single_strip(grading, Reference::AreaSummit { area_width: None }, 0.15);
+    }
 }
 
 /// The interaction constant least-squares fitted on two gradings holds the third within

@@ -531,7 +531,7 @@ fn area_summit_offset(
         return 0.0;
     };
     let depth = top - thresholds[j];
-    if !(depth > 0.0) {
+    if depth.is_nan() || depth <= 0.0 {
         return 0.0;
     }
     let dx = strips[0].dx;
@@ -544,7 +544,7 @@ fn area_summit_offset(
     let total: f64 = strips.iter().map(|s| s.len() as f64 * dx).sum();
     let width = area_width.unwrap_or(length);
     let ratio = width * length / (band * total);
-    if !(ratio > 1.0) {
+    if ratio.is_nan() || ratio <= 1.0 {
         return 0.0;
     }
     let spacing = depth / (k - 1) as f64;

@@ -29,7 +29,7 @@ pub enum ContactError {
         unit: &'static str,
     },
     /// A parameter file could not be parsed.
-    #[error("tyre parameters ({format}): {message}")]
+    #[error("tyre parameters ({format}): {}", profile_core::limits::excerpt(.message, profile_core::limits::MESSAGE_BYTES))]
     Parse {
         /// "TOML" or "JSON".
         format: &'static str,

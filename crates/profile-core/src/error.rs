@@ -29,7 +29,7 @@ pub enum ProfileError {
         source: std::io::Error,
     },
     /// A line of a text file is not what the format expects.
-    #[error("{path}:{line}: {message}")]
+    #[error("{path}:{line}: {}", crate::limits::excerpt(.message, crate::limits::MESSAGE_BYTES))]
     Parse {
         /// The file.
         path: PathBuf,
@@ -39,7 +39,7 @@ pub enum ProfileError {
         message: String,
     },
     /// The file is not in the format that was asked for (or none that is known).
-    #[error("{path}: {message}")]
+    #[error("{path}: {}", crate::limits::excerpt(.message, crate::limits::MESSAGE_BYTES))]
     Format {
         /// The file.
         path: PathBuf,
@@ -164,6 +164,6 @@ pub enum ProfileError {
         error: Box<ProfileError>,
     },
     /// Any other inconsistency in the data, described in words.
-    #[error("{0}")]
+    #[error("{}", crate::limits::excerpt(.0, crate::limits::MESSAGE_BYTES))]
     Invalid(String),
 }

@@ -78,6 +78,33 @@ impl std::fmt::Display for Num {
     }
 }
 
+/// Bytes of the message of a read error beyond which it is cut (it quotes the file).
+pub const MESSAGE_BYTES: usize = 300;
+
+/// Bytes of a file's text quoted in an error message.
+pub const EXCERPT_BYTES: usize = 60;
+
+/// `text` as an error message quotes it: on one line (control characters escaped), at most
+/// `max_bytes` bytes of UTF-8, a longer text cut at a character with `…`. Error messages
+/// quote the file's own text (a field that is not a number, a header line) and must stay
+/// one short line whatever the file holds.
+pub fn excerpt(text: &str, max_bytes: usize) -> String {
+    let mut out = String::new();
+    for c in text.chars() {
+        let piece: String = if c.is_control() {
+            c.escape_default().collect()
+        } else {
+            c.to_string()
+        };
+        if out.len() + piece.len() > max_bytes {
+            out.push('…');
+            return out;
+        }
+        out.push_str(&piece);
+    }
+    out
+}
+
 /// Bytes in human units (`1.5 GiB`).
 pub fn bytes(b: f64) -> String {
     const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
@@ -218,6 +245,31 @@ pub fn check_road_length(p: &Profile, stone: f64) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn excerpts_are_one_short_line() {
+        assert_eq!(excerpt("0.5;x", 60), "0.5;x");
+        assert_eq!(excerpt("a\tb\nc\r", 60), "a\\tb\\nc\\r");
+        // cut at a character: 'é' is two bytes, so four of them fill 8 bytes, not a fifth
+        assert_eq!(excerpt("ééééé", 9), "éééé…");
+        let long = "ÿ".repeat(1000) + "\n";
+        let e = excerpt(&long, EXCERPT_BYTES);
+        assert!(
+            e.len() <= EXCERPT_BYTES + '…'.len_utf8() && !e.contains('\n'),
+            "{e}"
+        );
+        let err = ProfileError::Parse {
+            path: "f.csv".into(),
+            line: 3,
+            message: format!("expected a number, found `{long}`"),
+        };
+        let msg = err.to_string();
+        assert!(
+            msg.starts_with("f.csv:3: expected a number, found `ÿÿ"),
+            "{msg}"
+        );
+        assert!(msg.len() < 400 && !msg.contains('\n'), "{msg}");
+    }
 
     #[test]
     fn short_numbers() {

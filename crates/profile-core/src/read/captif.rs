@@ -66,7 +66,10 @@ pub fn read_captif_raw(path: &Path) -> Result<RawProfile> {
             Some((n, l)) if n == HEADER_LINES - 1 && !l.trim().starts_with("*****DATA*****") => {
                 return Err(perr(
                     n,
-                    format!("expected the CAPTIF marker `*****DATA*****`, found `{l}`"),
+                    format!(
+                        "expected the CAPTIF marker `*****DATA*****`, found `{}`",
+                        crate::limits::excerpt(l, crate::limits::EXCERPT_BYTES)
+                    ),
                 ));
             }
             Some(_) => {}
@@ -100,7 +103,10 @@ pub fn read_captif_raw(path: &Path) -> Result<RawProfile> {
             format!(
                 "expected the CAPTIF columns `{}`, found `{}`",
                 expected.join("<TAB>"),
-                header.replace('\t', "<TAB>")
+                crate::limits::excerpt(
+                    &header.replace('\t', "<TAB>"),
+                    2 * crate::limits::EXCERPT_BYTES
+                )
             ),
         ));
     }

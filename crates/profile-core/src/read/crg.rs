@@ -283,7 +283,10 @@ fn parse_header(path: &Path, bytes: &[u8]) -> Result<Header> {
                 let Some((k, v)) = content.split_once('=') else {
                     return Err(perr(
                         line_no,
-                        format!("expected `KEY = value`, found `{content}`"),
+                        format!(
+                            "expected `KEY = value`, found `{}`",
+                            crate::limits::excerpt(content, crate::limits::EXCERPT_BYTES)
+                        ),
                     ));
                 };
                 let key = k.trim().to_ascii_uppercase();
@@ -318,7 +321,10 @@ fn parse_header(path: &Path, bytes: &[u8]) -> Result<Header> {
                 } else if !content.starts_with("U:") {
                     return Err(perr(
                         line_no,
-                        format!("expected `#:`, `D:` or `U:` in $KD_DEFINITION, found `{content}`"),
+                        format!(
+                            "expected `#:`, `D:` or `U:` in $KD_DEFINITION, found `{}`",
+                            crate::limits::excerpt(content, crate::limits::EXCERPT_BYTES)
+                        ),
                     ));
                 }
             }

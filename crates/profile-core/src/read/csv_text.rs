@@ -71,9 +71,13 @@ pub(crate) fn number(
     match super::table::parse_number(field.trim(), false) {
         Some(v) if v.is_nan() && nan_ok => Ok(v),
         Some(v) if v.is_finite() => Ok(v),
-        Some(v) if v.is_infinite() => Err(err(format!("{what} `{field}` is not finite"))),
+        Some(v) if v.is_infinite() => Err(err(format!(
+            "{what} `{}` is not finite",
+            crate::limits::excerpt(field, crate::limits::EXCERPT_BYTES)
+        ))),
         _ => Err(err(format!(
-            "expected a number for {what}, found `{field}`"
+            "expected a number for {what}, found `{}`",
+            crate::limits::excerpt(field, crate::limits::EXCERPT_BYTES)
         ))),
     }
 }

@@ -69,7 +69,10 @@ pub fn read_sdf(path: &Path) -> Result<Surface> {
         let Some((k, v)) = l.split_once('=') else {
             return Err(parse(
                 n,
-                format!("expected a header line `Key = Value`, found `{l}`"),
+                format!(
+                    "expected a header line `Key = Value`, found `{}`",
+                    crate::limits::excerpt(l, crate::limits::EXCERPT_BYTES)
+                ),
             ));
         };
         header.push((k.trim().to_string(), v.trim().to_string(), n));
@@ -131,7 +134,15 @@ pub fn read_sdf(path: &Path) -> Result<Surface> {
             } else {
                 match tok.parse::<f64>() {
                     Ok(v) if v.is_finite() => v * zs,
-                    _ => return Err(parse(n, format!("expected a height, found `{tok}`"))),
+                    _ => {
+                        return Err(parse(
+                            n,
+                            format!(
+                                "expected a height, found `{}`",
+                                crate::limits::excerpt(tok, crate::limits::EXCERPT_BYTES)
+                            ),
+                        ));
+                    }
                 }
             };
             if values.len() == total {

@@ -301,7 +301,7 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
                         "expected a number in field {} of {}, found `{}`",
                         first_bad + 1,
                         f.len(),
-                        f[*first_bad]
+                        crate::limits::excerpt(f[*first_bad], crate::limits::EXCERPT_BYTES)
                     ),
                 ));
             }
@@ -346,7 +346,7 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
                 h,
                 format!(
                     "expected a number, found `{}` amid the data (lines of numbers before and after it)",
-                    lines[h]
+                    crate::limits::excerpt(lines[h], crate::limits::EXCERPT_BYTES)
                 ),
             ));
         }
@@ -355,7 +355,10 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
             if let Some((line, text)) = metadata.first() {
                 return Err(perr(
                     line - 1,
-                    format!("expected a number between the header and the data, found `{text}`"),
+                    format!(
+                        "expected a number between the header and the data, found `{}`",
+                        crate::limits::excerpt(text, crate::limits::EXCERPT_BYTES)
+                    ),
                 ));
             }
             header = Some((h + 1, lines[h].to_string(), fields[..nf].to_vec()));
@@ -393,7 +396,7 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
                     i,
                     format!(
                         "expected a number, found `{}` after the data",
-                        f[*first_bad]
+                        crate::limits::excerpt(f[*first_bad], crate::limits::EXCERPT_BYTES)
                     ),
                 ));
             }

@@ -27,6 +27,15 @@ fn json_of(out: &std::process::Output) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).expect("one JSON object")
 }
 
+/// A JSON array of numbers.
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
 fn check_paper_case(v: &serde_json::Value, steps: usize) {
     let s = &v["static"];
     let load = s["load"].as_f64().unwrap();
@@ -141,12 +150,7 @@ fn captif_profile_dynamics() {
     assert_eq!(d["variant"], "2d");
     assert_eq!(d["solver"], "block");
     assert_eq!(d["y"].as_array().unwrap().len(), 14);
-    let force: Vec<f64> = d["force"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let force: Vec<f64> = floats(&d["force"]);
     assert!(force.len() >= 68, "{} steps", force.len());
     let mean = force.iter().sum::<f64>() / force.len() as f64;
     assert!(
@@ -400,12 +404,7 @@ fn dynamics_mean_force_over_a_whole_pass_is_the_wheel_load() {
                 (load - 2500.0).abs() < 2500.0 * 1e-6,
                 "{variant}: load {load}"
             );
-            let force: Vec<f64> = d["force"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|x| x.as_f64().unwrap())
-                .collect();
+            let force: Vec<f64> = floats(&d["force"]);
             let mean = force.iter().sum::<f64>() / force.len() as f64;
             let ratio = d["mean_over_load"].as_f64().unwrap();
             assert!((ratio - mean / load).abs() < 1e-12, "{variant}");

@@ -351,6 +351,7 @@ impl DynamicsParams {
             ("domain_length", self.domain_length),
             ("damping_band_hz[0]", self.damping_band_hz[0]),
             ("damping_band_hz[1]", self.damping_band_hz[1]),
+            ("settle_tolerance", self.settle_tolerance),
         ];
         for (name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -387,13 +388,6 @@ impl DynamicsParams {
                 name: "sponge_length",
                 value: self.sponge_length,
                 reason: "the two sponges must leave part of the domain free",
-            });
-        }
-        if !(self.settle_tolerance.is_finite() && self.settle_tolerance > 0.0) {
-            return Err(FdError::InvalidParameter {
-                name: "settle_tolerance",
-                value: self.settle_tolerance,
-                reason: "must be positive and finite",
             });
         }
         if self.settle_max_rounds == 0 {

@@ -40,6 +40,29 @@ pub fn path_str(rel: &str) -> String {
     path(rel).to_string_lossy().into_owned()
 }
 
+/// The longest error message a test accepts, not counting the paths it names.
+pub const MESSAGE_LIMIT: usize = 400;
+
+/// The length of an error message without the paths it quotes: every occurrence of `paths`
+/// and of the fixtures folder counts as the one word `<path>`. A message names its file, and
+/// the checkout's place in the file system decides how long that name is; a test bounding
+/// the length of the message must not depend on where the repository was cloned.
+pub fn message_len(msg: &str, paths: &[&str]) -> usize {
+    let root = root();
+    let mut own: Vec<String> = paths.iter().map(|p| p.to_string()).collect();
+    own.push(root.display().to_string());
+    if let Ok(c) = root.canonicalize() {
+        own.push(c.display().to_string());
+    }
+    // The longest first, so that a path holding another is taken whole.
+    own.sort_by_key(|p| std::cmp::Reverse(p.len()));
+    let mut m = msg.to_string();
+    for p in own.iter().filter(|p| !p.is_empty()) {
+        m = m.replace(p.as_str(), "<path>");
+    }
+    m.len()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -49,6 +72,24 @@ mod tests {
         for rel in [CAPTIF, X3P, SDF] {
             assert!(path(rel).metadata().unwrap().len() > 0, "{rel}");
         }
+    }
+
+    #[test]
+    fn message_length_does_not_count_the_paths() {
+        let f = path_str(SDF);
+        let msg = format!("{f}:3: bad value `x` (line of {f})");
+        // The fixtures folder counts as one word, the path inside it in full.
+        let want = format!("<path>/{SDF}:3: bad value `x` (line of <path>/{SDF})");
+        assert_eq!(message_len(&msg, &[]), want.len());
+        assert_eq!(
+            message_len(&msg, &[&f]),
+            "<path>:3: bad value `x` (line of <path>)".len()
+        );
+        assert_eq!(
+            message_len("/tmp/a/b: short", &["/tmp/a/b"]),
+            "<path>: short".len()
+        );
+        assert_eq!(message_len("no path here", &["/x"]), 12);
     }
 
     #[test]

@@ -34,8 +34,12 @@ fn refused(args: &[&str], want: &[&str], secs: u64) {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
     assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-    // The message holds the fixture's absolute path, itself up to ~100 characters.
-    assert!(err.len() < 400, "{args:?}: {} characters: {err}", err.len());
+    // The message names the file; its length depends on where the checkout is.
+    let n = test_fixtures::message_len(&err, args);
+    assert!(
+        n < test_fixtures::MESSAGE_LIMIT,
+        "{args:?}: {n} bytes: {err}"
+    );
     for w in want {
         assert!(err.contains(w), "{args:?}: `{w}` not in {err}");
     }
@@ -356,7 +360,11 @@ fn mutated_profiles_through_the_chain_give_typed_errors_or_finite_results() {
             match std::panic::catch_unwind(run).unwrap_or_else(|_| panic!("{label}: panicked")) {
                 Ok(_) => curves += 1,
                 Err(msg) => {
-                    assert!(!msg.contains('\n') && msg.len() < 400, "{label}: {msg}");
+                    let n = test_fixtures::message_len(&msg, &[&label]);
+                    assert!(
+                        !msg.contains('\n') && n < test_fixtures::MESSAGE_LIMIT,
+                        "{label}: {n} bytes: {msg}"
+                    );
                     refused += 1;
                 }
             }
@@ -405,7 +413,11 @@ fn fuzz_corpus_tyre_files_give_typed_errors_or_finite_parameters() {
             Err(e) => {
                 let msg = e.to_string();
                 assert!(!msg.is_empty() && !msg.contains('\n'), "{label}: {msg}");
-                assert!(msg.len() < 400, "{label}: {msg}");
+                let n = test_fixtures::message_len(&msg, &[&label]);
+                assert!(
+                    n < test_fixtures::MESSAGE_LIMIT,
+                    "{label}: {n} bytes: {msg}"
+                );
                 refused += 1;
             }
         }

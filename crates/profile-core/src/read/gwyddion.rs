@@ -139,7 +139,10 @@ pub fn read_gwyddion(path: &Path, opts: &ReadOptions, rep: &mut ReadReport) -> R
             Some((v, u)) if v > 0.0 => Ok((v, u, text)),
             _ => Err(perr(
                 line,
-                format!("{what} `{text}` is not a positive length with a unit"),
+                format!(
+                    "{what} `{}` is not a positive length with a unit",
+                    crate::limits::excerpt(&text, crate::limits::EXCERPT_BYTES)
+                ),
             )),
         }
     };
@@ -149,7 +152,10 @@ pub fn read_gwyddion(path: &Path, opts: &ReadOptions, rep: &mut ReadReport) -> R
     let zu = parse_length_unit(&utext).ok_or_else(|| {
         perr(
             uline,
-            format!("Value units `{utext}` are not a length: this channel is not a height map"),
+            format!(
+                "Value units `{}` are not a length: this channel is not a height map",
+                crate::limits::excerpt(&utext, crate::limits::EXCERPT_BYTES)
+            ),
         )
     })?;
     let t = parse_table(path, &d.text[..end])?;

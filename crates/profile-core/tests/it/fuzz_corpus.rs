@@ -51,7 +51,11 @@ fn fuzz_corpus_gives_typed_errors_or_plausible_data() {
                 Err(e) => {
                     let msg = e.to_string();
                     assert!(!msg.is_empty() && !msg.contains('\n'), "{label}: {msg}");
-                    assert!(msg.len() < 400, "{label}: {msg}");
+                    let n = test_fixtures::message_len(&msg, &[&label]);
+                    assert!(
+                        n < test_fixtures::MESSAGE_LIMIT,
+                        "{label}: {n} bytes: {msg}"
+                    );
                     refused += 1;
                 }
             }

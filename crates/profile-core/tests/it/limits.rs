@@ -20,7 +20,8 @@ fn err(rel: &str, opts: &ReadOptions) -> String {
     let e = read_path(&path, opts).expect_err(rel);
     let msg = e.to_string();
     assert!(!msg.contains('\n'), "{rel}: {msg}");
-    assert!(msg.len() < 300, "{rel}: {} characters: {msg}", msg.len());
+    let n = test_fixtures::message_len(&msg, &[&path.display().to_string()]);
+    assert!(n < 300, "{rel}: {n} bytes without the path: {msg}");
     assert!(
         msg.contains(path.file_name().unwrap().to_str().unwrap()),
         "{rel}: {msg}"
@@ -96,7 +97,8 @@ fn user_spacings_are_checked_against_the_limits() {
             matches!(e, ProfileError::Implausible { name: "dx", .. }),
             "{dx}: {msg}"
         );
-        assert!(msg.len() < 200, "{msg}");
+        let n = test_fixtures::message_len(&msg, &[]);
+        assert!(n < 200, "{n} bytes: {msg}");
     }
     const { assert!(MIN_SPACING <= 1e-6 && MAX_SPACING >= 0.01) };
 }
@@ -260,7 +262,11 @@ fn mutated_fixture_files_give_typed_errors_or_plausible_data() {
                 }
                 Err(e) => {
                     let msg = e.to_string();
-                    assert!(!msg.is_empty() && msg.len() < 400, "{label}: {msg}");
+                    let n = test_fixtures::message_len(&msg, &[&path.display().to_string()]);
+                    assert!(
+                        !msg.is_empty() && n < test_fixtures::MESSAGE_LIMIT,
+                        "{label}: {n} bytes: {msg}"
+                    );
                     refused += 1;
                 }
             }

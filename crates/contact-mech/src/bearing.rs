@@ -73,8 +73,10 @@
 //! long unless given): with `a` summits per metre of height at the top of the strip (from
 //! the depth at which its run count reaches [`BearingParams::summits`]) and the area `R`
 //! times the band of rows that sees a stone's top, `(1 - 1/R)/a` above the strip's highest
-//! sample. On the fidelity surfaces it lowers the seed-mean error of one strip on fine and
-//! coarse stones and raises its scatter (`docs/method.md`, section 12).
+//! sample. On the fidelity surfaces (twelve seeds a grading) it lowers the seed-mean error
+//! of one strip on fine stones and raises it on medium and coarse ones, and the number of
+//! summits it reads does not carry from two gradings to the third (`docs/method.md`,
+//! section 12).
 //!
 //! ## Cost
 //! Sorting each strip once, then `O(M log R)` for `M` depths of a strip of `R` samples; the

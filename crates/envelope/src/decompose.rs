@@ -2,6 +2,7 @@ use profile_core::Profile;
 use serde::{Deserialize, Serialize};
 
 use crate::EnvelopeError;
+use crate::register::Registration;
 
 /// How the number of levels is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -240,19 +241,37 @@ pub fn decompose(
         return Err(EnvelopeError::NonFinite { index });
     }
     let big_n = finest_level(params.levels, profile.dx, r_len)?;
-    let mut z = profile.z.clone();
-    if params.detrend {
-        profile_core::clean::remove_trend(&mut z);
-    }
     let dx = profile.dx;
-    let mut scan = Scan::new(&z);
-    let pyramid = Pyramid::new(std::mem::take(&mut scan.block_max), big_n);
+    // The analysed heights: copied in the first scan, or detrended first.
+    let (z, scan) = if params.detrend {
+        let mut z = profile.z.clone();
+        profile_core::clean::remove_trend(&mut z);
+        let scan = Scan::new(&z, None);
+        (z, scan)
+    } else {
+        let mut z = Vec::with_capacity(r_len);
+        let scan = Scan::new(&profile.z, Some(&mut z));
+        (z, scan)
+    };
+    let Scan {
+        block_max,
+        min,
+        max,
+        profile_sum,
+    } = scan;
+    let pyramid = Pyramid::new(block_max, big_n);
 
     // registered_at: every sample is registered at N unless an earlier level took it.
     let mut registered_at = vec![big_n as u8; r_len];
     let mut means = Vec::with_capacity(big_n + 1);
     let mut counts = Vec::with_capacity(big_n + 1);
     let mut envelopes = params.keep_envelopes.then(Vec::new);
+    let mut keep = |peaks: &[u32]| {
+        if let Some(e) = envelopes.as_mut() {
+            let p: Vec<usize> = peaks.iter().map(|&c| c as usize).collect();
+            e.push(interpolate_peaks(&z, &p));
+        }
+    };
 
     // Level 0: every window maximum.
     let q0 = 1usize << big_n;
@@ -262,26 +281,41 @@ pub fn decompose(
     for &c in &peaks {
         registered_at[c as usize] = 0;
     }
-    let mut next: Vec<u32> = Vec::new();
-    for n in 0..big_n {
-        if n > 0 {
-            let level = Registration {
-                z: &z,
-                pyramid: &pyramid,
-                k: big_n - n,
-                rule: params.rule,
-            };
-            level.register(&peaks, &mut next, &mut registered_at, n as u8);
-            std::mem::swap(&mut peaks, &mut next);
-        }
+    if big_n > 0 {
         means.push(envelope_sum(&z, &peaks) / r_len as f64);
         counts.push(peaks.len());
-        if let Some(e) = envelopes.as_mut() {
-            let p: Vec<usize> = peaks.iter().map(|&c| c as usize).collect();
-            e.push(interpolate_peaks(&z, &p));
-        }
+        keep(&peaks);
     }
-    means.push(scan.profile_sum / r_len as f64);
+    let mut next: Vec<u32> = Vec::new();
+    for n in 1..big_n {
+        let level = Registration {
+            z: &z,
+            pyramid: &pyramid,
+            k: big_n - n,
+            rule: params.rule,
+        };
+        // The last registered level's list is needed only for its envelope.
+        let store = n + 1 < big_n || params.keep_envelopes;
+        let done = if store {
+            let bound = level.bound(peaks.len());
+            if next.capacity() < bound {
+                // zeroed pages are mapped lazily: only the entries written are touched
+                next = vec![0; bound];
+            } else {
+                next.resize(bound, 0);
+            }
+            let done = level.register(&peaks, Some(&mut next), &mut registered_at, n as u8);
+            std::mem::swap(&mut peaks, &mut next);
+            keep(&peaks[..done.len]);
+            peaks.truncate(done.len);
+            done
+        } else {
+            level.register(&peaks, None, &mut registered_at, n as u8)
+        };
+        means.push(done.sum / r_len as f64);
+        counts.push(done.len);
+    }
+    means.push(profile_sum / r_len as f64);
     counts.push(r_len);
     if let Some(e) = envelopes.as_mut() {
         let all: Vec<usize> = (0..r_len).collect();
@@ -290,7 +324,7 @@ pub fn decompose(
     drop(next);
     drop(pyramid);
 
-    let contacts = ContactCounter::new(&means, scan.min, scan.max).count(&z);
+    let contacts = ContactCounter::new(&means, min, max).count(&z);
     let length = r_len as f64 * dx;
     let wbar0 = means[0];
     let mut wbar_prev = wbar0;
@@ -346,7 +380,9 @@ struct Scan {
 }
 
 impl Scan {
-    fn new(z: &[f64]) -> Self {
+    /// Scans `z`, appending it to `copy` when given (the analysed heights are then written in
+    /// the same pass that reads them).
+    fn new(z: &[f64], mut copy: Option<&mut Vec<f64>>) -> Self {
         let r_len = z.len();
         let mut block_max = Vec::with_capacity(r_len.div_ceil(BLOCK));
         let mut lo = [f64::INFINITY; BLOCK];
@@ -360,6 +396,9 @@ impl Scan {
         let full = chunks.len();
         for (i, c) in chunks.enumerate() {
             let c: &[f64; BLOCK] = c.try_into().expect("chunks_exact");
+            if let Some(out) = copy.as_mut() {
+                out.extend_from_slice(c);
+            }
             let m = max_of_eight(c);
             for k in 0..BLOCK {
                 lo[k] = if c[k] < lo[k] { c[k] } else { lo[k] };
@@ -377,6 +416,9 @@ impl Scan {
             if i + 1 < full || !tail.is_empty() {
                 s += g * c[BLOCK - 1] + (next - c[BLOCK - 1]) * (g - 1.0) / 2.0;
             }
+        }
+        if let Some(out) = copy {
+            out.extend_from_slice(tail);
         }
         if !tail.is_empty() {
             let mut m = tail[0];
@@ -414,7 +456,7 @@ fn max_of_eight(c: &[f64; BLOCK]) -> f64 {
 
 /// Window maxima of every level above the base blocks: `maxima[k - BLOCK_LOG2]` holds the
 /// maximum of every window of `2^k` samples, for `BLOCK_LOG2 <= k < N`.
-struct Pyramid {
+pub(crate) struct Pyramid {
     maxima: Vec<Vec<f64>>,
 }
 
@@ -425,19 +467,11 @@ impl Pyramid {
             maxima.push(base);
             for _ in BLOCK_LOG2 + 1..big_n {
                 let below = maxima.last().expect("base level");
-                let up: Vec<f64> = below
-                    .chunks(2)
-                    .map(|p| match p {
-                        [a, b] => {
-                            if b > a {
-                                *b
-                            } else {
-                                *a
-                            }
-                        }
-                        [a] => *a,
-                        _ => unreachable!("chunks of two"),
-                    })
+                let pairs = below.chunks_exact(2);
+                let odd = pairs.remainder().first().copied();
+                let up: Vec<f64> = pairs
+                    .map(|p| if p[1] > p[0] { p[1] } else { p[0] })
+                    .chain(odd)
                     .collect();
                 maxima.push(up);
             }
@@ -470,6 +504,46 @@ impl Pyramid {
         let end = (start + BLOCK).min(z.len());
         start + z[start..end].iter().position(|&v| v == max).unwrap_or(0)
     }
+
+    /// [`Self::argmax`] and the height there; the windows of two, four and eight samples by
+    /// a fixed tournament (no loop, no data-dependent branch).
+    #[inline(always)]
+    pub(crate) fn argmax_value(&self, z: &[f64], k: usize, m: usize) -> (usize, f64) {
+        let start = m << k;
+        let c = match k {
+            1..=3 if start + (1 << k) <= z.len() => {
+                start
+                    + match k {
+                        1 => tournament::<2>(z[start..start + 2].try_into().expect("2")),
+                        2 => tournament::<4>(z[start..start + 4].try_into().expect("4")),
+                        _ => tournament::<8>(z[start..start + 8].try_into().expect("8")),
+                    }
+            }
+            _ => self.argmax(z, k, m),
+        };
+        (c, z[c])
+    }
+}
+
+/// Position of the highest of `W` values (a power of two), the lowest on ties: pairs are
+/// compared level by level, the right one winning only when strictly higher.
+#[inline(always)]
+fn tournament<const W: usize>(w: &[f64; W]) -> usize {
+    let mut val = *w;
+    let mut pos = [0usize; W];
+    for (i, p) in pos.iter_mut().enumerate() {
+        *p = i;
+    }
+    let mut width = W;
+    while width > 1 {
+        for i in 0..width / 2 {
+            let right = val[2 * i + 1] > val[2 * i];
+            pos[i] = if right { pos[2 * i + 1] } else { pos[2 * i] };
+            val[i] = if right { val[2 * i + 1] } else { val[2 * i] };
+        }
+        width /= 2;
+    }
+    pos[0]
 }
 
 /// Index of the highest sample of a (non-empty) window, the lowest index on ties: one pass
@@ -485,96 +559,6 @@ fn window_argmax(w: &[f64]) -> usize {
         max = if higher { v } else { max };
     }
     best
-}
-
-/// Registration at the level with windows of `2^k` samples (`k >= 1`) against the previous
-/// level's peaks. A candidate `c` in the gap `(a, b)`
-/// is registered when `3(c-a) >= b-a` and `3(c-a) <= 2(b-a)`, i.e. when
-/// `c - a` lies in `[ceil(d/3), floor(2d/3)]` with `d = b - a`, which is inside the gap; only
-/// the windows meeting that interval are looked at. Before the first peak `a = 0` and after the
-/// last `b = R - 1`, as in the reference.
-struct Registration<'a> {
-    z: &'a [f64],
-    pyramid: &'a Pyramid,
-    /// Windows of `2^k` samples.
-    k: usize,
-    rule: PeakRule,
-}
-
-impl Registration<'_> {
-    /// Writes the merged list to `out` and marks the new peaks with level `n`.
-    fn register(&self, prev: &[u32], out: &mut Vec<u32>, registered_at: &mut [u8], n: u8) {
-        out.clear();
-        let last = self.z.len() - 1;
-        let first = prev[0] as usize;
-        self.gap(0, first, Side::BeforeFirst, out, registered_at, n);
-        out.push(prev[0]);
-        for pair in prev.windows(2) {
-            self.gap(
-                pair[0] as usize,
-                pair[1] as usize,
-                Side::Inside,
-                out,
-                registered_at,
-                n,
-            );
-            out.push(pair[1]);
-        }
-        self.gap(
-            prev[prev.len() - 1] as usize,
-            last,
-            Side::AfterLast,
-            out,
-            registered_at,
-            n,
-        );
-    }
-
-    #[inline]
-    fn gap(
-        &self,
-        a: usize,
-        b: usize,
-        side: Side,
-        out: &mut Vec<u32>,
-        registered_at: &mut [u8],
-        n: u8,
-    ) {
-        let z = self.z;
-        let d = b.saturating_sub(a);
-        if d < 2 {
-            return;
-        }
-        let lo = a + d.div_ceil(3);
-        let hi = a + 2 * d / 3;
-        for m in (lo >> self.k)..=(hi >> self.k) {
-            let c = self.pyramid.argmax(z, self.k, m);
-            if c < lo || c > hi {
-                continue;
-            }
-            if self.rule == PeakRule::Ordered {
-                // previous envelope at c: the chord a-b, or flat beyond the end peaks
-                let w_prev = match side {
-                    Side::Inside => z[a] + (z[b] - z[a]) * (c - a) as f64 / (b - a) as f64,
-                    Side::BeforeFirst => z[b],
-                    Side::AfterLast => z[a],
-                };
-                if z[c] > w_prev {
-                    continue;
-                }
-            }
-            out.push(c as u32);
-            registered_at[c] = n;
-        }
-    }
-}
-
-/// Where a gap lies: between two registered peaks, or before the first or after the last.
-#[derive(Clone, Copy)]
-enum Side {
-    Inside,
-    BeforeFirst,
-    AfterLast,
 }
 
 /// Sum over all samples of the envelope through `peaks` (sorted, non-empty), in closed form

@@ -76,6 +76,7 @@
 mod decompose;
 mod long_wave;
 pub mod reference;
+mod register;
 mod segments;
 
 pub use decompose::{Decomposition, EnvelopeParams, Level, LevelSpec, PeakRule, decompose};

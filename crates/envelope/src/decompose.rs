@@ -237,9 +237,6 @@ pub fn decompose(
         // Peak indices are held in 32 bits; longer profiles take the level-by-level route.
         return crate::reference::decompose(profile, params);
     }
-    if let Some(index) = profile.z.iter().position(|v| !v.is_finite()) {
-        return Err(EnvelopeError::NonFinite { index });
-    }
     let big_n = finest_level(params.levels, profile.dx, r_len)?;
     let dx = profile.dx;
     // The analysed heights: copied in the first scan, or detrended first.
@@ -258,7 +255,12 @@ pub fn decompose(
         min,
         max,
         profile_sum,
+        finite,
     } = scan;
+    if !finite {
+        let index = profile.z.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        return Err(EnvelopeError::NonFinite { index });
+    }
     let pyramid = Pyramid::new(block_max, big_n);
 
     // registered_at: every sample is registered at N unless an earlier level took it.
@@ -370,13 +372,14 @@ const BLOCK: usize = 8;
 const BLOCK_LOG2: usize = 3;
 
 /// What one pass over the samples gives: the maximum of every block of [`BLOCK`] samples,
-/// the extremes, and the closed-form sum of the last envelope (every sample a peak), in the
-/// order of the reference's gap-by-gap sum.
+/// the extremes, the closed-form sum of the last envelope (every sample a peak), in the
+/// order of the reference's gap-by-gap sum, and whether every sample is finite.
 struct Scan {
     block_max: Vec<f64>,
     min: f64,
     max: f64,
     profile_sum: f64,
+    finite: bool,
 }
 
 impl Scan {
@@ -387,6 +390,9 @@ impl Scan {
         let mut block_max = Vec::with_capacity(r_len.div_ceil(BLOCK));
         let mut lo = [f64::INFINITY; BLOCK];
         let mut hi = [f64::NEG_INFINITY; BLOCK];
+        // `v * 0` is a zero for finite `v` and NaN otherwise, so these stay zero exactly when
+        // every sample is finite (one check in the same pass, without a branch).
+        let mut nonfinite = [0.0f64; BLOCK];
         // The reference's sum over the gaps (a, a+1): g z_a + (z_b - z_a)(g - 1)/2 with g = 1,
         // starting from z_0 * 0 and ending with z_{R-1} * 1.
         let mut s = z[0] * 0.0;
@@ -403,6 +409,7 @@ impl Scan {
             for k in 0..BLOCK {
                 lo[k] = if c[k] < lo[k] { c[k] } else { lo[k] };
                 hi[k] = if c[k] > hi[k] { c[k] } else { hi[k] };
+                nonfinite[k] += c[k] * 0.0;
             }
             block_max.push(m);
             let next = if i + 1 < full {
@@ -426,6 +433,7 @@ impl Scan {
                 m = if tail[k] > m { tail[k] } else { m };
                 lo[k] = if tail[k] < lo[k] { tail[k] } else { lo[k] };
                 hi[k] = if tail[k] > hi[k] { tail[k] } else { hi[k] };
+                nonfinite[k] += tail[k] * 0.0;
             }
             block_max.push(m);
             for k in 0..tail.len() - 1 {
@@ -440,6 +448,7 @@ impl Scan {
             min,
             max,
             profile_sum,
+            finite: nonfinite.iter().all(|&v| v == 0.0),
         }
     }
 }
@@ -514,9 +523,9 @@ impl Pyramid {
             1..=3 if start + (1 << k) <= z.len() => {
                 start
                     + match k {
-                        1 => tournament::<2>(z[start..start + 2].try_into().expect("2")),
-                        2 => tournament::<4>(z[start..start + 4].try_into().expect("4")),
-                        _ => tournament::<8>(z[start..start + 8].try_into().expect("8")),
+                        1 => tournament::<2>(z[start..start + 2].try_into().expect("2")).0,
+                        2 => tournament::<4>(z[start..start + 4].try_into().expect("4")).0,
+                        _ => tournament::<8>(z[start..start + 8].try_into().expect("8")).0,
                     }
             }
             _ => self.argmax(z, k, m),
@@ -525,10 +534,10 @@ impl Pyramid {
     }
 }
 
-/// Position of the highest of `W` values (a power of two), the lowest on ties: pairs are
-/// compared level by level, the right one winning only when strictly higher.
+/// Position of the highest of `W` values (a power of two), the lowest on ties, and that
+/// value: pairs are compared level by level, the right one winning only when strictly higher.
 #[inline(always)]
-fn tournament<const W: usize>(w: &[f64; W]) -> usize {
+pub(crate) fn tournament<const W: usize>(w: &[f64; W]) -> (usize, f64) {
     let mut val = *w;
     let mut pos = [0usize; W];
     for (i, p) in pos.iter_mut().enumerate() {
@@ -543,7 +552,7 @@ fn tournament<const W: usize>(w: &[f64; W]) -> usize {
         }
         width /= 2;
     }
-    pos[0]
+    (pos[0], val[0])
 }
 
 /// Index of the highest sample of a (non-empty) window, the lowest index on ties: one pass
@@ -635,8 +644,11 @@ impl ContactCounter {
 
     #[inline]
     fn bucket(&self, v: f64) -> usize {
-        // `as` saturates (negative to 0), so the map is monotone in v.
-        (((v - self.origin) * self.scale) as usize).min(BUCKETS - 1)
+        // Clamped to [0, BUCKETS - 1] and rounded to the nearest integer by adding 2^52 (the
+        // integer is then the low bits of the sum): monotone in v, and cheaper than a
+        // saturating float-to-integer cast.
+        let x = ((v - self.origin) * self.scale).clamp(0.0, (BUCKETS - 1) as f64);
+        ((x + 4_503_599_627_370_496.0).to_bits() as usize) & (BUCKETS - 1)
     }
 
     #[inline]
@@ -729,6 +741,35 @@ mod tests {
         assert!((d.levels[0].mean_envelope - mean0).abs() < 1e-12);
         assert!((d.levels[2].mean_envelope - z.iter().sum::<f64>() / 13.0).abs() < 1e-12);
         assert!((d.levels[2].displacement - (d.levels[1].step + d.levels[2].step)).abs() < 1e-12);
+    }
+
+    /// A non-finite height (the fields are public, so `Profile::new`'s check can be bypassed)
+    /// is refused with the index of the first one, detrended or not, as the reference does.
+    #[test]
+    fn non_finite_heights_are_refused_with_the_first_index() {
+        for (bad, at) in [(f64::NAN, 5), (f64::INFINITY, 9), (f64::NEG_INFINITY, 16)] {
+            let mut z: Vec<f64> = (0..17).map(|r| (r as f64 * 0.3).sin()).collect();
+            z[at] = bad;
+            if at < 16 {
+                z[16] = f64::NAN;
+            }
+            let p = Profile { dx: 1e-3, z };
+            for detrend in [false, true] {
+                let params = EnvelopeParams {
+                    detrend,
+                    ..params(3)
+                };
+                for result in [
+                    decompose(&p, &params),
+                    crate::reference::decompose(&p, &params),
+                ] {
+                    match result {
+                        Err(EnvelopeError::NonFinite { index }) => assert_eq!(index, at),
+                        other => panic!("{bad} at {at}: {other:?}"),
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -79,6 +79,7 @@ impl Registration<'_> {
         let (e0, z0) = head[0];
         let mut e = Emitter::<STORE> {
             out,
+            k: self.k,
             len: 0,
             sum: z0 * e0 as f64,
             last: e0,
@@ -95,40 +96,53 @@ impl Registration<'_> {
             registered_at[c] = n;
         }
 
+        // The gaps between peaks: windows wholly inside the profile for every `b` with
+        // `b + 2^k <= R` (the windows met lie before `hi + 2^k`), so the fine levels take
+        // their candidates by a fixed tournament there.
         let k = self.k;
-        let mut a = first;
-        let mut za = z[first];
-        for &b in &prev[1..] {
-            let b = b as usize;
-            let zb = z[b];
-            let d = b - a;
-            let lo = a + (d + 2) / 3;
-            let hi = a + 2 * d / 3;
-            let (m0, m1) = (lo >> k, hi >> k);
-            // below the chord a-b (the previous envelope) when the rule asks for it
-            let below = |c: usize, zc: f64| {
-                !ORDERED || zc <= za + (zb - za) * (c as f64 - a as f64) / (b as f64 - a as f64)
-            };
-            let (c0, v0) = self.pyramid.argmax_value(z, k, m0);
-            let ok0 = (c0 >= lo) & (c0 <= hi) & below(c0, v0);
-            mark(registered_at, c0, ok0, n);
-            e.push(c0, v0, ok0);
-            if m1 > m0 + 1 {
-                for m in m0 + 1..m1 {
-                    let (c, v) = self.pyramid.argmax_value(z, k, m);
-                    let ok = below(c, v);
-                    mark(registered_at, c, ok, n);
-                    e.push(c, v, ok);
-                }
-            }
-            let (c1, v1) = self.pyramid.argmax_value(z, k, m1);
-            let ok1 = (m1 > m0) & (c1 <= hi) & below(c1, v1);
-            mark(registered_at, c1, ok1, n);
-            e.push(c1, v1, ok1);
-            e.push(b, zb, true);
-            a = b;
-            za = zb;
-        }
+        let bs = &prev[1..];
+        let safe = bs.partition_point(|&b| b as usize + (1 << k) <= r_len);
+        let state = (first, z[first]);
+        let general = |m: usize| self.pyramid.argmax_value(z, k, m);
+        let state = match k {
+            1 => inside::<ORDERED, STORE, _>(
+                &bs[..safe],
+                state,
+                |m| fixed::<2>(z, m),
+                &mut e,
+                registered_at,
+                n,
+                z,
+            ),
+            2 => inside::<ORDERED, STORE, _>(
+                &bs[..safe],
+                state,
+                |m| fixed::<4>(z, m),
+                &mut e,
+                registered_at,
+                n,
+                z,
+            ),
+            3 => inside::<ORDERED, STORE, _>(
+                &bs[..safe],
+                state,
+                |m| fixed::<8>(z, m),
+                &mut e,
+                registered_at,
+                n,
+                z,
+            ),
+            _ => inside::<ORDERED, STORE, _>(
+                &bs[..safe],
+                state,
+                general,
+                &mut e,
+                registered_at,
+                n,
+                z,
+            ),
+        };
+        inside::<ORDERED, STORE, _>(&bs[safe..], state, general, &mut e, registered_at, n, z);
 
         // The gap after the last peak (flat envelope z[last] there) ends it.
         let mut tail: Vec<(usize, f64)> = Vec::new();
@@ -167,6 +181,61 @@ impl Registration<'_> {
     }
 }
 
+/// The gaps from the peak `a` (height `za`) to each of `bs` in turn, the candidate of window
+/// `m` given by `argmax`; returns the last peak and its height.
+#[inline(always)]
+fn inside<const ORDERED: bool, const STORE: bool, F: Fn(usize) -> (usize, f64)>(
+    bs: &[u32],
+    (mut a, mut za): (usize, f64),
+    argmax: F,
+    e: &mut Emitter<'_, STORE>,
+    registered_at: &mut [u8],
+    n: u8,
+    z: &[f64],
+) -> (usize, f64) {
+    for &b in bs {
+        let b = b as usize;
+        let zb = z[b];
+        let d = b - a;
+        let lo = a + (d + 2) / 3;
+        let hi = a + 2 * d / 3;
+        let (m0, m1) = (e.window(lo), e.window(hi));
+        // below the chord a-b (the previous envelope) when the rule asks for it
+        let below = |c: usize, zc: f64| {
+            !ORDERED || zc <= za + (zb - za) * (c as f64 - a as f64) / (b as f64 - a as f64)
+        };
+        let (c0, v0) = argmax(m0);
+        let ok0 = (c0 >= lo) & (c0 <= hi) & below(c0, v0);
+        mark(registered_at, c0, ok0, n);
+        e.push(c0, v0, ok0);
+        if m1 > m0 + 1 {
+            for m in m0 + 1..m1 {
+                let (c, v) = argmax(m);
+                let ok = below(c, v);
+                mark(registered_at, c, ok, n);
+                e.push(c, v, ok);
+            }
+        }
+        let (c1, v1) = argmax(m1);
+        let ok1 = (m1 > m0) & (c1 <= hi) & below(c1, v1);
+        mark(registered_at, c1, ok1, n);
+        e.push(c1, v1, ok1);
+        e.push_kept(b, zb);
+        a = b;
+        za = zb;
+    }
+    (a, za)
+}
+
+/// The highest sample of window `m` of `W` samples (wholly inside `z`) and its height.
+#[inline(always)]
+fn fixed<const W: usize>(z: &[f64], m: usize) -> (usize, f64) {
+    let start = m * W;
+    let w: &[f64; W] = z[start..start + W].try_into().expect("W samples");
+    let (pos, v) = crate::decompose::tournament::<W>(w);
+    (start + pos, v)
+}
+
 /// Marks `c` as registered at level `n` when `ok`, without a branch.
 #[inline(always)]
 fn mark(registered_at: &mut [u8], c: usize, ok: bool, n: u8) {
@@ -180,6 +249,8 @@ fn mark(registered_at: &mut [u8], c: usize, ok: bool, n: u8) {
 /// over the kept entries alone.
 struct Emitter<'o, const STORE: bool> {
     out: &'o mut [u32],
+    /// Windows of `2^k` samples.
+    k: usize,
     len: usize,
     sum: f64,
     /// The last kept entry and its height.
@@ -188,6 +259,26 @@ struct Emitter<'o, const STORE: bool> {
 }
 
 impl<const STORE: bool> Emitter<'_, STORE> {
+    /// Window of `2^k` samples holding sample `r`.
+    #[inline(always)]
+    fn window(&self, r: usize) -> usize {
+        r >> self.k
+    }
+
+    /// Appends an entry that is always kept (a previous level's peak).
+    #[inline(always)]
+    fn push_kept(&mut self, c: usize, zc: f64) {
+        if STORE {
+            self.out[self.len] = c as u32;
+        }
+        let g = (c - self.last) as f64;
+        let za = self.z_last;
+        self.sum += g * za + (zc - za) * (g - 1.0) / 2.0;
+        self.last = c;
+        self.z_last = zc;
+        self.len += 1;
+    }
+
     #[inline(always)]
     fn push(&mut self, c: usize, zc: f64, ok: bool) {
         if STORE {

@@ -514,6 +514,22 @@ impl Pyramid {
         start + z[start..end].iter().position(|&v| v == max).unwrap_or(0)
     }
 
+    /// [`Self::argmax`] and the height there for a window of `2^k` samples (`k > 3`) that
+    /// lies wholly inside the profile: the descent picks a child by the comparison's value,
+    /// without a branch, and the base block of eight is a fixed tournament.
+    #[inline(always)]
+    pub(crate) fn argmax_whole(&self, z: &[f64], k: usize, m: usize) -> (usize, f64) {
+        let mut idx = m;
+        for level in self.maxima[..k - BLOCK_LOG2].iter().rev() {
+            let left = 2 * idx;
+            idx = left + (level[left + 1] > level[left]) as usize;
+        }
+        let start = idx * BLOCK;
+        let block: &[f64; BLOCK] = z[start..start + BLOCK].try_into().expect("whole block");
+        let (pos, v) = tournament::<BLOCK>(block);
+        (start + pos, v)
+    }
+
     /// [`Self::argmax`] and the height there; the windows of two, four and eight samples by
     /// a fixed tournament (no loop, no data-dependent branch).
     #[inline(always)]

@@ -135,7 +135,7 @@ impl Registration<'_> {
             _ => inside::<ORDERED, STORE, _>(
                 &bs[..safe],
                 state,
-                general,
+                |m| self.pyramid.argmax_whole(z, k, m),
                 &mut e,
                 registered_at,
                 n,

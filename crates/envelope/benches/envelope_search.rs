@@ -1,12 +1,14 @@
-//! The envelope search against its floor, a vectorised maximum over the same samples, and
-//! against the level-by-level reference implementation it replaced.
+//! The envelope search against its floors, a vectorised maximum over the same samples and a
+//! copy of them into fresh memory (the copy that [`decompose`] puts in its result, which
+//! [`decompose_owned`] avoids), and against the level-by-level reference implementation it
+//! replaced.
 //!
 //! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3`
 
 use std::hint::black_box;
 
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use envelope::{EnvelopeParams, LevelSpec, decompose, reference};
+use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use envelope::{EnvelopeParams, LevelSpec, decompose, decompose_owned, reference};
 use profile_core::Profile;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -57,6 +59,14 @@ fn bench(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("decompose", samples), &p, |b, p| {
             b.iter(|| decompose(black_box(p), &params).unwrap().levels.len())
         });
+        // the profile cloned outside the timing, one clone per run
+        group.bench_with_input(BenchmarkId::new("decompose_owned", samples), &p, |b, p| {
+            b.iter_batched(
+                || p.clone(),
+                |p| decompose_owned(p, &params).unwrap().levels.len(),
+                BatchSize::PerIteration,
+            )
+        });
         group.bench_with_input(BenchmarkId::new("reference", samples), &p, |b, p| {
             b.iter(|| {
                 reference::decompose(black_box(p), &params)
@@ -67,6 +77,11 @@ fn bench(c: &mut Criterion) {
         });
         group.bench_with_input(BenchmarkId::new("vector_max", samples), &p, |b, p| {
             b.iter(|| vector_max(black_box(&p.z)))
+        });
+        // the samples copied into freshly allocated memory (page faults included), as the
+        // borrowing decomposition's result must hold them
+        group.bench_with_input(BenchmarkId::new("copy", samples), &p, |b, p| {
+            b.iter(|| black_box(&p.z).clone())
         });
         group.bench_with_input(BenchmarkId::new("streaming_max", samples), &p, |b, p| {
             b.iter(|| black_box(&p.z).iter().cloned().fold(f64::MIN, f64::max))

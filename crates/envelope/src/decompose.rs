@@ -226,7 +226,43 @@ pub fn decompose(
     profile: &Profile,
     params: &EnvelopeParams,
 ) -> Result<Decomposition, EnvelopeError> {
-    let r_len = profile.z.len();
+    decompose_heights(Heights::Borrowed(&profile.z), profile.dx, params)
+}
+
+/// [`decompose`] of a profile given away: its heights become [`Decomposition::z`] (detrended
+/// in place when asked) instead of being copied, which saves a pass over the samples and the
+/// memory of a second copy. The result is the same, bit for bit.
+///
+/// ```
+/// use envelope::{decompose, decompose_owned, EnvelopeParams};
+/// use profile_core::Profile;
+/// let z: Vec<f64> = (0..500).map(|r| (r as f64 * 0.37).sin() * 1e-3).collect();
+/// let p = Profile::new(1e-4, z).unwrap();
+/// let params = EnvelopeParams::default();
+/// assert_eq!(decompose(&p, &params).unwrap(), decompose_owned(p, &params).unwrap());
+/// ```
+pub fn decompose_owned(
+    profile: Profile,
+    params: &EnvelopeParams,
+) -> Result<Decomposition, EnvelopeError> {
+    decompose_heights(Heights::Owned(profile.z), profile.dx, params)
+}
+
+/// The heights to decompose: borrowed (copied into the result) or owned (moved into it).
+enum Heights<'a> {
+    Borrowed(&'a [f64]),
+    Owned(Vec<f64>),
+}
+
+fn decompose_heights(
+    heights: Heights<'_>,
+    dx: f64,
+    params: &EnvelopeParams,
+) -> Result<Decomposition, EnvelopeError> {
+    let r_len = match &heights {
+        Heights::Borrowed(z) => z.len(),
+        Heights::Owned(z) => z.len(),
+    };
     if r_len < 3 {
         return Err(EnvelopeError::TooShort {
             samples: r_len,
@@ -235,20 +271,41 @@ pub fn decompose(
     }
     if u32::try_from(r_len).is_err() {
         // Peak indices are held in 32 bits; longer profiles take the level-by-level route.
-        return crate::reference::decompose(profile, params);
+        let profile = match heights {
+            Heights::Borrowed(z) => Profile { dx, z: z.to_vec() },
+            Heights::Owned(z) => Profile { dx, z },
+        };
+        return crate::reference::decompose(&profile, params);
     }
-    let big_n = finest_level(params.levels, profile.dx, r_len)?;
-    let dx = profile.dx;
-    // The analysed heights: copied in the first scan, or detrended first.
-    let (z, scan) = if params.detrend {
-        let mut z = profile.z.clone();
-        profile_core::clean::remove_trend(&mut z);
-        let scan = Scan::new(&z, None);
-        (z, scan)
-    } else {
-        let mut z = Vec::with_capacity(r_len);
-        let scan = Scan::new(&profile.z, Some(&mut z));
-        (z, scan)
+    let first_non_finite = |z: &[f64]| z.iter().position(|v| !v.is_finite());
+    // The analysed heights, and the scan of them (which also copies borrowed heights that
+    // are not detrended). Detrending spreads a non-finite height over all, so the first one
+    // is looked for before.
+    let (z, scan) = match heights {
+        Heights::Borrowed(src) if !params.detrend => {
+            let mut z = Vec::with_capacity(r_len);
+            let scan = Scan::new(src, Some(&mut z));
+            (z, scan)
+        }
+        Heights::Borrowed(src) => {
+            if let Some(index) = first_non_finite(src) {
+                return Err(EnvelopeError::NonFinite { index });
+            }
+            let mut z = src.to_vec();
+            profile_core::clean::remove_trend(&mut z);
+            let scan = Scan::new(&z, None);
+            (z, scan)
+        }
+        Heights::Owned(mut z) => {
+            if params.detrend {
+                if let Some(index) = first_non_finite(&z) {
+                    return Err(EnvelopeError::NonFinite { index });
+                }
+                profile_core::clean::remove_trend(&mut z);
+            }
+            let scan = Scan::new(&z, None);
+            (z, scan)
+        }
     };
     let Scan {
         block_max,
@@ -258,9 +315,10 @@ pub fn decompose(
         finite,
     } = scan;
     if !finite {
-        let index = profile.z.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        let index = first_non_finite(&z).unwrap_or(0);
         return Err(EnvelopeError::NonFinite { index });
     }
+    let big_n = finest_level(params.levels, dx, r_len)?;
     let pyramid = Pyramid::new(block_max, big_n);
 
     // registered_at: every sample is registered at N unless an earlier level took it.
@@ -777,6 +835,7 @@ mod tests {
                 };
                 for result in [
                     decompose(&p, &params),
+                    decompose_owned(p.clone(), &params),
                     crate::reference::decompose(&p, &params),
                 ] {
                     match result {

@@ -79,7 +79,9 @@ pub mod reference;
 mod register;
 mod segments;
 
-pub use decompose::{Decomposition, EnvelopeParams, Level, LevelSpec, PeakRule, decompose};
+pub use decompose::{
+    Decomposition, EnvelopeParams, Level, LevelSpec, PeakRule, decompose, decompose_owned,
+};
 pub use long_wave::{LongWave, long_wave, natural_cubic_spline};
 pub use segments::{
     LevelSpread, SegmentSpec, SegmentStream, SegmentedDecomposition, StreamSegment,

@@ -3,7 +3,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::decompose::finest_level;
-use crate::{Decomposition, EnvelopeError, EnvelopeParams, Level, LevelSpec, decompose};
+use crate::{
+    Decomposition, EnvelopeError, EnvelopeParams, Level, LevelSpec, decompose, decompose_owned,
+};
 
 /// How a long profile is cut into segments.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -107,7 +109,7 @@ pub fn decompose_segmented(
                 dx: profile.dx,
                 z: profile.z[r].to_vec(),
             };
-            decompose(&p, &seg_params)
+            decompose_owned(p, &seg_params)
         })
         .collect::<Result<_, _>>()?;
     let levels: Vec<&[Level]> = segments.iter().map(|d| d.levels.as_slice()).collect();
@@ -173,6 +175,12 @@ impl StreamSegment {
     /// The decomposition of the segment, as [`decompose_segmented`] gives it.
     pub fn decompose(&self) -> Result<Decomposition, EnvelopeError> {
         decompose(&self.profile, &self.params)
+    }
+
+    /// [`Self::decompose`], the segment's heights moved into the result instead of copied
+    /// (see [`decompose_owned`]).
+    pub fn into_decomposition(self) -> Result<Decomposition, EnvelopeError> {
+        decompose_owned(self.profile, &self.params)
     }
 }
 

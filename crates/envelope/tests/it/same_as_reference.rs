@@ -1,7 +1,10 @@
-//! The shared-work decomposition against the level-by-level reference: bit for bit (compared
-//! through their JSON text, which round-trips every f64 exactly and tells -0 from 0).
+//! The shared-work decomposition (borrowing the profile or owning it) against the
+//! level-by-level reference: bit for bit (compared through their JSON text, which round-trips
+//! every f64 exactly and tells -0 from 0).
 
-use envelope::{Decomposition, EnvelopeParams, LevelSpec, PeakRule, decompose, reference};
+use envelope::{
+    Decomposition, EnvelopeParams, LevelSpec, PeakRule, decompose, decompose_owned, reference,
+};
 use profile_core::Profile;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -23,6 +26,9 @@ fn assert_same(p: &Profile, params: &EnvelopeParams) {
     }
     assert!(fast.registered_at == slow.registered_at);
     assert!(text(&fast) == text(&slow));
+    // the heights given away instead of borrowed
+    let owned = decompose_owned(p.clone(), params).unwrap();
+    assert!(text(&owned) == text(&slow));
 }
 
 /// Heights with many ties (a few integer levels, zeros of both signs), smooth ones, and rough

@@ -197,7 +197,7 @@ fn inside<const ORDERED: bool, const STORE: bool, F: Fn(usize) -> (usize, f64)>(
         let b = b as usize;
         let zb = z[b];
         let d = b - a;
-        let lo = a + (d + 2) / 3;
+        let lo = a + d.div_ceil(3);
         let hi = a + 2 * d / 3;
         let (m0, m1) = (e.window(lo), e.window(hi));
         // below the chord a-b (the previous envelope) when the rule asks for it

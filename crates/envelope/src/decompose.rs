@@ -200,16 +200,18 @@ pub(crate) fn interpolate_peaks(z: &[f64], peaks: &[usize]) -> Vec<f64> {
 ///
 /// The work is shared across levels (the result is bit for bit that of the level-by-level
 /// [`crate::reference::decompose`]):
-/// - one pass over the samples takes the maximum of every block of eight and sums the last
-///   envelope (the profile itself); the block maxima of every coarser level follow by pairwise
-///   reduction, `R/4` values in all, and the highest sample of a window is found by descending
-///   that pyramid;
+/// - one pass over the samples copies them into the result, checks that they are finite,
+///   takes the maximum of every block of eight and sums the last envelope (the profile
+///   itself); the block maxima of every coarser level follow by pairwise reduction, `R/4`
+///   values in all, and the highest sample of a window is found by descending that pyramid;
 /// - a level's registration walks the gaps between the previous level's peaks and looks only
-///   at the windows that meet a gap's middle third, writing the merged peak list as it goes;
-/// - the mean envelope is summed in closed form per gap over that list, in the same order as
-///   the reference;
+///   at the windows that meet a gap's middle third, without data-dependent branches, writing
+///   the merged peak list and summing the level's mean envelope in closed form per gap as it
+///   goes, in the reference's order;
 /// - one last pass over the samples counts the contact runs and the samples above every level's
-///   mean envelope at once (see [`ContactCounter`]).
+///   mean envelope at once (the contact counter).
+///
+/// The crate docs' "Cost" section gives the measured figures.
 ///
 /// ```
 /// use envelope::{decompose, EnvelopeParams, LevelSpec};

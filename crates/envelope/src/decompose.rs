@@ -2,6 +2,7 @@ use profile_core::Profile;
 use serde::{Deserialize, Serialize};
 
 use crate::EnvelopeError;
+use crate::register::Registration;
 
 /// How the number of levels is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -199,16 +200,18 @@ pub(crate) fn interpolate_peaks(z: &[f64], peaks: &[usize]) -> Vec<f64> {
 ///
 /// The work is shared across levels (the result is bit for bit that of the level-by-level
 /// [`crate::reference::decompose`]):
-/// - one pass over the samples takes the maximum of every block of eight and sums the last
-///   envelope (the profile itself); the block maxima of every coarser level follow by pairwise
-///   reduction, `R/4` values in all, and the highest sample of a window is found by descending
-///   that pyramid;
+/// - one pass over the samples copies them into the result, checks that they are finite,
+///   takes the maximum of every block of eight and sums the last envelope (the profile
+///   itself); the block maxima of every coarser level follow by pairwise reduction, `R/4`
+///   values in all, and the highest sample of a window is found by descending that pyramid;
 /// - a level's registration walks the gaps between the previous level's peaks and looks only
-///   at the windows that meet a gap's middle third, writing the merged peak list as it goes;
-/// - the mean envelope is summed in closed form per gap over that list, in the same order as
-///   the reference;
+///   at the windows that meet a gap's middle third, without data-dependent branches, writing
+///   the merged peak list and summing the level's mean envelope in closed form per gap as it
+///   goes, in the reference's order;
 /// - one last pass over the samples counts the contact runs and the samples above every level's
-///   mean envelope at once (see [`ContactCounter`]).
+///   mean envelope at once (the contact counter).
+///
+/// The crate docs' "Cost" section gives the measured figures.
 ///
 /// ```
 /// use envelope::{decompose, EnvelopeParams, LevelSpec};
@@ -225,7 +228,43 @@ pub fn decompose(
     profile: &Profile,
     params: &EnvelopeParams,
 ) -> Result<Decomposition, EnvelopeError> {
-    let r_len = profile.z.len();
+    decompose_heights(Heights::Borrowed(&profile.z), profile.dx, params)
+}
+
+/// [`decompose`] of a profile given away: its heights become [`Decomposition::z`] (detrended
+/// in place when asked) instead of being copied, which saves a pass over the samples and the
+/// memory of a second copy. The result is the same, bit for bit.
+///
+/// ```
+/// use envelope::{decompose, decompose_owned, EnvelopeParams};
+/// use profile_core::Profile;
+/// let z: Vec<f64> = (0..500).map(|r| (r as f64 * 0.37).sin() * 1e-3).collect();
+/// let p = Profile::new(1e-4, z).unwrap();
+/// let params = EnvelopeParams::default();
+/// assert_eq!(decompose(&p, &params).unwrap(), decompose_owned(p, &params).unwrap());
+/// ```
+pub fn decompose_owned(
+    profile: Profile,
+    params: &EnvelopeParams,
+) -> Result<Decomposition, EnvelopeError> {
+    decompose_heights(Heights::Owned(profile.z), profile.dx, params)
+}
+
+/// The heights to decompose: borrowed (copied into the result) or owned (moved into it).
+enum Heights<'a> {
+    Borrowed(&'a [f64]),
+    Owned(Vec<f64>),
+}
+
+fn decompose_heights(
+    heights: Heights<'_>,
+    dx: f64,
+    params: &EnvelopeParams,
+) -> Result<Decomposition, EnvelopeError> {
+    let r_len = match &heights {
+        Heights::Borrowed(z) => z.len(),
+        Heights::Owned(z) => z.len(),
+    };
     if r_len < 3 {
         return Err(EnvelopeError::TooShort {
             samples: r_len,
@@ -234,25 +273,67 @@ pub fn decompose(
     }
     if u32::try_from(r_len).is_err() {
         // Peak indices are held in 32 bits; longer profiles take the level-by-level route.
-        return crate::reference::decompose(profile, params);
+        let profile = match heights {
+            Heights::Borrowed(z) => Profile { dx, z: z.to_vec() },
+            Heights::Owned(z) => Profile { dx, z },
+        };
+        return crate::reference::decompose(&profile, params);
     }
-    if let Some(index) = profile.z.iter().position(|v| !v.is_finite()) {
+    let first_non_finite = |z: &[f64]| z.iter().position(|v| !v.is_finite());
+    // The analysed heights, and the scan of them (which also copies borrowed heights that
+    // are not detrended). Detrending spreads a non-finite height over all, so the first one
+    // is looked for before.
+    let (z, scan) = match heights {
+        Heights::Borrowed(src) if !params.detrend => {
+            let mut z = Vec::with_capacity(r_len);
+            let scan = Scan::new(src, Some(&mut z));
+            (z, scan)
+        }
+        Heights::Borrowed(src) => {
+            if let Some(index) = first_non_finite(src) {
+                return Err(EnvelopeError::NonFinite { index });
+            }
+            let mut z = src.to_vec();
+            profile_core::clean::remove_trend(&mut z);
+            let scan = Scan::new(&z, None);
+            (z, scan)
+        }
+        Heights::Owned(mut z) => {
+            if params.detrend {
+                if let Some(index) = first_non_finite(&z) {
+                    return Err(EnvelopeError::NonFinite { index });
+                }
+                profile_core::clean::remove_trend(&mut z);
+            }
+            let scan = Scan::new(&z, None);
+            (z, scan)
+        }
+    };
+    let Scan {
+        block_max,
+        min,
+        max,
+        profile_sum,
+        finite,
+    } = scan;
+    if !finite {
+        let index = first_non_finite(&z).unwrap_or(0);
         return Err(EnvelopeError::NonFinite { index });
     }
-    let big_n = finest_level(params.levels, profile.dx, r_len)?;
-    let mut z = profile.z.clone();
-    if params.detrend {
-        profile_core::clean::remove_trend(&mut z);
-    }
-    let dx = profile.dx;
-    let mut scan = Scan::new(&z);
-    let pyramid = Pyramid::new(std::mem::take(&mut scan.block_max), big_n);
+    let big_n = finest_level(params.levels, dx, r_len)?;
+    let pyramid = Pyramid::new(block_max, big_n);
 
     // registered_at: every sample is registered at N unless an earlier level took it.
     let mut registered_at = vec![big_n as u8; r_len];
     let mut means = Vec::with_capacity(big_n + 1);
     let mut counts = Vec::with_capacity(big_n + 1);
     let mut envelopes = params.keep_envelopes.then(Vec::new);
+    let mut keep = |peaks: &[u32]| {
+        if let Some(e) = envelopes.as_mut() {
+            let p: Vec<usize> = peaks.iter().map(|&c| c as usize).collect();
+            e.push(interpolate_peaks(&z, &p));
+        }
+    };
 
     // Level 0: every window maximum.
     let q0 = 1usize << big_n;
@@ -262,26 +343,41 @@ pub fn decompose(
     for &c in &peaks {
         registered_at[c as usize] = 0;
     }
-    let mut next: Vec<u32> = Vec::new();
-    for n in 0..big_n {
-        if n > 0 {
-            let level = Registration {
-                z: &z,
-                pyramid: &pyramid,
-                k: big_n - n,
-                rule: params.rule,
-            };
-            level.register(&peaks, &mut next, &mut registered_at, n as u8);
-            std::mem::swap(&mut peaks, &mut next);
-        }
+    if big_n > 0 {
         means.push(envelope_sum(&z, &peaks) / r_len as f64);
         counts.push(peaks.len());
-        if let Some(e) = envelopes.as_mut() {
-            let p: Vec<usize> = peaks.iter().map(|&c| c as usize).collect();
-            e.push(interpolate_peaks(&z, &p));
-        }
+        keep(&peaks);
     }
-    means.push(scan.profile_sum / r_len as f64);
+    let mut next: Vec<u32> = Vec::new();
+    for n in 1..big_n {
+        let level = Registration {
+            z: &z,
+            pyramid: &pyramid,
+            k: big_n - n,
+            rule: params.rule,
+        };
+        // The last registered level's list is needed only for its envelope.
+        let store = n + 1 < big_n || params.keep_envelopes;
+        let done = if store {
+            let bound = level.bound(peaks.len());
+            if next.capacity() < bound {
+                // zeroed pages are mapped lazily: only the entries written are touched
+                next = vec![0; bound];
+            } else {
+                next.resize(bound, 0);
+            }
+            let done = level.register(&peaks, Some(&mut next), &mut registered_at, n as u8);
+            std::mem::swap(&mut peaks, &mut next);
+            keep(&peaks[..done.len]);
+            peaks.truncate(done.len);
+            done
+        } else {
+            level.register(&peaks, None, &mut registered_at, n as u8)
+        };
+        means.push(done.sum / r_len as f64);
+        counts.push(done.len);
+    }
+    means.push(profile_sum / r_len as f64);
     counts.push(r_len);
     if let Some(e) = envelopes.as_mut() {
         let all: Vec<usize> = (0..r_len).collect();
@@ -290,7 +386,7 @@ pub fn decompose(
     drop(next);
     drop(pyramid);
 
-    let contacts = ContactCounter::new(&means, scan.min, scan.max).count(&z);
+    let contacts = ContactCounter::new(&means, min, max).count(&z);
     let length = r_len as f64 * dx;
     let wbar0 = means[0];
     let mut wbar_prev = wbar0;
@@ -336,21 +432,27 @@ const BLOCK: usize = 8;
 const BLOCK_LOG2: usize = 3;
 
 /// What one pass over the samples gives: the maximum of every block of [`BLOCK`] samples,
-/// the extremes, and the closed-form sum of the last envelope (every sample a peak), in the
-/// order of the reference's gap-by-gap sum.
+/// the extremes, the closed-form sum of the last envelope (every sample a peak), in the
+/// order of the reference's gap-by-gap sum, and whether every sample is finite.
 struct Scan {
     block_max: Vec<f64>,
     min: f64,
     max: f64,
     profile_sum: f64,
+    finite: bool,
 }
 
 impl Scan {
-    fn new(z: &[f64]) -> Self {
+    /// Scans `z`, appending it to `copy` when given (the analysed heights are then written in
+    /// the same pass that reads them).
+    fn new(z: &[f64], mut copy: Option<&mut Vec<f64>>) -> Self {
         let r_len = z.len();
         let mut block_max = Vec::with_capacity(r_len.div_ceil(BLOCK));
         let mut lo = [f64::INFINITY; BLOCK];
         let mut hi = [f64::NEG_INFINITY; BLOCK];
+        // `v * 0` is a zero for finite `v` and NaN otherwise, so these stay zero exactly when
+        // every sample is finite (one check in the same pass, without a branch).
+        let mut nonfinite = [0.0f64; BLOCK];
         // The reference's sum over the gaps (a, a+1): g z_a + (z_b - z_a)(g - 1)/2 with g = 1,
         // starting from z_0 * 0 and ending with z_{R-1} * 1.
         let mut s = z[0] * 0.0;
@@ -360,10 +462,14 @@ impl Scan {
         let full = chunks.len();
         for (i, c) in chunks.enumerate() {
             let c: &[f64; BLOCK] = c.try_into().expect("chunks_exact");
+            if let Some(out) = copy.as_mut() {
+                out.extend_from_slice(c);
+            }
             let m = max_of_eight(c);
             for k in 0..BLOCK {
                 lo[k] = if c[k] < lo[k] { c[k] } else { lo[k] };
                 hi[k] = if c[k] > hi[k] { c[k] } else { hi[k] };
+                nonfinite[k] += c[k] * 0.0;
             }
             block_max.push(m);
             let next = if i + 1 < full {
@@ -378,12 +484,16 @@ impl Scan {
                 s += g * c[BLOCK - 1] + (next - c[BLOCK - 1]) * (g - 1.0) / 2.0;
             }
         }
+        if let Some(out) = copy {
+            out.extend_from_slice(tail);
+        }
         if !tail.is_empty() {
             let mut m = tail[0];
             for k in 0..tail.len() {
                 m = if tail[k] > m { tail[k] } else { m };
                 lo[k] = if tail[k] < lo[k] { tail[k] } else { lo[k] };
                 hi[k] = if tail[k] > hi[k] { tail[k] } else { hi[k] };
+                nonfinite[k] += tail[k] * 0.0;
             }
             block_max.push(m);
             for k in 0..tail.len() - 1 {
@@ -398,6 +508,7 @@ impl Scan {
             min,
             max,
             profile_sum,
+            finite: nonfinite.iter().all(|&v| v == 0.0),
         }
     }
 }
@@ -414,7 +525,7 @@ fn max_of_eight(c: &[f64; BLOCK]) -> f64 {
 
 /// Window maxima of every level above the base blocks: `maxima[k - BLOCK_LOG2]` holds the
 /// maximum of every window of `2^k` samples, for `BLOCK_LOG2 <= k < N`.
-struct Pyramid {
+pub(crate) struct Pyramid {
     maxima: Vec<Vec<f64>>,
 }
 
@@ -425,19 +536,11 @@ impl Pyramid {
             maxima.push(base);
             for _ in BLOCK_LOG2 + 1..big_n {
                 let below = maxima.last().expect("base level");
-                let up: Vec<f64> = below
-                    .chunks(2)
-                    .map(|p| match p {
-                        [a, b] => {
-                            if b > a {
-                                *b
-                            } else {
-                                *a
-                            }
-                        }
-                        [a] => *a,
-                        _ => unreachable!("chunks of two"),
-                    })
+                let pairs = below.chunks_exact(2);
+                let odd = pairs.remainder().first().copied();
+                let up: Vec<f64> = pairs
+                    .map(|p| if p[1] > p[0] { p[1] } else { p[0] })
+                    .chain(odd)
                     .collect();
                 maxima.push(up);
             }
@@ -470,6 +573,62 @@ impl Pyramid {
         let end = (start + BLOCK).min(z.len());
         start + z[start..end].iter().position(|&v| v == max).unwrap_or(0)
     }
+
+    /// [`Self::argmax`] and the height there for a window of `2^k` samples (`k > 3`) that
+    /// lies wholly inside the profile: the descent picks a child by the comparison's value,
+    /// without a branch, and the base block of eight is a fixed tournament.
+    #[inline(always)]
+    pub(crate) fn argmax_whole(&self, z: &[f64], k: usize, m: usize) -> (usize, f64) {
+        let mut idx = m;
+        for level in self.maxima[..k - BLOCK_LOG2].iter().rev() {
+            let left = 2 * idx;
+            idx = left + (level[left + 1] > level[left]) as usize;
+        }
+        let start = idx * BLOCK;
+        let block: &[f64; BLOCK] = z[start..start + BLOCK].try_into().expect("whole block");
+        let (pos, v) = tournament::<BLOCK>(block);
+        (start + pos, v)
+    }
+
+    /// [`Self::argmax`] and the height there; the windows of two, four and eight samples by
+    /// a fixed tournament (no loop, no data-dependent branch).
+    #[inline(always)]
+    pub(crate) fn argmax_value(&self, z: &[f64], k: usize, m: usize) -> (usize, f64) {
+        let start = m << k;
+        let c = match k {
+            1..=3 if start + (1 << k) <= z.len() => {
+                start
+                    + match k {
+                        1 => tournament::<2>(z[start..start + 2].try_into().expect("2")).0,
+                        2 => tournament::<4>(z[start..start + 4].try_into().expect("4")).0,
+                        _ => tournament::<8>(z[start..start + 8].try_into().expect("8")).0,
+                    }
+            }
+            _ => self.argmax(z, k, m),
+        };
+        (c, z[c])
+    }
+}
+
+/// Position of the highest of `W` values (a power of two), the lowest on ties, and that
+/// value: pairs are compared level by level, the right one winning only when strictly higher.
+#[inline(always)]
+pub(crate) fn tournament<const W: usize>(w: &[f64; W]) -> (usize, f64) {
+    let mut val = *w;
+    let mut pos = [0usize; W];
+    for (i, p) in pos.iter_mut().enumerate() {
+        *p = i;
+    }
+    let mut width = W;
+    while width > 1 {
+        for i in 0..width / 2 {
+            let right = val[2 * i + 1] > val[2 * i];
+            pos[i] = if right { pos[2 * i + 1] } else { pos[2 * i] };
+            val[i] = if right { val[2 * i + 1] } else { val[2 * i] };
+        }
+        width /= 2;
+    }
+    (pos[0], val[0])
 }
 
 /// Index of the highest sample of a (non-empty) window, the lowest index on ties: one pass
@@ -485,96 +644,6 @@ fn window_argmax(w: &[f64]) -> usize {
         max = if higher { v } else { max };
     }
     best
-}
-
-/// Registration at the level with windows of `2^k` samples (`k >= 1`) against the previous
-/// level's peaks. A candidate `c` in the gap `(a, b)`
-/// is registered when `3(c-a) >= b-a` and `3(c-a) <= 2(b-a)`, i.e. when
-/// `c - a` lies in `[ceil(d/3), floor(2d/3)]` with `d = b - a`, which is inside the gap; only
-/// the windows meeting that interval are looked at. Before the first peak `a = 0` and after the
-/// last `b = R - 1`, as in the reference.
-struct Registration<'a> {
-    z: &'a [f64],
-    pyramid: &'a Pyramid,
-    /// Windows of `2^k` samples.
-    k: usize,
-    rule: PeakRule,
-}
-
-impl Registration<'_> {
-    /// Writes the merged list to `out` and marks the new peaks with level `n`.
-    fn register(&self, prev: &[u32], out: &mut Vec<u32>, registered_at: &mut [u8], n: u8) {
-        out.clear();
-        let last = self.z.len() - 1;
-        let first = prev[0] as usize;
-        self.gap(0, first, Side::BeforeFirst, out, registered_at, n);
-        out.push(prev[0]);
-        for pair in prev.windows(2) {
-            self.gap(
-                pair[0] as usize,
-                pair[1] as usize,
-                Side::Inside,
-                out,
-                registered_at,
-                n,
-            );
-            out.push(pair[1]);
-        }
-        self.gap(
-            prev[prev.len() - 1] as usize,
-            last,
-            Side::AfterLast,
-            out,
-            registered_at,
-            n,
-        );
-    }
-
-    #[inline]
-    fn gap(
-        &self,
-        a: usize,
-        b: usize,
-        side: Side,
-        out: &mut Vec<u32>,
-        registered_at: &mut [u8],
-        n: u8,
-    ) {
-        let z = self.z;
-        let d = b.saturating_sub(a);
-        if d < 2 {
-            return;
-        }
-        let lo = a + d.div_ceil(3);
-        let hi = a + 2 * d / 3;
-        for m in (lo >> self.k)..=(hi >> self.k) {
-            let c = self.pyramid.argmax(z, self.k, m);
-            if c < lo || c > hi {
-                continue;
-            }
-            if self.rule == PeakRule::Ordered {
-                // previous envelope at c: the chord a-b, or flat beyond the end peaks
-                let w_prev = match side {
-                    Side::Inside => z[a] + (z[b] - z[a]) * (c - a) as f64 / (b - a) as f64,
-                    Side::BeforeFirst => z[b],
-                    Side::AfterLast => z[a],
-                };
-                if z[c] > w_prev {
-                    continue;
-                }
-            }
-            out.push(c as u32);
-            registered_at[c] = n;
-        }
-    }
-}
-
-/// Where a gap lies: between two registered peaks, or before the first or after the last.
-#[derive(Clone, Copy)]
-enum Side {
-    Inside,
-    BeforeFirst,
-    AfterLast,
 }
 
 /// Sum over all samples of the envelope through `peaks` (sorted, non-empty), in closed form
@@ -651,8 +720,11 @@ impl ContactCounter {
 
     #[inline]
     fn bucket(&self, v: f64) -> usize {
-        // `as` saturates (negative to 0), so the map is monotone in v.
-        (((v - self.origin) * self.scale) as usize).min(BUCKETS - 1)
+        // Clamped to [0, BUCKETS - 1] and rounded to the nearest integer by adding 2^52 (the
+        // integer is then the low bits of the sum): monotone in v, and cheaper than a
+        // saturating float-to-integer cast.
+        let x = ((v - self.origin) * self.scale).clamp(0.0, (BUCKETS - 1) as f64);
+        ((x + 4_503_599_627_370_496.0).to_bits() as usize) & (BUCKETS - 1)
     }
 
     #[inline]
@@ -745,6 +817,36 @@ mod tests {
         assert!((d.levels[0].mean_envelope - mean0).abs() < 1e-12);
         assert!((d.levels[2].mean_envelope - z.iter().sum::<f64>() / 13.0).abs() < 1e-12);
         assert!((d.levels[2].displacement - (d.levels[1].step + d.levels[2].step)).abs() < 1e-12);
+    }
+
+    /// A non-finite height (the fields are public, so `Profile::new`'s check can be bypassed)
+    /// is refused with the index of the first one, detrended or not, as the reference does.
+    #[test]
+    fn non_finite_heights_are_refused_with_the_first_index() {
+        for (bad, at) in [(f64::NAN, 5), (f64::INFINITY, 9), (f64::NEG_INFINITY, 16)] {
+            let mut z: Vec<f64> = (0..17).map(|r| (r as f64 * 0.3).sin()).collect();
+            z[at] = bad;
+            if at < 16 {
+                z[16] = f64::NAN;
+            }
+            let p = Profile { dx: 1e-3, z };
+            for detrend in [false, true] {
+                let params = EnvelopeParams {
+                    detrend,
+                    ..params(3)
+                };
+                for result in [
+                    decompose(&p, &params),
+                    decompose_owned(p.clone(), &params),
+                    crate::reference::decompose(&p, &params),
+                ] {
+                    match result {
+                        Err(EnvelopeError::NonFinite { index }) => assert_eq!(index, at),
+                        other => panic!("{bad} at {at}: {other:?}"),
+                    }
+                }
+            }
+        }
     }
 
     #[test]

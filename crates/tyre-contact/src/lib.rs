@@ -5,6 +5,7 @@ pub use envelope;
 pub use profile_core;
 pub use tyre_fd;
 
+pub mod chain;
 pub mod cli;
 pub mod input;
 pub mod report;

@@ -1,23 +1,21 @@
 //! The `--dynamics` options of `tyre-contact rolling`: the belt dynamics of eq. 23 and 24
 //! ([`tyre_fd::dynamics`]) driven by the rolling command's static solution and tracks.
 //!
-//! `rolling` flattens [`DynamicsArgs`] into its options and, after its own work, calls
-//! [`run`] with a [`DynamicsContext`]; the JSON value returned goes under `"dynamics"`.
-//! A progress bar is drawn on stderr (hidden when stderr is not a terminal) and Ctrl-C
-//! stops the integration, keeping the time series computed so far (`"completed": false`).
+//! `rolling` flattens [`DynamicsArgs`] into its options, turns them into the chain's
+//! [`DynamicsScenario`] ([`scenario`]) and prints the result with [`finish`]; the JSON value
+//! goes under `"dynamics"`. A progress bar is drawn on stderr (hidden when stderr is not a
+//! terminal) and Ctrl-C stops the integration, keeping the time series computed so far
+//! (`"completed": false`).
 
 use std::path::Path;
 use std::sync::OnceLock;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::Context;
-use contact_mech::TyreParams;
 use serde_json::json;
-use tyre_fd::dynamics::{
-    Axle, BeltSolver, DynamicsInput, DynamicsParams, DynamicsResult, DynamicsVariant, run_dynamics,
-};
-use tyre_fd::static_patch::StaticSolution;
-use tyre_fd::tracks::Tracks;
+use tyre_fd::dynamics::{Axle, BeltSolver, DynamicsParams, DynamicsResult, DynamicsVariant};
+
+use crate::chain::{DynamicsScenario, RunLength};
 
 /// Which belt equation `--dynamics` integrates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -122,26 +120,6 @@ pub struct DynamicsArgs {
     pub dynamics_axle: AxleArg,
 }
 
-/// What the rolling command passes: the tyre, its static solution, the tracks and the run.
-#[derive(Debug, Clone, Copy)]
-pub struct DynamicsContext<'a> {
-    /// Tyre parameters (M, N_x, N_y, K_w, E*, D, b).
-    pub tyre: &'a TyreParams,
-    /// Static solution: x, the static envelope w_s and K_d are used.
-    pub statics: &'a StaticSolution,
-    /// Tracks: the short-wavelength profile of each and its shift x_q (the road sample
-    /// under the patch centre at t = 0).
-    pub tracks: &'a Tracks,
-    /// Rolling speed (m/s).
-    pub speed: f64,
-    /// Time steps to run at dt = dx / c_r (the rolling command's planned steps).
-    pub steps: usize,
-    /// Budget of time steps times tracks (`--max-steps`).
-    pub max_steps: u64,
-    /// Output folder: when given, `dynamics.csv` (t, force, probes) is written there.
-    pub out_dir: Option<&'a Path>,
-}
-
 /// The process-wide cancel flag, set by Ctrl-C once [`install_ctrlc`] has run.
 pub fn cancel_flag() -> &'static AtomicBool {
     static FLAG: AtomicBool = AtomicBool::new(false);
@@ -156,25 +134,19 @@ pub fn install_ctrlc() {
         .get_or_init(|| ctrlc::set_handler(|| cancel_flag().store(true, Ordering::SeqCst)).is_ok());
 }
 
-/// Runs the belt dynamics if `--dynamics` was given; returns the JSON object for
-/// `"dynamics"`: `{"variant", "dt", "force", "displacement_probe": [{"x", "w"}],
-/// "third_octave": [{"centre_hz", "level_db"}], "snapshots": [{"time", "w"}], "x", "y",
-/// "mean", "rms", "static_force", "load", "mean_over_load", "steps", "completed", "solver",
-/// "factorizations", "axle", "approach", "settle_rounds", "settle_converged"}` (forces in N
-/// over the tyre width, displacements in m; `force` is the total contact force, `rms` its
-/// fluctuation about `mean`, `load` the wheel load of the static solution, `approach` the
-/// road's approach towards the rim beyond the static one). Prints a one-line summary on
-/// stderr.
-pub fn run(
+/// The belt dynamics of the chain for the `--dynamics` options, run as long as the force pass
+/// (`run`), within the budget `max_steps`; `None` without `--dynamics`.
+pub fn scenario(
     args: &DynamicsArgs,
-    ctx: &DynamicsContext<'_>,
-) -> anyhow::Result<Option<serde_json::Value>> {
+    run: RunLength,
+    max_steps: u64,
+) -> anyhow::Result<Option<DynamicsScenario>> {
     let Some(variant) = args.dynamics else {
         return Ok(None);
     };
-    let tr = ctx.tracks;
-    if tr.profile_of.len() != tr.shifts.len() || tr.profile_of.iter().any(|&p| p >= tr.w_nl.len()) {
-        anyhow::bail!("dynamics: the tracks are inconsistent (profile indices or shifts)");
+    let dx = args.dynamics_dx;
+    if !(dx.is_finite() && dx > 0.0) {
+        anyhow::bail!("--dynamics-dx {dx}: must be a positive length in metres");
     }
     if let Some(t) = args
         .snapshot
@@ -186,57 +158,39 @@ pub fn run(
     if let Some(x) = args.probe.iter().find(|x| !x.is_finite()) {
         anyhow::bail!("--probe {x}: must be a finite position in metres");
     }
-    let input = DynamicsInput {
-        probes: args.probe.clone(),
-        snapshots: args.snapshot.clone(),
-        // The time of the steps wanted at dx / c_r, and half a step more, so rounding cannot
-        // drop the last one.
-        ..DynamicsInput::from_tracks(
-            tr,
-            ctx.statics,
-            ctx.speed,
-            (ctx.steps as f64 + 0.5) * tr.dx / ctx.speed,
-        )
-    };
-    install_ctrlc();
-    let cancel = cancel_flag();
-    cancel.store(false, Ordering::SeqCst);
-    let bar = indicatif::ProgressBar::new(0);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "belt dynamics {bar:40} {pos}/{len} steps ({eta} left, Ctrl-C stops and keeps the results)",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
     if let Some(dt) = args.dynamics_dt {
         if !(dt.is_finite() && dt > 0.0) {
             anyhow::bail!("--dynamics-dt {dt}: must be a positive time in seconds");
         }
     }
-    let params = DynamicsParams {
-        time_step: args.dynamics_dt,
-        solver: args.dynamics_solver.into(),
-        max_steps: ctx.max_steps,
-        axle: args.dynamics_axle.into(),
-        ..DynamicsParams::default()
-    };
-    let result = run_dynamics(
-        variant.into(),
-        ctx.tyre,
-        &params,
-        &input,
-        cancel,
-        &mut |done, total| {
-            bar.set_length(total as u64);
-            bar.set_position(done as u64);
+    Ok(Some(DynamicsScenario {
+        variant: variant.into(),
+        params: DynamicsParams {
+            time_step: args.dynamics_dt,
+            solver: args.dynamics_solver.into(),
+            max_steps,
+            axle: args.dynamics_axle.into(),
+            ..DynamicsParams::default()
         },
-    )
-    .context("belt dynamics")?;
-    bar.finish_and_clear();
-    let value = to_json(&result, ctx.statics.load);
+        dx,
+        run,
+        probes: args.probe.clone(),
+        snapshots: args.snapshot.clone(),
+    }))
+}
+
+/// The JSON object for `"dynamics"` of a run under the wheel load `load` (N) (see
+/// [`to_json`]); prints a one-line summary on stderr and, with `out_dir`, writes
+/// `dynamics.csv` (t, force, probes) there.
+pub fn finish(
+    result: &DynamicsResult,
+    load: f64,
+    out_dir: Option<&Path>,
+) -> anyhow::Result<serde_json::Value> {
+    let (mean, rms) = result.mean_rms();
     eprintln!(
         "belt dynamics ({}): {} steps of {:.3e} s{}, force mean {:.1} N ({:.5} x load), RMS {:.1} N, axle {} (approach {:.4} mm, {} runs)",
-        value["variant"].as_str().unwrap_or(""),
+        variant_name(result.variant),
         result.steps,
         result.dt,
         if result.completed {
@@ -244,29 +198,34 @@ pub fn run(
         } else {
             " (stopped by Ctrl-C)"
         },
-        value["mean"].as_f64().unwrap_or(f64::NAN),
-        value["mean_over_load"].as_f64().unwrap_or(f64::NAN),
-        value["rms"].as_f64().unwrap_or(f64::NAN),
-        value["axle"].as_str().unwrap_or(""),
+        mean,
+        mean / load,
+        rms,
+        serde_json::to_value(result.axle)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default(),
         result.approach * 1e3,
         result.settle_rounds,
     );
-    if let Some(dir) = ctx.out_dir {
-        write_csv(dir, &result)?;
+    if let Some(dir) = out_dir {
+        write_csv(dir, result)?;
     }
-    Ok(Some(value))
+    Ok(to_json(result, load))
+}
+
+fn variant_name(v: DynamicsVariant) -> &'static str {
+    match v {
+        DynamicsVariant::OneD => "1d",
+        DynamicsVariant::TwoD => "2d",
+        DynamicsVariant::Linear => "linear",
+    }
 }
 
 /// The JSON object of a run (see [`run`]) under the wheel load `load` (N).
 pub fn to_json(r: &DynamicsResult, load: f64) -> serde_json::Value {
-    let n = r.force.len().max(1) as f64;
-    let mean = r.force.iter().sum::<f64>() / n;
-    let rms = (r.force.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / n).sqrt();
-    let variant = match r.variant {
-        DynamicsVariant::OneD => "1d",
-        DynamicsVariant::TwoD => "2d",
-        DynamicsVariant::Linear => "linear",
-    };
+    let (mean, rms) = r.mean_rms();
+    let variant = variant_name(r.variant);
     json!({
         "variant": variant,
         "dt": r.dt,

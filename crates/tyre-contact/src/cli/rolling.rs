@@ -15,20 +15,14 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use super::RoadLawArg;
+use crate::chain::{self, ChainRun, Hooks, RunLength, Scenario, Skip, Stage};
 use crate::input::{InputArgs, LoadedInput};
 use anyhow::Context;
-use contact_mech::{ContactCurve, DEFAULT_OPERATING_PRESSURE, TyreParams};
-use indicatif::{ProgressBar, ProgressStyle};
-use profile_core::Profile;
-use profile_core::read::SurfaceData;
+use contact_mech::{DEFAULT_OPERATING_PRESSURE, TyreParams};
 use serde_json::json;
-use tyre_fd::forces::full_pass_mean_force;
 use tyre_fd::road_law::RoadLawKind;
-use tyre_fd::rolling::{
-    RollingParams, RollingResult, StaticStiffness, planned_steps, prepare, run_on_tracks,
-};
-use tyre_fd::static_patch::{LoadCase, PatchModel, StaticParams};
-use tyre_fd::tracks::{TrackSource, build_tracks};
+use tyre_fd::rolling::{RollingParams, RollingResult};
+use tyre_fd::static_patch::{LoadCase, PatchModel};
 
 /// Options of `tyre-contact rolling`.
 #[derive(Debug, clap::Args)]
@@ -155,6 +149,7 @@ impl Rolled {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let tyre = read_tyre(args.tyre.as_deref())?;
     check_speed_arg(&args)?;
+    super::dynamics::scenario(&args.dynamics, RunLength::WholePass, args.max_steps)?;
     let input = args.input.load()?;
     let rolled = compute(&args, tyre, &input, true)?;
     let Rolled {
@@ -200,6 +195,46 @@ fn check_speed_arg(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The chain's scenario of the options of `args` (its `input.input` and `tyre` are not
+/// read) with `tyre`.
+pub fn scenario(args: &Args, tyre: TyreParams) -> anyhow::Result<Scenario> {
+    check_speed_arg(args)?;
+    let load = match (args.load, args.approach) {
+        (_, Some(d)) => LoadCase::Approach(d),
+        (Some(f), None) => LoadCase::Load(f),
+        (None, None) => LoadCase::Load(chain::paper::LOAD),
+    };
+    let run = match args.duration {
+        Some(t) => RunLength::Seconds(t),
+        None => RunLength::WholePass,
+    };
+    let tyre = TyreParams {
+        strip_width: args.input.strip_width,
+        ..tyre
+    };
+    Ok(Scenario {
+        strip: args.input.strip,
+        load,
+        speed: args.speed / 3.6,
+        operating_pressure: DEFAULT_OPERATING_PRESSURE,
+        static_contact_stiffness: args.static_contact_stiffness,
+        road_law: args.road_law.into(),
+        patch: if args.fixed_patch {
+            PatchModel::Fixed
+        } else {
+            PatchModel::Contact
+        },
+        grid_spacing: args.grid_spacing,
+        tracks: args.tracks,
+        track_seed: args.track_seed,
+        run,
+        max_steps: args.max_steps,
+        dynamics: super::dynamics::scenario(&args.dynamics, run, args.max_steps)?,
+        tyre,
+        ..Scenario::default()
+    })
+}
+
 /// The run of the command on loaded input with the options of `args` (its `input.input`
 /// and `tyre` are not read; `out` is where the dynamics writes its CSV) and `tyre`;
 /// `progress` shows a bar on stderr for a long run.
@@ -209,210 +244,57 @@ pub fn compute(
     input: &LoadedInput,
     progress: bool,
 ) -> anyhow::Result<Rolled> {
-    if !(args.speed.is_finite() && args.speed > 0.0) {
-        anyhow::bail!("--speed {} km/h: must be positive and finite", args.speed);
+    let scenario = scenario(args, tyre)?;
+    if scenario.dynamics.is_some() {
+        super::dynamics::install_ctrlc();
+        super::dynamics::cancel_flag().store(false, std::sync::atomic::Ordering::SeqCst);
     }
-    let load = match (args.load, args.approach) {
-        (_, Some(d)) => LoadCase::Approach(d),
-        (Some(f), None) => LoadCase::Load(f),
-        (None, None) => LoadCase::Load(2500.0),
-    };
-    let mut statics = StaticParams {
-        tyre: tyre.clone(),
-        speed: args.speed / 3.6,
-        static_contact_stiffness: args.static_contact_stiffness.unwrap_or(4.25e8),
-        load,
-        patch: if args.fixed_patch {
-            PatchModel::Fixed
-        } else {
-            PatchModel::Contact
-        },
-        grid: tyre_fd::static_patch::Grid {
-            spacing: args.grid_spacing,
-            ..Default::default()
-        },
-        ..StaticParams::default()
-    };
-    // Refuse bad parameters (speed at or above the wave speed) before any heavy work.
-    statics.validate()?;
-    tyre_fd::limits::check_speed(statics.speed)?;
-
-    let variant = args.input.strip;
-    let strip_width = args.input.strip_width;
-    let strips: Vec<Profile> = input.strips(tyre.width, strip_width, variant)?;
-    let env = envelope::EnvelopeParams::default();
-    let curve: ContactCurve = match &input.data {
-        SurfaceData::Profile(_) => contact_mech::curve_for_profile(&strips[0], &env, &tyre),
-        SurfaceData::Surface(_) => {
-            contact_mech::curves_for_strips(&strips, &env, &tyre).map(|c| c.mean)
-        }
-    }
-    .with_context(|| format!("{}: contact curve", input.name))?;
-    let road_law: RoadLawKind = args.road_law.into();
-    let stiffness = if let Some(k) = args.static_contact_stiffness {
-        statics.static_contact_stiffness = k;
-        StaticStiffness::Given
-    } else {
-        statics.static_contact_stiffness = curve
-            .secant_stiffness(DEFAULT_OPERATING_PRESSURE)
-            .with_context(|| {
-                format!(
-                    "{}: secant stiffness at {DEFAULT_OPERATING_PRESSURE} Pa",
-                    input.name
-                )
-            })?;
-        StaticStiffness::LawSecant(DEFAULT_OPERATING_PRESSURE)
-    };
-    let k_s0_source = match (stiffness, road_law) {
-        (StaticStiffness::Given, _) => "given".to_string(),
-        (_, RoadLawKind::Consistent) => {
-            format!("secant of the consistent road law at {DEFAULT_OPERATING_PRESSURE:.0} Pa")
-        }
-        _ => format!("secant of the road curve at {DEFAULT_OPERATING_PRESSURE:.0} Pa"),
-    };
-
-    let default_tracks = ((tyre.width / strip_width) + 1e-9).floor().max(1.0) as usize;
-    let q = args.tracks.unwrap_or(default_tracks);
-    if q == 0 {
-        anyhow::bail!("--tracks 0: at least one track is needed");
-    }
-    let is_surface = matches!(input.data, SurfaceData::Surface(_));
-    if is_surface && q > strips.len() {
-        anyhow::bail!(
-            "--tracks {q}: the surface has only {} strips of {strip_width} m across {} m",
-            strips.len(),
-            tyre.width
-        );
-    }
-    // The tracks from a set of road profiles for a contact length: the central q adjacent
-    // strips of a surface, or q shifted copies of a single profile (eq. 24b).
-    let make_tracks = |profiles: &[Profile], contact_length: f64| {
-        let source = if is_surface {
-            let first = (profiles.len() - q) / 2;
-            TrackSource::Strips(&profiles[first..first + q])
-        } else {
-            TrackSource::Shifted {
-                profile: &profiles[0],
-                tracks: q,
-                seed: args.track_seed,
-            }
-        };
-        build_tracks(source, contact_length, &env)
-    };
-    let prepared = prepare(road_law, Some(&curve), &statics, stiffness, &mut |l| {
-        make_tracks(&strips, l)
-    })
-    .with_context(|| format!("{}: static solution and road law ({road_law})", input.name))?;
-    let params = RollingParams {
-        statics: prepared.params.clone(),
-        duration: args.duration,
-        envelope: env.clone(),
-        parallel: true,
-        max_steps: args.max_steps,
-    };
-    let solution = prepared.statics.clone();
-    let tracks = &prepared.tracks;
-    let track_kind = if is_surface {
-        format!("{q} adjacent {variant} strip profiles")
-    } else {
-        format!(
-            "{q} copies of the profile, random shifts (seed {})",
-            args.track_seed
-        )
-    };
-
-    let steps = planned_steps(&params, tracks.dx, tracks.max_samples())?;
-    // Belt dynamics (eq. 23-24) when `--dynamics 1d|2d|linear` is given, on the road
-    // coarsened to `--dynamics-dx` by bin maxima when it is finer.
-    let dyn_dx = args.dynamics.dynamics_dx;
-    if !(dyn_dx.is_finite() && dyn_dx > 0.0) {
-        anyhow::bail!("--dynamics-dx {dyn_dx}: must be a positive length in metres");
-    }
-    let variant = args.dynamics.dynamics;
-    let coarse;
-    let dyn_tracks = if variant.is_some() && tracks.dx < dyn_dx * (1.0 - 1e-9) {
-        let profiles: Vec<Profile> = strips
-            .iter()
-            .map(|p| crate::report::coarsen_max(p, dyn_dx))
-            .collect();
-        // the coarser road of the dynamics, split as the force pass's
-        coarse = make_tracks(&profiles, solution.contact_length)?;
-        &coarse
-    } else {
-        tracks
-    };
-    // The static envelope and K_d of the law of the road the belt reads (the consistent law
-    // of its tracks; the 1-D belt's whole width stands on track 0), so that the time mean of
-    // its contact force over a pass is the load; each track stands for b / Q of the belt.
-    let one_d;
-    let law_tracks = match variant {
-        Some(super::dynamics::VariantArg::OneD) => {
-            one_d = dyn_tracks
-                .repeated(0)
-                .context("dynamics: the force pass has no track")?;
-            &one_d
-        }
-        _ => dyn_tracks,
-    };
-    let own;
-    let dyn_statics = if std::ptr::eq(law_tracks, tracks) {
-        &solution
-    } else {
-        own = prepared.statics_for(law_tracks)?;
-        &own
-    };
-    let dyn_tyre = TyreParams {
-        strip_width: params.statics.tyre.width / dyn_tracks.len().max(1) as f64,
-        ..params.statics.tyre.clone()
-    };
-    let dynamics = super::dynamics::run(
-        &args.dynamics,
-        &super::dynamics::DynamicsContext {
-            tyre: &dyn_tyre,
-            statics: dyn_statics,
-            tracks: dyn_tracks,
-            speed: params.statics.speed,
-            steps: planned_steps(&params, dyn_tracks.dx, dyn_tracks.max_samples())?,
-            max_steps: args.max_steps,
-            out_dir: args.out.as_deref(),
+    let run = chain::run(
+        input,
+        &scenario,
+        Hooks {
+            progress,
+            cancel: Some(super::dynamics::cancel_flag()),
         },
     )?;
-    let patch_nodes = (solution.contact_length / tracks.dx).ceil() as u64;
-    let work = steps as u64 * tracks.len() as u64;
-    // About 1e9 node updates a second on one core: show a bar beyond a second of work.
-    let bar = if progress && work * patch_nodes > 5e8 as u64 {
-        let b = ProgressBar::new(work);
-        b.set_style(
-            ProgressStyle::with_template("rolling {bar:40} {percent:>3}% eta {eta}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        Some(b)
-    } else {
-        None
-    };
-    let progress = |k: u64| {
-        if let Some(b) = &bar {
-            b.inc(k);
+    let k_s0_source = run.k_s0_source(&scenario);
+    let track_kind = run.track_kind.to_string();
+    let ChainRun {
+        road,
+        secant,
+        prepared,
+        force,
+        dynamics,
+        ..
+    } = run;
+    // What the command prints needs every stage up to the force pass (and the dynamics when
+    // asked for): the first that did not complete is the error.
+    road.curve.require()?;
+    if scenario.static_contact_stiffness.is_none() {
+        secant.require()?;
+    }
+    let prepared = prepared.require()?;
+    let force = force.require()?;
+    let dynamics = match dynamics {
+        Stage::Skipped(Skip::NotAsked) => None,
+        d => {
+            let d = d.require()?;
+            Some(super::dynamics::finish(
+                &d.result,
+                d.statics.load,
+                args.out.as_deref(),
+            )?)
         }
     };
-    let result = run_on_tracks(&params, &prepared.law, solution, tracks, &progress)?;
-    let law_info = LawInfo {
-        kind: road_law,
-        force_factor: full_pass_mean_force(
-            tracks,
-            &result.patch_static_envelope,
-            params.statics.tyre.e_star(),
-        ) / result.statics.load,
-        rounds: prepared.rounds,
-        converged: prepared.converged,
-    };
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
     Ok(Rolled {
-        params,
-        result,
-        law_info,
+        law_info: LawInfo {
+            kind: prepared.kind,
+            force_factor: force.force_factor,
+            rounds: prepared.rounds,
+            converged: prepared.converged,
+        },
+        params: force.params,
+        result: force.result,
         dynamics,
         track_kind,
         k_s0_source,

@@ -33,7 +33,6 @@ pub mod figures;
 pub mod plot;
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use anyhow::Context;
@@ -44,9 +43,11 @@ use profile_core::read::SurfaceData;
 use profile_core::spectrum::third_octave;
 use profile_core::strip::StripVariant;
 use tyre_fd::road_law::RoadLawKind;
-use tyre_fd::rolling::{RollingParams, RollingResult, StaticStiffness, prepare, run_on_tracks};
-use tyre_fd::static_patch::{LoadCase, StaticParams, StaticSolution};
-use tyre_fd::tracks::{TrackSource, Tracks, build_tracks};
+use tyre_fd::rolling::RollingResult;
+use tyre_fd::static_patch::{LoadCase, StaticSolution};
+use tyre_fd::tracks::Tracks;
+
+use crate::chain::{self, ChainError, ChainRun, DynamicsScenario, RunLength, Scenario};
 
 use crate::input::LoadedInput;
 use doc::Doc;
@@ -154,17 +155,61 @@ impl Variant {
     }
 }
 
-struct Rolling {
-    statics: StaticSolution,
+/// The static solution, the force pass and the dynamics of the chain, as the sections read
+/// them.
+struct Rolling<'a> {
+    statics: &'a StaticSolution,
     /// `K_s0` of the static solution (N/m^3).
     k_s0: f64,
-    result: Option<RollingResult>,
-    tracks: Option<Tracks>,
+    result: Option<&'a RollingResult>,
+    tracks: Option<&'a Tracks>,
     rolling_error: Option<String>,
-    dynamics: Result<tyre_fd::dynamics::DynamicsResult, String>,
-    /// A run refused by its budget (`FdError::OverBudget`): the options asked for more than
-    /// the run allows, an input error of the command rather than a missing figure.
-    over_budget: Option<String>,
+    dynamics: Result<&'a tyre_fd::dynamics::DynamicsResult, String>,
+}
+
+impl<'a> Rolling<'a> {
+    /// The stages of `run` after the static solution, or why it is missing.
+    fn of(run: &'a ChainRun) -> Result<Self, String> {
+        let prepared = run.prepared.as_result()?;
+        let force = run.force.done();
+        Ok(Self {
+            statics: &prepared.statics,
+            k_s0: prepared.params.static_contact_stiffness,
+            result: force.map(|f| &f.result),
+            tracks: force.map(|_| &prepared.tracks),
+            rolling_error: run.force.error().map(ToString::to_string),
+            dynamics: run.dynamics.as_result().map(|d| &d.result),
+        })
+    }
+}
+
+/// The chain's scenario of the report's options.
+pub fn scenario(opts: &ReportOptions) -> Scenario {
+    Scenario {
+        tyre: opts.tyre.clone(),
+        strip: opts.strip,
+        load: LoadCase::Load(opts.load),
+        speed: opts.speed,
+        operating_pressure: opts.operating_pressure,
+        road_law: opts.road_law,
+        tracks: Some(opts.tracks.max(1)),
+        track_seed: opts.seed,
+        force_dx: opts.force_dx,
+        run: match opts.duration {
+            Some(t) => RunLength::Seconds(t),
+            None => RunLength::WholePass,
+        },
+        envelope: opts.envelope.clone(),
+        dynamics: opts.dynamics_duration.map(|t| DynamicsScenario {
+            variant: tyre_fd::dynamics::DynamicsVariant::Linear,
+            params: tyre_fd::dynamics::DynamicsParams::default(),
+            dx: opts.dynamics_dx,
+            run: RunLength::Seconds(t),
+            probes: vec![0.0],
+            snapshots: Vec::new(),
+        }),
+        ..Scenario::default()
+    }
 }
 
 /// Runs the whole chain on `input` and writes the figures and the report into `out_dir`.
@@ -195,8 +240,25 @@ pub fn generate(
     let mut missing = Vec::new();
     let d_strip = opts.tyre.strip_width;
 
+    // 1-5. the chain: the main variant's road and curve, fits, K_s0, static solution,
+    // forces and dynamics; the exact comparisons beside it.
+    let mut timings = Vec::new();
+    let exact_results = exact_comparisons(input, opts, &mut timings);
+    let run = chain::run(input, &scenario(opts), chain::Hooks::default())?;
+    timings.extend(run.timings.iter().cloned());
+    for e in [run.force.error(), run.dynamics.error()]
+        .into_iter()
+        .flatten()
+    {
+        if e.is_over_budget() {
+            match e {
+                ChainError::ForcePass(_) => anyhow::bail!("report: force pass: {e}"),
+                _ => anyhow::bail!("report: {e}"),
+            }
+        }
+    }
     let t0 = Instant::now();
-    // 1. strip variants and their decompositions.
+    // The other strip variants of a surface, for the figures.
     let is_surface = matches!(input.data, SurfaceData::Surface(_));
     let variant_list: Vec<StripVariant> = if is_surface {
         vec![
@@ -209,15 +271,24 @@ pub fn generate(
     };
     let mut variants = Vec::new();
     for v in &variant_list {
-        let profile = input.road_profile(*v, d_strip)?;
-        let decomposition = decompose(&profile, &opts.envelope)
-            .with_context(|| format!("{}: envelope decomposition", input.name))?;
-        let curve = contact_curve(&decomposition.levels, &opts.tyre).map_err(|e| e.to_string());
         let name = if is_surface {
             v.to_string()
         } else {
             "profile".to_string()
         };
+        if *v == opts.strip {
+            variants.push(Variant {
+                name,
+                profile: run.road.profile.clone(),
+                decomposition: run.road.decomposition.clone(),
+                curve: run.road.curve.as_result().cloned(),
+            });
+            continue;
+        }
+        let profile = input.road_profile(*v, d_strip)?;
+        let decomposition = decompose(&profile, &opts.envelope)
+            .with_context(|| format!("{}: envelope decomposition", input.name))?;
+        let curve = contact_curve(&decomposition.levels, &opts.tyre).map_err(|e| e.to_string());
         variants.push(Variant {
             name,
             profile,
@@ -225,44 +296,22 @@ pub fn generate(
             curve,
         });
     }
-    let main_idx = if is_surface {
-        variant_list
-            .iter()
-            .position(|v| *v == opts.strip)
-            .unwrap_or(1)
-    } else {
-        0
-    };
-    let main = &variants[main_idx];
-
-    // 2. fits and operating point of the main variant.
-    let fits: Result<(Eq13Fit, Eq15Fit), String> = match &main.curve {
-        Ok(c) => Eq13Fit::fit(c, None)
-            .and_then(|a| Eq15Fit::fit(c, None, None).map(|b| (a, b)))
-            .map_err(|e| e.to_string()),
-        Err(e) => Err(e.clone()),
-    };
-    let secant: Result<f64, String> = match &main.curve {
-        Ok(c) => c
-            .secant_stiffness(opts.operating_pressure)
-            .map_err(|e| e.to_string()),
-        Err(e) => Err(e.clone()),
-    };
-
-    // 3-5. static solution, forces, dynamics.
-    let mut timings = vec![(
-        "decomposition and contact curves".to_string(),
+    timings.push((
+        "decomposition and contact curves of the other strip variants".to_string(),
         t0.elapsed().as_secs_f64(),
-    )];
-    let exact_results = exact_comparisons(input, opts, &mut timings);
-    let rolling = run_chain(input, opts, main, &fits, &secant, &mut timings);
+    ));
+    let main_idx = variant_list
+        .iter()
+        .position(|v| *v == opts.strip)
+        .unwrap_or(0);
+    let main = &variants[main_idx];
+    let fits: Result<(Eq13Fit, Eq15Fit), String> = run.fits.as_result().cloned();
+    let secant: Result<f64, String> = run.secant.as_result().copied();
+    let rolling = Rolling::of(&run);
     if let Err(e) = &rolling {
         missing.push(format!(
             "static solution, forces and dynamics (fig11, fig13, force figures): {e}"
         ));
-    }
-    if let Some(e) = rolling.as_ref().ok().and_then(|r| r.over_budget.as_ref()) {
-        anyhow::bail!("report: {e}");
     }
 
     // Figures, and the data files written beside them.
@@ -610,166 +659,7 @@ fn fig09(
     Ok((figure, csv))
 }
 
-/// The profile coarsened to at least `dx` by the maximum over bins of `floor(dx / p.dx)`
-/// samples (the peak tips, which make the contacts, are kept); the profile itself when it is
-/// already as coarse.
-pub fn coarsen_max(p: &Profile, dx: f64) -> Profile {
-    let f = (dx / p.dx * (1.0 + 1e-9)).floor() as usize;
-    if f <= 1 {
-        return p.clone();
-    }
-    let z =
-        p.z.chunks(f)
-            .filter(|c| c.len() == f)
-            .map(|c| c.iter().copied().fold(f64::NEG_INFINITY, f64::max))
-            .collect();
-    Profile {
-        dx: p.dx * f as f64,
-        z,
-    }
-}
-
-fn run_chain(
-    input: &LoadedInput,
-    opts: &ReportOptions,
-    main: &Variant,
-    fits: &Result<(Eq13Fit, Eq15Fit), String>,
-    secant: &Result<f64, String>,
-    timings: &mut Vec<(String, f64)>,
-) -> Result<Rolling, String> {
-    if opts.road_law == RoadLawKind::Fit {
-        fits.as_ref().map_err(|e| format!("fits: {e}"))?;
-    }
-    let k_s0 = *secant
-        .as_ref()
-        .map_err(|e| format!("operating point: {e}"))?;
-    let statics_params = StaticParams {
-        tyre: opts.tyre.clone(),
-        speed: opts.speed,
-        static_contact_stiffness: k_s0,
-        load: LoadCase::Load(opts.load),
-        ..StaticParams::default()
-    };
-    let strips = match &input.data {
-        SurfaceData::Surface(_) => input
-            .strips(opts.tyre.width, opts.tyre.strip_width, opts.strip)
-            .map_err(|e| format!("{e:#}"))?,
-        SurfaceData::Profile(_) => vec![main.profile.clone()],
-    };
-    let shifted = !matches!(input.data, SurfaceData::Surface(_));
-    let tracks_at = |dx: f64, contact_length: f64| -> tyre_fd::Result<Tracks> {
-        let coarse: Vec<Profile> = strips.iter().map(|p| coarsen_max(p, dx)).collect();
-        let source = if shifted {
-            TrackSource::Shifted {
-                profile: &coarse[0],
-                tracks: opts.tracks.max(1),
-                seed: opts.seed,
-            }
-        } else {
-            TrackSource::Strips(&coarse)
-        };
-        build_tracks(source, contact_length, &opts.envelope)
-    };
-    let t = Instant::now();
-    // The static solution, the tracks of the force pass and the road law, as the rolling
-    // command sets them up (the consistent law's K_s0 is its own secant at p_s0).
-    let prepared = prepare(
-        opts.road_law,
-        main.curve.as_ref().ok(),
-        &statics_params,
-        StaticStiffness::LawSecant(opts.operating_pressure),
-        &mut |l| tracks_at(opts.force_dx, l),
-    )
-    .map_err(|e| format!("static solution and road law ({}): {e}", opts.road_law))?;
-    timings.push((
-        "static solution and tracks".into(),
-        t.elapsed().as_secs_f64(),
-    ));
-    let statics = prepared.statics.clone();
-    let params = RollingParams {
-        statics: prepared.params.clone(),
-        duration: opts.duration,
-        envelope: opts.envelope.clone(),
-        parallel: true,
-        ..RollingParams::default()
-    };
-    let mut out = Rolling {
-        statics: statics.clone(),
-        k_s0: prepared.params.static_contact_stiffness,
-        result: None,
-        tracks: None,
-        rolling_error: None,
-        dynamics: Err("not run".into()),
-        over_budget: None,
-    };
-    let t = Instant::now();
-    let tracks = prepared.tracks.clone();
-    // One pass by default: the steps during which the whole patch stays on the measured
-    // road, so that the long-wave profile and the strips of a surface (x_q = 0) are never
-    // read across the seam of a profile that is not periodic. (Shifted copies of a single
-    // profile, eq. 24b, wrap around by construction.)
-    let mut params = params;
-    if params.duration.is_none() {
-        let patch = statics.sample_patch(tracks.dx).0.len();
-        let samples = tracks.w_nl.iter().map(Vec::len).min().unwrap_or(0);
-        let steps = samples.saturating_sub(patch).max(1);
-        params.duration = Some(steps as f64 * tracks.dx / opts.speed);
-    }
-    match run_on_tracks(&params, &prepared.law, statics.clone(), &tracks, &|_| {}) {
-        Ok(r) => out.result = Some(r),
-        Err(e) => {
-            if matches!(e, tyre_fd::FdError::OverBudget { .. }) {
-                out.over_budget = Some(format!("force pass: {e}"));
-            }
-            out.rolling_error = Some(e.to_string());
-        }
-    }
-    if out.over_budget.is_some() {
-        return Ok(out);
-    }
-    timings.push(("force pass".into(), t.elapsed().as_secs_f64()));
-    out.tracks = Some(tracks);
-    let t = Instant::now();
-    out.dynamics = match opts.dynamics_duration {
-        None => Err("not asked for".into()),
-        Some(duration) => tracks_at(opts.dynamics_dx, statics.contact_length)
-            .and_then(|tracks| {
-                // the static envelope of the law of the road the belt reads
-                prepared.statics_for(&tracks).map(|s| (tracks, s))
-            })
-            .map_err(|e| e.to_string())
-            .and_then(|(tracks, dyn_statics)| {
-                let input = tyre_fd::dynamics::DynamicsInput {
-                    probes: vec![0.0],
-                    ..tyre_fd::dynamics::DynamicsInput::from_tracks(
-                        &tracks,
-                        &dyn_statics,
-                        opts.speed,
-                        duration,
-                    )
-                };
-                let cancel = AtomicBool::new(false);
-                tyre_fd::dynamics::run_dynamics(
-                    tyre_fd::dynamics::DynamicsVariant::Linear,
-                    &opts.tyre,
-                    &tyre_fd::dynamics::DynamicsParams::default(),
-                    &input,
-                    &cancel,
-                    &mut |_, _| {},
-                )
-                .map_err(|e| {
-                    if matches!(e, tyre_fd::FdError::OverBudget { .. }) {
-                        out.over_budget = Some(format!("belt dynamics: {e}"));
-                    }
-                    e.to_string()
-                })
-            }),
-    };
-    if opts.dynamics_duration.is_some() {
-        timings.push(("belt dynamics".into(), t.elapsed().as_secs_f64()));
-    }
-    Ok(out)
-}
+pub use crate::chain::coarsen_max;
 
 /// Levels of fig. 5: those whose search length is nearest 51.2, 12.8, 3.2 and 0.8 mm.
 fn fig05_levels(d: &Decomposition) -> Vec<usize> {

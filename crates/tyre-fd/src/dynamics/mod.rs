@@ -553,6 +553,13 @@ pub struct DynamicsResult {
     pub settle_converged: bool,
 }
 
+impl DynamicsResult {
+    /// Mean of the total contact force and the RMS of its fluctuation about the mean (N).
+    pub fn mean_rms(&self) -> (f64, f64) {
+        crate::forces::mean_rms(&self.force)
+    }
+}
+
 /// The belt a run steps: the general one (sparse or block factor) or the modal fast path.
 enum StepSolver {
     General(Belt),

@@ -792,6 +792,7 @@ fn rolling<'py>(
         fixed_patch,
         static_contact_stiffness,
         grid_spacing,
+        force_dx: None,
         json: true,
         out: None,
         road_law: choice("road_law", road_law)?,

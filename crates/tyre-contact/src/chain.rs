@@ -176,8 +176,9 @@ pub struct Scenario {
     /// Seed of the shifts of a single profile's tracks.
     pub track_seed: u64,
     /// Coarsest road spacing of the force pass (m); a finer road is coarsened to it by the
-    /// maximum over bins ([`coarsen_max`]).
-    pub force_dx: f64,
+    /// maximum over bins ([`coarsen_max`]), which keeps the peak tips that make the contacts
+    /// (the cost of the pass grows as `1/dx^2`). `None`: the road's own spacing.
+    pub force_dx: Option<f64>,
     /// How long the force pass runs.
     pub run: RunLength,
     /// Envelope decomposition parameters.
@@ -202,7 +203,7 @@ impl Default for Scenario {
             grid_spacing: Grid::default().spacing,
             tracks: None,
             track_seed: 1,
-            force_dx: 0.25e-3,
+            force_dx: None,
             run: RunLength::WholePass,
             envelope: EnvelopeParams::default(),
             max_steps: tyre_fd::limits::DEFAULT_MAX_STEPS,
@@ -582,7 +583,9 @@ pub fn run(
     s.tyre.validate().map_err(ChainError::Tyre)?;
     positive("operating pressure", s.operating_pressure)?;
     positive("speed", s.speed)?;
-    positive("force dx", s.force_dx)?;
+    if let Some(dx) = s.force_dx {
+        positive("force dx", dx)?;
+    }
     let statics = static_params(s);
     // Refuse bad parameters (speed at or above the wave speed) before any heavy work.
     statics.validate().map_err(ChainError::Statics)?;
@@ -666,7 +669,10 @@ pub fn run(
         };
         build_tracks(source, contact_length, &s.envelope)
     };
-    let force_strips: Vec<Profile> = strips.iter().map(|p| coarsen_max(p, s.force_dx)).collect();
+    let force_strips: Vec<Profile> = match s.force_dx {
+        Some(dx) => strips.iter().map(|p| coarsen_max(p, dx)).collect(),
+        None => strips.clone(),
+    };
 
     let t = std::time::Instant::now();
     let prepared = prepare_stage(input, s, statics, &road, &fits, &secant, &mut |l| {

@@ -247,3 +247,119 @@ fn report_on_the_default_surface_compares_the_laws_with_exact_contact() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A relative difference.
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / a.abs().max(b.abs()).max(f64::MIN_POSITIVE)
+}
+
+/// The JSON of a command's stdout.
+fn json_of(o: &std::process::Output) -> serde_json::Value {
+    assert!(
+        o.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+/// `rolling --json` and `report` run the one chain (`tyre_contact::chain`): on the same input
+/// and options they give the same static solution, `K_s0` and forces, and `pressure`, `rolling
+/// --road-law table` and the report take `K_s0` from the same curve (the road profile of the
+/// strip variant, the report's choice).
+#[test]
+fn rolling_pressure_and_report_give_the_same_numbers() {
+    let dir = std::env::temp_dir().join(format!("cli-report-same-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let surface = tyre_contact::profile_core::synth::default_surface();
+    let p = tyre_contact::profile_core::strip::strip_profile(
+        &surface,
+        0.075,
+        0.01,
+        tyre_contact::profile_core::strip::StripVariant::Triple,
+    )
+    .unwrap();
+    let n = (0.3 / p.dx) as usize;
+    let mut csv = String::from("z\n");
+    for z in &p.z[..n] {
+        csv.push_str(&format!("{z:.9e}\n"));
+    }
+    let input = dir.join("small.csv");
+    std::fs::write(&input, csv).unwrap();
+    let dx = p.dx.to_string();
+    let common = ["--dx", dx.as_str(), "--duration", "0.02"];
+    let out = dir.join("out");
+    let o = exe()
+        .args(["report", "--input"])
+        .arg(&input)
+        .args(common)
+        .args(["--dynamics-duration", "0", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let rolling = |extra: &[&str]| {
+        json_of(
+            &exe()
+                .args(["rolling", "--input"])
+                .arg(&input)
+                .args(common)
+                .args(["--json", "--force-dx", "2.5e-4"])
+                .args(extra)
+                .output()
+                .unwrap(),
+        )
+    };
+    let r = rolling(&[]);
+    for (group, field) in [
+        ("static", "load"),
+        ("static", "contact_length"),
+        ("static", "approach"),
+        ("static", "peak_pressure"),
+        ("static", "mean_pressure"),
+        ("static", "force_factor"),
+        ("forces", "dt"),
+        ("forces", "mean"),
+        ("forces", "mean_over_load"),
+        ("forces", "rms"),
+        ("forces", "long_wave_rms"),
+        ("forces", "k_d0"),
+        ("forces", "k_l"),
+    ] {
+        let a = r[group][field].as_f64().unwrap();
+        let b = report[group][field].as_f64().unwrap();
+        assert!(
+            rel(a, b) < 1e-12,
+            "{group}.{field}: rolling {a}, report {b}"
+        );
+    }
+    let k_s0 = |v: &serde_json::Value| v["static"]["params"]["static_contact_stiffness"].as_f64();
+    assert_eq!(k_s0(&r), k_s0(&report));
+    assert_eq!(
+        r["forces"]["total"].as_array().unwrap().len() as u64,
+        report["forces"]["steps"].as_u64().unwrap()
+    );
+    assert_eq!(report["forces"]["road_law"], "consistent");
+    // the 2500 N load is met and the pass carries it
+    assert!(rel(r["static"]["load"].as_f64().unwrap(), 2500.0) < 1e-6);
+    // the curve laws keep the curve's secant at 2e5 Pa as K_s0: the same in all three
+    let table = rolling(&["--road-law", "table"]);
+    let secant = report["secant_stiffness"].as_f64().unwrap();
+    assert!(rel(k_s0(&table).unwrap(), secant) < 1e-12);
+    let pressure = json_of(
+        &exe()
+            .args(["pressure", "--input"])
+            .arg(&input)
+            .args(["--dx", dx.as_str(), "--json"])
+            .output()
+            .unwrap(),
+    );
+    let ks = pressure["secant_stiffness"].as_f64().unwrap();
+    assert!(rel(ks, secant) < 1e-9, "pressure {ks}, report {secant}");
+    // the secant of a real road is of the paper's order (4.25e8 N/m^3)
+    assert!(secant > 1e8 && secant < 3e9, "K_s0 {secant}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -335,7 +335,9 @@ pub fn compute(
     let op = curve
         .operating_point(p_op)
         .with_context(|| format!("{}: operating point", loaded.name))?;
-    let ks0 = p_op / op.displacement;
+    let ks0 = curve
+        .secant_stiffness(p_op)
+        .with_context(|| format!("{}: secant stiffness at {p_op} Pa", loaded.name))?;
     let bearing = bearing_of_input(loaded, &profile, &tyre)?;
     let law = law_json(args.model, &curve, &bearing, p_op)
         .with_context(|| format!("{}: {} law", loaded.name, args.model))?;

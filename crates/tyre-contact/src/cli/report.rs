@@ -35,6 +35,10 @@ pub struct Args {
     /// Simulated time of the belt dynamics (s); 0 skips them.
     #[arg(long, value_name = "T", default_value_t = 0.05)]
     pub dynamics_duration: f64,
+    /// Coarsest road spacing of the force pass (m); a finer road is coarsened to it by the
+    /// maximum over bins (`rolling --force-dx` takes the same value).
+    #[arg(long = "force-dx", value_name = "DX", default_value_t = 0.25e-3)]
+    pub force_dx: f64,
     /// Road law of the rolling model: consistent (the law the force pass implies on its
     /// tracks, default: mean force = wheel load), table (computed levels, the paper's
     /// construction) or fit (eq. 15, 13).
@@ -54,6 +58,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         seed: args.input.seed,
         dynamics_duration: (args.dynamics_duration > 0.0).then_some(args.dynamics_duration),
         road_law: args.road_law.into(),
+        force_dx: args.force_dx,
         ..ReportOptions::default()
     };
     if let Some(path) = &args.tyre {

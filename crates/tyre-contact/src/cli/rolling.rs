@@ -64,6 +64,11 @@ pub struct Args {
     /// 2e5 Pa.
     #[arg(long, value_name = "K")]
     pub static_contact_stiffness: Option<f64>,
+    /// Coarsest road spacing of the force pass (m): a finer road is coarsened to it by the
+    /// maximum over bins, which keeps the peak tips (the report's default is 2.5e-4). Default:
+    /// the road's own spacing.
+    #[arg(long = "force-dx", value_name = "DX")]
+    pub force_dx: Option<f64>,
     /// Static grid spacing (m) of the belt solution.
     #[arg(long, value_name = "H", default_value_t = 2.5e-4)]
     pub grid_spacing: f64,
@@ -225,6 +230,7 @@ pub fn scenario(args: &Args, tyre: TyreParams) -> anyhow::Result<Scenario> {
             PatchModel::Contact
         },
         grid_spacing: args.grid_spacing,
+        force_dx: args.force_dx,
         tracks: args.tracks,
         track_seed: args.track_seed,
         run,

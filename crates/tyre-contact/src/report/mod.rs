@@ -194,7 +194,7 @@ pub fn scenario(opts: &ReportOptions) -> Scenario {
         road_law: opts.road_law,
         tracks: Some(opts.tracks.max(1)),
         track_seed: opts.seed,
-        force_dx: opts.force_dx,
+        force_dx: Some(opts.force_dx),
         run: match opts.duration {
             Some(t) => RunLength::Seconds(t),
             None => RunLength::WholePass,
@@ -482,6 +482,10 @@ pub fn generate(
         &files,
         &missing,
     );
+    let numbers = out_dir.join("report.json");
+    std::fs::write(&numbers, numbers_json(&run, opts).to_string())
+        .with_context(|| format!("writing {}", numbers.display()))?;
+    files.push(numbers);
     let md = out_dir.join("report.md");
     std::fs::write(&md, doc.markdown()).with_context(|| format!("writing {}", md.display()))?;
     let html = out_dir.join("report.html");
@@ -497,6 +501,61 @@ pub fn generate(
         static_load_peak: summary_numbers.1,
         force_mean_rms: summary_numbers.2,
         timings,
+    })
+}
+
+/// The headline numbers of the run, `report.json`, under the names of `rolling --json`:
+/// `static` (`load`, `contact_length`, `approach`, `peak_pressure`, `mean_pressure`,
+/// `force_factor`, `params.static_contact_stiffness`), `forces` (`dt`, `steps`, `mean`,
+/// `mean_over_load`, `rms`, `long_wave_rms`, `k_d0`, `k_l`, `road_law`), `dynamics` (`mean`,
+/// `rms`, `steps`), the curve's `secant_stiffness` and `operating_displacement` at the
+/// operating pressure; a stage that did not complete is `null`.
+fn numbers_json(run: &ChainRun, opts: &ReportOptions) -> serde_json::Value {
+    use serde_json::json;
+    let prepared = run.prepared.done();
+    let force = run.force.done();
+    let statics = prepared.map(|p| {
+        let s = &p.statics;
+        json!({
+            "load": s.load,
+            "contact_length": s.contact_length,
+            "approach": s.approach,
+            "peak_pressure": s.peak_pressure,
+            "mean_pressure": s.mean_pressure,
+            "force_factor": force.map(|f| f.force_factor),
+            "params": { "static_contact_stiffness": p.params.static_contact_stiffness },
+        })
+    });
+    let forces = force.map(|f| {
+        let r = &f.result;
+        json!({
+            "dt": r.forces.dt,
+            "steps": r.forces.total.len(),
+            "mean": r.forces.mean,
+            "mean_over_load": r.forces.mean / r.statics.load,
+            "rms": r.forces.rms,
+            "long_wave_rms": r.forces.long_wave_mean_rms.1,
+            "k_d0": r.k_d0,
+            "k_l": r.k_l,
+            "road_law": opts.road_law.to_string(),
+        })
+    });
+    let dynamics = run.dynamics.done().map(|d| {
+        let (mean, rms) = d.result.mean_rms();
+        json!({ "mean": mean, "rms": rms, "steps": d.result.steps })
+    });
+    let operating = run
+        .road
+        .curve
+        .done()
+        .and_then(|c| c.displacement_at_pressure(opts.operating_pressure).ok());
+    json!({
+        "input": run.input,
+        "static": statics,
+        "forces": forces,
+        "dynamics": dynamics,
+        "secant_stiffness": run.secant.done(),
+        "operating_displacement": operating,
     })
 }
 

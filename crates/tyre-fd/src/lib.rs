@@ -20,6 +20,7 @@
 //!   whole-pass mean contact force is the wheel load; or the envelope law of eq. 14 / the fits
 //!   of eq. 15 and eq. 13 (the paper's construction).
 //! - `dynamics`: belt dynamics (eq. 23-24); `penetration`: eq. 22, shared.
+//! - [`paper`]: the paper's reference values (`K_s0 = 4.25e8`, `K_d0`, load, ...).
 //!
 //! With the defaults (paper's tyre, the estimates of `docs/method.md`, `K_s0 = 4.25e8`), 2500 N
 //! at 50 km/h gives a contact length of 0.1038 m, a peak pressure of 2.17e5 Pa and a mean
@@ -30,6 +31,7 @@ pub mod dynamics;
 pub mod error;
 pub mod forces;
 pub mod limits;
+pub mod paper;
 pub mod penetration;
 pub mod road_law;
 pub mod rolling;

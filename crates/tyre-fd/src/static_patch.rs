@@ -127,8 +127,8 @@ impl Default for StaticParams {
         Self {
             tyre: TyreParams::default(),
             speed: 50.0 / 3.6,
-            static_contact_stiffness: 4.25e8,
-            load: LoadCase::Load(2500.0),
+            static_contact_stiffness: crate::paper::STATIC_CONTACT_STIFFNESS,
+            load: LoadCase::Load(crate::paper::LOAD),
             patch: PatchModel::Contact,
             grid: Grid::default(),
             max_iterations: 200,

@@ -47,7 +47,7 @@ use tyre_fd::rolling::RollingResult;
 use tyre_fd::static_patch::{LoadCase, StaticSolution};
 use tyre_fd::tracks::Tracks;
 
-use crate::chain::{self, ChainError, ChainRun, DynamicsScenario, RunLength, Scenario};
+use crate::chain::{self, ChainError, ChainRun, DynamicsScenario, RunLength, Scenario, paper};
 
 use crate::input::LoadedInput;
 use doc::Doc;
@@ -103,7 +103,7 @@ impl Default for ReportOptions {
         Self {
             tyre,
             operating_pressure: contact_mech::DEFAULT_OPERATING_PRESSURE,
-            load: 2500.0,
+            load: paper::LOAD,
             speed: 50.0 / 3.6,
             duration: None,
             tracks,
@@ -470,18 +470,18 @@ pub fn generate(
             .and_then(|r| r.result.as_ref())
             .map(|r| (r.forces.mean, r.forces.rms)),
     );
-    let doc = write_report(
+    let doc = write_report(&ReportInput {
         input,
         opts,
-        &variants,
-        main_idx,
-        &fits,
-        &secant,
-        &rolling,
-        &exact_results,
-        &files,
-        &missing,
-    );
+        variants: &variants,
+        main,
+        fits: &fits,
+        secant: &secant,
+        rolling: &rolling,
+        exact_results: &exact_results,
+        files: &files,
+        missing: &missing,
+    });
     let numbers = out_dir.join("report.json");
     std::fs::write(&numbers, numbers_json(&run, opts).to_string())
         .with_context(|| format!("writing {}", numbers.display()))?;
@@ -891,588 +891,672 @@ fn pct(ours: f64, paper: f64) -> String {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn write_report(
-    input: &LoadedInput,
-    opts: &ReportOptions,
-    variants: &[Variant],
-    main_idx: usize,
-    fits: &Result<(Eq13Fit, Eq15Fit), String>,
-    secant: &Result<f64, String>,
-    rolling: &Result<Rolling, String>,
-    exact_results: &ExactResults,
-    files: &[PathBuf],
-    missing: &[String],
-) -> Doc {
-    let main = &variants[main_idx];
-    let has = |stem: &str| {
-        files
+/// What the sections of the report read.
+struct ReportInput<'a> {
+    input: &'a LoadedInput,
+    opts: &'a ReportOptions,
+    variants: &'a [Variant],
+    main: &'a Variant,
+    fits: &'a Result<(Eq13Fit, Eq15Fit), String>,
+    secant: &'a Result<f64, String>,
+    rolling: &'a Result<Rolling<'a>, String>,
+    exact_results: &'a ExactResults,
+    files: &'a [PathBuf],
+    missing: &'a [String],
+}
+
+/// The report: one section after another.
+fn write_report(r: &ReportInput<'_>) -> Doc {
+    let mut d = Doc::default();
+    r.intro(&mut d);
+    r.parameters(&mut d);
+    r.levels(&mut d);
+    r.operating_point(&mut d);
+    r.statics_and_forces(&mut d);
+    r.paper_comparison(&mut d);
+    r.figures(&mut d);
+    d
+}
+
+impl ReportInput<'_> {
+    /// Whether a figure of this stem was written.
+    fn has(&self, stem: &str) -> bool {
+        self.files
             .iter()
             .any(|f| f.file_stem().is_some_and(|s| s == stem))
-    };
-    let mut d = Doc::default();
-    d.h(1, "tyre-contact report");
-    d.p(format!(
-        "Input: {} — {}. Pinnington's particle-envelope method, as read in docs/method.md, run end to end by `tyre-contact report`.",
-        input.name,
-        input.describe()
-    ));
-    if variants.len() == 1 {
-        d.p(
-            "The input is a single profile: it is analysed as it is (no strip variants), and its one curve stands for the strip profile; the forces use it on every track with seeded random shifts (eq. 24b).",
-        );
-    } else {
-        d.p(format!(
-            "The input is a surface: the single, triple and full strip profiles of its centre strip (width D = {} m) are analysed; the {} variant feeds the static solution, and the adjacent {} strip profiles across the tyre width are the tracks of the force evaluation.",
-            opts.tyre.strip_width, main.name, main.name
-        ));
     }
 
-    d.h(2, "Parameters");
-    let t = &opts.tyre;
-    d.table(
-        &["parameter", "value", "unit"],
-        vec![
-            vec!["Young's modulus E".into(), g(t.youngs_modulus), "Pa".into()],
-            vec!["Poisson ratio nu".into(), g(t.poisson_ratio), "-".into()],
-            vec!["belt tension N_x".into(), g(t.tension), "N/m".into()],
-            vec!["belt shear S_x".into(), g(t.shear), "N/m".into()],
-            vec!["bending stiffness B_x".into(), g(t.bending), "N m".into()],
-            vec![
-                "tread depth h (E/h)".into(),
-                format!("{} ({})", g(t.tread_depth), g(t.tread_stiffness())),
-                "m (N/m^3)".into(),
-            ],
-            vec!["belt mass M".into(), g(t.mass_per_area), "kg/m^2".into()],
-            vec![
-                "sidewall stiffness K_w".into(),
-                g(t.sidewall_stiffness),
-                "N/m^3".into(),
-            ],
-            vec!["belt width b".into(), g(t.width), "m".into()],
-            vec!["tyre radius a".into(), g(t.radius), "m".into()],
-            vec![
-                "tyre stiffness K_tyre".into(),
-                g(t.tyre_stiffness),
-                "N/m".into(),
-            ],
-            vec!["strip width D".into(), g(t.strip_width), "m".into()],
-            vec![
-                "operating pressure p_s0".into(),
-                g(opts.operating_pressure),
-                "Pa".into(),
-            ],
-            vec!["wheel load".into(), g(opts.load), "N".into()],
-            vec![
-                "road law of the rolling model (consistent: the force pass's own law; table: computed levels; fit: eq. 15 and 13)".into(),
-                opts.road_law.to_string(),
-                "-".into(),
-            ],
-            vec![
-                "speed c_r".into(),
-                format!("{} ({:.0} km/h)", g(opts.speed), opts.speed * 3.6),
-                "m/s".into(),
-            ],
-            vec![
-                "force pass duration".into(),
-                opts.duration
-                    .map_or_else(|| "one pass over the road".to_string(), g),
-                "s".into(),
-            ],
-            vec![
-                "coarsest road spacing of the force pass (bin maximum)".into(),
-                mm(opts.force_dx),
-                "mm".into(),
-            ],
-            vec![
-                "belt dynamics: duration, coarsest road spacing / belt grid".into(),
-                match opts.dynamics_duration {
-                    Some(t) => format!("{} s, {} mm", g(t), mm(opts.dynamics_dx)),
-                    None => "not run".into(),
-                },
-                "-".into(),
-            ],
-            vec![
-                "envelope levels".into(),
-                format!(
-                    "{:?}, detrend {}",
-                    opts.envelope.levels, opts.envelope.detrend
-                ),
-                "-".into(),
-            ],
-        ],
-    );
-
-    d.h(2, "Per-level results");
-    for v in variants {
-        d.h(
-            3,
-            format!(
-                "{} ({} samples at dx = {} mm)",
-                v.name,
-                v.decomposition.samples,
-                mm(v.decomposition.dx)
-            ),
-        );
-        match &v.curve {
-            Ok(c) => {
-                let rows = v
-                    .decomposition
-                    .levels
-                    .iter()
-                    .zip(&c.levels)
-                    .map(|(l, k)| {
-                        vec![
-                            l.n.to_string(),
-                            mm(l.search_length),
-                            l.peaks.to_string(),
-                            mm(l.mean_envelope),
-                            mm(l.step),
-                            mm(l.displacement),
-                            l.contacts.to_string(),
-                            mm(l.contact_diameter),
-                            mm(l.mean_interval),
-                            g(k.k_indentation),
-                            g(k.k_tension_shear),
-                            g(k.k_bending),
-                            g(k.k_total),
-                            g(k.pressure),
-                        ]
-                    })
-                    .collect();
-                d.table(
-                    &[
-                        "n",
-                        "L_sn (mm)",
-                        "peaks",
-                        "mean env. (mm)",
-                        "W_n (mm)",
-                        "disp. (mm)",
-                        "contacts",
-                        "d_n (mm)",
-                        "L_n (mm)",
-                        "K_i (N/m^3)",
-                        "K_ts (N/m^3)",
-                        "K_b (N/m^3)",
-                        "K_n (N/m^3)",
-                        "p_n (Pa)",
-                    ],
-                    rows,
-                );
-            }
-            Err(e) => d.p(format!("Contact curve not computed: {e}")),
+    /// The title and what the input is.
+    fn intro(&self, d: &mut Doc) {
+        let Self {
+            input,
+            opts,
+            variants,
+            main,
+            ..
+        } = *self;
+        d.h(1, "tyre-contact report");
+        d.p(format!(
+            "Input: {} — {}. Pinnington's particle-envelope method, as read in docs/method.md, run end to end by `tyre-contact report`.",
+            input.name,
+            input.describe()
+        ));
+        if variants.len() == 1 {
+            d.p(
+                "The input is a single profile: it is analysed as it is (no strip variants), and its one curve stands for the strip profile; the forces use it on every track with seeded random shifts (eq. 24b).",
+            );
+        } else {
+            d.p(format!(
+                "The input is a surface: the single, triple and full strip profiles of its centre strip (width D = {} m) are analysed; the {} variant feeds the static solution, and the adjacent {} strip profiles across the tyre width are the tracks of the force evaluation.",
+                opts.tyre.strip_width, main.name, main.name
+            ));
         }
     }
 
-    d.h(2, "Operating point and fits");
-    let mut rows = Vec::new();
-    for v in variants {
-        rows.push(vec![
-            v.name.clone(),
-            match v.operating(opts.operating_pressure) {
-                Ok(w) => mm(w),
-                Err(e) => format!("not reached: {e}"),
-            },
-            match &v.curve {
-                Ok(c) => g(c.max_pressure()),
-                Err(_) => "-".into(),
-            },
-        ]);
-    }
-    d.table(
-        &[
-            "strip profile",
-            "displacement at p_s0 (mm)",
-            "largest pressure of the curve (Pa)",
-        ],
-        rows,
-    );
-    match secant {
-        Ok(k) => d.p(format!(
-            "Secant stiffness of the {} curve at p_s0 = {} Pa: K_s0 = {} N/m^3 (the static solution's road stiffness).",
-            main.name,
-            g(opts.operating_pressure),
-            g(*k)
-        )),
-        Err(e) => d.p(format!("Secant stiffness at the operating pressure not available: {e}")),
-    }
-    match fits {
-        Ok((a, b)) => d.table(
-            &[
-                "fit",
-                "C1",
-                "C2",
-                "w_sat (mm)",
-                "p_sat (Pa)",
-                "RMS log10 residual",
-            ],
+    /// The section "Parameters".
+    fn parameters(&self, d: &mut Doc) {
+        let Self { opts, .. } = *self;
+        d.h(2, "Parameters");
+        let t = &opts.tyre;
+        d.table(
+            &["parameter", "value", "unit"],
             vec![
+                vec!["Young's modulus E".into(), g(t.youngs_modulus), "Pa".into()],
+                vec!["Poisson ratio nu".into(), g(t.poisson_ratio), "-".into()],
+                vec!["belt tension N_x".into(), g(t.tension), "N/m".into()],
+                vec!["belt shear S_x".into(), g(t.shear), "N/m".into()],
+                vec!["bending stiffness B_x".into(), g(t.bending), "N m".into()],
                 vec![
-                    "eq. 13 (K_d, N/m^3)".into(),
-                    g(a.c1),
-                    g(a.c2),
-                    mm(a.w_sat),
-                    "-".into(),
-                    format!("{:.3}", a.residual),
+                    "tread depth h (E/h)".into(),
+                    format!("{} ({})", g(t.tread_depth), g(t.tread_stiffness())),
+                    "m (N/m^3)".into(),
                 ],
+                vec!["belt mass M".into(), g(t.mass_per_area), "kg/m^2".into()],
                 vec![
-                    "eq. 15 (w / w_sat)".into(),
-                    g(b.c1),
-                    g(b.c2),
-                    mm(b.w_sat),
-                    g(b.p_sat),
-                    format!("{:.3}", b.residual),
-                ],
-            ],
-        ),
-        Err(e) => d.p(format!("Fits not computed: {e}")),
-    }
-
-    d.h(2, "Static solution and forces");
-    match rolling {
-        Ok(r) => {
-            let s = &r.statics;
-            let mut rows = vec![
-                vec![
-                    "wheel load b * integral(p dx)".into(),
-                    g(s.load),
-                    "N".into(),
-                ],
-                vec!["contact length".into(), mm(s.contact_length), "mm".into()],
-                vec!["approach delta".into(), mm(s.approach), "mm".into()],
-                vec!["peak pressure".into(), g(s.peak_pressure), "Pa".into()],
-                vec!["mean pressure".into(), g(s.mean_pressure), "Pa".into()],
-                vec![
-                    format!("K_s0 of the belt (road law {})", opts.road_law),
-                    g(r.k_s0),
+                    "sidewall stiffness K_w".into(),
+                    g(t.sidewall_stiffness),
                     "N/m^3".into(),
                 ],
+                vec!["belt width b".into(), g(t.width), "m".into()],
+                vec!["tyre radius a".into(), g(t.radius), "m".into()],
                 vec![
-                    "tread-road stiffness K_t".into(),
-                    g(s.contact_stiffness),
-                    "N/m^3".into(),
-                ],
-                vec![
-                    "effective tension N'".into(),
-                    g(s.effective_tension),
+                    "tyre stiffness K_tyre".into(),
+                    g(t.tyre_stiffness),
                     "N/m".into(),
                 ],
-            ];
-            if let Some(res) = &r.result {
-                let f = &res.forces;
-                rows.extend([
+                vec!["strip width D".into(), g(t.strip_width), "m".into()],
+                vec![
+                    "operating pressure p_s0".into(),
+                    g(opts.operating_pressure),
+                    "Pa".into(),
+                ],
+                vec!["wheel load".into(), g(opts.load), "N".into()],
+                vec![
+                    "road law of the rolling model (consistent: the force pass's own law; table: computed levels; fit: eq. 15 and 13)".into(),
+                    opts.road_law.to_string(),
+                    "-".into(),
+                ],
+                vec![
+                    "speed c_r".into(),
+                    format!("{} ({:.0} km/h)", g(opts.speed), opts.speed * 3.6),
+                    "m/s".into(),
+                ],
+                vec![
+                    "force pass duration".into(),
+                    opts.duration
+                        .map_or_else(|| "one pass over the road".to_string(), g),
+                    "s".into(),
+                ],
+                vec![
+                    "coarsest road spacing of the force pass (bin maximum)".into(),
+                    mm(opts.force_dx),
+                    "mm".into(),
+                ],
+                vec![
+                    "belt dynamics: duration, coarsest road spacing / belt grid".into(),
+                    match opts.dynamics_duration {
+                        Some(t) => format!("{} s, {} mm", g(t), mm(opts.dynamics_dx)),
+                        None => "not run".into(),
+                    },
+                    "-".into(),
+                ],
+                vec![
+                    "envelope levels".into(),
+                    format!(
+                        "{:?}, detrend {}",
+                        opts.envelope.levels, opts.envelope.detrend
+                    ),
+                    "-".into(),
+                ],
+            ],
+        );
+    }
+
+    /// The section "Per-level results".
+    fn levels(&self, d: &mut Doc) {
+        let Self { variants, .. } = *self;
+        d.h(2, "Per-level results");
+        for v in variants {
+            d.h(
+                3,
+                format!(
+                    "{} ({} samples at dx = {} mm)",
+                    v.name,
+                    v.decomposition.samples,
+                    mm(v.decomposition.dx)
+                ),
+            );
+            match &v.curve {
+                Ok(c) => {
+                    let rows = v
+                        .decomposition
+                        .levels
+                        .iter()
+                        .zip(&c.levels)
+                        .map(|(l, k)| {
+                            vec![
+                                l.n.to_string(),
+                                mm(l.search_length),
+                                l.peaks.to_string(),
+                                mm(l.mean_envelope),
+                                mm(l.step),
+                                mm(l.displacement),
+                                l.contacts.to_string(),
+                                mm(l.contact_diameter),
+                                mm(l.mean_interval),
+                                g(k.k_indentation),
+                                g(k.k_tension_shear),
+                                g(k.k_bending),
+                                g(k.k_total),
+                                g(k.pressure),
+                            ]
+                        })
+                        .collect();
+                    d.table(
+                        &[
+                            "n",
+                            "L_sn (mm)",
+                            "peaks",
+                            "mean env. (mm)",
+                            "W_n (mm)",
+                            "disp. (mm)",
+                            "contacts",
+                            "d_n (mm)",
+                            "L_n (mm)",
+                            "K_i (N/m^3)",
+                            "K_ts (N/m^3)",
+                            "K_b (N/m^3)",
+                            "K_n (N/m^3)",
+                            "p_n (Pa)",
+                        ],
+                        rows,
+                    );
+                }
+                Err(e) => d.p(format!("Contact curve not computed: {e}")),
+            }
+        }
+    }
+
+    /// The section "Operating point and fits".
+    fn operating_point(&self, d: &mut Doc) {
+        let Self {
+            opts,
+            variants,
+            main,
+            fits,
+            secant,
+            ..
+        } = *self;
+        d.h(2, "Operating point and fits");
+        let mut rows = Vec::new();
+        for v in variants {
+            rows.push(vec![
+                v.name.clone(),
+                match v.operating(opts.operating_pressure) {
+                    Ok(w) => mm(w),
+                    Err(e) => format!("not reached: {e}"),
+                },
+                match &v.curve {
+                    Ok(c) => g(c.max_pressure()),
+                    Err(_) => "-".into(),
+                },
+            ]);
+        }
+        d.table(
+            &[
+                "strip profile",
+                "displacement at p_s0 (mm)",
+                "largest pressure of the curve (Pa)",
+            ],
+            rows,
+        );
+        match secant {
+            Ok(k) => d.p(format!(
+                "Secant stiffness of the {} curve at p_s0 = {} Pa: K_s0 = {} N/m^3 (the static solution's road stiffness).",
+                main.name,
+                g(opts.operating_pressure),
+                g(*k)
+            )),
+            Err(e) => d.p(format!("Secant stiffness at the operating pressure not available: {e}")),
+        }
+        match fits {
+            Ok((a, b)) => d.table(
+                &[
+                    "fit",
+                    "C1",
+                    "C2",
+                    "w_sat (mm)",
+                    "p_sat (Pa)",
+                    "RMS log10 residual",
+                ],
+                vec![
                     vec![
-                        format!("K_d0 (road law {} at the mean pressure)", opts.road_law),
-                        g(res.k_d0),
+                        "eq. 13 (K_d, N/m^3)".into(),
+                        g(a.c1),
+                        g(a.c2),
+                        mm(a.w_sat),
+                        "-".into(),
+                        format!("{:.3}", a.residual),
+                    ],
+                    vec![
+                        "eq. 15 (w / w_sat)".into(),
+                        g(b.c1),
+                        g(b.c2),
+                        mm(b.w_sat),
+                        g(b.p_sat),
+                        format!("{:.3}", b.residual),
+                    ],
+                ],
+            ),
+            Err(e) => d.p(format!("Fits not computed: {e}")),
+        }
+    }
+
+    /// The sections "Static solution and forces" and "Pressure laws against the exact contact".
+    fn statics_and_forces(&self, d: &mut Doc) {
+        let Self {
+            opts,
+            main,
+            rolling,
+            exact_results,
+            ..
+        } = *self;
+        d.h(2, "Static solution and forces");
+        match rolling {
+            Ok(r) => {
+                let s = &r.statics;
+                let mut rows = vec![
+                    vec![
+                        "wheel load b * integral(p dx)".into(),
+                        g(s.load),
+                        "N".into(),
+                    ],
+                    vec!["contact length".into(), mm(s.contact_length), "mm".into()],
+                    vec!["approach delta".into(), mm(s.approach), "mm".into()],
+                    vec!["peak pressure".into(), g(s.peak_pressure), "Pa".into()],
+                    vec!["mean pressure".into(), g(s.mean_pressure), "Pa".into()],
+                    vec![
+                        format!("K_s0 of the belt (road law {})", opts.road_law),
+                        g(r.k_s0),
                         "N/m^3".into(),
                     ],
-                    vec!["K_L = b L_s K_d0".into(), g(res.k_l), "N/m".into()],
-                    vec!["tracks".into(), res.shifts.len().to_string(), "-".into()],
                     vec![
-                        "road spacing of the tracks".into(),
-                        r.tracks.as_ref().map(|t| mm(t.dx)).unwrap_or_default(),
-                        "mm".into(),
-                    ],
-                    vec!["time step dt".into(), g(f.dt), "s".into()],
-                    vec!["steps".into(), f.total.len().to_string(), "-".into()],
-                    vec!["mean total short-wave force".into(), g(f.mean), "N".into()],
-                    vec!["RMS about the mean".into(), g(f.rms), "N".into()],
-                    vec![
-                        "mean force / wheel load".into(),
-                        format!("{:.3}", f.mean / s.load),
-                        "-".into(),
+                        "tread-road stiffness K_t".into(),
+                        g(s.contact_stiffness),
+                        "N/m^3".into(),
                     ],
                     vec![
-                        "F_L mean, RMS".into(),
-                        format!(
-                            "{}, {}",
-                            g(f.long_wave_mean_rms.0),
-                            g(f.long_wave_mean_rms.1)
-                        ),
-                        "N".into(),
+                        "effective tension N'".into(),
+                        g(s.effective_tension),
+                        "N/m".into(),
                     ],
-                ]);
-                // The mean force and the load: eq. 22 carries the static envelope by its own
-                // pressure law p22(w) = (E*/D) mean_q g_q(w); the consistent road law is that
-                // law, eq. 14's table (the paper's construction) is softer.
-                if let Some(t) = &r.tracks {
-                    let e_star = opts.tyre.e_star();
-                    let whole = tyre_fd::forces::full_pass_mean_force(
-                        t,
-                        &res.patch_static_envelope,
-                        e_star,
-                    );
-                    rows.push(vec![
-                        "whole-pass mean force E* dx sum_q sum_i g_q(w_s(x_i))".into(),
-                        g(whole),
-                        "N".into(),
+                ];
+                if let Some(res) = &r.result {
+                    let f = &res.forces;
+                    rows.extend([
+                        vec![
+                            format!("K_d0 (road law {} at the mean pressure)", opts.road_law),
+                            g(res.k_d0),
+                            "N/m^3".into(),
+                        ],
+                        vec!["K_L = b L_s K_d0".into(), g(res.k_l), "N/m".into()],
+                        vec!["tracks".into(), res.shifts.len().to_string(), "-".into()],
+                        vec![
+                            "road spacing of the tracks".into(),
+                            r.tracks.as_ref().map(|t| mm(t.dx)).unwrap_or_default(),
+                            "mm".into(),
+                        ],
+                        vec!["time step dt".into(), g(f.dt), "s".into()],
+                        vec!["steps".into(), f.total.len().to_string(), "-".into()],
+                        vec!["mean total short-wave force".into(), g(f.mean), "N".into()],
+                        vec!["RMS about the mean".into(), g(f.rms), "N".into()],
+                        vec![
+                            "mean force / wheel load".into(),
+                            format!("{:.3}", f.mean / s.load),
+                            "-".into(),
+                        ],
+                        vec![
+                            "F_L mean, RMS".into(),
+                            format!(
+                                "{}, {}",
+                                g(f.long_wave_mean_rms.0),
+                                g(f.long_wave_mean_rms.1)
+                            ),
+                            "N".into(),
+                        ],
                     ]);
-                    rows.push(vec![
-                        format!(
-                            "whole-pass mean force / wheel load (road law {})",
-                            opts.road_law
-                        ),
-                        format!("{:.4}", whole / s.load),
-                        "-".into(),
-                    ]);
-                    if let Ok(w_op) = main.operating(opts.operating_pressure) {
-                        let p22 = tyre_fd::forces::penetration_pressure(
+                    // The mean force and the load: eq. 22 carries the static envelope by its own
+                    // pressure law p22(w) = (E*/D) mean_q g_q(w); the consistent road law is that
+                    // law, eq. 14's table (the paper's construction) is softer.
+                    if let Some(t) = &r.tracks {
+                        let e_star = opts.tyre.e_star();
+                        let whole = tyre_fd::forces::full_pass_mean_force(
                             t,
-                            w_op,
+                            &res.patch_static_envelope,
                             e_star,
-                            opts.tyre.strip_width,
                         );
                         rows.push(vec![
-                            "eq. 22 law over eq. 14 law at the operating displacement, p22(w_op) / p_s0"
-                                .into(),
-                            format!("{:.3}", p22 / opts.operating_pressure),
+                            "whole-pass mean force E* dx sum_q sum_i g_q(w_s(x_i))".into(),
+                            g(whole),
+                            "N".into(),
+                        ]);
+                        rows.push(vec![
+                            format!(
+                                "whole-pass mean force / wheel load (road law {})",
+                                opts.road_law
+                            ),
+                            format!("{:.4}", whole / s.load),
+                            "-".into(),
+                        ]);
+                        if let Ok(w_op) = main.operating(opts.operating_pressure) {
+                            let p22 = tyre_fd::forces::penetration_pressure(
+                                t,
+                                w_op,
+                                e_star,
+                                opts.tyre.strip_width,
+                            );
+                            rows.push(vec![
+                                "eq. 22 law over eq. 14 law at the operating displacement, p22(w_op) / p_s0"
+                                    .into(),
+                                format!("{:.3}", p22 / opts.operating_pressure),
+                                "-".into(),
+                            ]);
+                        }
+                    }
+                    if let Some(b) = f.dominant_band() {
+                        rows.push(vec![
+                            "dominant band".into(),
+                            format!("{:.0} Hz, {:.1} dB re 1 N", b.centre, b.level_db),
                             "-".into(),
                         ]);
                     }
+                } else if let Some(e) = &r.rolling_error {
+                    d.p(format!("Forces not computed: {e}"));
                 }
-                if let Some(b) = f.dominant_band() {
-                    rows.push(vec![
-                        "dominant band".into(),
-                        format!("{:.0} Hz, {:.1} dB re 1 N", b.centre, b.level_db),
-                        "-".into(),
-                    ]);
+                match &r.dynamics {
+                    Ok(dy) => {
+                        let n = dy.force.len().max(1) as f64;
+                        let mean = dy.force.iter().sum::<f64>() / n;
+                        let rms =
+                            (dy.force.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / n).sqrt();
+                        rows.push(vec![
+                            "belt dynamics (eq. 24a, linear): force mean, RMS".into(),
+                            format!("{}, {} over {} steps", g(mean), g(rms), dy.steps),
+                            "N".into(),
+                        ]);
+                    }
+                    Err(e) => d.p(format!("Belt dynamics: {e}")),
                 }
-            } else if let Some(e) = &r.rolling_error {
-                d.p(format!("Forces not computed: {e}"));
-            }
-            match &r.dynamics {
-                Ok(dy) => {
-                    let n = dy.force.len().max(1) as f64;
-                    let mean = dy.force.iter().sum::<f64>() / n;
-                    let rms = (dy.force.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / n).sqrt();
-                    rows.push(vec![
-                        "belt dynamics (eq. 24a, linear): force mean, RMS".into(),
-                        format!("{}, {} over {} steps", g(mean), g(rms), dy.steps),
-                        "N".into(),
-                    ]);
+                d.table(&["quantity", "value", "unit"], rows);
+                if r.result.is_some() {
+                    d.p(
+                        "Why the mean short-wave force exceeds the wheel load: over whole passes the force pass equals E* dx sum_q sum_i g_q(w_s(x_i)), g_q(w) the mean penetration of track q pressed to depth w (the time-stepped mean matches this identity to 1e-9 in the tests), i.e. the belt width times the integral of the pressure law that eq. 22 implies, p22(w) = (E*/D) mean_q g_q(w). That law is not eq. 14's: each strip of width D counts its contacts once across, as if they stood D apart, where eq. 10a spaces them L_n apart both ways, and eq. 22 spends the whole static envelope in the rubber where eq. 12 shares it with the belt. The row p22(w_op) / p_s0 gives the factor between the two halves of the method at the operating displacement.",
+                    );
                 }
-                Err(e) => d.p(format!("Belt dynamics: {e}")),
             }
-            d.table(&["quantity", "value", "unit"], rows);
-            if r.result.is_some() {
-                d.p(
-                    "Why the mean short-wave force exceeds the wheel load: over whole passes the force pass equals E* dx sum_q sum_i g_q(w_s(x_i)), g_q(w) the mean penetration of track q pressed to depth w (the time-stepped mean matches this identity to 1e-9 in the tests), i.e. the belt width times the integral of the pressure law that eq. 22 implies, p22(w) = (E*/D) mean_q g_q(w). That law is not eq. 14's: each strip of width D counts its contacts once across, as if they stood D apart, where eq. 10a spaces them L_n apart both ways, and eq. 22 spends the whole static envelope in the rubber where eq. 12 shares it with the belt. The row p22(w_op) / p_s0 gives the factor between the two halves of the method at the operating displacement.",
-                );
-            }
+            Err(e) => d.p(format!("Not computed: {e}")),
         }
-        Err(e) => d.p(format!("Not computed: {e}")),
+
+        exact_results.section(d, opts, rolling);
     }
 
-    exact_results.section(&mut d, opts, rolling);
-
-    d.h(2, "Comparison with the paper");
-    d.p(
-        "The paper's road (the B56 near Düren) is not available, so the surface differs: the numbers below are not expected to agree, and the differences say how this surface and the paper's differ, not whether the method is right. The tyre values are the paper's inputs (not fitted).",
-    );
-    let mut rows: Vec<Vec<String>> = Vec::new();
-    let mut row = |q: &str, ours: Option<f64>, paper: f64, unit: &str, why: &str, scale: f64| {
-        rows.push(vec![
-            q.to_string(),
-            ours.map(|v| g(v * scale))
-                .unwrap_or_else(|| "not computed".into()),
-            g(paper * scale),
-            ours.map(|v| pct(v, paper)).unwrap_or_else(|| "-".into()),
-            unit.to_string(),
-            why.to_string(),
-        ]);
-    };
-    let statics = rolling.as_ref().ok().map(|r| &r.statics);
-    let res = rolling.as_ref().ok().and_then(|r| r.result.as_ref());
-    row(
-        "contact length L_s",
-        statics.map(|s| s.contact_length),
-        0.1,
-        "m",
-        "An output of the contact solution here (active set), set to 0.1 m in the paper; it depends on K_s0 of this road and on the belt parameters docs/method.md estimates.",
-        1.0,
-    );
-    row(
-        "belt width b",
-        Some(opts.tyre.width),
-        0.14,
-        "m",
-        "An input, the paper's value.",
-        1.0,
-    );
-    row(
-        "wheel load",
-        statics.map(|s| s.load),
-        2500.0,
-        "N",
-        "The load case is the paper's; the solver meets it to 1e-6 relative.",
-        1.0,
-    );
-    row(
-        "mean static pressure p_s0",
-        statics.map(|s| s.mean_pressure),
-        1.9e5,
-        "Pa",
-        "The paper quotes 1.8e5 to 2e5 Pa (1.9e5 used here); load over b L_s, so it follows the contact length.",
-        1.0,
-    );
-    row(
-        "K_s0 (secant at p_s0)",
-        secant.as_ref().ok().copied(),
-        4.25e8,
-        "N/m^3",
-        "The secant stiffness of this surface's curve: a surface with more or blunter contacts at p_s0 is stiffer.",
-        1.0,
-    );
-    let kd_why = match opts.road_law {
-        RoadLawKind::Consistent => {
-            "The tangent of the law the force pass implies on its tracks, (E*/D) times the mean bearing fraction, at the static envelope of the mean pressure (road law: consistent)."
-        }
-        RoadLawKind::Table => {
-            "The tangent stiffness K_n of this surface's own levels at its static envelope of the mean pressure (road law: table)."
-        }
-        RoadLawKind::Fit => {
-            "Eq. 13 fitted to this surface's K_n, evaluated at its own static envelope (road law: fit); the fixed exponents follow the curve loosely."
-        }
-    };
-    row("K_d0", res.map(|r| r.k_d0), 1.5e9, "N/m^3", kd_why, 1.0);
-    let k_ratio = res.zip(secant.as_ref().ok()).map(|(r, k)| r.k_d0 / k);
-    row(
-        "K_d0 / K_s0",
-        k_ratio,
-        1.5e9 / 4.25e8,
-        "-",
-        "The paper: K_s0 about a quarter of K_d0 at the operating load. The table law keeps the curve's slope; eq. 13's fit gives a ratio near 1 on real curves (tyre-fd tests/it/road_law.rs).",
-        1.0,
-    );
-    row(
-        "w_s0 (displacement at p_s0)",
-        main.operating(opts.operating_pressure).ok(),
-        0.415e-3,
-        "mm",
-        "Set by the texture depth and the contact geometry of the surface under the rubber at p_s0.",
-        1e3,
-    );
-    let (wsat, psat) = match fits {
-        Ok((_, b)) => (Some(b.w_sat), Some(b.p_sat)),
-        Err(_) => (None, None),
-    };
-    row(
-        "w_sat",
-        wsat,
-        0.72e-3,
-        "mm",
-        "The last level's displacement: the mean depth of this surface below its highest peak envelope.",
-        1e3,
-    );
-    row(
-        "p_sat",
-        psat,
-        2e6,
-        "Pa",
-        "The last level's pressure: it grows with the contact density of the finest levels, which depend on the sampling dx.",
-        1.0,
-    );
-    let paper_disp = [("full", 0.42e-3), ("triple", 0.49e-3), ("single", 0.65e-3)];
-    for (name, paper) in paper_disp {
-        if variants.len() == 1 && name != "triple" {
-            continue;
-        }
-        let ours = variants
-            .iter()
-            .find(|v| v.name == name)
-            .and_then(|v| v.operating(opts.operating_pressure).ok());
-        let ours = if variants.len() == 1 && name == "triple" {
-            variants[0].operating(opts.operating_pressure).ok()
-        } else {
-            ours
+    /// The section "Comparison with the paper".
+    fn paper_comparison(&self, d: &mut Doc) {
+        let Self {
+            opts,
+            variants,
+            main,
+            fits,
+            secant,
+            rolling,
+            ..
+        } = *self;
+        d.h(2, "Comparison with the paper");
+        d.p(
+            "The paper's road (the B56 near Düren) is not available, so the surface differs: the numbers below are not expected to agree, and the differences say how this surface and the paper's differ, not whether the method is right. The tyre values are the paper's inputs (not fitted).",
+        );
+        let mut rows: Vec<Vec<String>> = Vec::new();
+        let mut row =
+            |q: &str, ours: Option<f64>, paper: f64, unit: &str, why: &str, scale: f64| {
+                rows.push(vec![
+                    q.to_string(),
+                    ours.map(|v| g(v * scale))
+                        .unwrap_or_else(|| "not computed".into()),
+                    g(paper * scale),
+                    ours.map(|v| pct(v, paper)).unwrap_or_else(|| "-".into()),
+                    unit.to_string(),
+                    why.to_string(),
+                ]);
+            };
+        let statics = rolling.as_ref().ok().map(|r| &r.statics);
+        let res = rolling.as_ref().ok().and_then(|r| r.result.as_ref());
+        row(
+            "contact length L_s",
+            statics.map(|s| s.contact_length),
+            paper::CONTACT_LENGTH,
+            "m",
+            "An output of the contact solution here (active set), set to 0.1 m in the paper; it depends on K_s0 of this road and on the belt parameters docs/method.md estimates.",
+            1.0,
+        );
+        row(
+            "belt width b",
+            Some(opts.tyre.width),
+            paper::BELT_WIDTH,
+            "m",
+            "An input, the paper's value.",
+            1.0,
+        );
+        row(
+            "wheel load",
+            statics.map(|s| s.load),
+            paper::LOAD,
+            "N",
+            "The load case is the paper's; the solver meets it to 1e-6 relative.",
+            1.0,
+        );
+        row(
+            "mean static pressure p_s0",
+            statics.map(|s| s.mean_pressure),
+            paper::MEAN_PRESSURE,
+            "Pa",
+            "The paper quotes 1.8e5 to 2e5 Pa (1.9e5 used here); load over b L_s, so it follows the contact length.",
+            1.0,
+        );
+        row(
+            "K_s0 (secant at p_s0)",
+            secant.as_ref().ok().copied(),
+            paper::STATIC_CONTACT_STIFFNESS,
+            "N/m^3",
+            "The secant stiffness of this surface's curve: a surface with more or blunter contacts at p_s0 is stiffer.",
+            1.0,
+        );
+        let kd_why = match opts.road_law {
+            RoadLawKind::Consistent => {
+                "The tangent of the law the force pass implies on its tracks, (E*/D) times the mean bearing fraction, at the static envelope of the mean pressure (road law: consistent)."
+            }
+            RoadLawKind::Table => {
+                "The tangent stiffness K_n of this surface's own levels at its static envelope of the mean pressure (road law: table)."
+            }
+            RoadLawKind::Fit => {
+                "Eq. 13 fitted to this surface's K_n, evaluated at its own static envelope (road law: fit); the fixed exponents follow the curve loosely."
+            }
         };
         row(
-            &if variants.len() == 1 {
-                "displacement at 2e5 Pa, the profile (paper: triple strip)".to_string()
-            } else {
-                format!("displacement at 2e5 Pa, {name} strip")
-            },
-            ours,
-            paper,
+            "K_d0",
+            res.map(|r| r.k_d0),
+            paper::DYNAMIC_CONTACT_STIFFNESS,
+            "N/m^3",
+            kd_why,
+            1.0,
+        );
+        let k_ratio = res.zip(secant.as_ref().ok()).map(|(r, k)| r.k_d0 / k);
+        row(
+            "K_d0 / K_s0",
+            k_ratio,
+            paper::DYNAMIC_CONTACT_STIFFNESS / paper::STATIC_CONTACT_STIFFNESS,
+            "-",
+            "The paper: K_s0 about a quarter of K_d0 at the operating load. The table law keeps the curve's slope; eq. 13's fit gives a ratio near 1 on real curves (tyre-fd tests/it/road_law.rs).",
+            1.0,
+        );
+        row(
+            "w_s0 (displacement at p_s0)",
+            main.operating(opts.operating_pressure).ok(),
+            paper::OPERATING_DISPLACEMENT,
             "mm",
-            if variants.len() == 1 {
-                "A single measured line stands for a strip here (compared with the paper's triple value); the paper's strips are of its own road."
-            } else {
-                "Strip profiles of a different surface; the ordering full < triple < single is the method's (more rows give higher peaks)."
-            },
+            "Set by the texture depth and the contact geometry of the surface under the rubber at p_s0.",
             1e3,
         );
+        let (wsat, psat) = match fits {
+            Ok((_, b)) => (Some(b.w_sat), Some(b.p_sat)),
+            Err(_) => (None, None),
+        };
+        row(
+            "w_sat",
+            wsat,
+            paper::SATURATION_DISPLACEMENT,
+            "mm",
+            "The last level's displacement: the mean depth of this surface below its highest peak envelope.",
+            1e3,
+        );
+        row(
+            "p_sat",
+            psat,
+            paper::SATURATION_PRESSURE,
+            "Pa",
+            "The last level's pressure: it grows with the contact density of the finest levels, which depend on the sampling dx.",
+            1.0,
+        );
+        let paper_disp = paper::STRIP_DISPLACEMENTS;
+        for (name, paper) in paper_disp {
+            if variants.len() == 1 && name != "triple" {
+                continue;
+            }
+            let ours = variants
+                .iter()
+                .find(|v| v.name == name)
+                .and_then(|v| v.operating(opts.operating_pressure).ok());
+            let ours = if variants.len() == 1 && name == "triple" {
+                variants[0].operating(opts.operating_pressure).ok()
+            } else {
+                ours
+            };
+            row(
+                &if variants.len() == 1 {
+                    "displacement at 2e5 Pa, the profile (paper: triple strip)".to_string()
+                } else {
+                    format!("displacement at 2e5 Pa, {name} strip")
+                },
+                ours,
+                paper,
+                "mm",
+                if variants.len() == 1 {
+                    "A single measured line stands for a strip here (compared with the paper's triple value); the paper's strips are of its own road."
+                } else {
+                    "Strip profiles of a different surface; the ordering full < triple < single is the method's (more rows give higher peaks)."
+                },
+                1e3,
+            );
+        }
+        d.table(
+            &[
+                "quantity",
+                "this project",
+                "paper",
+                "difference",
+                "unit",
+                "why they differ",
+            ],
+            rows,
+        );
     }
-    d.table(
-        &[
-            "quantity",
-            "this project",
-            "paper",
-            "difference",
-            "unit",
-            "why they differ",
-        ],
-        rows,
-    );
 
-    d.h(2, "Figures");
-    let captions = [
-        (
-            "fig05_envelopes",
-            "Fig. 5: a 0.1 m stretch of the profile with the envelopes w_n of four levels; the bars under the profile mark each level's search windows.",
-        ),
-        (
-            "fig06_strips",
-            if variants.len() == 1 {
-                "Fig. 6: the input profile over 0.1 m (a single profile: no strip variants)."
-            } else {
-                "Fig. 6: single, triple and full strip profiles of the centre strip over 0.1 m."
-            },
-        ),
-        (
-            "fig07_levels",
-            "Fig. 7: per level n, mean envelope, step W_n, contact diameter d_n and mean interval L_n.",
-        ),
-        (
-            "fig08_stiffness",
-            "Fig. 8: stiffness against mean displacement: indentation, tension-shear, bending, combined, the tread blocks E/h and the eq. 13 fit.",
-        ),
-        (
-            "fig09_pressure",
-            if exact_results.window.as_ref().is_some_and(|w| w.is_ok()) {
-                "Fig. 9: pressure against mean displacement of the strip variants (the paper's law, eq. 9-14), the operating pressure, the eq. 15 fit, and on the centred window of the exact solution the default law of its full strips and the exact approach (points). The data are in fig09_pressure.csv."
-            } else {
-                "Fig. 9: pressure against mean displacement of the strip variants, the operating pressure and the eq. 15 fit. The data are in fig09_pressure.csv."
-            },
-        ),
-        (
-            "fig11_static",
-            "Fig. 11: normalised static pressure and static envelope, K_s and K_d across the contact patch.",
-        ),
-        (
-            "fig12_long_wave",
-            "Fig. 12: the long-wavelength profile w_L through the patch.",
-        ),
-        (
-            "fig13_penetration",
-            "Fig. 13: the static envelope pushed into w_NL and the penetration at one instant.",
-        ),
-        (
-            "fig_force_time",
-            "Total contact force against time over the force pass (one pass over the road unless a duration is given), with the long-wave force and the belt dynamics.",
-        ),
-        (
-            "fig_force_spectrum",
-            "One-third-octave spectrum of the contact force.",
-        ),
-    ];
-    for (stem, cap) in captions {
-        if has(stem) {
-            d.figure(stem, cap);
+    /// The sections "Figures" and "Not produced".
+    fn figures(&self, d: &mut Doc) {
+        let Self {
+            variants,
+            exact_results,
+            missing,
+            ..
+        } = *self;
+        d.h(2, "Figures");
+        let captions = [
+            (
+                "fig05_envelopes",
+                "Fig. 5: a 0.1 m stretch of the profile with the envelopes w_n of four levels; the bars under the profile mark each level's search windows.",
+            ),
+            (
+                "fig06_strips",
+                if variants.len() == 1 {
+                    "Fig. 6: the input profile over 0.1 m (a single profile: no strip variants)."
+                } else {
+                    "Fig. 6: single, triple and full strip profiles of the centre strip over 0.1 m."
+                },
+            ),
+            (
+                "fig07_levels",
+                "Fig. 7: per level n, mean envelope, step W_n, contact diameter d_n and mean interval L_n.",
+            ),
+            (
+                "fig08_stiffness",
+                "Fig. 8: stiffness against mean displacement: indentation, tension-shear, bending, combined, the tread blocks E/h and the eq. 13 fit.",
+            ),
+            (
+                "fig09_pressure",
+                if exact_results.window.as_ref().is_some_and(|w| w.is_ok()) {
+                    "Fig. 9: pressure against mean displacement of the strip variants (the paper's law, eq. 9-14), the operating pressure, the eq. 15 fit, and on the centred window of the exact solution the default law of its full strips and the exact approach (points). The data are in fig09_pressure.csv."
+                } else {
+                    "Fig. 9: pressure against mean displacement of the strip variants, the operating pressure and the eq. 15 fit. The data are in fig09_pressure.csv."
+                },
+            ),
+            (
+                "fig11_static",
+                "Fig. 11: normalised static pressure and static envelope, K_s and K_d across the contact patch.",
+            ),
+            (
+                "fig12_long_wave",
+                "Fig. 12: the long-wavelength profile w_L through the patch.",
+            ),
+            (
+                "fig13_penetration",
+                "Fig. 13: the static envelope pushed into w_NL and the penetration at one instant.",
+            ),
+            (
+                "fig_force_time",
+                "Total contact force against time over the force pass (one pass over the road unless a duration is given), with the long-wave force and the belt dynamics.",
+            ),
+            (
+                "fig_force_spectrum",
+                "One-third-octave spectrum of the contact force.",
+            ),
+        ];
+        for (stem, cap) in captions {
+            if self.has(stem) {
+                d.figure(stem, cap);
+            }
+        }
+        if !missing.is_empty() {
+            d.h(2, "Not produced");
+            d.list(missing.to_vec());
         }
     }
-    if !missing.is_empty() {
-        d.h(2, "Not produced");
-        d.list(missing.to_vec());
-    }
-    d
 }

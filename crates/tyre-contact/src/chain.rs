@@ -578,57 +578,8 @@ pub fn run(
     }
     let t0 = std::time::Instant::now();
     let road = road(input, s)?;
-    // The profiles of the tracks: the central q strips across a surface, or the road profile
-    // of a single one.
-    let strips: Vec<Profile> = if is_surface {
-        let all = input
-            .strips(s.tyre.width, s.tyre.strip_width, s.strip)
-            .map_err(ChainError::Input)?;
-        if q > all.len() {
-            return Err(ChainError::Tracks {
-                requested: q,
-                reason: format!(
-                    "the surface has only {} strips of {} m across {} m",
-                    all.len(),
-                    s.tyre.strip_width,
-                    s.tyre.width
-                ),
-            });
-        }
-        let first = (all.len() - q) / 2;
-        all[first..first + q].to_vec()
-    } else {
-        vec![road.profile.clone()]
-    };
-    let track_kind = if is_surface {
-        TrackKind::Strips {
-            count: q,
-            variant: s.strip,
-        }
-    } else {
-        TrackKind::Shifted {
-            count: q,
-            seed: s.track_seed,
-        }
-    };
-    let fits = match road.curve.done() {
-        Some(c) => Stage::of(
-            Eq13Fit::fit(c, None)
-                .and_then(|a| Eq15Fit::fit(c, None, None).map(|b| (a, b)))
-                .map_err(ChainError::Fits),
-        ),
-        None => Stage::Skipped(Skip::Needs("contact curve")),
-    };
-    let secant = match road.curve.done() {
-        Some(c) => Stage::of(c.secant_stiffness(s.operating_pressure).map_err(|source| {
-            ChainError::Secant {
-                input: input.name.clone(),
-                pressure: s.operating_pressure,
-                source,
-            }
-        })),
-        None => Stage::Skipped(Skip::Needs("contact curve")),
-    };
+    let (strips, track_kind) = track_profiles(input, s, q, &road)?;
+    let (fits, secant) = curve_stages(input, s, &road);
     let mut timings = vec![(
         "decomposition and contact curve".to_string(),
         t0.elapsed().as_secs_f64(),
@@ -693,6 +644,77 @@ pub fn run(
         dynamics,
         timings,
     })
+}
+
+/// The profiles of the `q` tracks: the central `q` strips across a surface, or the road
+/// profile of a single one; and what they are.
+fn track_profiles(
+    input: &LoadedInput,
+    s: &Scenario,
+    q: usize,
+    road: &Road,
+) -> Result<(Vec<Profile>, TrackKind), ChainError> {
+    let is_surface = matches!(input.data, SurfaceData::Surface(_));
+    let strips: Vec<Profile> = if is_surface {
+        let all = input
+            .strips(s.tyre.width, s.tyre.strip_width, s.strip)
+            .map_err(ChainError::Input)?;
+        if q > all.len() {
+            return Err(ChainError::Tracks {
+                requested: q,
+                reason: format!(
+                    "the surface has only {} strips of {} m across {} m",
+                    all.len(),
+                    s.tyre.strip_width,
+                    s.tyre.width
+                ),
+            });
+        }
+        let first = (all.len() - q) / 2;
+        all[first..first + q].to_vec()
+    } else {
+        vec![road.profile.clone()]
+    };
+    let track_kind = if is_surface {
+        TrackKind::Strips {
+            count: q,
+            variant: s.strip,
+        }
+    } else {
+        TrackKind::Shifted {
+            count: q,
+            seed: s.track_seed,
+        }
+    };
+    Ok((strips, track_kind))
+}
+
+/// The fits of eq. 13 and eq. 15 and the secant stiffness at the operating pressure of the
+/// road's curve.
+fn curve_stages(
+    input: &LoadedInput,
+    s: &Scenario,
+    road: &Road,
+) -> (Stage<(Eq13Fit, Eq15Fit)>, Stage<f64>) {
+    let fits = match road.curve.done() {
+        Some(c) => Stage::of(
+            Eq13Fit::fit(c, None)
+                .and_then(|a| Eq15Fit::fit(c, None, None).map(|b| (a, b)))
+                .map_err(ChainError::Fits),
+        ),
+        None => Stage::Skipped(Skip::Needs("contact curve")),
+    };
+    let secant = match road.curve.done() {
+        Some(c) => Stage::of(c.secant_stiffness(s.operating_pressure).map_err(|source| {
+            ChainError::Secant {
+                input: input.name.clone(),
+                pressure: s.operating_pressure,
+                source,
+            }
+        })),
+        None => Stage::Skipped(Skip::Needs("contact curve")),
+    };
+    (fits, secant)
 }
 
 /// The static solution, the tracks and the road law (`tyre_fd::rolling::prepare`), with

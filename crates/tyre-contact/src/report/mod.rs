@@ -238,14 +238,11 @@ pub fn generate(
     std::fs::create_dir_all(out_dir).with_context(|| format!("creating {}", out_dir.display()))?;
     let mut files = Vec::new();
     let mut missing = Vec::new();
-    let d_strip = opts.tyre.strip_width;
 
     // 1-5. the chain: the main variant's road and curve, fits, K_s0, static solution,
     // forces and dynamics; the exact comparisons beside it.
-    let mut timings = Vec::new();
-    let exact_results = exact_comparisons(input, opts, &mut timings);
     let run = chain::run(input, &scenario(opts), chain::Hooks::default())?;
-    timings.extend(run.timings.iter().cloned());
+    let mut timings = run.timings.clone();
     for e in [run.force.error(), run.dynamics.error()]
         .into_iter()
         .flatten()
@@ -258,53 +255,13 @@ pub fn generate(
         }
     }
     let t0 = Instant::now();
-    // The other strip variants of a surface, for the figures.
-    let is_surface = matches!(input.data, SurfaceData::Surface(_));
-    let variant_list: Vec<StripVariant> = if is_surface {
-        vec![
-            StripVariant::Single,
-            StripVariant::Triple,
-            StripVariant::Full,
-        ]
-    } else {
-        vec![opts.strip]
-    };
-    let mut variants = Vec::new();
-    for v in &variant_list {
-        let name = if is_surface {
-            v.to_string()
-        } else {
-            "profile".to_string()
-        };
-        if *v == opts.strip {
-            variants.push(Variant {
-                name,
-                profile: run.road.profile.clone(),
-                decomposition: run.road.decomposition.clone(),
-                curve: run.road.curve.as_result().cloned(),
-            });
-            continue;
-        }
-        let profile = input.road_profile(*v, d_strip)?;
-        let decomposition = decompose(&profile, &opts.envelope)
-            .with_context(|| format!("{}: envelope decomposition", input.name))?;
-        let curve = contact_curve(&decomposition.levels, &opts.tyre).map_err(|e| e.to_string());
-        variants.push(Variant {
-            name,
-            profile,
-            decomposition,
-            curve,
-        });
-    }
+    let (variants, main_idx) = strip_variants(input, opts, &run.road)?;
     timings.push((
         "decomposition and contact curves of the other strip variants".to_string(),
         t0.elapsed().as_secs_f64(),
     ));
-    let main_idx = variant_list
-        .iter()
-        .position(|v| *v == opts.strip)
-        .unwrap_or(0);
     let main = &variants[main_idx];
+    let exact_results = exact_comparisons(input, opts, &mut timings);
     let fits: Result<(Eq13Fit, Eq15Fit), String> = run.fits.as_result().cloned();
     let secant: Result<f64, String> = run.secant.as_result().copied();
     let rolling = Rolling::of(&run);
@@ -315,146 +272,17 @@ pub fn generate(
     }
 
     // Figures, and the data files written beside them.
-    let mut data_files = Vec::new();
-    let mut save = |r: Result<(PathBuf, PathBuf), plot::PlotError>,
-                    what: &str,
-                    missing: &mut Vec<String>| match r {
-        Ok((a, b)) => {
-            files.push(a);
-            files.push(b);
-        }
-        Err(e) => missing.push(format!("{what}: {e}")),
-    };
-    save(fig05(out_dir, main), "fig05", &mut missing);
-    save(fig06(out_dir, &variants), "fig06", &mut missing);
-    save(fig07(out_dir, &variants), "fig07", &mut missing);
-    match &main.curve {
-        Ok(c) => {
-            save(
-                fig08(out_dir, c, &opts.tyre, fits.as_ref().ok().map(|f| &f.0)),
-                "fig08",
-                &mut missing,
-            );
-        }
-        Err(e) => missing.push(format!("fig08: contact curve: {e}")),
-    }
-    match fig09(
+    let data_files = write_figures(
         out_dir,
-        &variants,
-        &fits,
         opts,
-        exact_results.window.as_ref(),
-    ) {
-        Ok((figure, csv)) => {
-            save(figure, "fig09", &mut missing);
-            data_files.push(csv);
-        }
-        Err(e) => missing.push(format!("fig09: {e}")),
-    }
-    match exact_results.write_csv(out_dir) {
-        Ok(Some(path)) => data_files.push(path),
-        Ok(None) => {}
-        Err(e) => missing.push(format!("model_vs_exact.csv: {e}")),
-    }
-    let contact_length = rolling
-        .as_ref()
-        .map(|r| r.statics.contact_length)
-        .unwrap_or(opts.tyre.contact_length);
-    save(fig12(out_dir, main, contact_length), "fig12", &mut missing);
-    if let Ok(r) = &rolling {
-        let s = &r.statics;
-        save(
-            figures::fig11_static(
-                out_dir,
-                &StaticData {
-                    x: s.x.clone(),
-                    pressure: s.pressure.clone(),
-                    static_envelope: s.static_envelope.clone(),
-                    k_static: s.k_static.clone(),
-                    k_dynamic: s.k_dynamic.clone(),
-                    w: Some(s.w.clone()),
-                },
-            ),
-            "fig11",
-            &mut missing,
-        );
-        match (&r.result, &r.tracks) {
-            (Some(res), Some(tr)) => {
-                save(fig13(out_dir, res, tr), "fig13", &mut missing);
-                let mut series = vec![
-                    (
-                        "total short-wave contact force".to_string(),
-                        res.forces.dt,
-                        res.forces.total.clone(),
-                    ),
-                    (
-                        "long-wave force F_L + mean".to_string(),
-                        res.forces.dt,
-                        res.forces
-                            .long_wave
-                            .iter()
-                            .map(|f| f + res.forces.mean)
-                            .collect(),
-                    ),
-                ];
-                if let Ok(d) = &r.dynamics {
-                    series.push((
-                        "belt dynamics (eq. 24a, linear)".to_string(),
-                        d.dt,
-                        d.force.clone(),
-                    ));
-                }
-                save(
-                    figures::fig_force_time(
-                        out_dir,
-                        &series,
-                        Some(s.load),
-                        &match opts.duration {
-                            None => "Contact force against time, one pass".to_string(),
-                            Some(t) => format!("Contact force against time, {t} s"),
-                        },
-                    ),
-                    "force-time figure",
-                    &mut missing,
-                );
-                let mut spectra = vec![(
-                    "total short-wave contact force".to_string(),
-                    res.forces.third_octave.iter().map(|b| b.centre).collect(),
-                    res.forces.third_octave.iter().map(|b| b.level_db).collect(),
-                )];
-                let fl = third_octave(&res.forces.long_wave, res.forces.dt, 1.0);
-                if !fl.is_empty() {
-                    spectra.push((
-                        "long-wave force F_L".to_string(),
-                        fl.iter().map(|b| b.centre).collect(),
-                        fl.iter().map(|b| b.level_db).collect(),
-                    ));
-                }
-                if let Ok(d) = &r.dynamics {
-                    spectra.push((
-                        "belt dynamics (eq. 24a, linear)".to_string(),
-                        d.third_octave.iter().map(|b| b.centre_hz).collect(),
-                        d.third_octave.iter().map(|b| b.level_db).collect(),
-                    ));
-                }
-                save(
-                    figures::fig_force_spectrum(out_dir, &spectra, "1 N"),
-                    "force spectrum figure",
-                    &mut missing,
-                );
-            }
-            _ => missing.push(format!(
-                "fig13 and the force figures: {}",
-                r.rolling_error
-                    .clone()
-                    .unwrap_or_else(|| "no rolling result".into())
-            )),
-        }
-        if let Err(e) = &r.dynamics {
-            missing.push(format!("belt dynamics: {e}"));
-        }
-    }
-
+        &variants,
+        main,
+        &fits,
+        &rolling,
+        &exact_results,
+        &mut files,
+        &mut missing,
+    );
     files.extend(data_files);
 
     // Report.
@@ -502,6 +330,181 @@ pub fn generate(
         force_mean_rms: summary_numbers.2,
         timings,
     })
+}
+
+/// Saves a figure's SVG and PNG into `files`, or why it is missing into `missing`.
+fn save(
+    files: &mut Vec<PathBuf>,
+    missing: &mut Vec<String>,
+    r: Result<(PathBuf, PathBuf), plot::PlotError>,
+    what: &str,
+) {
+    match r {
+        Ok((a, b)) => {
+            files.push(a);
+            files.push(b);
+        }
+        Err(e) => missing.push(format!("{what}: {e}")),
+    }
+}
+
+/// Fig. 13 and the force figures (time series and spectrum) of the force pass `res` on the
+/// tracks `tr`, with the belt dynamics of `r` when they ran.
+fn force_figures(
+    out_dir: &Path,
+    opts: &ReportOptions,
+    r: &Rolling<'_>,
+    res: &RollingResult,
+    tr: &Tracks,
+    files: &mut Vec<PathBuf>,
+    missing: &mut Vec<String>,
+) {
+    save(files, missing, fig13(out_dir, res, tr), "fig13");
+    let mut series = vec![
+        (
+            "total short-wave contact force".to_string(),
+            res.forces.dt,
+            res.forces.total.clone(),
+        ),
+        (
+            "long-wave force F_L + mean".to_string(),
+            res.forces.dt,
+            res.forces
+                .long_wave
+                .iter()
+                .map(|f| f + res.forces.mean)
+                .collect(),
+        ),
+    ];
+    if let Ok(d) = &r.dynamics {
+        series.push((
+            "belt dynamics (eq. 24a, linear)".to_string(),
+            d.dt,
+            d.force.clone(),
+        ));
+    }
+    save(
+        files,
+        missing,
+        figures::fig_force_time(
+            out_dir,
+            &series,
+            Some(r.statics.load),
+            &match opts.duration {
+                None => "Contact force against time, one pass".to_string(),
+                Some(t) => format!("Contact force against time, {t} s"),
+            },
+        ),
+        "force-time figure",
+    );
+    let mut spectra = vec![(
+        "total short-wave contact force".to_string(),
+        res.forces.third_octave.iter().map(|b| b.centre).collect(),
+        res.forces.third_octave.iter().map(|b| b.level_db).collect(),
+    )];
+    let fl = third_octave(&res.forces.long_wave, res.forces.dt, 1.0);
+    if !fl.is_empty() {
+        spectra.push((
+            "long-wave force F_L".to_string(),
+            fl.iter().map(|b| b.centre).collect(),
+            fl.iter().map(|b| b.level_db).collect(),
+        ));
+    }
+    if let Ok(d) = &r.dynamics {
+        spectra.push((
+            "belt dynamics (eq. 24a, linear)".to_string(),
+            d.third_octave.iter().map(|b| b.centre_hz).collect(),
+            d.third_octave.iter().map(|b| b.level_db).collect(),
+        ));
+    }
+    save(
+        files,
+        missing,
+        figures::fig_force_spectrum(out_dir, &spectra, "1 N"),
+        "force spectrum figure",
+    );
+}
+
+/// The figures (SVG and PNG, into `files`; what cannot be drawn into `missing`) and the data
+/// files written beside them (returned).
+#[allow(clippy::too_many_arguments)]
+fn write_figures(
+    out_dir: &Path,
+    opts: &ReportOptions,
+    variants: &[Variant],
+    main: &Variant,
+    fits: &Result<(Eq13Fit, Eq15Fit), String>,
+    rolling: &Result<Rolling<'_>, String>,
+    exact_results: &ExactResults,
+    files: &mut Vec<PathBuf>,
+    missing: &mut Vec<String>,
+) -> Vec<PathBuf> {
+    let mut data_files = Vec::new();
+    let mut save = |r, what: &str, missing: &mut Vec<String>| save(files, missing, r, what);
+    save(fig05(out_dir, main), "fig05", missing);
+    save(fig06(out_dir, variants), "fig06", missing);
+    save(fig07(out_dir, variants), "fig07", missing);
+    match &main.curve {
+        Ok(c) => {
+            save(
+                fig08(out_dir, c, &opts.tyre, fits.as_ref().ok().map(|f| &f.0)),
+                "fig08",
+                missing,
+            );
+        }
+        Err(e) => missing.push(format!("fig08: contact curve: {e}")),
+    }
+    match fig09(out_dir, variants, fits, opts, exact_results.window.as_ref()) {
+        Ok((figure, csv)) => {
+            save(figure, "fig09", missing);
+            data_files.push(csv);
+        }
+        Err(e) => missing.push(format!("fig09: {e}")),
+    }
+    match exact_results.write_csv(out_dir) {
+        Ok(Some(path)) => data_files.push(path),
+        Ok(None) => {}
+        Err(e) => missing.push(format!("model_vs_exact.csv: {e}")),
+    }
+    let contact_length = rolling
+        .as_ref()
+        .map(|r| r.statics.contact_length)
+        .unwrap_or(opts.tyre.contact_length);
+    save(fig12(out_dir, main, contact_length), "fig12", missing);
+    if let Ok(r) = rolling {
+        let s = &r.statics;
+        save(
+            figures::fig11_static(
+                out_dir,
+                &StaticData {
+                    x: s.x.clone(),
+                    pressure: s.pressure.clone(),
+                    static_envelope: s.static_envelope.clone(),
+                    k_static: s.k_static.clone(),
+                    k_dynamic: s.k_dynamic.clone(),
+                    w: Some(s.w.clone()),
+                },
+            ),
+            "fig11",
+            missing,
+        );
+        match (&r.result, &r.tracks) {
+            (Some(res), Some(tr)) => {
+                force_figures(out_dir, opts, r, res, tr, files, missing);
+            }
+            _ => missing.push(format!(
+                "fig13 and the force figures: {}",
+                r.rolling_error
+                    .clone()
+                    .unwrap_or_else(|| "no rolling result".into())
+            )),
+        }
+        if let Err(e) = &r.dynamics {
+            missing.push(format!("belt dynamics: {e}"));
+        }
+    }
+
+    data_files
 }
 
 /// The headline numbers of the run, `report.json`, under the names of `rolling --json`:
@@ -557,6 +560,60 @@ fn numbers_json(run: &ChainRun, opts: &ReportOptions) -> serde_json::Value {
         "secant_stiffness": run.secant.done(),
         "operating_displacement": operating,
     })
+}
+
+/// The strip variants of the report: single, triple and full of a surface's centre strip
+/// (the chain's `road` is the one of [`ReportOptions::strip`]), or the one profile; and the
+/// index of the chain's.
+fn strip_variants(
+    input: &LoadedInput,
+    opts: &ReportOptions,
+    road: &chain::Road,
+) -> anyhow::Result<(Vec<Variant>, usize)> {
+    let d_strip = opts.tyre.strip_width;
+    // The other strip variants of a surface, for the figures.
+    let is_surface = matches!(input.data, SurfaceData::Surface(_));
+    let variant_list: Vec<StripVariant> = if is_surface {
+        vec![
+            StripVariant::Single,
+            StripVariant::Triple,
+            StripVariant::Full,
+        ]
+    } else {
+        vec![opts.strip]
+    };
+    let mut variants = Vec::new();
+    for v in &variant_list {
+        let name = if is_surface {
+            v.to_string()
+        } else {
+            "profile".to_string()
+        };
+        if *v == opts.strip {
+            variants.push(Variant {
+                name,
+                profile: road.profile.clone(),
+                decomposition: road.decomposition.clone(),
+                curve: road.curve.as_result().cloned(),
+            });
+            continue;
+        }
+        let profile = input.road_profile(*v, d_strip)?;
+        let decomposition = decompose(&profile, &opts.envelope)
+            .with_context(|| format!("{}: envelope decomposition", input.name))?;
+        let curve = contact_curve(&decomposition.levels, &opts.tyre).map_err(|e| e.to_string());
+        variants.push(Variant {
+            name,
+            profile,
+            decomposition,
+            curve,
+        });
+    }
+    let main_idx = variant_list
+        .iter()
+        .position(|v| *v == opts.strip)
+        .unwrap_or(0);
+    Ok((variants, main_idx))
 }
 
 /// The laws against the exact contact ([`exact`]): the window of an areal input (`None`

@@ -903,3 +903,100 @@ fn dynamics_stage(
     }
     Ok(Dynamics { result, statics })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each run length counts its steps: the patch's samples off the end for `NoWrap`, the
+    /// samples for a whole pass, the rounded time, the count given.
+    #[test]
+    fn run_length_counts_steps() {
+        let (dx, speed) = (0.25e-3, 50.0 / 3.6);
+        let budget = tyre_fd::limits::DEFAULT_MAX_STEPS;
+        let steps = |r: RunLength| r.steps(dx, speed, 4000, 400, budget);
+        assert_eq!(steps(RunLength::NoWrap).unwrap(), 3600);
+        assert_eq!(steps(RunLength::WholePass).unwrap(), 4000);
+        // 0.01 s at 50 km/h is 0.1389 m of road, 555.6 samples of 0.25 mm
+        assert_eq!(steps(RunLength::Seconds(0.01)).unwrap(), 556);
+        assert_eq!(steps(RunLength::Steps(17)).unwrap(), 17);
+        assert!(steps(RunLength::Steps(0)).is_err());
+        assert!(steps(RunLength::Seconds(-1.0)).is_err());
+        // a patch longer than the road still runs one step
+        assert_eq!(
+            RunLength::NoWrap
+                .steps(dx, speed, 100, 400, budget)
+                .unwrap(),
+            1
+        );
+        // the time of n steps gives n steps whether floored or rounded
+        let dt = dx / speed;
+        for n in [1, 2, 555, 4000] {
+            let t = RunLength::duration_of(n, dt);
+            assert_eq!((t / dt).floor() as usize, n);
+            assert_eq!(
+                RunLength::Seconds(t)
+                    .steps(dx, speed, 10, 1, budget)
+                    .unwrap(),
+                n
+            );
+        }
+    }
+
+    /// A run over its step budget fails in the force pass with a typed error, and the
+    /// dynamics that would follow are skipped for it; without dynamics they are not asked for.
+    #[test]
+    fn stages_fail_and_skip_with_their_reasons() {
+        let input = crate::input::InputArgs::default().load().unwrap();
+        let over = Scenario {
+            run: RunLength::Steps(1000),
+            max_steps: 10,
+            dynamics: Some(DynamicsScenario {
+                variant: DynamicsVariant::Linear,
+                params: DynamicsParams::default(),
+                dx: 1e-3,
+                run: RunLength::Steps(10),
+                probes: Vec::new(),
+                snapshots: Vec::new(),
+            }),
+            ..Scenario::default()
+        };
+        let run = run(&input, &over, Hooks::default()).unwrap();
+        assert!(run.road.curve.done().is_some());
+        let k = *run.secant.done().unwrap();
+        assert!(k > 1e8 && k < 3e9, "K_s0 {k}");
+        assert!(run.prepared.done().is_some());
+        assert!(run.force.error().is_some_and(ChainError::is_over_budget));
+        assert!(matches!(
+            run.dynamics,
+            Stage::Skipped(Skip::Needs("force pass"))
+        ));
+        assert_eq!(
+            run.track_kind,
+            TrackKind::Strips {
+                count: 14,
+                variant: StripVariant::Triple
+            }
+        );
+        // a given K_s0 is kept by a curve law
+        let given = Scenario {
+            static_contact_stiffness: Some(3e8),
+            road_law: RoadLawKind::Table,
+            run: RunLength::Steps(5),
+            ..Scenario::default()
+        };
+        let run2 = super::run(&input, &given, Hooks::default()).unwrap();
+        let p = run2.prepared.done().unwrap();
+        assert_eq!(p.params.static_contact_stiffness, 3e8);
+        let f = run2.force.done().unwrap();
+        assert_eq!(f.result.forces.total.len(), 5);
+        assert!(matches!(run2.dynamics, Stage::Skipped(Skip::NotAsked)));
+        // more tracks than strips is an error of the run
+        let many = Scenario {
+            tracks: Some(99),
+            ..Scenario::default()
+        };
+        let e = super::run(&input, &many, Hooks::default()).unwrap_err();
+        assert!(matches!(e, ChainError::Tracks { requested: 99, .. }), "{e}");
+    }
+}

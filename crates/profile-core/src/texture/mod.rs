@@ -433,54 +433,14 @@ pub fn mean_profile_depth(x: &[f64], z: &[f64], params: &MpdParams) -> Result<Mp
     mpd_mm(xs, zs, params)
 }
 
-/// The chain on positions and heights in millimetres.
-fn mpd_mm(mut xs: Vec<f64>, mut zs: Vec<f64>, params: &MpdParams) -> Result<MpdResult> {
-    let round = params.round_decimals_mm;
-
+/// The chain on positions and heights in millimetres: one function a step of the module
+/// documentation.
+fn mpd_mm(xs: Vec<f64>, zs: Vec<f64>, params: &MpdParams) -> Result<MpdResult> {
     // 1. Plates.
-    let mut origin = 0.0;
-    if let Some(p) = params.plates {
-        let thr = par_mm(p.threshold);
-        let margin = par_mm(p.margin);
-        let n = zs.len();
-        let mut carried = f64::NAN;
-        let plate: Vec<bool> = zs
-            .iter()
-            .map(|&v| {
-                if !v.is_nan() {
-                    carried = v;
-                }
-                carried > thr
-            })
-            .collect();
-        let mid = n.div_ceil(2);
-        let change = |i: usize| i > 0 && plate[i] != plate[i - 1];
-        let start = (0..mid).rev().find(|&i| change(i)).map(|i| xs[i] + margin);
-        let end = (mid..n).find(|&i| change(i)).map(|i| xs[i] - margin);
-        let mut keep: Vec<bool> = vec![true; n];
-        if let Some(e) = end {
-            keep.iter_mut().zip(&xs).for_each(|(k, &xv)| *k &= xv < e);
-        }
-        if let Some(s) = start {
-            keep.iter_mut().zip(&xs).for_each(|(k, &xv)| *k &= xv >= s);
-        }
-        let mut nx = Vec::new();
-        let mut nz = Vec::new();
-        for i in 0..n {
-            if keep[i] {
-                nx.push(xs[i] - start.unwrap_or(0.0));
-                nz.push(zs[i]);
-            }
-        }
-        if nx.len() < 2 {
-            return Err(ProfileError::Invalid(
-                "fewer than two samples between the reference plates".into(),
-            ));
-        }
-        origin = start.unwrap_or(0.0);
-        xs = nx;
-        zs = nz;
-    }
+    let (xs, mut zs, origin) = match params.plates {
+        Some(p) => remove_plates(xs, zs, p)?,
+        None => (xs, zs, 0.0),
+    };
     let n = xs.len();
     let range = ((xs[0] + origin) * 1e-3, (xs[n - 1] + origin) * 1e-3);
     let seg_mm = par_mm(params.segment_length);
@@ -491,12 +451,74 @@ fn mpd_mm(mut xs: Vec<f64>, mut zs: Vec<f64>, params: &MpdParams) -> Result<MpdR
             100.0 * params.min_segment_fill
         )));
     }
-
     // 2. Dropouts.
     let dropout: Vec<bool> = zs.iter().map(|v| v.is_nan()).collect();
     fill_dropouts(&xs, &mut zs)?;
-
     // 3. Resampling.
+    let (rx, mut rz, spacing) = resample(&xs, &zs, params)?;
+    // 4. Spikes.
+    let spike = suppress_spikes(&rx, &mut rz, params)?;
+    // Spectrum of the corrected profile (metres), line removed.
+    let third_octave = {
+        let mut zm: Vec<f64> = rz.iter().map(|v| v * 1e-3).collect();
+        remove_line(&rx, &mut zm, None);
+        spectrum::third_octave_wavelengths(&zm, spacing * 1e-3, 1e-6, 2e-3, 0.5)
+    };
+    // 5-6. Filters.
+    let rz = filter_profile(rz, spacing, params)?;
+    // 7. Segments.
+    let segments = segment_msd(&xs, &dropout, &rx, &rz, &spike, spacing, params)?;
+    summarise_segments(segments, third_octave, range, spacing * 1e-3)
+}
+
+/// Step 1: the profile between the reference plates (heights above `threshold`), `margin`
+/// inside them, its positions from the first plate's edge; and that edge (mm).
+fn remove_plates(xs: Vec<f64>, zs: Vec<f64>, p: PlateParams) -> Result<(Vec<f64>, Vec<f64>, f64)> {
+    let thr = par_mm(p.threshold);
+    let margin = par_mm(p.margin);
+    let n = zs.len();
+    let mut carried = f64::NAN;
+    let plate: Vec<bool> = zs
+        .iter()
+        .map(|&v| {
+            if !v.is_nan() {
+                carried = v;
+            }
+            carried > thr
+        })
+        .collect();
+    let mid = n.div_ceil(2);
+    let change = |i: usize| i > 0 && plate[i] != plate[i - 1];
+    let start = (0..mid).rev().find(|&i| change(i)).map(|i| xs[i] + margin);
+    let end = (mid..n).find(|&i| change(i)).map(|i| xs[i] - margin);
+    let mut keep: Vec<bool> = vec![true; n];
+    if let Some(e) = end {
+        keep.iter_mut().zip(&xs).for_each(|(k, &xv)| *k &= xv < e);
+    }
+    if let Some(s) = start {
+        keep.iter_mut().zip(&xs).for_each(|(k, &xv)| *k &= xv >= s);
+    }
+    let mut nx = Vec::new();
+    let mut nz = Vec::new();
+    for i in 0..n {
+        if keep[i] {
+            nx.push(xs[i] - start.unwrap_or(0.0));
+            nz.push(zs[i]);
+        }
+    }
+    if nx.len() < 2 {
+        return Err(ProfileError::Invalid(
+            "fewer than two samples between the reference plates".into(),
+        ));
+    }
+    Ok((nx, nz, start.unwrap_or(0.0)))
+}
+
+/// Step 3: the profile resampled to `resample_spacing` by the mean of each bin when it is
+/// finer; the positions, heights and spacing (mm).
+fn resample(xs: &[f64], zs: &[f64], params: &MpdParams) -> Result<(Vec<f64>, Vec<f64>, f64)> {
+    let round = params.round_decimals_mm;
+    let n = xs.len();
     let target = par_mm(params.resample_spacing);
     let data_spacing = (xs[n - 1] - xs[0]) / (n - 1) as f64;
     if data_spacing > par_mm(params.max_spacing) * (1.0 + 1e-9) {
@@ -506,8 +528,8 @@ fn mpd_mm(mut xs: Vec<f64>, mut zs: Vec<f64>, params: &MpdParams) -> Result<MpdR
             reason: "coarser than the largest spacing accepted for MPD (max_spacing)",
         });
     }
-    let (rx, mut rz, spacing) = if data_spacing >= target * (1.0 - 1e-9) {
-        (xs.clone(), zs.clone(), data_spacing)
+    let (rx, rz, spacing) = if data_spacing >= target * (1.0 - 1e-9) {
+        (xs.to_vec(), zs.to_vec(), data_spacing)
     } else {
         let mut rx = Vec::new();
         let mut rz = Vec::new();
@@ -535,8 +557,14 @@ fn mpd_mm(mut xs: Vec<f64>, mut zs: Vec<f64>, params: &MpdParams) -> Result<MpdR
             needed: 3,
         });
     }
+    Ok((rx, rz, spacing))
+}
 
-    // 4. Spikes.
+/// Step 4: samples next to a jump of at least `spike_alpha` times the mean step replaced by
+/// interpolation; which samples were spikes.
+fn suppress_spikes(rx: &[f64], rz: &mut [f64], params: &MpdParams) -> Result<Vec<bool>> {
+    let round = params.round_decimals_mm;
+    let m = rx.len();
     let mean_step = (rx[m - 1] - rx[0]) / (m - 1) as f64;
     let threshold = round_dec(params.spike_alpha * mean_step, round);
     let jump: Vec<bool> = (0..m - 1)
@@ -551,17 +579,13 @@ fn mpd_mm(mut xs: Vec<f64>, mut zs: Vec<f64>, params: &MpdParams) -> Result<MpdR
                 rz[i] = f64::NAN;
             }
         }
-        fill_dropouts(&rx, &mut rz)?;
+        fill_dropouts(rx, rz)?;
     }
+    Ok(spike)
+}
 
-    // Spectrum of the corrected profile (metres), line removed.
-    let third_octave = {
-        let mut zm: Vec<f64> = rz.iter().map(|v| v * 1e-3).collect();
-        remove_line(&rx, &mut zm, None);
-        spectrum::third_octave_wavelengths(&zm, spacing * 1e-3, 1e-6, 2e-3, 0.5)
-    };
-
-    // 5-6. Filters.
+/// Steps 5-6: the high-pass slope suppression and the low-pass filter, when asked for.
+fn filter_profile(mut rz: Vec<f64>, spacing: f64, params: &MpdParams) -> Result<Vec<f64>> {
     if let SlopeSuppression::HighPass { cutoff } = params.slope {
         let f = filter::butter2(filter::Kind::High, par_mm(cutoff), spacing)?;
         rz = f.filtfilt(&rz, params.filter_pad)?;
@@ -570,8 +594,22 @@ fn mpd_mm(mut xs: Vec<f64>, mut zs: Vec<f64>, params: &MpdParams) -> Result<MpdR
         let f = filter::butter2(filter::Kind::Low, par_mm(c), spacing)?;
         rz = f.filtfilt(&rz, params.filter_pad)?;
     }
+    Ok(rz)
+}
 
-    // 7. Segments.
+/// Step 7: the mean segment depth of each segment of `segment_length` (mm) with enough
+/// samples, and whether its dropouts and spikes leave it valid.
+fn segment_msd(
+    xs: &[f64],
+    dropout: &[bool],
+    rx: &[f64],
+    rz: &[f64],
+    spike: &[bool],
+    spacing: f64,
+    params: &MpdParams,
+) -> Result<Vec<SegmentMsd>> {
+    let round = params.round_decimals_mm;
+    let (n, m) = (xs.len(), rx.len());
     let seg = par_mm(params.segment_length);
     let xmax = xs[n - 1];
     let n_edges = ((xmax + seg) / seg).ceil().max(1.0) as usize;
@@ -662,7 +700,7 @@ fn mpd_mm(mut xs: Vec<f64>, mut zs: Vec<f64>, params: &MpdParams) -> Result<MpdR
             needed: (nominal * params.min_segment_fill).ceil() as usize,
         });
     }
-    summarise_segments(segments, third_octave, range, spacing * 1e-3)
+    Ok(segments)
 }
 
 /// MPD, ETD and the spread of the segments' MSD (step 8) from the segments of the chain, in

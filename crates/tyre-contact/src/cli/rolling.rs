@@ -1,9 +1,10 @@
 //! `tyre-contact rolling`: the static contact patch and the time-varying contact forces of
 //! a rolling tyre (paper section 6, eq. 16-22 and 24b; library: `tyre_fd::rolling`).
 //!
-//! The road's contact law comes from the input itself: the pressure-displacement curve of
-//! its strip profiles (`contact_mech::curves_for_strips`, or `curve_for_profile` for a
-//! single profile), its secant stiffness at the operating pressure 2e5 Pa as `K_s0` (unless
+//! The command builds a [`Scenario`] ([`scenario`]) and runs the one chain
+//! ([`crate::chain::run`]) that `tyre-contact report` runs too. The road's contact law comes
+//! from the input itself: the pressure-displacement curve of the road profile of the strip
+//! variant (`--strip` of the centre strip of a surface, or the profile), its secant stiffness at the operating pressure 2e5 Pa as `K_s0` (unless
 //! `--static-contact-stiffness` is given), and the static envelope and dynamic stiffness from
 //! the road law `--road-law`: the law the force pass implies on its own tracks (`consistent`,
 //! default: `K_s0` is then that law's secant at 2e5 Pa, and the whole-pass mean contact force

@@ -1,6 +1,7 @@
 //! Figures and a report of the whole chain.
 //!
-//! [`generate`] runs, on a loaded surface or profile:
+//! [`generate`] runs the chain ([`crate::chain::run`] on the [`scenario`] of its options,
+//! as `tyre-contact rolling` does) and, on a loaded surface or profile:
 //!
 //! 1. the strip profiles (single, triple and full of the centre strip of a surface; a profile
 //!    is analysed as it is, and the report says so), their envelope decomposition
@@ -21,7 +22,8 @@
 //!
 //! and writes into the output folder the figures ([`figures`], SVG and PNG; the data of
 //! fig. 9 also as `fig09_pressure.csv`, the comparisons with the exact contact as
-//! `model_vs_exact.csv`) and `report.md` and `report.html` with the parameters, the
+//! `model_vs_exact.csv`), `report.json` (the headline numbers under the names of
+//! `rolling --json`) and `report.md` and `report.html` with the parameters, the
 //! per-level table, the operating point, the fit constants, the static solution, the force statistics and the comparison with the values
 //! the paper quotes. A stage that cannot run on the data (for example an operating pressure
 //! beyond what the profile supports) is reported, with its reason, in the report and in
@@ -64,9 +66,9 @@ pub struct ReportOptions {
     pub load: f64,
     /// Rolling speed (m/s). Default 50 km/h.
     pub speed: f64,
-    /// Simulated time of the force pass (s). Default `None`: one pass over the road, the
-    /// steps during which the patch stays on the measured road, so that the long-wave
-    /// force and the strips of a surface show no seam where the profile would wrap around.
+    /// Simulated time of the force pass (s). Default `None`: one whole pass over the road
+    /// ([`RunLength::WholePass`], as `tyre-contact rolling`), over which the consistent road
+    /// law's mean contact force is the wheel load.
     pub duration: Option<f64>,
     /// Tracks across the tyre for a single profile (seeded random shifts). Default
     /// `floor(b/D)` = 14.

@@ -877,7 +877,8 @@ fn run_once(
         });
     }
 
-    let kd_e = tyre.e_star() / d; // E*/D
+    // The moving contact stiffness of eq. 23, E*/D per area on a cell in contact.
+    let kd_e = tyre.e_star() / d;
     let n = grid.len();
     let kc_fixed: Option<Vec<f64>> = if variant == DynamicsVariant::Linear {
         let mut k = vec![0.0; n];
@@ -941,6 +942,8 @@ fn run_once(
             }
             for (k, &r) in wr.iter().enumerate() {
                 let node = (i0 + k) * ny + q + margin;
+                // eq. 23: the contact load (E*/D) w_r, less the static pressure the belt
+                // already carries (module doc, "Static preload")
                 load[node] = kd_e * r - ps_patch[k];
                 if moving {
                     kc_var[node] = if r > 0.0 { kd_e } else { 0.0 };

@@ -1235,7 +1235,6 @@ impl ReportInput<'_> {
     fn statics_and_forces(&self, d: &mut Doc) {
         let Self {
             opts,
-            main,
             rolling,
             exact_results,
             ..
@@ -1271,84 +1270,7 @@ impl ReportInput<'_> {
                     ],
                 ];
                 if let Some(res) = &r.result {
-                    let f = &res.forces;
-                    rows.extend([
-                        vec![
-                            format!("K_d0 (road law {} at the mean pressure)", opts.road_law),
-                            g(res.k_d0),
-                            "N/m^3".into(),
-                        ],
-                        vec!["K_L = b L_s K_d0".into(), g(res.k_l), "N/m".into()],
-                        vec!["tracks".into(), res.shifts.len().to_string(), "-".into()],
-                        vec![
-                            "road spacing of the tracks".into(),
-                            r.tracks.as_ref().map(|t| mm(t.dx)).unwrap_or_default(),
-                            "mm".into(),
-                        ],
-                        vec!["time step dt".into(), g(f.dt), "s".into()],
-                        vec!["steps".into(), f.total.len().to_string(), "-".into()],
-                        vec!["mean total short-wave force".into(), g(f.mean), "N".into()],
-                        vec!["RMS about the mean".into(), g(f.rms), "N".into()],
-                        vec![
-                            "mean force / wheel load".into(),
-                            format!("{:.3}", f.mean / s.load),
-                            "-".into(),
-                        ],
-                        vec![
-                            "F_L mean, RMS".into(),
-                            format!(
-                                "{}, {}",
-                                g(f.long_wave_mean_rms.0),
-                                g(f.long_wave_mean_rms.1)
-                            ),
-                            "N".into(),
-                        ],
-                    ]);
-                    // The mean force and the load: eq. 22 carries the static envelope by its own
-                    // pressure law p22(w) = (E*/D) mean_q g_q(w); the consistent road law is that
-                    // law, eq. 14's table (the paper's construction) is softer.
-                    if let Some(t) = &r.tracks {
-                        let e_star = opts.tyre.e_star();
-                        let whole = tyre_fd::forces::full_pass_mean_force(
-                            t,
-                            &res.patch_static_envelope,
-                            e_star,
-                        );
-                        rows.push(vec![
-                            "whole-pass mean force E* dx sum_q sum_i g_q(w_s(x_i))".into(),
-                            g(whole),
-                            "N".into(),
-                        ]);
-                        rows.push(vec![
-                            format!(
-                                "whole-pass mean force / wheel load (road law {})",
-                                opts.road_law
-                            ),
-                            format!("{:.4}", whole / s.load),
-                            "-".into(),
-                        ]);
-                        if let Ok(w_op) = main.operating(opts.operating_pressure) {
-                            let p22 = tyre_fd::forces::penetration_pressure(
-                                t,
-                                w_op,
-                                e_star,
-                                opts.tyre.strip_width,
-                            );
-                            rows.push(vec![
-                                "eq. 22 law over eq. 14 law at the operating displacement, p22(w_op) / p_s0"
-                                    .into(),
-                                format!("{:.3}", p22 / opts.operating_pressure),
-                                "-".into(),
-                            ]);
-                        }
-                    }
-                    if let Some(b) = f.dominant_band() {
-                        rows.push(vec![
-                            "dominant band".into(),
-                            format!("{:.0} Hz, {:.1} dB re 1 N", b.centre, b.level_db),
-                            "-".into(),
-                        ]);
-                    }
+                    self.force_rows(r, res, &mut rows);
                 } else if let Some(e) = &r.rolling_error {
                     d.p(format!("Forces not computed: {e}"));
                 }
@@ -1379,13 +1301,89 @@ impl ReportInput<'_> {
         exact_results.section(d, opts, rolling);
     }
 
+    /// The rows of the force pass `res` of `r`: K_d0, K_L, the tracks, the steps, the mean
+    /// and RMS force and the whole-pass identity of eq. 22's pressure law.
+    fn force_rows(&self, r: &Rolling<'_>, res: &RollingResult, rows: &mut Vec<Vec<String>>) {
+        let Self { opts, main, .. } = *self;
+        let s = r.statics;
+        let f = &res.forces;
+        rows.extend([
+            vec![
+                format!("K_d0 (road law {} at the mean pressure)", opts.road_law),
+                g(res.k_d0),
+                "N/m^3".into(),
+            ],
+            vec!["K_L = b L_s K_d0".into(), g(res.k_l), "N/m".into()],
+            vec!["tracks".into(), res.shifts.len().to_string(), "-".into()],
+            vec![
+                "road spacing of the tracks".into(),
+                r.tracks.as_ref().map(|t| mm(t.dx)).unwrap_or_default(),
+                "mm".into(),
+            ],
+            vec!["time step dt".into(), g(f.dt), "s".into()],
+            vec!["steps".into(), f.total.len().to_string(), "-".into()],
+            vec!["mean total short-wave force".into(), g(f.mean), "N".into()],
+            vec!["RMS about the mean".into(), g(f.rms), "N".into()],
+            vec![
+                "mean force / wheel load".into(),
+                format!("{:.3}", f.mean / s.load),
+                "-".into(),
+            ],
+            vec![
+                "F_L mean, RMS".into(),
+                format!(
+                    "{}, {}",
+                    g(f.long_wave_mean_rms.0),
+                    g(f.long_wave_mean_rms.1)
+                ),
+                "N".into(),
+            ],
+        ]);
+        // The mean force and the load: eq. 22 carries the static envelope by its own
+        // pressure law p22(w) = (E*/D) mean_q g_q(w); the consistent road law is that
+        // law, eq. 14's table (the paper's construction) is softer.
+        if let Some(t) = &r.tracks {
+            let e_star = opts.tyre.e_star();
+            let whole =
+                tyre_fd::forces::full_pass_mean_force(t, &res.patch_static_envelope, e_star);
+            rows.push(vec![
+                "whole-pass mean force E* dx sum_q sum_i g_q(w_s(x_i))".into(),
+                g(whole),
+                "N".into(),
+            ]);
+            rows.push(vec![
+                format!(
+                    "whole-pass mean force / wheel load (road law {})",
+                    opts.road_law
+                ),
+                format!("{:.4}", whole / s.load),
+                "-".into(),
+            ]);
+            if let Ok(w_op) = main.operating(opts.operating_pressure) {
+                let p22 =
+                    tyre_fd::forces::penetration_pressure(t, w_op, e_star, opts.tyre.strip_width);
+                rows.push(vec![
+                    "eq. 22 law over eq. 14 law at the operating displacement, p22(w_op) / p_s0"
+                        .into(),
+                    format!("{:.3}", p22 / opts.operating_pressure),
+                    "-".into(),
+                ]);
+            }
+        }
+        if let Some(b) = f.dominant_band() {
+            rows.push(vec![
+                "dominant band".into(),
+                format!("{:.0} Hz, {:.1} dB re 1 N", b.centre, b.level_db),
+                "-".into(),
+            ]);
+        }
+    }
+
     /// The section "Comparison with the paper".
     fn paper_comparison(&self, d: &mut Doc) {
         let Self {
             opts,
-            variants,
             main,
-            fits,
             secant,
             rolling,
             ..
@@ -1485,6 +1483,29 @@ impl ReportInput<'_> {
             "Set by the texture depth and the contact geometry of the surface under the rubber at p_s0.",
             1e3,
         );
+        self.paper_curve_rows(&mut row);
+        d.table(
+            &[
+                "quantity",
+                "this project",
+                "paper",
+                "difference",
+                "unit",
+                "why they differ",
+            ],
+            rows,
+        );
+    }
+
+    /// The rows of the comparison with the paper from the curves: `w_sat`, `p_sat` and the
+    /// displacement of each strip variant at the operating pressure.
+    fn paper_curve_rows(&self, row: &mut dyn FnMut(&str, Option<f64>, f64, &str, &str, f64)) {
+        let Self {
+            opts,
+            variants,
+            fits,
+            ..
+        } = *self;
         let (wsat, psat) = match fits {
             Ok((_, b)) => (Some(b.w_sat), Some(b.p_sat)),
             Err(_) => (None, None),
@@ -1536,17 +1557,6 @@ impl ReportInput<'_> {
                 1e3,
             );
         }
-        d.table(
-            &[
-                "quantity",
-                "this project",
-                "paper",
-                "difference",
-                "unit",
-                "why they differ",
-            ],
-            rows,
-        );
     }
 
     /// The sections "Figures" and "Not produced".

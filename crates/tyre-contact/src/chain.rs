@@ -101,8 +101,9 @@ impl RunLength {
         }
     }
 
-    /// The simulated time that holds exactly `steps` steps of `dt` whether it is rounded or
-    /// floored to whole steps (half a step beyond the last).
+    /// The simulated time that holds exactly `steps` steps of `dt` when it is floored to whole
+    /// steps, as the belt dynamics count them (half a step beyond the last, so that rounding
+    /// of `steps * dt` cannot drop the last one).
     pub fn duration_of(steps: usize, dt: f64) -> f64 {
         (steps as f64 + 0.5) * dt
     }
@@ -929,13 +930,14 @@ mod tests {
                 .unwrap(),
             1
         );
-        // the time of n steps gives n steps whether floored or rounded
+        // the dynamics floor their time to whole steps: the time of n steps holds n of them;
+        // the force pass rounds: n dt is n steps
         let dt = dx / speed;
         for n in [1, 2, 555, 4000] {
             let t = RunLength::duration_of(n, dt);
             assert_eq!((t / dt).floor() as usize, n);
             assert_eq!(
-                RunLength::Seconds(t)
+                RunLength::Seconds(n as f64 * dt)
                     .steps(dx, speed, 10, 1, budget)
                     .unwrap(),
                 n

@@ -560,19 +560,95 @@ impl DynamicsResult {
     }
 }
 
-/// The belt a run steps: the general one (sparse or block factor) or the modal fast path.
-enum StepSolver {
-    General(Belt),
-    Modal(ModalBelt),
+/// The cells under the patch and their contact stiffness at one step: rows `i0..i1` of
+/// `ny` cells across, the `nq` tracks from cell `margin`.
+struct PatchCells<'a> {
+    i0: usize,
+    i1: usize,
+    ny: usize,
+    nq: usize,
+    margin: usize,
+    /// The moving contact stiffness of eq. 23 on each node (zero off contact).
+    kc_var: &'a [f64],
+    /// The steady stiffness `K_d(x)` of the linear variant on each node.
+    kc_fixed: Option<&'a [f64]>,
+    /// `K_d(x)` of each row (the modal path: the same on every cell of a row).
+    kd_x: &'a [f64],
+    /// Whether the contact stiffness moves with the contacts.
+    moving: bool,
 }
 
-impl StepSolver {
+/// The belt a run steps: the general one (sparse or block factor) or the modal fast path.
+trait StepSolver {
+    /// One time step under the loads `load` (per area, every node).
+    fn step(&mut self, load: &[f64], c: &PatchCells<'_>) -> Result<(), FdError>;
+    /// The contact force over the patch per cell area: the load less the contact stiffness
+    /// times the belt displacement.
+    fn contact_force(&self, load: &[f64], c: &PatchCells<'_>) -> f64;
+    /// The mean belt displacement across the tracks of row `i`.
+    fn probe(&self, i: usize, c: &PatchCells<'_>) -> f64;
     /// The whole displacement field.
-    fn full(&self) -> Vec<f64> {
-        match self {
-            Self::General(b) => b.displacement().to_vec(),
-            Self::Modal(b) => b.displacement(),
+    fn full(&self) -> Vec<f64>;
+    /// Factorizations of the belt matrix so far.
+    fn factorizations(&self) -> usize;
+}
+
+impl StepSolver for Belt {
+    fn step(&mut self, load: &[f64], c: &PatchCells<'_>) -> Result<(), FdError> {
+        Belt::step(self, load, c.moving.then_some(c.kc_var))
+    }
+
+    fn contact_force(&self, load: &[f64], c: &PatchCells<'_>) -> f64 {
+        let u = self.displacement();
+        let mut f = 0.0;
+        for i in c.i0..c.i1 {
+            for q in 0..c.nq {
+                let k = i * c.ny + q + c.margin;
+                let kc = c.kc_var[k] + c.kc_fixed.map_or(0.0, |f| f[k]);
+                f += load[k] - kc * u[k];
+            }
         }
+        f
+    }
+
+    fn probe(&self, i: usize, c: &PatchCells<'_>) -> f64 {
+        let start = i * c.ny + c.margin;
+        self.displacement()[start..start + c.nq].iter().sum::<f64>() / c.nq as f64
+    }
+
+    fn full(&self) -> Vec<f64> {
+        self.displacement().to_vec()
+    }
+
+    fn factorizations(&self) -> usize {
+        self.refactorizations()
+    }
+}
+
+impl StepSolver for ModalBelt {
+    fn step(&mut self, load: &[f64], c: &PatchCells<'_>) -> Result<(), FdError> {
+        ModalBelt::step(self, &load[c.i0 * c.ny..c.i1 * c.ny], c.i0)
+    }
+
+    fn contact_force(&self, load: &[f64], c: &PatchCells<'_>) -> f64 {
+        // K_d is the same on every cell of a row: sum the row, not every node.
+        let mut f = load[c.i0 * c.ny..c.i1 * c.ny].iter().sum::<f64>();
+        for i in c.i0..c.i1 {
+            f -= c.kd_x[i] * self.row_sum(i);
+        }
+        f
+    }
+
+    fn probe(&self, i: usize, c: &PatchCells<'_>) -> f64 {
+        self.row_sum(i) / c.ny as f64
+    }
+
+    fn full(&self) -> Vec<f64> {
+        self.displacement()
+    }
+
+    fn factorizations(&self) -> usize {
+        1
     }
 }
 
@@ -994,11 +1070,11 @@ fn run_once(
     };
     let zero = vec![0.0; n];
     let kd_x: Vec<f64> = kc_total0.iter().step_by(ny).copied().collect();
-    let mut solver = match solver_used {
+    let mut solver: Box<dyn StepSolver> = match solver_used {
         BeltSolver::Modal => {
             let mut b = ModalBelt::new(grid, &phys, dt, &kd_x)?;
             b.set_state(&u0, &zero, &load)?;
-            StepSolver::Modal(b)
+            Box::new(b)
         }
         _ => {
             let mut b = if solver_used == BeltSolver::Sparse {
@@ -1007,7 +1083,7 @@ fn run_once(
                 Belt::new_block(grid, phys.clone(), dt, kc_fixed.as_deref())?
             };
             b.set_state(&u0, &zero, &load, moving.then_some(kc_var.as_slice()))?;
-            StepSolver::General(b)
+            Box::new(b)
         }
     };
 
@@ -1028,47 +1104,27 @@ fn run_once(
     let area = grid.cell_area();
     let mut steps = 0;
     let mut completed = true;
-    let patch = i0 * ny..i1 * ny;
     for step in 1..=n_steps {
         if cancel.load(Ordering::Relaxed) {
             completed = false;
             break;
         }
         fill_loads(step, &mut load, &mut kc_var);
-        match &mut solver {
-            StepSolver::General(b) => b.step(&load, moving.then_some(kc_var.as_slice()))?,
-            StepSolver::Modal(b) => b.step(&load[patch.clone()], i0)?,
-        }
-        let mut f = 0.0;
-        match &solver {
-            StepSolver::General(b) => {
-                let u = b.displacement();
-                for i in i0..i1 {
-                    for q in 0..nq {
-                        let k = i * ny + q + margin;
-                        let kc = kc_var[k] + kc_fixed.as_ref().map_or(0.0, |f| f[k]);
-                        f += load[k] - kc * u[k];
-                    }
-                }
-            }
-            StepSolver::Modal(b) => {
-                // K_d is the same on every cell of a row: sum the row, not every node.
-                f = load[patch.clone()].iter().sum::<f64>();
-                for i in i0..i1 {
-                    f -= kd_x[i] * b.row_sum(i);
-                }
-            }
-        }
-        force.push(f * area + static_force);
+        let cells = PatchCells {
+            i0,
+            i1,
+            ny,
+            nq,
+            margin,
+            kc_var: &kc_var,
+            kc_fixed: kc_fixed.as_deref(),
+            kd_x: &kd_x,
+            moving,
+        };
+        solver.step(&load, &cells)?;
+        force.push(solver.contact_force(&load, &cells) * area + static_force);
         for (p, &i) in probe_idx.iter().enumerate() {
-            let mean = match &solver {
-                StepSolver::General(b) => {
-                    let u = &b.displacement()[i * ny + margin..i * ny + margin + nq];
-                    u.iter().sum::<f64>() / nq as f64
-                }
-                StepSolver::Modal(b) => b.row_sum(i) / ny as f64,
-            };
-            probes[p].push(mean);
+            probes[p].push(solver.probe(i, &cells));
         }
         let t = step as f64 * dt;
         while snap_next < snap_times.len() && snap_times[snap_next] <= t + 0.5 * dt {
@@ -1108,10 +1164,7 @@ fn run_once(
             third_octave,
             steps,
             completed,
-            factorizations: match &solver {
-                StepSolver::General(b) => b.refactorizations(),
-                StepSolver::Modal(_) => 1,
-            },
+            factorizations: solver.factorizations(),
             solver: solver_used,
             axle: Axle::Held,
             approach: input.approach,

@@ -950,6 +950,10 @@ fn pct(ours: f64, paper: f64) -> String {
 }
 
 #[allow(clippy::too_many_arguments)]
+/// One row of the comparison with the paper: quantity, this project's value, the paper's,
+/// unit, why they differ, and the scale of the shown values.
+type PaperRow<'a> = dyn FnMut(&str, Option<f64>, f64, &str, &str, f64) + 'a;
+
 /// What the sections of the report read.
 struct ReportInput<'a> {
     input: &'a LoadedInput,
@@ -1499,7 +1503,7 @@ impl ReportInput<'_> {
 
     /// The rows of the comparison with the paper from the curves: `w_sat`, `p_sat` and the
     /// displacement of each strip variant at the operating pressure.
-    fn paper_curve_rows(&self, row: &mut dyn FnMut(&str, Option<f64>, f64, &str, &str, f64)) {
+    fn paper_curve_rows(&self, row: &mut PaperRow<'_>) {
         let Self {
             opts,
             variants,

@@ -264,6 +264,8 @@ pub struct Computed {
     pub bearing: BearingCurve,
     /// The law of `--model`: `{"curve": [...], "summary": {...}}`.
     pub law: serde_json::Value,
+    /// The numbers of its summary.
+    pub law_numbers: LawNumbers,
     /// The pressure law named in the output.
     pub model: PressureModel,
     /// The eq. 13 fit, or why it failed.
@@ -339,7 +341,7 @@ pub fn compute(
         .secant_stiffness(p_op)
         .with_context(|| format!("{}: secant stiffness at {p_op} Pa", loaded.name))?;
     let bearing = bearing_of_input(loaded, &profile, &tyre)?;
-    let law = law_json(args.model, &curve, &bearing, p_op)
+    let (law, law_numbers) = law_json(args.model, &curve, &bearing, p_op)
         .with_context(|| format!("{}: {} law", loaded.name, args.model))?;
     // The fits are auxiliary: one that fails is reported beside the complete curve.
     let f13 = auxiliary(&loaded.name, Eq13Fit::fit(&curve, None));
@@ -373,6 +375,7 @@ pub fn compute(
         secant_stiffness: ks0,
         bearing,
         law,
+        law_numbers,
         model: args.model,
         fit_eq13: f13,
         fit_eq15: f15,
@@ -403,7 +406,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         operating_point: op,
         secant_stiffness: ks0,
         bearing,
-        law,
+        law: _,
+        law_numbers,
         model: _,
         fit_eq13: f13,
         fit_eq15: f15,
@@ -468,16 +472,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ),
         Err(reason) => println!("eq. 15 fit: none ({reason})"),
     }
-    let summary = &law["summary"];
     println!(
         "{} law: at p_s0 displacement {:.4} mm, K_s0 = {:.4e}, tangent K_d = {:.4e} N/m^3{}",
         args.model,
-        summary["operating_point"]["displacement"]
-            .as_f64()
-            .unwrap_or(f64::NAN)
-            * 1e3,
-        summary["secant_stiffness"].as_f64().unwrap_or(f64::NAN),
-        summary["tangent_stiffness"].as_f64().unwrap_or(f64::NAN),
+        law_numbers.displacement * 1e3,
+        law_numbers.secant_stiffness,
+        law_numbers.tangent_stiffness,
         match args.model {
             PressureModel::Bearing => format!(
                 "; first contact {:.4} mm above the highest sample, tail {:.4} mm ({} depths)",
@@ -515,19 +515,30 @@ pub fn bearing_of_input(
 }
 
 /// `{"curve": [{pressure, displacement}...], "summary": {...}}` of the chosen law.
+/// The operating point of the law of `--model` at the operating pressure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LawNumbers {
+    /// Displacement at the operating pressure (m).
+    pub displacement: f64,
+    /// Secant stiffness there (N/m^3).
+    pub secant_stiffness: f64,
+    /// Tangent stiffness there (N/m^3).
+    pub tangent_stiffness: f64,
+}
+
 fn law_json(
     model: PressureModel,
     curve: &ContactCurve,
     bearing: &BearingCurve,
     p_op: f64,
-) -> anyhow::Result<serde_json::Value> {
+) -> anyhow::Result<(serde_json::Value, LawNumbers)> {
     let (points, op, ks, kd) = match model {
         PressureModel::Paper => {
             let op = curve.operating_point(p_op)?;
             (
                 PressureLaw::points(curve),
                 op,
-                p_op / op.displacement,
+                curve.secant_stiffness(p_op)?,
                 curve.tangent_stiffness(op.displacement)?,
             )
         }
@@ -549,7 +560,12 @@ fn law_json(
         summary["tail_depth"] = json!(bearing.tail_depth);
         summary["max_pressure"] = json!(bearing.max_pressure());
     }
-    Ok(json!({ "curve": points, "summary": summary }))
+    let numbers = LawNumbers {
+        displacement: op.displacement,
+        secant_stiffness: ks,
+        tangent_stiffness: kd,
+    };
+    Ok((json!({ "curve": points, "summary": summary }), numbers))
 }
 
 /// A fit, or the reason it failed (warned about on stderr once).

@@ -61,7 +61,7 @@
 //! The present implementation against the one before it (the one-pass window maximum, the
 //! registration scanning each gap's windows with branches, a separate pass for the finiteness
 //! check and for the copy), measured in turn on the 2-core machine at load average 5 to 9
-//! (`uptime`; other helpers building). Criterion's wall times scattered by a factor of two
+//! (`uptime`; other builds running). Criterion's wall times scattered by a factor of two
 //! between runs there, so the table gives CPU time (the thread's user + system time, page
 //! faults included), from
 //! `cargo run --profile bench -p envelope --example cpu_time -- 10000000 10` (and

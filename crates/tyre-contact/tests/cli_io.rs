@@ -55,7 +55,7 @@ fn num(v: &Value, k: &str) -> f64 {
     v[k].as_f64().unwrap_or_else(|| panic!("{k} in {v}"))
 }
 
-/// The three files of the issue: heights and spacings in metres as their headers say.
+/// Three exports seen in practice: heights and spacings in metres as their headers say.
 #[test]
 fn info_reads_the_files_users_arrive_with() {
     let v = info(&["--input", &fx("text/microns-y1.csv")]);

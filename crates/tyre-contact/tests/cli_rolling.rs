@@ -206,7 +206,7 @@ fn load_and_approach_conflict() {
 
 /// `--dynamics`: the belt dynamics run on the road coarsened to the 1 mm belt grid, one road
 /// sample per step, so dt = 1 mm / c_r = 7.2e-5 s at 50 km/h; the force the belt receives is
-/// positive on average and the JSON carries the fields the issue names.
+/// positive on average and the JSON carries its documented fields.
 #[test]
 fn rolling_dynamics_on_the_embedded_default() {
     for variant in ["1d", "linear"] {

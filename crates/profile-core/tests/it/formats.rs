@@ -23,7 +23,7 @@ fn mean_std(z: &Array2<f64>) -> (f64, f64) {
     (m, v.sqrt())
 }
 
-/// The shipped X3P file (650 x 650, f64 heights): the mean -2.49e-9 m and standard
+/// The shipped X3P file (650 x 650, f64 heights): the published mean -2.49e-9 m and standard
 /// deviation 7.73e-8 m (numpy on the raw `data.bin` gives -2.4918e-9 and 7.7280e-8), the
 /// grid size and the axis increments of its main.xml.
 #[test]

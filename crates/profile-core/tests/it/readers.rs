@@ -62,7 +62,7 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * b.abs()
 }
 
-/// The three files of the issue: `X_(microns),y1`, UTF-16 `x in µm,y in µm`, one headerless
+/// Three exports seen in practice: `X_(microns),y1`, UTF-16 `x in µm,y in µm`, one headerless
 /// column.
 #[test]
 fn the_issues_three_files() {

@@ -12,7 +12,7 @@ fn captif_published_mpd() {
     let raw = read_captif_raw(&p).unwrap();
     let r = mean_profile_depth(&raw.x, &raw.z, &MpdParams::captif()).unwrap();
     let mpd_mm = r.mpd * 1e3;
-    // The issue asks for 1e-4 mm; following every convention gives agreement to 1e-8 mm.
+    // Agreement to 1e-4 mm is the requirement; following every convention gives 1e-8 mm.
     assert!((mpd_mm - 3.2777511138).abs() < 1e-6, "MPD {mpd_mm} mm");
     assert_eq!(r.valid_segments, 17);
     assert_eq!(r.total_segments, 18);

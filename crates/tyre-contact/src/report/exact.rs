@@ -376,7 +376,7 @@ pub struct ForceBalance {
     pub load: f64,
 }
 
-/// The grading section of the report (issue: forces a tyre engineer can trust).
+/// The grading section of the report: the laws against the exact contact per stone grading.
 pub fn grading_section(
     d: &mut Doc,
     opts: &ExactOptions,

@@ -218,10 +218,10 @@
 //! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 0.461 s | 3,010 |
 //!
 //! The end-to-end figures include the penetration of 14 tracks, the force and probe outputs
-//! and the set-up (static start, factorization). The ambition of the issue, the linear 2-D
-//! case faster than real time on one core (at least 13,889 steps/s), is met by the modal
-//! path. The belts that do not separate (the moving stiffness, margin strips) run on the
-//! block factor, 3.8 times faster than the sparse Cholesky for the moving 2-D belt:
+//! and the set-up (static start, factorization). The linear 2-D belt runs faster than real
+//! time on one core (at least 13,889 steps/s) on the modal path. The belts that do not
+//! separate (the moving stiffness, margin strips) run on the block factor, 3.8 times faster
+//! than the sparse Cholesky for the moving 2-D belt:
 //! `tyre-contact rolling --dynamics 2d --duration 1` (13,889 belt steps and the force pass
 //! on the embedded default) runs in 7.4 s.
 

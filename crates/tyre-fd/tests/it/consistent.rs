@@ -191,7 +191,7 @@ fn consistent_law_carries_the_wheel_load_over_a_whole_pass() {
         );
         assert!((load / 2500.0 - 1.0).abs() < 1e-6, "{name}: load {load}");
         assert_eq!(r.forces.total.len(), p.tracks.max_samples(), "{name}");
-        // the issue asks for 2 %; the quadrature of the patch gives far less
+        // equilibrium asks for the load; 2 % would do, the quadrature of the patch gives far less
         assert!((ratio - 1.0).abs() < 1e-3, "{name}: mean / load {ratio}");
         assert!((whole / r.forces.mean - 1.0).abs() < 1e-9, "{name}");
         assert!(r.forces.rms > 0.01 * load, "{name}: RMS {}", r.forces.rms);

@@ -308,6 +308,25 @@ pub fn sampling_interval(x: &[f64]) -> Option<f64> {
     steps.sort_by(f64::total_cmp);
     Some(steps[steps.len() / 2])
 }
+/// The profile coarsened to at least `dx` by the maximum over bins of `floor(dx / p.dx)`
+/// samples (the peak tips, which make the contacts, are kept; a last partial bin is
+/// dropped); the profile itself when it is already as coarse.
+pub fn coarsen_max(p: &crate::Profile, dx: f64) -> crate::Profile {
+    let f = (dx / p.dx * (1.0 + 1e-9)).floor();
+    if f.is_nan() || f <= 1.0 {
+        return p.clone();
+    }
+    let f = f as usize;
+    let z =
+        p.z.chunks_exact(f)
+            .map(|c| c.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+            .collect();
+    crate::Profile {
+        dx: p.dx * f as f64,
+        z,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[test]
@@ -391,6 +410,21 @@ mod tests {
     }
 
     use super::*;
+
+    #[test]
+    fn coarsen_max_keeps_the_tips_of_whole_bins() {
+        let p = crate::Profile {
+            dx: 1e-4,
+            z: vec![1.0, 3.0, 2.0, -1.0, 5.0, 0.0, 7.0],
+        };
+        // 2.5e-4 m holds two samples: bins [1, 3], [2, -1], [5, 0]; the partial [7] dropped
+        let c = coarsen_max(&p, 2.5e-4);
+        assert_eq!(c.z, vec![3.0, 2.0, 5.0]);
+        assert!((c.dx - 2e-4).abs() < 1e-18);
+        // a spacing finer than the profile's leaves it as it is
+        assert_eq!(coarsen_max(&p, 0.5e-4), p);
+        assert_eq!(coarsen_max(&p, f64::NAN), p);
+    }
 
     #[test]
     fn removes_an_exact_line() {

@@ -468,24 +468,8 @@ pub struct Hooks<'a> {
     pub cancel: Option<&'a AtomicBool>,
 }
 
-/// The profile coarsened to at least `dx` by the maximum over bins of `floor(dx / p.dx)`
-/// samples (the peak tips, which make the contacts, are kept); the profile itself when it is
-/// already as coarse.
-pub fn coarsen_max(p: &Profile, dx: f64) -> Profile {
-    let f = (dx / p.dx * (1.0 + 1e-9)).floor() as usize;
-    if f <= 1 {
-        return p.clone();
-    }
-    let z =
-        p.z.chunks(f)
-            .filter(|c| c.len() == f)
-            .map(|c| c.iter().copied().fold(f64::NEG_INFINITY, f64::max))
-            .collect();
-    Profile {
-        dx: p.dx * f as f64,
-        z,
-    }
-}
+/// The profile coarsened by the maximum over bins ([`profile_core::clean::coarsen_max`]).
+pub use profile_core::clean::coarsen_max;
 
 /// The default number of tracks, `floor(b/D)`.
 pub fn default_tracks(tyre: &TyreParams) -> usize {

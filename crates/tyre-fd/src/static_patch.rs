@@ -244,12 +244,12 @@ impl StaticSolution {
         let last = (self.edges.1 / dx).ceil() as i64 - 1;
         for k in first..=last {
             let x = k as f64 * dx;
-            let p = interpolate(&self.x, &self.pressure, x);
+            let p = interpolate_uniform(&self.x, &self.pressure, x);
             // a node in contact: the static pressure is positive (the static envelope may be
             // negative where a road law's first contact stands above its reference)
             if p > 0.0 {
                 xs.push(x);
-                ws.push(interpolate(&self.x, &self.static_envelope, x));
+                ws.push(interpolate_uniform(&self.x, &self.static_envelope, x));
                 ps.push(p);
             }
         }
@@ -257,15 +257,18 @@ impl StaticSolution {
     }
 }
 
-/// Linear interpolation on a uniform ascending grid, zero outside.
-fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
-    let n = xs.len();
-    if n < 2 || x <= xs[0] || x >= xs[n - 1] {
+/// Linear interpolation of `ys` on the uniform ascending grid `xs` (spacing
+/// `(x_last - x_0) / (n - 1)`): exact at the nodes, the end nodes included, and zero strictly
+/// outside `[x_0, x_last]` or on a grid of fewer than two nodes. The static patch and the
+/// belt dynamics read their grids with it.
+pub(crate) fn interpolate_uniform(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let n = xs.len().min(ys.len());
+    if n < 2 || !(x >= xs[0] && x <= xs[n - 1]) {
         return 0.0;
     }
-    let h = xs[1] - xs[0];
+    let h = (xs[n - 1] - xs[0]) / (n - 1) as f64;
     let t = (x - xs[0]) / h;
-    let i = (t.floor() as usize).min(n - 2);
+    let i = (t.floor().max(0.0) as usize).min(n - 2);
     let f = t - i as f64;
     ys[i] * (1.0 - f) + ys[i + 1] * f
 }
@@ -627,4 +630,23 @@ fn contact_edges(x: &[f64], w_s0: &[f64], w: &[f64]) -> (f64, f64) {
         x[last] + (x[last + 1] - x[last]) * g0 / (g0 - g1)
     };
     (left, right)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uniform_interpolation_edge_rule() {
+        let xs = [0.0, 0.5, 1.0, 1.5];
+        let ys = [2.0, 4.0, 0.0, 6.0];
+        assert_eq!(interpolate_uniform(&xs, &ys, 0.0), 2.0);
+        assert_eq!(interpolate_uniform(&xs, &ys, 1.5), 6.0);
+        assert!((interpolate_uniform(&xs, &ys, 0.25) - 3.0).abs() < 1e-15);
+        assert!((interpolate_uniform(&xs, &ys, 1.25) - 3.0).abs() < 1e-15);
+        for x in [-1e-12, 1.5 + 1e-12, f64::NAN] {
+            assert_eq!(interpolate_uniform(&xs, &ys, x), 0.0, "{x}");
+        }
+        assert_eq!(interpolate_uniform(&xs[..1], &ys[..1], 0.0), 0.0);
+    }
 }

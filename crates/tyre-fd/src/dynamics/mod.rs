@@ -236,6 +236,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::FdError;
 use crate::penetration::penetration;
+use crate::static_patch::interpolate_uniform;
 use belt::{Belt, BeltGrid, BeltPhysics};
 use modal::ModalBelt;
 
@@ -652,19 +653,6 @@ impl StepSolver for ModalBelt {
     }
 }
 
-/// Linear interpolation on a uniform ascending grid, zero outside.
-fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
-    let n = xs.len();
-    if n < 2 || x < xs[0] || x > xs[n - 1] {
-        return 0.0;
-    }
-    let h = (xs[n - 1] - xs[0]) / (n - 1) as f64;
-    let t = (x - xs[0]) / h;
-    let i = (t.floor().max(0.0) as usize).min(n - 2);
-    let f = t - i as f64;
-    ys[i] * (1.0 - f) + ys[i + 1] * f
-}
-
 /// Road value at fractional sample position `s` (wrapping), linear interpolation.
 fn road_at(w_nl: &[f64], s: f64) -> f64 {
     let n = w_nl.len();
@@ -908,7 +896,7 @@ fn run_once(
     // Static envelope and the patch on the belt grid.
     let ws: Vec<f64> = x
         .iter()
-        .map(|&xi| interp(sx, input.static_envelope, xi))
+        .map(|&xi| interpolate_uniform(sx, input.static_envelope, xi))
         .collect();
     let in_patch: Vec<usize> = (0..nx).filter(|&i| ws[i] > 0.0).collect();
     let (i0, i1) = match (in_patch.first(), in_patch.last()) {
@@ -959,7 +947,7 @@ fn run_once(
     let kc_fixed: Option<Vec<f64>> = if variant == DynamicsVariant::Linear {
         let mut k = vec![0.0; n];
         for i in i0..i1 {
-            let kd = interp(sx, input.k_dynamic, x[i]);
+            let kd = interpolate_uniform(sx, input.k_dynamic, x[i]);
             for q in 0..nq {
                 k[i * ny + q + margin] = kd;
             }
@@ -991,7 +979,7 @@ fn run_once(
     } else {
         x[i0..i1]
             .iter()
-            .map(|&xi| interp(sx, input.static_pressure, xi).max(0.0))
+            .map(|&xi| interpolate_uniform(sx, input.static_pressure, xi).max(0.0))
             .collect()
     };
     // contact force = belt load + preload: the preload's share of every step's force

@@ -95,15 +95,16 @@ fn exact_on_the_x3p_fixture() {
         &path,
         "--json",
         "--window",
-        "4e-5x1e-4",
+        "2e-5x5e-5",
         "--pressures",
         "1e5,1e6",
     ]);
-    // A centred window of about half of each side of the 650 x 650 scan keeps the test short.
+    // A centred window of about a quarter of each side of the 650 x 650 scan keeps the test
+    // short (the fidelity tests of contact-mech compare the whole scan).
     let grid = v["grid"].as_array().unwrap();
     let (nx, ny) = (grid[0].as_u64().unwrap(), grid[1].as_u64().unwrap());
     assert!(
-        (312..=314).contains(&nx) && (316..=318).contains(&ny),
+        (156..=158).contains(&nx) && (158..=160).contains(&ny),
         "{grid:?}"
     );
     assert!((num(&v, "dx") - 1.27656509837346e-7).abs() < 1e-20);

@@ -104,9 +104,22 @@ fn errors(law: &impl PressureLaw, exact: &ExactCurve) -> (Vec<f64>, f64) {
 /// The paper's law against the exact curve at the pressures its levels reach (on these
 /// short profiles the last level can stop short of 2e6 Pa).
 fn paper_rms(paper: &contact_mech::ContactCurve, exact: &ExactCurve) -> f64 {
+    paper_rms_over(paper, exact, 5)
+}
+
+/// [`paper_rms`] over at least `min_points` pressures.
+fn paper_rms_over(
+    paper: &contact_mech::ContactCurve,
+    exact: &ExactCurve,
+    min_points: usize,
+) -> f64 {
     let mut within = exact.clone();
     within.points.retain(|p| p.pressure <= paper.max_pressure());
-    assert!(within.points.len() >= 5, "{}", paper.max_pressure());
+    assert!(
+        within.points.len() >= min_points,
+        "{}",
+        paper.max_pressure()
+    );
     compare(paper, &within).unwrap().rms_relative_difference
 }
 
@@ -359,16 +372,7 @@ fn interaction_constant_leave_one_grading_out() {
 
 /// The mean of each `k` x `k` block of cells: the same area on a grid `k` times coarser.
 fn block_mean(s: &Surface, k: usize) -> Surface {
-    let (ny, nx) = (s.ny() / k, s.nx() / k);
-    let z = ndarray::Array2::from_shape_fn((ny, nx), |(j, i)| {
-        let mut sum = 0.0;
-        for jj in j * k..(j + 1) * k {
-            for ii in i * k..(i + 1) * k {
-                sum += s.z[[jj, ii]];
-            }
-        }
-        sum / (k * k) as f64
-    });
+    let z = ndarray::Zip::from(s.z.exact_chunks((k, k))).map_collect(|b| b.sum() / (k * k) as f64);
     Surface {
         dx: s.dx * k as f64,
         dy: s.dy * k as f64,
@@ -417,10 +421,8 @@ fn x3p_fixture() {
         &tyre,
     )
     .unwrap();
-    let mut within = exact.clone();
-    within.points.retain(|p| p.pressure <= paper.max_pressure());
-    assert!(within.points.len() >= 3, "{}", paper.max_pressure());
-    let rp = compare(&paper, &within).unwrap().rms_relative_difference;
+    // the paper's levels of this scan stop near 1.2e5 Pa: three of the pressures
+    let rp = paper_rms_over(&paper, &exact, 3);
     println!(
         "x3p ({} x {} cells): exact contact fractions {fractions:.3?}; bearing: full strips stop at {:.3e} Pa; triple strips {r_triple:.3} {e_triple:.3?}; single rows {r_single:.3} {e_single:.3?}; paper (to {:.3e} Pa) {rp:.3}",
         surface.nx(),

@@ -8,41 +8,10 @@
 use std::hint::black_box;
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use envelope::{EnvelopeParams, LevelSpec, decompose, decompose_owned, reference};
-use profile_core::Profile;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use envelope::{decompose, decompose_owned, reference};
 
-/// A rough road-like profile at 0.1 mm: a random walk plus white roughness, seeded.
-fn profile(samples: usize) -> Profile {
-    let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let mut walk = 0.0f64;
-    let z = (0..samples)
-        .map(|_| {
-            walk = 0.995 * walk + rng.random_range(-1e-4..1e-4);
-            walk + rng.random_range(-5e-4..5e-4)
-        })
-        .collect();
-    Profile::new(1e-4, z).unwrap()
-}
-
-/// The maximum of the samples with eight independent accumulators, which the compiler turns
-/// into packed maxima: one streaming pass at memory speed, the floor of any search over
-/// the samples.
-fn vector_max(z: &[f64]) -> f64 {
-    let mut acc = [f64::NEG_INFINITY; 8];
-    let chunks = z.chunks_exact(8);
-    let tail = chunks.remainder();
-    for c in chunks {
-        for k in 0..8 {
-            acc[k] = if c[k] > acc[k] { c[k] } else { acc[k] };
-        }
-    }
-    for (k, &v) in tail.iter().enumerate() {
-        acc[k] = if v > acc[k] { v } else { acc[k] };
-    }
-    acc.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-}
+mod common;
+use common::{params, profile, vector_max};
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("envelope_search");
@@ -50,12 +19,7 @@ fn bench(c: &mut Criterion) {
     for samples in [100_000usize, 1_000_000, 10_000_000] {
         let p = profile(samples);
         group.throughput(Throughput::Elements(samples as u64));
-        // 0.2 m coarsest search at 0.1 mm: q_0 = 2048, 12 levels
-        let params = EnvelopeParams {
-            levels: LevelSpec::Coarsest(0.2),
-            detrend: false,
-            ..Default::default()
-        };
+        let params = params();
         group.bench_with_input(BenchmarkId::new("decompose", samples), &p, |b, p| {
             b.iter(|| decompose(black_box(p), &params).unwrap().levels.len())
         });

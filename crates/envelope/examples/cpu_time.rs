@@ -6,44 +6,20 @@
 //! `cargo run --profile bench -p envelope --example cpu_time -- SAMPLES CALLS`
 //! (default 10^7 samples, 10 calls).
 
-use envelope::{EnvelopeParams, LevelSpec, decompose, decompose_owned};
-use profile_core::Profile;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use envelope::{decompose, decompose_owned};
 use std::hint::black_box;
-/// The bench's profile: a random walk plus white roughness at 0.1 mm, seeded.
-fn profile(samples: usize) -> Profile {
-    let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let mut walk = 0.0f64;
-    let z = (0..samples)
-        .map(|_| {
-            walk = 0.995 * walk + rng.random_range(-1e-4..1e-4);
-            walk + rng.random_range(-5e-4..5e-4)
-        })
-        .collect();
-    Profile::new(1e-4, z).unwrap()
-}
+
+#[path = "../benches/common/mod.rs"]
+mod common;
+use common::{params, profile, vector_max};
+
 /// User + system CPU seconds of this thread.
 fn cpu() -> f64 {
     let s = std::fs::read_to_string("/proc/thread-self/stat").expect("Linux /proc");
     let f: Vec<&str> = s.rsplit(')').next().unwrap().split_whitespace().collect();
     (f[11].parse::<f64>().unwrap() + f[12].parse::<f64>().unwrap()) / 100.0
 }
-/// The bench's vectorised maximum (eight accumulators).
-fn vector_max(z: &[f64]) -> f64 {
-    let mut acc = [f64::NEG_INFINITY; 8];
-    let chunks = z.chunks_exact(8);
-    let tail = chunks.remainder();
-    for c in chunks {
-        for k in 0..8 {
-            acc[k] = if c[k] > acc[k] { c[k] } else { acc[k] };
-        }
-    }
-    for (k, &v) in tail.iter().enumerate() {
-        acc[k] = if v > acc[k] { v } else { acc[k] };
-    }
-    acc.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-}
+
 fn main() {
     let arg = |i: usize, default: usize| {
         std::env::args()
@@ -53,11 +29,7 @@ fn main() {
     };
     let (n, reps) = (arg(1, 10_000_000), arg(2, 10));
     let p = profile(n);
-    let params = EnvelopeParams {
-        levels: LevelSpec::Coarsest(0.2),
-        detrend: false,
-        ..Default::default()
-    };
+    let params = params();
     let mut t = [0.0f64; 4];
     let mut x = 0usize;
     for _ in 0..reps {

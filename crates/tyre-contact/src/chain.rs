@@ -25,6 +25,7 @@
 //!
 //! A stage whose input stage did not complete is [`Stage::Skipped`] with the reason.
 
+use std::borrow::Cow;
 use std::sync::atomic::AtomicBool;
 
 use contact_mech::{ContactCurve, ContactError, Eq13Fit, Eq15Fit, TyreParams, contact_curve};
@@ -582,9 +583,9 @@ pub fn run(
         };
         build_tracks(source, contact_length, &s.envelope)
     };
-    let force_strips: Vec<Profile> = match s.force_dx {
-        Some(dx) => strips.iter().map(|p| coarsen_max(p, dx)).collect(),
-        None => strips.clone(),
+    let force_strips: Cow<[Profile]> = match s.force_dx {
+        Some(dx) => Cow::Owned(strips.iter().map(|p| coarsen_max(p, dx)).collect()),
+        None => Cow::Borrowed(&strips),
     };
 
     let t = std::time::Instant::now();

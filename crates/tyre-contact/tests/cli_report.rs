@@ -1,18 +1,20 @@
 //! `tyre-contact report`: writes the figures and the report for a small profile, and refuses a
 //! missing input with a one-line error and exit code 2.
 
+use std::path::PathBuf;
 use std::process::Command;
 
 fn exe() -> Command {
     Command::new(env!("CARGO_BIN_EXE_tyre-contact"))
 }
 
-#[test]
-fn report_on_a_small_profile_writes_every_file() {
-    let dir = std::env::temp_dir().join(format!("cli-report-{}", std::process::id()));
+/// A fresh folder `<name>-<pid>` in the temporary directory holding `small.csv`: 0.3 m of a
+/// triple strip profile of the embedded surface as a `z` column at 0.25 mm; the folder, the
+/// file and the spacing as a `--dx` argument.
+fn small_profile(name: &str) -> (PathBuf, PathBuf, String) {
+    let dir = std::env::temp_dir().join(format!("{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    // 0.3 m of a triple strip profile of the embedded surface, as a z column at 0.25 mm.
     let surface = tyre_contact::profile_core::synth::default_surface();
     let p = tyre_contact::profile_core::strip::strip_profile(
         &surface,
@@ -28,13 +30,19 @@ fn report_on_a_small_profile_writes_every_file() {
     }
     let input = dir.join("small.csv");
     std::fs::write(&input, csv).unwrap();
+    (dir, input, p.dx.to_string())
+}
+
+#[test]
+fn report_on_a_small_profile_writes_every_file() {
+    let (dir, input, dx) = small_profile("cli-report");
     let out = dir.join("out");
     let o = exe()
         .args(["report", "--input"])
         .arg(&input)
         .args([
             "--dx",
-            &p.dx.to_string(),
+            &dx,
             "--duration",
             "0.02",
             "--dynamics-duration",
@@ -269,25 +277,7 @@ fn json_of(o: &std::process::Output) -> serde_json::Value {
 /// strip variant, the report's choice).
 #[test]
 fn rolling_pressure_and_report_give_the_same_numbers() {
-    let dir = std::env::temp_dir().join(format!("cli-report-same-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let surface = tyre_contact::profile_core::synth::default_surface();
-    let p = tyre_contact::profile_core::strip::strip_profile(
-        &surface,
-        0.075,
-        0.01,
-        tyre_contact::profile_core::strip::StripVariant::Triple,
-    )
-    .unwrap();
-    let n = (0.3 / p.dx) as usize;
-    let mut csv = String::from("z\n");
-    for z in &p.z[..n] {
-        csv.push_str(&format!("{z:.9e}\n"));
-    }
-    let input = dir.join("small.csv");
-    std::fs::write(&input, csv).unwrap();
-    let dx = p.dx.to_string();
+    let (dir, input, dx) = small_profile("cli-report-same");
     let common = ["--dx", dx.as_str(), "--duration", "0.02"];
     let out = dir.join("out");
     let o = exe()

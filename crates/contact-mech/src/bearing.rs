@@ -26,12 +26,16 @@
 //! 3. **Stiffness.** A contact of real radius `a` has the normal stiffness `2 E* a` of any
 //!    axisymmetric indenter (eq. 1a); for a smooth cap the real contact diameter is `1/sqrt 2`
 //!    of the geometric chord at the same approach (Hertz: `a^2 = R delta` against the chord's
-//!    `2 R delta`; [`crate::sphere_force_ratio_to_hertz`]). Neighbouring contacts lift the
-//!    rubber between them; in a mean field over a cell of the array this stiffens the array
-//!    by `1 / (1 - (4/pi) sqrt(phi_c))`, `phi_c = phi_A / 2` the real contact fraction
-//!    (module docs below). With the belt in series (eq. 9, 10b, 10c at `L = N^{-1/2}`):
+//!    `2 R delta`; [`crate::sphere_force_ratio_to_hertz`]). As the plane goes deeper the
+//!    contacts merge, and when it lies under the whole surface the real contact is all of
+//!    it: the real contact fraction `phi_c` runs from Hertz's share of the geometric
+//!    fraction to all of it, and the real diameter from `c_H d` to `d`. Neighbouring
+//!    contacts lift the rubber between them; in a mean field over a cell of the array this
+//!    stiffens the array by `1 / (1 - (4/pi) sqrt(phi_c))` (module docs below). With the belt
+//!    in series (eq. 9, 10b, 10c at `L = N^{-1/2}`):
 //!
-//!    $$ K_i(w) = \frac{E^\ast c_H N d}{1 - c_I \sqrt{c_H^2 \phi_A}}, \qquad
+//!    $$ K_i(w) = \frac{E^\ast N d \sqrt{\phi_c / \phi_A}}{1 - c_I \sqrt{\phi_c}}, \qquad
+//!    \phi_c = c_H^2 \phi_A + (1 - c_H^2) \phi_A^2, \qquad
 //!    \phi_A = 1 - e^{-N \pi d^2 / 4}, \qquad
 //!    \frac1K = \frac1{K_i} + \frac1{K_{ts}} + \frac1{K_b} . $$
 //!
@@ -50,8 +54,8 @@
 //!
 //! Neither is fitted. On seeded particulate surfaces (gradings 2-6, 4-10, 6-14 mm, 64 mm
 //! windows, full strips) a least-squares `c_I` fitted on two gradings comes out larger
-//! (1.78 with the fine grading left out) and holds the third within 4 %; `4/pi` holds every
-//! grading within 10 % (`tests/fidelity.rs`).
+//! (1.40 to 1.56) and holds the third within 6 %; `4/pi` holds every grading within 10 %
+//! (`tests/fidelity.rs`).
 //!
 //! ## First contact
 //! The displacement is measured from first contact, the highest point of the road under the
@@ -59,24 +63,39 @@
 //! first contact is the area's highest point ([`Reference::Height`]), as in the exact
 //! solution. A single profile only knows its own highest point, which lies below the
 //! area's by about as much as the whole approach at 1e4 Pa; nothing in one profile says by
-//! how much (the floor of any single-profile model). [`Reference::Extrapolated`] estimates
-//! it from the profile's own summits: for caps with a locally uniform density of summit
-//! heights the bearing fraction grows as the square of the depth below the summits, so
-//! `sqrt(phi)` is linear in height near the top, and its zero (fitted between the bearing
-//! fractions of [`BearingParams::tail_bearing`]) is taken as first contact. Above the
-//! first fitted height the strip holds too few chords to count; there the stiffness
-//! follows the Greenwood-Williamson tail of Hertzian summits of uniform height density,
-//! `K ~ w^{3/2}` (`p ~ w^{5/2}`), joined continuously to the counted stiffness.
+//! how much (the floor of any single-profile model). Its default,
+//! [`Reference::Clearance`], puts first contact a clearance above the profile's highest
+//! sample that scales with what the profile is blind to:
 //!
-//! [`Reference::AreaSummit`] (an alternative, not the default) puts first contact at the
+//! $$ \Delta = c_\Delta \, \sigma \left( \frac{W(d)}{d} \right)^{-2/3} , $$
+//!
+//! with `sigma` the standard deviation of the profile's heights (the gap between the highest
+//! points of two samples of one surface scales with its height spread) and `W(d)/d` the
+//! lines' worth of the area its rows see (1 for a measured line; `(D + d)/d` for a full
+//! strip of width `D`; `d` the Boolean model's contact diameter at the bearing fraction
+//! `tail_bearing[1]`). The power: with the summit heights of locally uniform density of the
+//! Hertzian tail, a line sees summits at a rate that grows as `u^{3/2}` with the depth `u`
+//! (its band is the chord, `~ u^{1/2}`), so the depth of the highest one it sees scales as
+//! the `-2/3` power of the band. `c_Delta` ([`CLEARANCE`], 0.28) is the one fitted constant
+//! of the law: fitted on the full strips of two gradings it holds the third within 6 %
+//! (`tests/fidelity.rs::clearance_leave_one_grading_out`). From first contact down to the
+//! height where the profile's bearing fraction reaches `tail_bearing[0]` the profile holds
+//! too few chords to count; there the stiffness follows the Greenwood-Williamson tail of
+//! Hertzian summits of uniform height density, `K ~ w^{3/2}` (`p ~ w^{5/2}`), joined
+//! continuously to the counted stiffness.
+//!
+//! Two other references are kept selectable. [`Reference::Extrapolated`] (the default
+//! before) takes the zero of `sqrt(phi)`, which is linear in height near the top for caps of
+//! uniform summit density, fitted between the bearing fractions of
+//! [`BearingParams::tail_bearing`]: it reads the few highest samples of the profile and puts
+//! first contact 0.01-0.11 mm above them whatever the stones, where the area's top lies up
+//! to 1.3 mm above on coarse stones. [`Reference::AreaSummit`] puts first contact at the
 //! expected highest summit of the area the profile stands for (as wide as the profile is
 //! long unless given): with `a` summits per metre of height at the top of the strip (from
 //! the depth at which its run count reaches [`BearingParams::summits`]) and the area `R`
 //! times the band of rows that sees a stone's top, `(1 - 1/R)/a` above the strip's highest
-//! sample. On the fidelity surfaces (twelve seeds a grading) it lowers the seed-mean error
-//! of one strip on fine stones and raises it on medium and coarse ones, and the number of
-//! summits it reads does not carry from two gradings to the third (`docs/method.md`,
-//! section 12).
+//! sample; the number of summits it reads does not carry from two gradings to the third
+//! (`docs/method.md`, section 12).
 //!
 //! ## Cost
 //! Sorting each strip once, then `O(M log R)` for `M` depths of a strip of `R` samples; the
@@ -95,6 +114,10 @@ pub const HERTZ_DIAMETER_FACTOR: f64 = FRAC_1_SQRT_2;
 
 /// Mean-field interaction constant of neighbouring contacts, `4/pi` (module doc).
 pub const INTERACTION: f64 = 4.0 / PI;
+
+/// First contact of one profile above its highest sample, in standard deviations of its
+/// heights ([`Reference::Clearance`], module doc).
+pub const CLEARANCE: f64 = 0.28;
 
 /// Which pressure-displacement law a command uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -161,6 +184,10 @@ pub enum Reference {
     /// Extrapolated from the strips' summits with a Hertzian tail: the upper edge of their
     /// summit heights, the zero of `sqrt(phi)` (module doc).
     Extrapolated,
+    /// [`BearingParams::clearance`] standard deviations of the strips' heights above their
+    /// highest sample, with the Hertzian tail of [`Reference::Extrapolated`]: what one
+    /// profile reads by default (module doc).
+    Clearance,
     /// The expected highest summit of the area the strips stand for, `area_width` (m) wide
     /// (`None`: as wide as the strips are long, a square) and as long as the strips, from the
     /// density of the strips' own highest summits, with the Hertzian tail of
@@ -191,6 +218,9 @@ pub struct BearingParams {
     /// Summits from which [`Reference::AreaSummit`] estimates the density of summit heights
     /// at the top: the strips' highest and the next `summits - 1`; default 4.
     pub summits: usize,
+    /// First contact of [`Reference::Clearance`] above the strips' highest sample, in
+    /// standard deviations of their heights; default [`CLEARANCE`].
+    pub clearance: f64,
 }
 
 impl Default for BearingParams {
@@ -202,6 +232,7 @@ impl Default for BearingParams {
             belt: true,
             tail_bearing: [0.003, 0.03],
             summits: 4,
+            clearance: CLEARANCE,
         }
     }
 }
@@ -247,6 +278,13 @@ impl BearingParams {
                 "the summit density needs 2 to 1000 summits",
             );
         }
+        if !(self.clearance.is_finite() && (0.0..=1.0).contains(&self.clearance)) {
+            return bad(
+                "clearance",
+                self.clearance,
+                "must lie in [0, 1] standard deviations",
+            );
+        }
         Ok(())
     }
 }
@@ -268,7 +306,7 @@ pub struct BearingPoint {
     pub contacts_per_area: f64,
     /// Geometric contact diameter `d` (m) of the Boolean model.
     pub contact_diameter: f64,
-    /// Real contact fraction `c_H^2 phi_A`.
+    /// Real contact fraction `phi_c = c_H^2 phi_A + (1 - c_H^2) phi_A^2`.
     pub contact_fraction: f64,
 }
 
@@ -277,7 +315,8 @@ pub struct BearingPoint {
 pub struct BearingCurve {
     /// Height of first contact (m), in the strips' height frame.
     pub first_contact: f64,
-    /// First contact above the strips' highest sample (m); 0 unless extrapolated.
+    /// First contact above the strips' highest sample (m); 0 for [`Reference::Height`] at
+    /// the highest sample and for [`Reference::Highest`].
     pub first_contact_offset: f64,
     /// Depth of the Hertzian tail (m); 0 without one.
     pub tail_depth: f64,
@@ -356,6 +395,14 @@ pub fn bearing_curve(
         }
         Reference::Highest => (top, None),
         Reference::Extrapolated => extrapolate_top(&sorted, top, params.tail_bearing),
+        Reference::Clearance => {
+            let (_, join) = extrapolate_top(&sorted, top, params.tail_bearing);
+            let lines = lines_seen(strips, &sorted, rows, params.tail_bearing[1]);
+            (
+                top + params.clearance * pooled_std(&sorted) / lines.powf(2.0 / 3.0),
+                join,
+            )
+        }
         Reference::AreaSummit { area_width } => {
             if let Some(b) = area_width {
                 if !(b.is_finite() && b > 0.0) {
@@ -407,10 +454,16 @@ pub fn bearing_curve(
             let lambda = runs[k] as f64 / length;
             let (n, d) = seen.invert(phi, lambda);
             let phi_a = 1.0 - (-n * PI * d * d / 4.0).exp();
-            let frac = c_h * c_h * phi_a;
+            let frac = contact_fraction(c_h, phi_a);
             let stiffness = if n > 0.0 && d > 0.0 {
                 let lift = (1.0 - params.interaction * frac.sqrt()).max(1e-3);
-                let ki = e_star * c_h * n * d / lift;
+                // real contact diameter: c_H d for isolated contacts, d at full contact
+                let dr = if phi_a > 0.0 {
+                    d * (frac / phi_a).sqrt()
+                } else {
+                    c_h * d
+                };
+                let ki = e_star * n * dr / lift;
                 if params.belt {
                     let l = n.sqrt().recip();
                     k_series(&[
@@ -496,6 +549,51 @@ fn extrapolate_top(sorted: &[Vec<f64>], top: f64, [lo, hi]: [f64; 2]) -> (f64, O
     }
     let zero = -b / a;
     (zero.max(top), Some(all[i1]))
+}
+
+/// The real contact fraction at the geometric (areal) bearing fraction `phi_a`:
+/// `c_H^2 phi_a + (1 - c_H^2) phi_a^2`, Hertz's share `c_H^2` of the geometric area while the
+/// contacts stand apart, all of it when the plane lies under the whole surface.
+fn contact_fraction(c_h: f64, phi_a: f64) -> f64 {
+    let h = c_h * c_h;
+    h * phi_a + (1.0 - h) * phi_a * phi_a
+}
+
+/// How many lines' worth of the area the rows of the strips see: `W(d) / d` for the
+/// Boolean model's contact diameter `d` at the pooled bearing fraction `phi` (1 for one
+/// line, about `(D + d) / d` for a full strip of width `D`); 1 when no contact is counted
+/// there.
+fn lines_seen(strips: &[Profile], sorted: &[Vec<f64>], rows: &[f64], phi: f64) -> f64 {
+    let mut all: Vec<f64> = sorted.iter().flatten().copied().collect();
+    all.sort_unstable_by(f64::total_cmp);
+    let r = all.len();
+    let i = (((r as f64) * (1.0 - phi)).floor() as usize).min(r - 1);
+    let threshold = [all[i]];
+    let (mut above, mut runs) = ([0usize], [0usize]);
+    for (s, v) in strips.iter().zip(sorted) {
+        count_above(v, &threshold, &mut above);
+        count_runs(&s.z, &threshold, &mut runs);
+    }
+    let dx = strips[0].dx;
+    let length = r as f64 * dx;
+    let seen = SeenTable::new(rows, dx, length);
+    let (_, d) = seen.invert(above[0] as f64 / r as f64, runs[0] as f64 / length);
+    let mut y: Vec<f64> = rows.to_vec();
+    y.sort_unstable_by(f64::total_cmp);
+    y.dedup();
+    let band = seen_by_rows(&y, d).0;
+    if d > 0.0 && band >= d { band / d } else { 1.0 }
+}
+
+/// Standard deviation of the pooled heights of the strips (each from its own mean).
+fn pooled_std(sorted: &[Vec<f64>]) -> f64 {
+    let (mut ss, mut n) = (0.0, 0usize);
+    for v in sorted {
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        ss += v.iter().map(|z| (z - mean) * (z - mean)).sum::<f64>();
+        n += v.len();
+    }
+    (ss / n as f64).sqrt()
 }
 
 /// How far the expected highest summit of an area `area_width` wide (default: the strips'
@@ -833,8 +931,8 @@ pub fn row_offsets(
 }
 
 /// The bearing law of one strip profile of a surface alone (the strip of `variant` centred
-/// at `centre`), first contact extrapolated from the strip's own summits: what a
-/// single-profile input gives.
+/// at `centre`), first contact at [`Reference::Clearance`] above the strip's highest
+/// sample: what a single-profile input gives.
 pub fn strip_bearing_curve(
     surface: &profile_core::Surface,
     centre: f64,
@@ -842,14 +940,7 @@ pub fn strip_bearing_curve(
     tyre: &TyreParams,
     params: &BearingParams,
 ) -> Result<BearingCurve, ContactError> {
-    strip_bearing_curve_from(
-        surface,
-        centre,
-        variant,
-        Reference::Extrapolated,
-        tyre,
-        params,
-    )
+    strip_bearing_curve_from(surface, centre, variant, Reference::Clearance, tyre, params)
 }
 
 /// [`strip_bearing_curve`] with first contact at `reference` (e.g.
@@ -920,5 +1011,53 @@ mod tests {
         let (n2, d2) = table.invert(phi, lambda);
         assert!((n2 / n - 1.0).abs() < 1e-3, "{n2}");
         assert!((d2 / d - 1.0).abs() < 1e-3, "{d2}");
+    }
+
+    #[test]
+    fn real_contact_runs_from_hertz_to_full_contact() {
+        let c_h = HERTZ_DIAMETER_FACTOR;
+        assert_eq!(contact_fraction(c_h, 0.0), 0.0);
+        assert!((contact_fraction(c_h, 1.0) - 1.0).abs() < 1e-15);
+        // Hertz's half of the geometric area while the contacts stand apart
+        let small = 1e-6;
+        assert!((contact_fraction(c_h, small) / small - 0.5).abs() < 1e-6);
+        // never more than the geometric fraction
+        for k in 1..100 {
+            let phi = k as f64 / 100.0;
+            assert!(contact_fraction(c_h, phi) <= phi + 1e-15);
+        }
+    }
+
+    #[test]
+    fn a_line_sees_one_line_and_a_strip_more() {
+        // two sine waves of different period: summits of several heights
+        let z: Vec<f64> = (0..4000)
+            .map(|i| {
+                let x = i as f64 * 1e-4;
+                1e-3 * (x * 700.0).sin() + 4e-4 * (x * 2300.0).sin()
+            })
+            .collect();
+        let p = Profile::new(1e-4, z).unwrap();
+        let mut sorted = p.z.clone();
+        sorted.sort_unstable_by(f64::total_cmp);
+        let sorted = [sorted];
+        assert_eq!(
+            lines_seen(std::slice::from_ref(&p), &sorted, &[0.0], 0.03),
+            1.0
+        );
+        let rows: Vec<f64> = (0..40).map(|j| (j as f64 - 19.5) * 2.5e-4).collect();
+        let strip = lines_seen(std::slice::from_ref(&p), &sorted, &rows, 0.03);
+        assert!(strip > 2.0, "{strip}");
+        // the clearance of a line: c sigma above its highest sample
+        let law = bearing_curve(
+            std::slice::from_ref(&p),
+            &[0.0],
+            Reference::Clearance,
+            &TyreParams::default(),
+            &BearingParams::default(),
+        )
+        .unwrap();
+        let expected = CLEARANCE * pooled_std(&sorted);
+        assert!((law.first_contact_offset / expected - 1.0).abs() < 1e-12);
     }
 }

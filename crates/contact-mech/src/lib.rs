@@ -96,7 +96,7 @@ mod stiffness;
 mod strips;
 
 pub use bearing::{
-    BearingCurve, BearingParams, BearingPoint, HERTZ_DIAMETER_FACTOR, INTERACTION,
+    BearingCurve, BearingParams, BearingPoint, CLEARANCE, HERTZ_DIAMETER_FACTOR, INTERACTION,
     MAX_DEPTH_POINTS, PressureLaw, PressureModel, Reference, bearing_curve, compare_law,
     row_offsets, strip_bearing_curve, strip_bearing_curve_from, surface_bearing_curve,
 };

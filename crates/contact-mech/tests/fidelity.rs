@@ -13,8 +13,8 @@ use std::sync::OnceLock;
 
 use contact_mech::exact::{ExactCurve, ExactParams, ExactSolver, compare, model_curve};
 use contact_mech::{
-    BearingParams, INTERACTION, PressureLaw, Reference, TyreParams, strip_bearing_curve_from,
-    surface_bearing_curve,
+    BearingParams, CLEARANCE, INTERACTION, PressureLaw, Reference, TyreParams,
+    strip_bearing_curve_from, surface_bearing_curve,
 };
 use envelope::EnvelopeParams;
 use profile_core::Surface;
@@ -159,12 +159,13 @@ fn figures(grading: usize, params: &BearingParams) -> Figures {
     f
 }
 
-/// Signed differences of the single-strip bearing law (the centre full strip alone, first
-/// contact at `reference`) on each seed of `seeds`, with the first contact's height above
-/// the strip's highest sample, modelled and true (the area's highest point).
+/// Signed differences of the single-profile bearing law (the centre strip of `variant`
+/// alone, first contact at `reference`) on each seed of `seeds`, with the first contact's
+/// height above the strip's highest sample, modelled and true (the area's highest point).
 fn strip_errors(
     grading: usize,
     seeds: &[u64],
+    variant: StripVariant,
     reference: Reference,
     params: &BearingParams,
 ) -> (Vec<Vec<f64>>, Vec<(f64, f64)>) {
@@ -173,15 +174,8 @@ fn strip_errors(
     let mut offsets = vec![];
     for c in cases_of(grading, seeds) {
         let centre = (c.surface.ny() as f64 - 1.0) * c.surface.dy / 2.0;
-        let strip = strip_bearing_curve_from(
-            &c.surface,
-            centre,
-            StripVariant::Full,
-            reference,
-            &tyre,
-            params,
-        )
-        .unwrap();
+        let strip = strip_bearing_curve_from(&c.surface, centre, variant, reference, &tyre, params)
+            .unwrap();
         let area_top = c
             .surface
             .z
@@ -223,26 +217,40 @@ fn check_grading(grading: usize) {
     }
 }
 
-/// Single strip: the seed-mean curve over twelve seeds within `bound`; the per-seed figures and
-/// the first contact's offsets are printed (`docs/method.md`, section 12: the single-profile
-/// floor).
-fn check_single_strip(grading: usize, reference: Reference, bound: f64) {
-    let (e, offsets) = strip_errors(grading, &STRIP_SEEDS, reference, &BearingParams::default());
-    let per_seed: Vec<f64> = e.iter().map(|v| rms(v)).collect();
-    let seed_mean = rms_of_mean(&e);
-    let first_half = rms_of_mean(&e[..3]);
+/// One profile of `variant` (the centre full strip, or the centre row: a measured line):
+/// the seed-mean curve over twelve seeds of the default first contact
+/// ([`Reference::Clearance`]) within `bound` and better than the edge of the profile's own
+/// summits ([`Reference::Extrapolated`], the default before); the per-seed figures and
+/// the first contact's offsets are printed (`docs/method.md`, section 12: the
+/// single-profile floor).
+fn check_single_strip(grading: usize, variant: StripVariant, bound: f64) {
     let (d_min, d_max) = GRADINGS[grading];
-    let mm: Vec<(f64, f64)> = offsets.iter().map(|(a, b)| (a * 1e3, b * 1e3)).collect();
-    let by_pressure: Vec<f64> = (0..PRESSURES.len())
-        .map(|k| e.iter().map(|v| v[k]).sum::<f64>() / e.len() as f64)
-        .collect();
-    println!(
-        "grading {:.0}-{:.0} mm, single strip, {reference:?}: per seed {per_seed:.3?} (mean {:.3}); seed-mean curve {seed_mean:.3} (seeds 1-3 alone {first_half:.3}); first contact above the strip's top, model and true (mm) {mm:.3?}; seed-mean signed difference by pressure {by_pressure:.3?}",
-        d_min * 1e3,
-        d_max * 1e3,
-        per_seed.iter().sum::<f64>() / per_seed.len() as f64,
-    );
-    assert!(seed_mean <= bound, "{seed_mean} {e:?}");
+    let mut seed_means = vec![];
+    for reference in [Reference::Clearance, Reference::Extrapolated] {
+        let (e, offsets) = strip_errors(
+            grading,
+            &STRIP_SEEDS,
+            variant,
+            reference,
+            &BearingParams::default(),
+        );
+        let per_seed: Vec<f64> = e.iter().map(|v| rms(v)).collect();
+        let seed_mean = rms_of_mean(&e);
+        let mm: Vec<(f64, f64)> = offsets.iter().map(|(a, b)| (a * 1e3, b * 1e3)).collect();
+        let by_pressure: Vec<f64> = (0..PRESSURES.len())
+            .map(|k| e.iter().map(|v| v[k]).sum::<f64>() / e.len() as f64)
+            .collect();
+        println!(
+            "grading {:.0}-{:.0} mm, one {variant:?} profile, {reference:?}: per seed {per_seed:.3?} (mean {:.3}); seed-mean curve {seed_mean:.3} (seeds 1-3 alone {:.3}); first contact above the profile's top, model and true (mm) {mm:.3?}; seed-mean signed difference by pressure {by_pressure:.3?}",
+            d_min * 1e3,
+            d_max * 1e3,
+            per_seed.iter().sum::<f64>() / per_seed.len() as f64,
+            rms_of_mean(&e[..3]),
+        );
+        seed_means.push(seed_mean);
+    }
+    assert!(seed_means[0] <= bound, "{seed_means:?}");
+    assert!(seed_means[0] < seed_means[1], "{seed_means:?}");
 }
 
 #[test]
@@ -262,21 +270,78 @@ fn coarse_stones_6_14_mm() {
 
 #[test]
 fn fine_stones_single_strip() {
-    check_single_strip(0, Reference::Extrapolated, 0.15);
+    check_single_strip(0, StripVariant::Full, 0.10);
 }
 
 #[test]
 fn medium_stones_single_strip() {
-    check_single_strip(1, Reference::Extrapolated, 0.15);
+    check_single_strip(1, StripVariant::Full, 0.10);
 }
 
-/// Coarse stones: 6-14 mm stones on a 64 mm window, a few dozen stones, and a 10 mm strip
-/// that misses most of the highest: with the default first contact (the edge of the strip's
-/// own summits) the seed-mean over twelve seeds is not within 15 % (`docs/method.md`,
-/// section 12).
 #[test]
 fn coarse_stones_single_strip() {
-    check_single_strip(2, Reference::Extrapolated, 0.20);
+    check_single_strip(2, StripVariant::Full, 0.10);
+}
+
+/// A measured line (one row, what `tyre-contact pressure` reads from a profile): within 15 %.
+#[test]
+fn fine_stones_single_line() {
+    check_single_strip(0, StripVariant::Single, 0.15);
+}
+
+#[test]
+fn medium_stones_single_line() {
+    check_single_strip(1, StripVariant::Single, 0.15);
+}
+
+#[test]
+fn coarse_stones_single_line() {
+    check_single_strip(2, StripVariant::Single, 0.15);
+}
+
+/// The clearance of the first contact ([`BearingParams::clearance`], the one fitted
+/// constant of the single-profile law) least-squares fitted on the full strips of two
+/// gradings holds the third within 10 %, and so does the default; the fitted values are
+/// printed.
+#[test]
+fn clearance_leave_one_grading_out() {
+    let grid: Vec<f64> = (0..=8).map(|i| 0.18 + 0.03 * i as f64).collect();
+    let score = |grading: usize, clearance: f64| {
+        let params = BearingParams {
+            clearance,
+            ..BearingParams::default()
+        };
+        let e = strip_errors(
+            grading,
+            &STRIP_SEEDS,
+            StripVariant::Full,
+            Reference::Clearance,
+            &params,
+        )
+        .0;
+        rms_of_mean(&e)
+    };
+    let table: Vec<Vec<f64>> = (0..GRADINGS.len())
+        .map(|g| grid.iter().map(|&c| score(g, c)).collect())
+        .collect();
+    for out in 0..GRADINGS.len() {
+        let fit = |i: usize| {
+            (0..GRADINGS.len())
+                .filter(|&g| g != out)
+                .map(|g| table[g][i] * table[g][i])
+                .sum::<f64>()
+        };
+        let i = (0..grid.len())
+            .min_by(|&a, &b| fit(a).total_cmp(&fit(b)))
+            .unwrap();
+        let default = score(out, CLEARANCE);
+        println!(
+            "left out grading {out}: fitted clearance {:.2} (default {CLEARANCE}), held-out seed-mean RMS {:.3}, with the default {default:.3}",
+            grid[i], table[out][i]
+        );
+        assert!(table[out][i] <= 0.10, "{}", table[out][i]);
+        assert!(default <= 0.10, "{default}");
+    }
 }
 
 /// A study, not a check (`cargo test -p contact-mech --test fidelity -- --ignored
@@ -299,7 +364,8 @@ fn area_summit_count_leave_one_grading_out() {
                         ..BearingParams::default()
                     };
                     let reference = Reference::AreaSummit { area_width: None };
-                    rms_of_mean(&strip_errors(g, &STRIP_SEEDS, reference, &params).0)
+                    let e = strip_errors(g, &STRIP_SEEDS, StripVariant::Full, reference, &params);
+                    rms_of_mean(&e.0)
                 })
                 .collect()
         })
@@ -430,6 +496,6 @@ fn x3p_fixture() {
         full.max_pressure(),
         paper.max_pressure(),
     );
-    assert!(r_triple <= 0.20, "{r_triple}");
+    assert!(r_triple <= 0.13, "{r_triple}");
     assert!(rp > r_triple, "{rp} vs {r_triple}");
 }

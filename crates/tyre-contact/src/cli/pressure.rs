@@ -495,8 +495,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 /// The bearing law of the input: full strips tiling a surface (every row, first contact at
-/// the surface's highest point), or the one profile (detrended, a line, first contact
-/// extrapolated from its summits).
+/// the surface's highest point), or the one profile (detrended, a line, first contact at
+/// the clearance above its highest sample).
 pub fn bearing_of_input(
     loaded: &crate::input::LoadedInput,
     profile: &profile_core::Profile,
@@ -508,7 +508,7 @@ pub fn bearing_of_input(
         SurfaceData::Profile(_) => {
             let mut p = profile.clone();
             profile_core::clean::remove_trend(&mut p.z);
-            bearing_curve(&[p], &[0.0], Reference::Extrapolated, tyre, &params)
+            bearing_curve(&[p], &[0.0], Reference::Clearance, tyre, &params)
         }
     };
     law.with_context(|| format!("{}: bearing law", loaded.name))

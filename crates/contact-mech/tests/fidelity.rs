@@ -249,6 +249,38 @@ fn check_single_strip(grading: usize, variant: StripVariant, bound: f64) {
         );
         seed_means.push(seed_mean);
     }
+    // the floor: the profile's law with each seed's true first contact (the area's top)
+    let tyre = tyre_of(grading);
+    let given: Vec<Vec<f64>> = cases_of(grading, &STRIP_SEEDS)
+        .into_iter()
+        .map(|c| {
+            let centre = (c.surface.ny() as f64 - 1.0) * c.surface.dy / 2.0;
+            let top = c
+                .surface
+                .z
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max);
+            let params = BearingParams::default();
+            let law = strip_bearing_curve_from(
+                &c.surface,
+                centre,
+                variant,
+                Reference::Height(top),
+                &tyre,
+                &params,
+            )
+            .unwrap();
+            errors(&law, &c.exact).0
+        })
+        .collect();
+    println!(
+        "grading {:.0}-{:.0} mm, one {variant:?} profile, the true first contact given: seed-mean curve {:.3}, mean of the per-seed RMS {:.3}",
+        d_min * 1e3,
+        d_max * 1e3,
+        rms_of_mean(&given),
+        given.iter().map(|v| rms(v)).sum::<f64>() / given.len() as f64,
+    );
     assert!(seed_means[0] <= bound, "{seed_means:?}");
     assert!(seed_means[0] < seed_means[1], "{seed_means:?}");
 }

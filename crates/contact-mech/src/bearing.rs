@@ -40,7 +40,11 @@
 //!    \frac1K = \frac1{K_i} + \frac1{K_{ts}} + \frac1{K_b} . $$
 //!
 //! 4. **Pressure** (eq. 14 as an integral): $p(w) = \int_0^w K(w') dw'$, by trapezoids on
-//!    the fine grid.
+//!    the fine grid, down to the lowest sample or to full contact, whichever comes first:
+//!    where the mean height of the area is known (an areal input, or one line, which samples
+//!    it without bias) the rubber's mean displacement cannot pass first contact less that
+//!    mean (in full contact the rubber surface is the road's), so the law ends there
+//!    ([`BearingCurve::full_contact`]) and holds it at any higher pressure.
 //!
 //! ## The two constants and their reasons
 //! - `c_H = 1/sqrt(2)` ([`HERTZ_DIAMETER_FACTOR`]): Hertz's contact diameter over the
@@ -320,6 +324,12 @@ pub struct BearingCurve {
     pub first_contact_offset: f64,
     /// Depth of the Hertzian tail (m); 0 without one.
     pub tail_depth: f64,
+    /// The approach of full contact (m), first contact less the mean height, where the
+    /// rubber fills every trough: the law ends there and holds it at any higher pressure.
+    /// `None` where the mean height of the area is not known (strips of several rows) or
+    /// the grid ends first.
+    #[serde(default)]
+    pub full_contact: Option<f64>,
     /// The grid, from `displacement = 0`.
     pub points: Vec<BearingPoint>,
 }
@@ -335,6 +345,25 @@ pub fn bearing_curve(
     strips: &[Profile],
     rows: &[f64],
     reference: Reference,
+    tyre: &TyreParams,
+    params: &BearingParams,
+) -> Result<BearingCurve, ContactError> {
+    // one line samples the area's heights without bias: its mean is the area's
+    let one_line = !rows.is_empty() && rows.iter().all(|&r| r == rows[0]);
+    let mean = one_line.then(|| {
+        let n: usize = strips.iter().map(|s| s.len()).sum();
+        strips.iter().flat_map(|s| s.z.iter()).sum::<f64>() / n as f64
+    });
+    bearing_curve_in(strips, rows, reference, mean, tyre, params)
+}
+
+/// [`bearing_curve`] with the mean height of the area, if known, which sets the approach of
+/// full contact.
+fn bearing_curve_in(
+    strips: &[Profile],
+    rows: &[f64],
+    reference: Reference,
+    area_mean: Option<f64>,
     tyre: &TyreParams,
     params: &BearingParams,
 ) -> Result<BearingCurve, ContactError> {
@@ -506,12 +535,41 @@ pub fn bearing_curve(
         p += 0.5 * (points[k].stiffness + points[k - 1].stiffness) * (depths[k] - depths[k - 1]);
         points[k].pressure = p;
     }
+    let full_contact = area_mean
+        .map(|mean| first_contact - mean)
+        .filter(|&w| w > 0.0 && w < w_max)
+        .inspect(|&w| end_at_full_contact(&mut points, w));
     Ok(BearingCurve {
         first_contact,
         first_contact_offset: first_contact - top,
         tail_depth,
+        full_contact,
         points,
     })
+}
+
+/// Ends the grid at the approach of full contact `w_full`: the last point is interpolated
+/// there. The mean displacement of the rubber cannot pass it (in full contact the rubber
+/// surface is the road's, whose mean lies `w_full` below first contact).
+fn end_at_full_contact(points: &mut Vec<BearingPoint>, w_full: f64) {
+    let k = points.partition_point(|q| q.displacement < w_full);
+    if k == 0 || k >= points.len() {
+        return;
+    }
+    let (a, b) = (points[k - 1], points[k]);
+    let t = (w_full - a.displacement) / (b.displacement - a.displacement);
+    let mix = |u: f64, v: f64| u + t * (v - u);
+    points.truncate(k);
+    points.push(BearingPoint {
+        displacement: w_full,
+        pressure: mix(a.pressure, b.pressure),
+        stiffness: mix(a.stiffness, b.stiffness),
+        bearing_fraction: mix(a.bearing_fraction, b.bearing_fraction),
+        chords_per_metre: mix(a.chords_per_metre, b.chords_per_metre),
+        contacts_per_area: mix(a.contacts_per_area, b.contacts_per_area),
+        contact_diameter: mix(a.contact_diameter, b.contact_diameter),
+        contact_fraction: mix(a.contact_fraction, b.contact_fraction),
+    });
 }
 
 /// First contact extrapolated from the pooled sorted heights: the zero of the line fitted
@@ -791,8 +849,9 @@ impl BearingCurve {
 
     /// Displacement at pressure `p` (Pa): linear between the grid points (the grid is fine).
     ///
-    /// Errors: `p` negative or not finite; [`ContactError::PressureBeyondCurve`] beyond the
-    /// last depth; [`ContactError::EmptyCurve`] without contact.
+    /// Beyond the last depth: the approach of full contact where the law reached it
+    /// ([`BearingCurve::full_contact`]), else [`ContactError::PressureBeyondCurve`].
+    /// Errors also: `p` negative or not finite; [`ContactError::EmptyCurve`] without contact.
     pub fn displacement_at_pressure(&self, p: f64) -> Result<f64, ContactError> {
         if !(p.is_finite() && p >= 0.0) {
             return Err(ContactError::InvalidArgument {
@@ -806,10 +865,13 @@ impl BearingCurve {
             return Err(ContactError::EmptyCurve);
         }
         if p > max {
-            return Err(ContactError::PressureBeyondCurve {
-                pressure: p,
-                max_pressure: max,
-            });
+            return match self.full_contact {
+                Some(w) => Ok(w),
+                None => Err(ContactError::PressureBeyondCurve {
+                    pressure: p,
+                    max_pressure: max,
+                }),
+            };
         }
         let pts = &self.points;
         // first point whose pressure reaches p (pressure is non-decreasing)
@@ -914,7 +976,8 @@ pub fn surface_bearing_curve(
         .collect::<Result<Vec<_>, _>>()?;
     let rows = row_offsets(surface, centres[centres.len() / 2], strip_width, variant)?;
     let top = surface.z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    bearing_curve(&strips, &rows, Reference::Height(top), tyre, params)
+    let mean = surface.z.mean();
+    bearing_curve_in(&strips, &rows, Reference::Height(top), mean, tyre, params)
 }
 
 /// The row offsets (m, from their mean) of the strip of `variant` centred at `centre`.
@@ -1059,5 +1122,48 @@ mod tests {
         .unwrap();
         let expected = CLEARANCE * pooled_std(&sorted);
         assert!((law.first_contact_offset / expected - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_line_ends_at_full_contact() {
+        let z: Vec<f64> = (0..2000)
+            .map(|i| 2e-4 + 1e-3 * (i as f64 * 1e-4 * 900.0).sin())
+            .collect();
+        let p = Profile::new(1e-4, z).unwrap();
+        let mean = p.z.iter().sum::<f64>() / p.len() as f64;
+        let top = p.z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let law = bearing_curve(
+            std::slice::from_ref(&p),
+            &[0.0],
+            Reference::Highest,
+            &TyreParams::default(),
+            &BearingParams::default(),
+        )
+        .unwrap();
+        let w_full = law.full_contact.unwrap();
+        assert!((w_full - (top - mean)).abs() < 1e-15);
+        let last = law.points.last().unwrap();
+        assert_eq!(last.displacement, w_full);
+        // no pressure takes the rubber past the road's mean height
+        for p in [
+            last.pressure * 0.5,
+            last.pressure,
+            last.pressure * 10.0,
+            1e12,
+        ] {
+            let w = law.displacement_at_pressure(p).unwrap();
+            assert!(w <= w_full, "{p}: {w} > {w_full}");
+        }
+        assert_eq!(law.displacement_at_pressure(1e12).unwrap(), w_full);
+        // several rows do not know the area's mean: the law ends at the lowest sample
+        let strip = bearing_curve(
+            std::slice::from_ref(&p),
+            &[-1e-3, 0.0, 1e-3],
+            Reference::Highest,
+            &TyreParams::default(),
+            &BearingParams::default(),
+        )
+        .unwrap();
+        assert_eq!(strip.full_contact, None);
     }
 }

@@ -481,11 +481,12 @@ fn block_mean(s: &Surface, k: usize) -> Surface {
 /// The X3P fixture, a measured areal scan (650 x 650 cells of 0.128 x 0.315 um: 83 x 204
 /// um, heights 77 nm RMS), the whole scan on a grid `X3P_BLOCK` (default 4) times coarser
 /// so that the exact solve takes seconds (`X3P_BLOCK=1`: the fixture's own grid, minutes).
-/// Strips of 0.1 mm, the narrowest the tyre parameters accept, are some fifty times the
-/// scan's features, and over 1e4..2e6 Pa the exact contact covers 3-80 % of the scan (a
-/// road reaches a fraction of that): the law of triple strips (3 rows each) within 20 %, the
-/// paper's law worse; the full strips (the maximum over 320 rows) saturate and stop short of
-/// 2e6 Pa. The 10 % of the road surfaces is not reached here (`docs/method.md`, section 12).
+/// Over 1e4..2e6 Pa the exact contact covers 3-93 % of the scan and its approach tends to
+/// the full-contact limit (the highest point less the mean height), where the law ends. Strips
+/// of 0.1 mm, the narrowest the tyre parameters accept, are some fifty times the scan's
+/// features: the law of triple strips (3 rows each) within 10 %, the paper's law worse; the
+/// full strips (the maximum over 320 rows) saturate near the top and are printed
+/// (`docs/method.md`, section 12).
 #[test]
 fn x3p_fixture() {
     let path = test_fixtures::path(test_fixtures::X3P);
@@ -510,6 +511,7 @@ fn x3p_fixture() {
         surface_bearing_curve(&surface, variant, &tyre, &BearingParams::default()).unwrap()
     };
     let full = law(StripVariant::Full);
+    let (e_full, r_full) = errors(&full, &exact);
     let (e_triple, r_triple) = errors(&law(StripVariant::Triple), &exact);
     let (e_single, r_single) = errors(&law(StripVariant::Single), &exact);
     let paper = model_curve(
@@ -522,12 +524,12 @@ fn x3p_fixture() {
     // the paper's levels of this scan stop near 1.2e5 Pa: three of the pressures
     let rp = paper_rms_over(&paper, &exact, 3);
     println!(
-        "x3p ({} x {} cells): exact contact fractions {fractions:.3?}; bearing: full strips stop at {:.3e} Pa; triple strips {r_triple:.3} {e_triple:.3?}; single rows {r_single:.3} {e_single:.3?}; paper (to {:.3e} Pa) {rp:.3}",
+        "x3p ({} x {} cells): exact contact fractions {fractions:.3?}; bearing: full strips reach full contact at {:.3e} Pa, {r_full:.3} {e_full:.3?}; triple strips {r_triple:.3} {e_triple:.3?}; single rows {r_single:.3} {e_single:.3?}; paper (to {:.3e} Pa) {rp:.3}",
         surface.nx(),
         surface.ny(),
         full.max_pressure(),
         paper.max_pressure(),
     );
-    assert!(r_triple <= 0.13, "{r_triple}");
+    assert!(r_triple <= 0.10, "{r_triple}");
     assert!(rp > r_triple, "{rp} vs {r_triple}");
 }

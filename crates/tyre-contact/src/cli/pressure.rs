@@ -17,7 +17,7 @@
 //! pressure-displacement points `[{"pressure", "displacement"}, ...]` (the fine depth grid of
 //! the bearing law, or the monotone levels of the paper's), and `law` its `operating_point`,
 //! `secant_stiffness` and `tangent_stiffness` at `--operating-pressure` (with the bearing
-//! law also `first_contact_offset`, `tail_depth`, `max_pressure`). On a surface the bearing
+//! law also `first_contact_offset`, `tail_depth`, `max_pressure`, `full_contact`: the approach where the law ends in full contact, or null). On a surface the bearing
 //! law reads full strips tiling it (every row), first contact at its highest point. A profile longer than 2 m is cut into
 //! 1 m segments (as `tyre-contact envelope`): the curve is then the per-level mean of the
 //! segment curves.
@@ -559,6 +559,7 @@ fn law_json(
         summary["first_contact_offset"] = json!(bearing.first_contact_offset);
         summary["tail_depth"] = json!(bearing.tail_depth);
         summary["max_pressure"] = json!(bearing.max_pressure());
+        summary["full_contact"] = json!(bearing.full_contact);
     }
     let numbers = LawNumbers {
         displacement: op.displacement,

@@ -212,4 +212,30 @@ fn pressure_compare_exact_json() {
     }
     let full = num(&bearing[2], "rms_relative_difference");
     assert!(full < 0.10, "bearing law on full strips: {full}");
+    // One profile of the window alone: the centre full strip and the centre row.
+    let one = c["one_profile"].as_array().expect("one_profile");
+    let names: Vec<&str> = one.iter().map(|v| v["variant"].as_str().unwrap()).collect();
+    assert_eq!(names, ["full", "single"]);
+    for v in one {
+        let pts = v["points"].as_array().unwrap();
+        assert_eq!(pts.len(), 3);
+        let ms: f64 = pts
+            .iter()
+            .map(|p| num(p, "relative_difference").powi(2))
+            .sum();
+        let rms = (ms / 3.0).sqrt();
+        assert!((num(v, "rms_relative_difference") - rms).abs() < 1e-12);
+        eprintln!("one {} profile: {rms:.4}", v["variant"]);
+    }
+    // one profile does not know the window's highest point: looser than the tiling, and a
+    // line, which sees fewer stone tops, looser still
+    let (strip, line) = (
+        num(&one[0], "rms_relative_difference"),
+        num(&one[1], "rms_relative_difference"),
+    );
+    assert!(full < strip && strip < 0.2, "one full strip: {strip}");
+    assert!(
+        strip < line,
+        "one line {line} against one full strip {strip}"
+    );
 }

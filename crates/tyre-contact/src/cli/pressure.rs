@@ -114,19 +114,46 @@ pub fn compare_exact(
             let comparison = compare_law(&law, &exact)?;
             Ok(BearingComparison {
                 variant,
+                one_profile: false,
                 comparison,
             })
         })
         .collect::<Result<Vec<_>, contact_mech::ContactError>>()
         .with_context(|| format!("{}: bearing law against exact", loaded.name))?;
+    // what one profile of the window gives alone: the centre full strip and the centre row,
+    // first contact at the clearance above their highest sample (where the law reaches
+    // every pressure)
+    let centre = (surface.ny() as f64 - 1.0) * surface.dy / 2.0;
+    let one_profile = [StripVariant::Full, StripVariant::Single]
+        .into_iter()
+        .filter_map(|variant| {
+            let law = contact_mech::strip_bearing_curve(
+                &surface,
+                centre,
+                variant,
+                tyre,
+                &BearingParams::default(),
+            )
+            .ok()?;
+            let comparison = compare_law(&law, &exact).ok()?;
+            Some(BearingComparison {
+                variant,
+                one_profile: true,
+                comparison,
+            })
+        });
+    let bearing = bearing.into_iter().chain(one_profile).collect();
     Ok((exact, cmp, bearing))
 }
 
-/// The default (bearing) law of strips of one variant tiling the window, against the exact
-/// curve.
+/// The default (bearing) law of strips of one variant tiling the window, or of the centre
+/// strip of that variant alone, against the exact curve.
 pub struct BearingComparison {
     /// The strip variant the law reads.
     pub variant: StripVariant,
+    /// The centre strip alone (first contact at the clearance above its highest sample), not
+    /// the strips tiling the window.
+    pub one_profile: bool,
     /// The law's displacement beside the exact approach.
     pub comparison: contact_mech::exact::Comparison,
 }
@@ -150,7 +177,12 @@ fn compare_json(
             "rms_relative_difference": v.comparison.rms_relative_difference,
             "points": v.comparison.points,
         })).collect::<Vec<_>>(),
-        "bearing": bearing.iter().map(|v| json!({
+        "bearing": bearing.iter().filter(|v| !v.one_profile).map(|v| json!({
+            "variant": v.variant,
+            "rms_relative_difference": v.comparison.rms_relative_difference,
+            "points": v.comparison.points,
+        })).collect::<Vec<_>>(),
+        "one_profile": bearing.iter().filter(|v| v.one_profile).map(|v| json!({
             "variant": v.variant,
             "rms_relative_difference": v.comparison.rms_relative_difference,
             "points": v.comparison.points,
@@ -173,17 +205,18 @@ fn compare_text(
         exact.e_star
     );
     out += &super::exact::table(exact);
-    out += "displacement (mm): the paper's law on one centred strip of each variant, and the\n";
-    out += "default bearing law on strips of each variant tiling the window\n";
+    out += "displacement (mm): the paper's law on one centred strip of each variant, the\n";
+    out += "default bearing law on strips of each variant tiling the window, and on the centre\n";
+    out += "full strip and the centre row alone (one profile: first contact at the clearance)\n";
     out += &format!("{:>11} {:>10}", "p (Pa)", "exact");
     let columns = cmp
         .iter()
         .map(|v| (format!("paper {}", v.variant), &v.comparison))
-        .chain(
-            bearing
-                .iter()
-                .map(|v| (format!("bearing {}", v.variant), &v.comparison)),
-        )
+        .chain(bearing.iter().map(|v| match (v.one_profile, v.variant) {
+            (false, variant) => (format!("bearing {variant}"), &v.comparison),
+            (true, StripVariant::Single) => ("one line".to_string(), &v.comparison),
+            (true, variant) => (format!("one {variant} strip"), &v.comparison),
+        }))
         .collect::<Vec<_>>();
     for (name, _) in &columns {
         out += &format!(" {name:>15}");

@@ -228,13 +228,62 @@ fn parse_channel(text: &str) -> std::result::Result<Channel, String> {
     Err(format!("unknown channel `{text}`"))
 }
 
-/// Parses the text header up to the `$$` line.
-fn parse_header(path: &Path, bytes: &[u8]) -> Result<Header> {
-    let perr = |line: usize, message: String| ProfileError::Parse {
+fn parse_error(path: &Path, line: usize, message: String) -> ProfileError {
+    ProfileError::Parse {
         path: path.to_path_buf(),
         line,
         message,
-    };
+    }
+}
+
+impl Header {
+    /// A `KEY = value` line of `$ROAD_CRG`: a finite number, each key once.
+    fn add_param(&mut self, path: &Path, content: &str, line_no: usize) -> Result<()> {
+        let perr = |message: String| parse_error(path, line_no, message);
+        let Some((k, v)) = content.split_once('=') else {
+            return Err(perr(format!(
+                "expected `KEY = value`, found `{}`",
+                crate::limits::excerpt(content, crate::limits::EXCERPT_BYTES)
+            )));
+        };
+        let key = k.trim().to_ascii_uppercase();
+        let value: f64 = v
+            .trim()
+            .parse()
+            .ok()
+            .filter(|x: &f64| x.is_finite())
+            .ok_or_else(|| perr(format!("{key} `{}` is not a finite number", v.trim())))?;
+        if let Some((_, _, first)) = self.params.iter().find(|(k2, _, _)| *k2 == key) {
+            return Err(perr(format!(
+                "{key} is given twice (first on line {first}); parameters must be unique"
+            )));
+        }
+        self.params.push((key, value, line_no));
+        Ok(())
+    }
+
+    /// A line of `$KD_DEFINITION`: the format (`#:`), a channel (`D:`) or a unit (`U:`).
+    fn add_definition(&mut self, path: &Path, content: &str, line_no: usize) -> Result<()> {
+        let perr = |message: String| parse_error(path, line_no, message);
+        if let Some(f) = content.strip_prefix("#:") {
+            let code: String = f.trim().chars().take(4).collect();
+            self.variant = Some(code.parse().map_err(perr)?);
+        } else if let Some(d) = content.strip_prefix("D:") {
+            self.channels
+                .push((parse_channel(d).map_err(perr)?, line_no));
+        } else if !content.starts_with("U:") {
+            return Err(perr(format!(
+                "expected `#:`, `D:` or `U:` in $KD_DEFINITION, found `{}`",
+                crate::limits::excerpt(content, crate::limits::EXCERPT_BYTES)
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Parses the text header up to the `$$` line.
+fn parse_header(path: &Path, bytes: &[u8]) -> Result<Header> {
+    let perr = |line: usize, message: String| parse_error(path, line, message);
     let mut h = Header {
         params: Vec::new(),
         channels: Vec::new(),
@@ -279,55 +328,8 @@ fn parse_header(path: &Path, bytes: &[u8]) -> Result<Header> {
             continue;
         }
         match sec {
-            "ROAD_CRG" => {
-                let Some((k, v)) = content.split_once('=') else {
-                    return Err(perr(
-                        line_no,
-                        format!(
-                            "expected `KEY = value`, found `{}`",
-                            crate::limits::excerpt(content, crate::limits::EXCERPT_BYTES)
-                        ),
-                    ));
-                };
-                let key = k.trim().to_ascii_uppercase();
-                let value: f64 = v
-                    .trim()
-                    .parse()
-                    .ok()
-                    .filter(|x: &f64| x.is_finite())
-                    .ok_or_else(|| {
-                        perr(
-                            line_no,
-                            format!("{key} `{}` is not a finite number", v.trim()),
-                        )
-                    })?;
-                if let Some((_, _, first)) = h.params.iter().find(|(k2, _, _)| *k2 == key) {
-                    return Err(perr(
-                        line_no,
-                        format!(
-                            "{key} is given twice (first on line {first}); parameters must be unique"
-                        ),
-                    ));
-                }
-                h.params.push((key, value, line_no));
-            }
-            "KD_DEFINITION" => {
-                if let Some(f) = content.strip_prefix("#:") {
-                    let code: String = f.trim().chars().take(4).collect();
-                    h.variant = Some(code.parse().map_err(|e| perr(line_no, e))?);
-                } else if let Some(d) = content.strip_prefix("D:") {
-                    h.channels
-                        .push((parse_channel(d).map_err(|e| perr(line_no, e))?, line_no));
-                } else if !content.starts_with("U:") {
-                    return Err(perr(
-                        line_no,
-                        format!(
-                            "expected `#:`, `D:` or `U:` in $KD_DEFINITION, found `{}`",
-                            crate::limits::excerpt(content, crate::limits::EXCERPT_BYTES)
-                        ),
-                    ));
-                }
-            }
+            "ROAD_CRG" => h.add_param(path, content, line_no)?,
+            "KD_DEFINITION" => h.add_definition(path, content, line_no)?,
             "ROAD_CRG_MODS" => {
                 return Err(perr(
                     line_no,

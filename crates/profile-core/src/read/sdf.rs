@@ -29,23 +29,79 @@ pub fn read_sdf(path: &Path) -> Result<Surface> {
         path: path.to_path_buf(),
         source,
     })?;
-    let fmt = |m: String| ProfileError::Format {
-        path: path.to_path_buf(),
-        message: m,
-    };
-    let parse = |line: usize, m: String| ProfileError::Parse {
-        path: path.to_path_buf(),
-        line,
-        message: m,
-    };
     if bytes.starts_with(b"bISO") || bytes.starts_with(b"bBCR") {
-        return Err(fmt(
+        return Err(format_error(
+            path,
             "binary SDF (bISO/bBCR) is not supported; export the ASCII variant (aISO-1.0)".into(),
         ));
     }
     let text = String::from_utf8_lossy(&bytes);
-    let text_len = text.len();
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim()));
+    let h = read_header(path, &mut lines)?;
+    let (nx, ny) = (h.nx, h.ny);
+    let total = nx
+        .checked_mul(ny)
+        .ok_or_else(|| format_error(path, format!("matrix {nx} x {ny} is too large")))?;
+    crate::limits::check_budget(
+        &format!("SDF matrix of {nx} x {ny} points"),
+        total as f64,
+        8,
+        "the header declares more points than a road measurement holds (corrupt header?)",
+    )
+    .map_err(|e| super::in_file(path, e))?;
+    // Each value takes at least two characters of text: capacity beyond that is never used.
+    let capacity = total.min(text.len() / 2 + 1);
+    let values = read_values(path, lines, &h, total, capacity)?;
+    let mut z = Array2::from_shape_vec((ny, nx), values)
+        .map_err(|e| format_error(path, format!("cannot shape the data: {e}")))?;
+    let policy = DropoutPolicy::default();
+    for (j, mut row) in z.rows_mut().into_iter().enumerate() {
+        if row.iter().any(|v| v.is_nan()) {
+            let mut r = row.to_vec();
+            fill_dropouts(&mut r, h.dx, &policy).map_err(|e| {
+                format_error(
+                    path,
+                    format!("profile {j} has unmeasured points that cannot be filled: {e}"),
+                )
+            })?;
+            row.iter_mut().zip(r).for_each(|(a, b)| *a = b);
+        }
+    }
+    Surface::new(h.dx, h.dy, z)
+}
+
+fn format_error(path: &Path, message: String) -> ProfileError {
+    ProfileError::Format {
+        path: path.to_path_buf(),
+        message,
+    }
+}
+
+fn parse_error(path: &Path, line: usize, message: String) -> ProfileError {
+    ProfileError::Parse {
+        path: path.to_path_buf(),
+        line,
+        message,
+    }
+}
+
+/// The header fields the reader uses: points per profile, profiles, the spacings and the
+/// height scale (m).
+struct SdfHeader {
+    nx: usize,
+    ny: usize,
+    dx: f64,
+    dy: f64,
+    zs: f64,
+}
+
+/// The signature line and the `Key = Value` header up to its closing `*`.
+fn read_header<'a>(
+    path: &Path,
+    lines: &mut impl Iterator<Item = (usize, &'a str)>,
+) -> Result<SdfHeader> {
+    let fmt = |m: String| format_error(path, m);
+    let parse = |line: usize, m: String| parse_error(path, line, m);
     match lines.next() {
         Some((_, l)) if l.starts_with("aISO") || l.starts_with("aBCR") => {}
         Some((_, l)) => {
@@ -97,29 +153,33 @@ pub fn read_sdf(path: &Path) -> Result<Surface> {
             _ => Err(parse(*n, format!("{key} `{v}` is not a positive number"))),
         }
     };
-    let nx = count("NumPoints")?;
-    let ny = count("NumProfiles")?;
-    let dx = scale("Xscale")?;
-    let dy = scale("Yscale")?;
-    let zs = scale("Zscale")?;
+    let h = SdfHeader {
+        nx: count("NumPoints")?,
+        ny: count("NumProfiles")?,
+        dx: scale("Xscale")?,
+        dy: scale("Yscale")?,
+        zs: scale("Zscale")?,
+    };
     if let Some((_, v, n)) = get("Compression").filter(|(_, v, _)| v != "0") {
         return Err(parse(
             *n,
             format!("Compression `{v}` is not supported (0 only)"),
         ));
     }
-    let total = nx
-        .checked_mul(ny)
-        .ok_or_else(|| fmt(format!("matrix {nx} x {ny} is too large")))?;
-    crate::limits::check_budget(
-        &format!("SDF matrix of {nx} x {ny} points"),
-        total as f64,
-        8,
-        "the header declares more points than a road measurement holds (corrupt header?)",
-    )
-    .map_err(|e| super::in_file(path, e))?;
-    // Each value takes at least two characters of text: capacity beyond that is never used.
-    let mut values = Vec::with_capacity(total.min(text_len / 2 + 1));
+    Ok(h)
+}
+
+/// The `total` heights (m, NaN for `bad` or `nan`) up to the closing `*` or the end of the
+/// file; too many or too few are an error.
+fn read_values<'a>(
+    path: &Path,
+    lines: impl Iterator<Item = (usize, &'a str)>,
+    h: &SdfHeader,
+    total: usize,
+    capacity: usize,
+) -> Result<Vec<f64>> {
+    let parse = |line: usize, m: String| parse_error(path, line, m);
+    let mut values = Vec::with_capacity(capacity);
     let mut last_line = 0;
     let mut ended = false;
     for (n, l) in lines {
@@ -133,7 +193,7 @@ pub fn read_sdf(path: &Path) -> Result<Surface> {
                 f64::NAN
             } else {
                 match tok.parse::<f64>() {
-                    Ok(v) if v.is_finite() => v * zs,
+                    Ok(v) if v.is_finite() => v * h.zs,
                     _ => {
                         return Err(parse(
                             n,
@@ -155,29 +215,20 @@ pub fn read_sdf(path: &Path) -> Result<Surface> {
         }
     }
     if values.len() < total {
-        return Err(fmt(format!(
-            "truncated: {} of NumPoints x NumProfiles = {nx} x {ny} = {total} values{}",
-            values.len(),
-            if ended {
-                String::new()
-            } else {
-                format!(" before the end of the file (line {last_line})")
-            }
-        )));
+        return Err(format_error(
+            path,
+            format!(
+                "truncated: {} of NumPoints x NumProfiles = {} x {} = {total} values{}",
+                values.len(),
+                h.nx,
+                h.ny,
+                if ended {
+                    String::new()
+                } else {
+                    format!(" before the end of the file (line {last_line})")
+                }
+            ),
+        ));
     }
-    let mut z = Array2::from_shape_vec((ny, nx), values)
-        .map_err(|e| fmt(format!("cannot shape the data: {e}")))?;
-    let policy = DropoutPolicy::default();
-    for (j, mut row) in z.rows_mut().into_iter().enumerate() {
-        if row.iter().any(|v| v.is_nan()) {
-            let mut r = row.to_vec();
-            fill_dropouts(&mut r, dx, &policy).map_err(|e| {
-                fmt(format!(
-                    "profile {j} has unmeasured points that cannot be filled: {e}"
-                ))
-            })?;
-            row.iter_mut().zip(r).for_each(|(a, b)| *a = b);
-        }
-    }
-    Surface::new(dx, dy, z)
+    Ok(values)
 }

@@ -87,15 +87,86 @@ pub fn read_sur(path: &Path, opts: &ReadOptions, rep: &mut ReadReport) -> Result
         path: path.to_path_buf(),
         source,
     })?;
-    let bad = |message: String| ProfileError::Format {
+    let l = parse_header(path, &bytes, rep)?;
+    let data = point_bytes(path, &bytes, &l)?;
+    let z = decode_points(&l, &data);
+    let (nx, ny, bits) = (l.nx, l.ny, l.bits);
+    rep.values = l.n;
+    rep.missing = z.iter().filter(|v| v.is_nan()).count();
+    rep.columns.push(format!(
+        "{} of {nx} x {ny} points, {bits}-bit integers{}",
+        if l.kind == 1 { "profile" } else { "surface" },
+        if l.compressed {
+            ", zlib-compressed"
+        } else {
+            ""
+        }
+    ));
+    let mut z = Array2::from_shape_vec((ny, nx), z)
+        .map_err(|e| ProfileError::Invalid(format!("{}: {e}", path.display())))?;
+    for (j, mut row) in z.rows_mut().into_iter().enumerate() {
+        if row.iter().any(|v| v.is_nan()) {
+            let mut r = row.to_vec();
+            fill_dropouts(&mut r, l.dx, &opts.dropouts).map_err(|e| {
+                format_error(
+                    path,
+                    format!("line {j} has non-measured points that cannot be filled: {e}"),
+                )
+            })?;
+            row.iter_mut().zip(r).for_each(|(a, b)| *a = b);
+        }
+    }
+    Surface::new(l.dx, l.dy, z)
+}
+
+/// The header fields the reader uses, checked.
+struct Layout {
+    compressed: bool,
+    /// Object type: 1 profile, 2 surface.
+    kind: u16,
+    /// Bits per point: 16 or 32.
+    bits: u16,
+    nx: usize,
+    ny: usize,
+    /// `nx * ny`, at most [`MAX_POINTS`].
+    n: usize,
+    /// 0 none, 1 heights inverted.
+    inversion: u16,
+    /// Spacings along and across, height per integer step and height offset (m).
+    dx: f64,
+    dy: f64,
+    dz: f64,
+    zoff: f64,
+    /// Byte offset of the first point.
+    start: usize,
+    /// Valid integer range when `special` (non-measured points outside it).
+    zmin: i32,
+    zmax: i32,
+    special: bool,
+}
+
+fn format_error(path: &Path, message: String) -> ProfileError {
+    ProfileError::Format {
         path: path.to_path_buf(),
         message,
-    };
+    }
+}
+
+fn field_error(path: &Path, name: &str, value: String, why: &str) -> ProfileError {
+    format_error(path, format!("header field {name} = {value}: {why}"))
+}
+
+/// The signature, the object's kind, point size and count, and its spacings.
+fn parse_header(path: &Path, bytes: &[u8], rep: &mut ReadReport) -> Result<Layout> {
+    let field = |name: &str, value: String, why: &str| field_error(path, name, value, why);
     if bytes.len() < HEADER {
-        return Err(bad(format!(
-            "{} bytes: shorter than the 512-byte Digital Surf header (truncated)",
-            bytes.len()
-        )));
+        return Err(format_error(
+            path,
+            format!(
+                "{} bytes: shorter than the 512-byte Digital Surf header (truncated)",
+                bytes.len()
+            ),
+        ));
     }
     let h = Header {
         b: &bytes[..HEADER],
@@ -104,13 +175,12 @@ pub fn read_sur(path: &Path, opts: &ReadOptions, rep: &mut ReadReport) -> Result
         b"DIGITAL SURF" => false,
         b"DSCOMPRESSED" => true,
         _ => {
-            return Err(bad(
-                "not a Digital Surf file: no `DIGITAL SURF` signature".into()
+            return Err(format_error(
+                path,
+                "not a Digital Surf file: no `DIGITAL SURF` signature".into(),
             ));
         }
     };
-    let field =
-        |name: &str, value: String, why: &str| bad(format!("header field {name} = {value}: {why}"));
     if h.u16(12) != 0 {
         return Err(field(
             "format",
@@ -138,6 +208,38 @@ pub fn read_sur(path: &Path, opts: &ReadOptions, rep: &mut ReadReport) -> Result
             "expected 16 or 32",
         ));
     }
+    let (nx, ny, n) = point_count(path, &h)?;
+    let inversion = h.u16(290);
+    if inversion > 1 {
+        return Err(field(
+            "inversion",
+            inversion.to_string(),
+            "flipped data (2, 3) are not supported",
+        ));
+    }
+    let (dx, dy, dz, zoff) = spacings(path, &h, ny, rep)?;
+    Ok(Layout {
+        compressed,
+        kind,
+        bits,
+        nx,
+        ny,
+        n,
+        inversion,
+        dx,
+        dy,
+        dz,
+        zoff,
+        start: HEADER + h.u16(334) as usize + h.u16(336) as usize,
+        zmin: h.i32(100),
+        zmax: h.i32(104),
+        special: h.u16(86) == 1,
+    })
+}
+
+/// Points per line, lines and their product, checked against the total and [`MAX_POINTS`].
+fn point_count(path: &Path, h: &Header<'_>) -> Result<(usize, usize, usize)> {
+    let field = |name: &str, value: String, why: &str| field_error(path, name, value, why);
     let (nx, ny) = (h.i32(108), h.i32(112));
     if nx < 1 || ny < 1 {
         return Err(field(
@@ -158,14 +260,18 @@ pub fn read_sur(path: &Path, opts: &ReadOptions, rep: &mut ReadReport) -> Result
             &format!("differs from {nx} x {ny}"),
         ));
     }
-    let inversion = h.u16(290);
-    if inversion > 1 {
-        return Err(field(
-            "inversion",
-            inversion.to_string(),
-            "flipped data (2, 3) are not supported",
-        ));
-    }
+    Ok((nx, ny, n))
+}
+
+/// `dx`, `dy`, `dz` and the height offset in metres from the header's units (`dy = dx` for
+/// a profile).
+fn spacings(
+    path: &Path,
+    h: &Header<'_>,
+    ny: usize,
+    rep: &mut ReadReport,
+) -> Result<(f64, f64, f64, f64)> {
+    let field = |name: &str, value: String, why: &str| field_error(path, name, value, why);
     let mut unit = |o: usize, axis: &str| -> Result<f64> {
         let u = h.text(o, 16);
         let lu = parse_length_unit(&u).ok_or_else(|| {
@@ -193,63 +299,53 @@ pub fn read_sur(path: &Path, opts: &ReadOptions, rep: &mut ReadReport) -> Result
             return Err(field(name, v.to_string(), "must be positive and finite"));
         }
     }
-    let start = HEADER + h.u16(334) as usize + h.u16(336) as usize;
+    Ok((dx, dy, dz, zoff))
+}
+
+/// The points' bytes (inflated when compressed), their size budgeted before reading.
+fn point_bytes(path: &Path, bytes: &[u8], l: &Layout) -> Result<Vec<u8>> {
+    let (nx, ny, bits, start) = (l.nx, l.ny, l.bits, l.start);
     crate::limits::check_budget(
         &format!(".sur matrix of {nx} x {ny} points"),
-        n as f64,
+        l.n as f64,
         8 + bits as usize / 8,
         "the header declares more points than a road measurement holds (corrupt header?)",
     )
     .map_err(|e| super::in_file(path, e))?;
-    let need = n * bits as usize / 8;
-    let data = if compressed {
-        inflate(path, bytes.get(start..).unwrap_or(&[]), need)?
-    } else {
-        let d = bytes.get(start..start + need).ok_or_else(|| {
-            bad(format!(
+    let need = l.n * bits as usize / 8;
+    if l.compressed {
+        return inflate(path, bytes.get(start..).unwrap_or(&[]), need);
+    }
+    let d = bytes.get(start..start + need).ok_or_else(|| {
+        format_error(
+            path,
+            format!(
                 "{} bytes of points after the header, {nx} x {ny} points of {bits} bits need {need}: truncated",
                 bytes.len().saturating_sub(start)
-            ))
-        })?;
-        d.to_vec()
-    };
-    let (zmin, zmax) = (h.i32(100), h.i32(104));
-    let special = h.u16(86) == 1;
-    let sign = if inversion == 1 { -1.0 } else { 1.0 };
-    let mut z = Vec::with_capacity(n);
-    for c in data.chunks_exact(bits as usize / 8) {
-        let v = if bits == 16 {
+            ),
+        )
+    })?;
+    Ok(d.to_vec())
+}
+
+/// Heights (m) of the points, `x` fastest: `sign (value dz + zoffset)`, NaN for a
+/// non-measured point.
+fn decode_points(l: &Layout, data: &[u8]) -> Vec<f64> {
+    let sign = if l.inversion == 1 { -1.0 } else { 1.0 };
+    let mut z = Vec::with_capacity(l.n);
+    for c in data.chunks_exact(l.bits as usize / 8) {
+        let v = if l.bits == 16 {
             i16::from_le_bytes([c[0], c[1]]) as i32
         } else {
             i32::from_le_bytes([c[0], c[1], c[2], c[3]])
         };
-        z.push(if special && !(zmin..=zmax).contains(&v) {
+        z.push(if l.special && !(l.zmin..=l.zmax).contains(&v) {
             f64::NAN
         } else {
-            sign * (v as f64 * dz + zoff)
+            sign * (v as f64 * l.dz + l.zoff)
         });
     }
-    rep.values = n;
-    rep.missing = z.iter().filter(|v| v.is_nan()).count();
-    rep.columns.push(format!(
-        "{} of {nx} x {ny} points, {bits}-bit integers{}",
-        if kind == 1 { "profile" } else { "surface" },
-        if compressed { ", zlib-compressed" } else { "" }
-    ));
-    let mut z = Array2::from_shape_vec((ny, nx), z)
-        .map_err(|e| ProfileError::Invalid(format!("{}: {e}", path.display())))?;
-    for (j, mut row) in z.rows_mut().into_iter().enumerate() {
-        if row.iter().any(|v| v.is_nan()) {
-            let mut r = row.to_vec();
-            fill_dropouts(&mut r, dx, &opts.dropouts).map_err(|e| {
-                bad(format!(
-                    "line {j} has non-measured points that cannot be filled: {e}"
-                ))
-            })?;
-            row.iter_mut().zip(r).for_each(|(a, b)| *a = b);
-        }
-    }
-    Surface::new(dx, dy, z)
+    z
 }
 
 /// Decompresses the zlib streams of a `DSCOMPRESSED` object to exactly `need` bytes.

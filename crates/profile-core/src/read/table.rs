@@ -273,11 +273,6 @@ fn choose_separator(lines: &[&str]) -> Option<(Separator, bool)> {
 pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
     let raw: Vec<&str> = text.lines().collect();
     let lines: Vec<&str> = raw.iter().map(|l| strip_comment(l)).collect();
-    let perr = |i: usize, message: String| ProfileError::Parse {
-        path: path.to_path_buf(),
-        line: i + 1,
-        message,
-    };
     let Some((sep, dc)) = choose_separator(&lines) else {
         return Err(ProfileError::Format {
             path: path.to_path_buf(),
@@ -285,65 +280,27 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
         });
     };
     let kinds: Vec<Kind> = lines.iter().map(|l| classify(l, sep, dc)).collect();
-    let is_data = |k: &Kind| matches!(k, Kind::Data { .. });
-    let last = kinds.iter().rposition(is_data).expect("a run was found");
-    // Back to the nearest line with no number in it (step 3).
-    let mut start = last;
-    while start > 0 {
-        match &kinds[start - 1] {
-            Kind::Text { numeric: false, .. } => break,
-            _ => start -= 1,
-        }
-    }
-    let first = (start..=last)
-        .find(|&i| is_data(&kinds[i]))
-        .expect("the last data line is in the block");
-    let Kind::Data { values, .. } = &kinds[first] else {
+    let t = Classified {
+        path,
+        lines: &lines,
+        kinds: &kinds,
+        sep,
+    };
+    let b = t.block();
+    let Kind::Data { values, .. } = &kinds[b.first] else {
         unreachable!()
     };
     let mut ncols = values.len();
     let trailing_empty = ncols > 1
-        && kinds[first..=last].iter().all(|k| match k {
+        && kinds[b.first..=b.last].iter().all(|k| match k {
             Kind::Data { last_empty, .. } => *last_empty,
             _ => true,
         });
-    let mut metadata: Vec<(usize, String)> = Vec::new();
-    let mut row_lines = Vec::new();
-    let mut out = Vec::new();
-    for i in start..=last {
-        match &kinds[i] {
-            Kind::Skip => {}
-            Kind::Text { .. } if i < first => metadata.push((i + 1, lines[i].to_string())),
-            Kind::Text { first_bad, .. } => {
-                let f = sep.split(lines[i]);
-                return Err(perr(
-                    i,
-                    format!(
-                        "expected a number in field {} of {}, found `{}`",
-                        first_bad + 1,
-                        f.len(),
-                        crate::limits::excerpt(f[*first_bad], crate::limits::EXCERPT_BYTES)
-                    ),
-                ));
-            }
-            Kind::Data { values, .. } => {
-                if values.len() != ncols {
-                    return Err(perr(
-                        i,
-                        format!(
-                            "expected {} fields as on line {}, found {}: `{}`",
-                            ncols,
-                            first + 1,
-                            values.len(),
-                            lines[i]
-                        ),
-                    ));
-                }
-                row_lines.push(i + 1);
-                out.extend_from_slice(values);
-            }
-        }
-    }
+    let Body {
+        mut metadata,
+        row_lines,
+        values: mut out,
+    } = t.body(&b, ncols)?;
     if trailing_empty {
         out = out
             .chunks_exact(ncols)
@@ -351,19 +308,151 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
             .collect();
         ncols -= 1;
     }
-    // The header, and a header that is really a bad line amid the data (step 4).
-    let mut header = None;
-    if start > 0 {
+    let header = t.header(b.start, ncols, trailing_empty, &mut metadata)?;
+    let trailer = t.trailer(b.last, ncols)?;
+    Ok(Table {
+        separator: sep,
+        decimal_comma: dc,
+        ncols,
+        header,
+        metadata,
+        trailer,
+        row_lines,
+        values: out,
+    })
+}
+
+/// The lines of a file, comments stripped, each classified under the chosen separator.
+struct Classified<'a> {
+    path: &'a Path,
+    lines: &'a [&'a str],
+    kinds: &'a [Kind],
+    sep: Separator,
+}
+
+/// What the block holds: metadata lines before its first data line, the one-based line of
+/// each data row, the values row after row.
+struct Body {
+    metadata: Vec<(usize, String)>,
+    row_lines: Vec<usize>,
+    values: Vec<f64>,
+}
+
+/// The data block: lines `start..=last`, the first data line `first`.
+struct Block {
+    start: usize,
+    first: usize,
+    last: usize,
+}
+
+impl Classified<'_> {
+    fn err(&self, i: usize, message: String) -> ProfileError {
+        ProfileError::Parse {
+            path: self.path.to_path_buf(),
+            line: i + 1,
+            message,
+        }
+    }
+
+    /// The block ending at the last data line, back to the nearest line with no number in it
+    /// (step 3).
+    fn block(&self) -> Block {
+        let is_data = |k: &Kind| matches!(k, Kind::Data { .. });
+        let last = self
+            .kinds
+            .iter()
+            .rposition(is_data)
+            .expect("a run was found");
+        let mut start = last;
+        while start > 0 {
+            match &self.kinds[start - 1] {
+                Kind::Text { numeric: false, .. } => break,
+                _ => start -= 1,
+            }
+        }
+        let first = (start..=last)
+            .find(|&i| is_data(&self.kinds[i]))
+            .expect("the last data line is in the block");
+        Block { start, first, last }
+    }
+
+    /// The block's lines before its first data line (metadata), the one-based line of each
+    /// data row and their values, every row checked to have `ncols` numbers.
+    fn body(&self, b: &Block, ncols: usize) -> Result<Body> {
+        let lines = self.lines;
+        let mut metadata: Vec<(usize, String)> = Vec::new();
+        let mut row_lines = Vec::new();
+        let mut out = Vec::new();
+        for i in b.start..=b.last {
+            match &self.kinds[i] {
+                Kind::Skip => {}
+                Kind::Text { .. } if i < b.first => metadata.push((i + 1, lines[i].to_string())),
+                Kind::Text { first_bad, .. } => {
+                    let f = self.sep.split(lines[i]);
+                    return Err(self.err(
+                        i,
+                        format!(
+                            "expected a number in field {} of {}, found `{}`",
+                            first_bad + 1,
+                            f.len(),
+                            crate::limits::excerpt(f[*first_bad], crate::limits::EXCERPT_BYTES)
+                        ),
+                    ));
+                }
+                Kind::Data { values, .. } => {
+                    if values.len() != ncols {
+                        return Err(self.err(
+                            i,
+                            format!(
+                                "expected {} fields as on line {}, found {}: `{}`",
+                                ncols,
+                                b.first + 1,
+                                values.len(),
+                                lines[i]
+                            ),
+                        ));
+                    }
+                    row_lines.push(i + 1);
+                    out.extend_from_slice(values);
+                }
+            }
+        }
+        Ok(Body {
+            metadata,
+            row_lines,
+            values: out,
+        })
+    }
+
+    /// The header on the line before the block when its fields match the columns, else
+    /// one more metadata line; the lines above it are metadata. A header that is really a
+    /// bad line amid the data is an error (step 4).
+    fn header(
+        &self,
+        start: usize,
+        ncols: usize,
+        trailing_empty: bool,
+        metadata: &mut Vec<(usize, String)>,
+    ) -> Result<Option<(usize, String, Vec<String>)>> {
+        if start == 0 {
+            return Ok(None);
+        }
+        let lines = self.lines;
         let h = start - 1;
-        let fields: Vec<String> = sep.split(lines[h]).iter().map(|s| s.to_string()).collect();
+        let fields: Vec<String> = self
+            .sep
+            .split(lines[h])
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
         let nf = fields.len()
             - usize::from(trailing_empty && fields.last().is_some_and(|f| f.is_empty()));
-        let data_before = kinds[..h].iter().any(|k| match k {
+        let data_before = self.kinds[..h].iter().any(|k| match k {
             Kind::Data { values, .. } => values.len() == ncols + usize::from(trailing_empty),
             _ => false,
         });
         if data_before {
-            return Err(perr(
+            return Err(self.err(
                 h,
                 format!(
                     "expected a number, found `{}` amid the data (lines of numbers before and after it)",
@@ -371,10 +460,11 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
                 ),
             ));
         }
+        let mut header = None;
         if nf == ncols {
             // With a header, a line between it and the first data line is a bad first row.
             if let Some((line, text)) = metadata.first() {
-                return Err(perr(
+                return Err(self.err(
                     line - 1,
                     format!(
                         "expected a number between the header and the data, found `{}`",
@@ -391,49 +481,47 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
                 metadata.insert(0, (i + 1, lines[i].to_string()));
             }
         }
+        Ok(header)
     }
-    let mut trailer = Vec::new();
-    for i in last + 1..lines.len() {
-        if let Kind::Text {
-            fields, first_bad, ..
-        } = &kinds[i]
-        {
-            let numeric_line = Separator::Mixed.split(lines[i]).iter().all(|f| {
-                !f.is_empty()
-                    && (parse_number(f, false).is_some() || parse_number(f, true).is_some())
-            });
-            if numeric_line {
-                return Err(perr(
-                    i,
-                    format!(
-                        "a line of numbers after the data that does not fit its layout ({ncols} fields, {sep} separated): `{}`",
-                        lines[i]
-                    ),
-                ));
+
+    /// The text lines after the block, ignored; a line of numbers or a line of `ncols`
+    /// fields there is an error.
+    fn trailer(&self, last: usize, ncols: usize) -> Result<Vec<(usize, String)>> {
+        let (lines, sep) = (self.lines, self.sep);
+        let mut trailer = Vec::new();
+        for i in last + 1..lines.len() {
+            if let Kind::Text {
+                fields, first_bad, ..
+            } = &self.kinds[i]
+            {
+                let numeric_line = Separator::Mixed.split(lines[i]).iter().all(|f| {
+                    !f.is_empty()
+                        && (parse_number(f, false).is_some() || parse_number(f, true).is_some())
+                });
+                if numeric_line {
+                    return Err(self.err(
+                        i,
+                        format!(
+                            "a line of numbers after the data that does not fit its layout ({ncols} fields, {sep} separated): `{}`",
+                            lines[i]
+                        ),
+                    ));
+                }
+                if *fields == ncols {
+                    let f = sep.split(lines[i]);
+                    return Err(self.err(
+                        i,
+                        format!(
+                            "expected a number, found `{}` after the data",
+                            crate::limits::excerpt(f[*first_bad], crate::limits::EXCERPT_BYTES)
+                        ),
+                    ));
+                }
+                trailer.push((i + 1, lines[i].to_string()));
             }
-            if *fields == ncols {
-                let f = sep.split(lines[i]);
-                return Err(perr(
-                    i,
-                    format!(
-                        "expected a number, found `{}` after the data",
-                        crate::limits::excerpt(f[*first_bad], crate::limits::EXCERPT_BYTES)
-                    ),
-                ));
-            }
-            trailer.push((i + 1, lines[i].to_string()));
         }
+        Ok(trailer)
     }
-    Ok(Table {
-        separator: sep,
-        decimal_comma: dc,
-        ncols,
-        header,
-        metadata,
-        trailer,
-        row_lines,
-        values: out,
-    })
 }
 
 #[cfg(test)]

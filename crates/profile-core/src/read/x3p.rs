@@ -197,9 +197,55 @@ pub struct X3pGrid {
 /// Reads an X3P file's grid with invalid points as `NaN` (module documentation).
 pub fn read_x3p_grid(path: &Path) -> Result<X3pGrid> {
     let mut zip = open_archive(path)?;
-    let xml = read_entry(path, &mut zip, "main.xml", 64 << 20)?;
+    let xml = read_main_xml(path, &mut zip)?;
+    let f = Fields {
+        path,
+        f: xml_fields(path, &xml)?,
+    };
+    if let Some(t) = f
+        .get("Record1/FeatureType")
+        .filter(|t| *t != "SUR" && *t != "PRF")
+    {
+        return Err(f.err(format!("FeatureType `{t}` is not supported (SUR or PRF)")));
+    }
+    let (dx, dy, offset) = axes(&f)?;
+    let m = matrix(&f)?;
+    let data = read_points(&f, &mut zip, &m)?;
+    let mask = read_mask(&f, &mut zip, m.npts)?;
+    let mut z = Array2::<f64>::zeros((m.ny, m.nx));
+    let mut invalid = 0usize;
+    for (k, c) in data.chunks_exact(m.dt.size()).enumerate() {
+        let raw = match m.dt {
+            DataType::F64 => f64::from_le_bytes(c.try_into().expect("8 bytes")),
+            DataType::F32 => f32::from_le_bytes(c.try_into().expect("4 bytes")) as f64,
+            DataType::I32 => i32::from_le_bytes(c.try_into().expect("4 bytes")) as f64,
+            DataType::I16 => i16::from_le_bytes(c.try_into().expect("2 bytes")) as f64,
+        };
+        let ok = mask.as_ref().is_none_or(|m| (m[k / 8] >> (k % 8)) & 1 == 1) && raw.is_finite();
+        let v = if ok {
+            m.z_off + m.z_inc * raw
+        } else {
+            f64::NAN
+        };
+        if !ok {
+            invalid += 1;
+        }
+        z[[k / m.nx, k % m.nx]] = v;
+    }
+    Ok(X3pGrid {
+        dx,
+        dy,
+        offset,
+        z,
+        invalid,
+    })
+}
+
+/// `main.xml`, checked against `md5checksum.hex` when the archive has one.
+fn read_main_xml(path: &Path, zip: &mut zip::ZipArchive<std::fs::File>) -> Result<Vec<u8>> {
+    let xml = read_entry(path, zip, "main.xml", 64 << 20)?;
     if zip.by_name("md5checksum.hex").is_ok() {
-        let sum = read_entry(path, &mut zip, "md5checksum.hex", 4096)?;
+        let sum = read_entry(path, zip, "md5checksum.hex", 4096)?;
         let want: String = String::from_utf8_lossy(&sum).chars().take(32).collect();
         let got = hex(&md5(&xml));
         if !got.eq_ignore_ascii_case(&want) {
@@ -211,16 +257,12 @@ pub fn read_x3p_grid(path: &Path) -> Result<X3pGrid> {
             });
         }
     }
-    let f = Fields {
-        path,
-        f: xml_fields(path, &xml)?,
-    };
-    if let Some(t) = f
-        .get("Record1/FeatureType")
-        .filter(|t| *t != "SUR" && *t != "PRF")
-    {
-        return Err(f.err(format!("FeatureType `{t}` is not supported (SUR or PRF)")));
-    }
+    Ok(xml)
+}
+
+/// The X and Y increments (m, a profile may omit Y's) and the axes' offsets; both axes must
+/// be incremental.
+fn axes(f: &Fields<'_>) -> Result<(f64, f64, (f64, f64))> {
     for ax in ["CX", "CY"] {
         let t = f.need(&format!("Record1/Axes/{ax}/AxisType"))?;
         if t != "I" {
@@ -258,6 +300,23 @@ pub fn read_x3p_grid(path: &Path) -> Result<X3pGrid> {
         f.num("Record1/Axes/CX/Offset")?.unwrap_or(0.0),
         f.num("Record1/Axes/CY/Offset")?.unwrap_or(0.0),
     );
+    Ok((dx, dy, offset))
+}
+
+/// The declared point matrix: its type, height scale and size.
+struct Matrix {
+    dt: DataType,
+    z_inc: f64,
+    z_off: f64,
+    nx: usize,
+    ny: usize,
+    /// `nx * ny`.
+    npts: usize,
+}
+
+/// The CZ axis and the matrix dimensions, checked against the budget before the entry is
+/// inflated: a small archive can declare gigabytes.
+fn matrix(f: &Fields<'_>) -> Result<Matrix> {
     let dt = match f.need("Record1/Axes/CZ/DataType")? {
         "D" => DataType::F64,
         "F" => DataType::F32,
@@ -284,21 +343,36 @@ pub fn read_x3p_grid(path: &Path) -> Result<X3pGrid> {
         .checked_mul(ny)
         .filter(|n| n.checked_mul(8).is_some())
         .ok_or_else(|| f.err(format!("matrix {nx} x {ny} is too large")))?;
-    let need = npts * dt.size();
-    // The declared matrix is checked against the budget before the entry is inflated: a small
-    // archive can declare gigabytes.
     crate::limits::check_budget(
         &format!("X3P matrix of {nx} x {ny} points"),
         npts as f64,
         8 + dt.size(),
         "the file declares more points than a road measurement holds (corrupt header?)",
     )
-    .map_err(|e| super::in_file(path, e))?;
+    .map_err(|e| super::in_file(f.path, e))?;
+    Ok(Matrix {
+        dt,
+        z_inc,
+        z_off,
+        nx,
+        ny,
+        npts,
+    })
+}
+
+/// The binary point data of the matrix `m`, its size and (when given) MD5 checked.
+fn read_points(
+    f: &Fields<'_>,
+    zip: &mut zip::ZipArchive<std::fs::File>,
+    m: &Matrix,
+) -> Result<Vec<u8>> {
+    let (nx, ny, dt) = (m.nx, m.ny, m.dt);
+    let need = m.npts * dt.size();
     let link = f
         .get("Record3/DataLink/PointDataLink")
         .ok_or_else(|| f.err("main.xml has no Record3/DataLink/PointDataLink (inline XML point lists are not supported)".into()))?
         .to_string();
-    let data = read_entry(path, &mut zip, &link, need as u64 + 1)?;
+    let data = read_entry(f.path, zip, &link, need as u64 + 1)?;
     if data.len() != need {
         return Err(f.err(format!(
             "`{link}` holds {} bytes, the {nx} x {ny} matrix of type {dt:?} needs {need}: truncated or corrupt",
@@ -313,45 +387,28 @@ pub fn read_x3p_grid(path: &Path) -> Result<X3pGrid> {
             )));
         }
     }
-    let mask = match f.get("Record3/DataLink/ValidPointsLink") {
-        Some(vl) => {
-            let vl = vl.to_string();
-            let m = read_entry(path, &mut zip, &vl, npts.div_ceil(8) as u64 + 1)?;
-            if m.len() < npts.div_ceil(8) {
-                return Err(f.err(format!(
-                    "`{vl}` holds {} bytes, the validity mask of {npts} points needs {}",
-                    m.len(),
-                    npts.div_ceil(8)
-                )));
-            }
-            Some(m)
-        }
-        None => None,
+    Ok(data)
+}
+
+/// The validity mask of `npts` points (one bit a point), when the file has one.
+fn read_mask(
+    f: &Fields<'_>,
+    zip: &mut zip::ZipArchive<std::fs::File>,
+    npts: usize,
+) -> Result<Option<Vec<u8>>> {
+    let Some(vl) = f.get("Record3/DataLink/ValidPointsLink") else {
+        return Ok(None);
     };
-    let mut z = Array2::<f64>::zeros((ny, nx));
-    let mut invalid = 0usize;
-    let s = dt.size();
-    for (k, c) in data.chunks_exact(s).enumerate() {
-        let raw = match dt {
-            DataType::F64 => f64::from_le_bytes(c.try_into().expect("8 bytes")),
-            DataType::F32 => f32::from_le_bytes(c.try_into().expect("4 bytes")) as f64,
-            DataType::I32 => i32::from_le_bytes(c.try_into().expect("4 bytes")) as f64,
-            DataType::I16 => i16::from_le_bytes(c.try_into().expect("2 bytes")) as f64,
-        };
-        let ok = mask.as_ref().is_none_or(|m| (m[k / 8] >> (k % 8)) & 1 == 1) && raw.is_finite();
-        let v = if ok { z_off + z_inc * raw } else { f64::NAN };
-        if !ok {
-            invalid += 1;
-        }
-        z[[k / nx, k % nx]] = v;
+    let vl = vl.to_string();
+    let m = read_entry(f.path, zip, &vl, npts.div_ceil(8) as u64 + 1)?;
+    if m.len() < npts.div_ceil(8) {
+        return Err(f.err(format!(
+            "`{vl}` holds {} bytes, the validity mask of {npts} points needs {}",
+            m.len(),
+            npts.div_ceil(8)
+        )));
     }
-    Ok(X3pGrid {
-        dx,
-        dy,
-        offset,
-        z,
-        invalid,
-    })
+    Ok(Some(m))
 }
 
 /// Reads an X3P file (a zip holding `main.xml` and the binary point data) into a surface;

@@ -627,6 +627,26 @@ where
         .draw()
         .map_err(e)?;
 
+    let series_labelled = draw_series_pieces(&mut chart, panel)?;
+    let lines_labelled = draw_reference_lines(&mut chart, panel, xlim, ylim)?;
+    if series_labelled || lines_labelled {
+        draw_legend(&mut chart, panel.legend)?;
+    }
+    Ok(())
+}
+
+/// Draws the panel's series, each split into the pieces both axes can show; true when one
+/// has a legend entry.
+fn draw_series_pieces<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    panel: &Panel,
+) -> Result<bool, String>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let mut labelled = false;
     for s in &panel.series {
         let c = colour(s.colour);
@@ -680,6 +700,24 @@ where
             }
         }
     }
+    Ok(labelled)
+}
+
+/// Draws the panel's dashed reference lines across the axis limits; true when one has a
+/// legend entry.
+fn draw_reference_lines<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    panel: &Panel,
+    xlim: (f64, f64),
+    ylim: (f64, f64),
+) -> Result<bool, String>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let mut labelled = false;
     for l in &panel.lines {
         let c = colour(l.colour);
         let pts = if l.vertical {
@@ -707,23 +745,35 @@ where
             });
         }
     }
-    if labelled {
-        let pos = match panel.legend {
-            LegendPos::UpperLeft => SeriesLabelPosition::UpperLeft,
-            LegendPos::UpperRight => SeriesLabelPosition::UpperRight,
-            LegendPos::LowerLeft => SeriesLabelPosition::LowerLeft,
-            LegendPos::LowerRight => SeriesLabelPosition::LowerRight,
-        };
-        chart
-            .configure_series_labels()
-            .position(pos)
-            .label_font(("sans-serif", 17))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(150, 150, 150))
-            .margin(10)
-            .draw()
-            .map_err(e)?;
-    }
+    Ok(labelled)
+}
+
+/// Draws the legend box at `legend`.
+fn draw_legend<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    legend: LegendPos,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let pos = match legend {
+        LegendPos::UpperLeft => SeriesLabelPosition::UpperLeft,
+        LegendPos::UpperRight => SeriesLabelPosition::UpperRight,
+        LegendPos::LowerLeft => SeriesLabelPosition::LowerLeft,
+        LegendPos::LowerRight => SeriesLabelPosition::LowerRight,
+    };
+    chart
+        .configure_series_labels()
+        .position(pos)
+        .label_font(("sans-serif", 17))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(150, 150, 150))
+        .margin(10)
+        .draw()
+        .map_err(e)?;
     Ok(())
 }
 

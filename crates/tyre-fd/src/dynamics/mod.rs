@@ -787,9 +787,76 @@ fn run_once(
 ) -> Result<(DynamicsResult, f64), FdError> {
     tyre.validate()?;
     params.validate()?;
-    let dx = input.road_dx;
+    validate_input(variant, input)?;
+    let belt = BeltSetup::new(variant, tyre, params, input)?;
+    let mut loads = LoadField::new(&belt, input)?;
+    let solver_used = choose_solver(params.solver, variant, belt.margin)?;
+    // Start from the static equilibrium of the loads at t = 0.
+    loads.fill(&belt, 0);
+    let kc_total0: Vec<f64> = (0..belt.grid.len())
+        .map(|k| loads.kc_var[k] + belt.kc_fixed.as_ref().map_or(0.0, |f| f[k]))
+        .collect();
+    let u0 = belt::static_displacement(&belt.grid, &belt.phys, &kc_total0, &loads.load)?;
+    let slope = if want_slope {
+        approach_slope(&belt, &loads, &kc_total0)?
+    } else {
+        0.0
+    };
+    let kd_x: Vec<f64> = kc_total0.iter().step_by(belt.grid.ny).copied().collect();
+    let mut solver = start_solver(&belt, &loads, solver_used, &u0, &kd_x)?;
+    let series = time_loop(
+        &belt,
+        &mut loads,
+        solver.as_mut(),
+        &kd_x,
+        input,
+        cancel,
+        progress,
+    )?;
+
+    let third_octave = profile_core::spectrum::third_octave(&series.force, belt.dt, 1.0)
+        .into_iter()
+        .map(|b| ForceBand {
+            centre_hz: b.centre,
+            level_db: b.level_db,
+        })
+        .collect();
+    let (nx, dx) = (belt.grid.nx, belt.grid.dx);
+    Ok((
+        DynamicsResult {
+            variant,
+            dt: belt.dt,
+            x: belt.x,
+            y: belt.y,
+            force: series.force,
+            static_force: loads.static_force,
+            probe_x: series
+                .probe_nodes
+                .iter()
+                .map(|&i| (i as f64 - (nx / 2) as f64) * dx)
+                .collect(),
+            displacement_probe: series.probes,
+            snapshots: series.snapshots,
+            third_octave,
+            steps: series.steps,
+            completed: series.completed,
+            factorizations: solver.factorizations(),
+            solver: solver_used,
+            axle: Axle::Held,
+            approach: input.approach,
+            settle_rounds: 1,
+            settle_converged: true,
+        },
+        slope,
+    ))
+}
+
+/// The run's inputs checked before anything is sized from them: positive spacing, speed and
+/// duration, at least one track of at least two finite samples, and the static solution's
+/// arrays one value per static x node and finite.
+fn validate_input(variant: DynamicsVariant, input: &DynamicsInput<'_>) -> Result<(), FdError> {
     for (name, value) in [
-        ("road_dx", dx),
+        ("road_dx", input.road_dx),
         ("speed", input.speed),
         ("duration", input.duration),
     ] {
@@ -856,51 +923,154 @@ fn run_once(
             });
         }
     }
+    Ok(())
+}
 
-    // Grid, its size checked before anything is allocated.
-    let nodes_across = match variant {
-        DynamicsVariant::OneD => 1,
-        _ => input.tracks.len() + 2 * params.margin_strips,
-    };
-    crate::limits::check_count(
-        "belt dynamics nodes",
-        (params.domain_length / dx).round().max(3.0) * nodes_across as f64,
-        crate::limits::MAX_BELT_NODES,
-        "use a coarser --dynamics-dx or a shorter belt domain",
-    )?;
-    let dt = params.time_step.unwrap_or(dx / input.speed);
-    let steps = crate::limits::check_steps(
-        (input.duration / dt).floor(),
-        nodes_across.min(input.tracks.len()),
-        params.max_steps,
-    )?;
-    crate::limits::check_count(
-        "belt dynamics node updates (time steps x nodes)",
-        steps as f64 * (params.domain_length / dx).round().max(3.0) * nodes_across as f64,
-        crate::limits::MAX_NODE_STEPS,
-        "shorten --duration, use a coarser --dynamics-dx or a longer --dynamics-dt",
-    )?;
-    let nx = ((params.domain_length / dx).round() as usize).max(3) | 1;
-    let x: Vec<f64> = (0..nx).map(|i| (i as f64 - (nx / 2) as f64) * dx).collect();
-    let d = tyre.strip_width;
-    let (nq, margin, dy) = match variant {
-        DynamicsVariant::OneD => (1, 0, tyre.width),
-        _ => (input.tracks.len(), params.margin_strips, d),
-    };
-    let ny = nq + 2 * margin;
-    let y: Vec<f64> = (0..ny)
-        .map(|j| (j as f64 + 0.5 - ny as f64 / 2.0) * dy)
-        .collect();
-    let grid = BeltGrid { nx, ny, dx, dy };
+/// The belt of a run: its grid, time step, physics and the static contact patch on it.
+struct BeltSetup {
+    grid: BeltGrid,
+    /// Belt x nodes (m, patch centre at node `nx / 2`).
+    x: Vec<f64>,
+    /// Belt y cell centres (m).
+    y: Vec<f64>,
+    /// Contact strips across (1 for the 1-D belt).
+    nq: usize,
+    /// Free cells either side of the contact strips.
+    margin: usize,
+    dt: f64,
+    /// Time steps to run.
+    n_steps: usize,
+    /// The static envelope w_s on the belt x nodes (m).
+    ws: Vec<f64>,
+    /// Rows of the static patch: `i0..i1`, where `ws > 0`.
+    i0: usize,
+    i1: usize,
+    phys: BeltPhysics,
+    /// The moving contact stiffness of eq. 23, E*/D per area on a cell in contact.
+    kd_e: f64,
+    /// The steady `K_d(x)` of the linear variant on every node (None for a moving stiffness).
+    kc_fixed: Option<Vec<f64>>,
+    /// Road samples the road moves per step.
+    shift: f64,
+}
 
-    // Static envelope and the patch on the belt grid.
+impl BeltSetup {
+    fn new(
+        variant: DynamicsVariant,
+        tyre: &TyreParams,
+        params: &DynamicsParams,
+        input: &DynamicsInput<'_>,
+    ) -> Result<Self, FdError> {
+        let dx = input.road_dx;
+        // Grid, its size checked before anything is allocated.
+        let nodes_across = match variant {
+            DynamicsVariant::OneD => 1,
+            _ => input.tracks.len() + 2 * params.margin_strips,
+        };
+        let nodes_along = (params.domain_length / dx).round().max(3.0);
+        crate::limits::check_count(
+            "belt dynamics nodes",
+            nodes_along * nodes_across as f64,
+            crate::limits::MAX_BELT_NODES,
+            "use a coarser --dynamics-dx or a shorter belt domain",
+        )?;
+        let dt = params.time_step.unwrap_or(dx / input.speed);
+        let n_steps = crate::limits::check_steps(
+            (input.duration / dt).floor(),
+            nodes_across.min(input.tracks.len()),
+            params.max_steps,
+        )?;
+        crate::limits::check_count(
+            "belt dynamics node updates (time steps x nodes)",
+            n_steps as f64 * nodes_along * nodes_across as f64,
+            crate::limits::MAX_NODE_STEPS,
+            "shorten --duration, use a coarser --dynamics-dx or a longer --dynamics-dt",
+        )?;
+        let nx = ((params.domain_length / dx).round() as usize).max(3) | 1;
+        let x: Vec<f64> = (0..nx).map(|i| (i as f64 - (nx / 2) as f64) * dx).collect();
+        let d = tyre.strip_width;
+        let (nq, margin, dy) = match variant {
+            DynamicsVariant::OneD => (1, 0, tyre.width),
+            _ => (input.tracks.len(), params.margin_strips, d),
+        };
+        let ny = nq + 2 * margin;
+        let y: Vec<f64> = (0..ny)
+            .map(|j| (j as f64 + 0.5 - ny as f64 / 2.0) * dy)
+            .collect();
+        let grid = BeltGrid { nx, ny, dx, dy };
+
+        let (ws, i0, i1) = static_patch_rows(&x, params, input)?;
+        let (alpha, beta) = params.rayleigh();
+        let phys = BeltPhysics {
+            mass_per_area: tyre.mass_per_area,
+            tension_x: tyre.tension,
+            tension_y: tyre.tension_y,
+            sidewall_stiffness: tyre.sidewall_stiffness,
+            alpha,
+            beta,
+            sponge: sponge_profile(&x, params, tyre.wave_speed()),
+        };
+        if n_steps == 0 {
+            return Err(FdError::InvalidParameter {
+                name: "duration",
+                value: input.duration,
+                reason: "shorter than one time step",
+            });
+        }
+        let kc_fixed = (variant == DynamicsVariant::Linear).then(|| {
+            let mut k = vec![0.0; grid.len()];
+            for i in i0..i1 {
+                let kd = interpolate_uniform(input.static_x, input.k_dynamic, x[i]);
+                for q in 0..nq {
+                    k[i * ny + q + margin] = kd;
+                }
+            }
+            k
+        });
+        Ok(Self {
+            grid,
+            x,
+            y,
+            nq,
+            margin,
+            dt,
+            n_steps,
+            ws,
+            i0,
+            i1,
+            phys,
+            kd_e: tyre.e_star() / d,
+            kc_fixed,
+            shift: input.speed * dt / dx,
+        })
+    }
+
+    /// Whether the contact stiffness moves with the contacts (all but the linear variant).
+    fn moving(&self) -> bool {
+        self.kc_fixed.is_none()
+    }
+
+    /// Belt node of strip `q` (0-based over the contact strips) on row `i`.
+    fn node(&self, i: usize, q: usize) -> usize {
+        i * self.grid.ny + q + self.margin
+    }
+}
+
+/// The static envelope on the belt nodes `x` and the rows `i0..i1` where it is positive,
+/// which must stay clear of the end sponges.
+fn static_patch_rows(
+    x: &[f64],
+    params: &DynamicsParams,
+    input: &DynamicsInput<'_>,
+) -> Result<(Vec<f64>, usize, usize), FdError> {
     let ws: Vec<f64> = x
         .iter()
-        .map(|&xi| interpolate_uniform(sx, input.static_envelope, xi))
+        .map(|&xi| interpolate_uniform(input.static_x, input.static_envelope, xi))
         .collect();
-    let in_patch: Vec<usize> = (0..nx).filter(|&i| ws[i] > 0.0).collect();
-    let (i0, i1) = match (in_patch.first(), in_patch.last()) {
-        (Some(&a), Some(&b)) => (a, b + 1),
+    let first = ws.iter().position(|&w| w > 0.0);
+    let last = ws.iter().rposition(|&w| w > 0.0);
+    let (i0, i1) = match (first, last) {
+        (Some(a), Some(b)) => (a, b + 1),
         _ => {
             return Err(FdError::InvalidParameter {
                 name: "static_envelope",
@@ -917,165 +1087,221 @@ fn run_once(
             reason: "the contact patch reaches into the end sponges: lengthen the domain",
         });
     }
+    Ok((ws, i0, i1))
+}
 
-    // Physics.
-    let (alpha, beta) = params.rayleigh();
-    let sponge = sponge_profile(&x, params, tyre.wave_speed());
-    let phys = BeltPhysics {
-        mass_per_area: tyre.mass_per_area,
-        tension_x: tyre.tension,
-        tension_y: tyre.tension_y,
-        sidewall_stiffness: tyre.sidewall_stiffness,
-        alpha,
-        beta,
-        sponge,
-    };
-    let shift = input.speed * dt / dx; // road samples per step
-    let integer_shift = (shift - 1.0).abs() < 1e-9;
-    let n_steps = steps;
-    if n_steps == 0 {
-        return Err(FdError::InvalidParameter {
-            name: "duration",
-            value: input.duration,
-            reason: "shorter than one time step",
-        });
-    }
+/// The load field of eq. 23 on the belt at each step: the penetration of every track under
+/// the patch rows, the load per area less the static preload, and the moving contact
+/// stiffness.
+struct LoadField<'a> {
+    tracks: &'a [Track<'a>],
+    /// Road sample under belt node 0 at t = 0, per track (node nx/2 is the patch centre).
+    node0: Vec<usize>,
+    /// The static envelope plus the approach on the patch rows (m).
+    ws_patch: Vec<f64>,
+    /// The static pressure p_s on the patch rows (Pa; zeros for the printed form).
+    ps_patch: Vec<f64>,
+    /// The share of the static preload in every step's contact force (N).
+    static_force: f64,
+    /// Penetration of one track on the patch rows (scratch).
+    wr: Vec<f64>,
+    /// Load per area on every node.
+    load: Vec<f64>,
+    /// Moving contact stiffness on every node (zero off contact and for the linear variant).
+    kc_var: Vec<f64>,
+}
 
-    // The moving contact stiffness of eq. 23, E*/D per area on a cell in contact.
-    let kd_e = tyre.e_star() / d;
-    let n = grid.len();
-    let kc_fixed: Option<Vec<f64>> = if variant == DynamicsVariant::Linear {
-        let mut k = vec![0.0; n];
-        for i in i0..i1 {
-            let kd = interpolate_uniform(sx, input.k_dynamic, x[i]);
-            for q in 0..nq {
-                k[i * ny + q + margin] = kd;
-            }
-        }
-        Some(k)
-    } else {
-        None
-    };
-    let moving = variant != DynamicsVariant::Linear;
-
-    // Loads at step `step` (time step * dt).
-    let np = i1 - i0;
-    let mut wr = vec![0.0; np];
-    let mut load = vec![0.0; n];
-    let mut kc_var = vec![0.0; n];
-    // The road's approach towards the rim beyond the static one, uniform over the patch.
-    if !input.approach.is_finite() {
-        return Err(FdError::InvalidParameter {
-            name: "approach",
-            value: input.approach,
-            reason: "must be finite",
-        });
-    }
-    let ws_patch: Vec<f64> = ws[i0..i1].iter().map(|w| w + input.approach).collect();
-    // The static preload on the patch rows: the belt moves about its static position, so
-    // its load is the contact pressure less the static pressure the static belt carries.
-    let ps_patch: Vec<f64> = if input.static_pressure.is_empty() {
-        vec![0.0; np]
-    } else {
-        x[i0..i1]
-            .iter()
-            .map(|&xi| interpolate_uniform(sx, input.static_pressure, xi).max(0.0))
-            .collect()
-    };
-    // contact force = belt load + preload: the preload's share of every step's force
-    let static_force = ps_patch.iter().sum::<f64>() * nq as f64 * grid.cell_area();
-    // Road sample under belt node 0 at t = 0, per track (node nx/2 is the patch centre).
-    let node0: Vec<usize> = input
-        .tracks
-        .iter()
-        .map(|t| {
-            let len = t.w_nl.len();
-            (t.start % len + len - (nx / 2) % len) % len
-        })
-        .collect();
-    let mut fill_loads = |step: usize, load: &mut [f64], kc_var: &mut [f64]| {
-        for q in 0..nq {
-            let t = &input.tracks[q];
-            if integer_shift {
-                penetration(t.w_nl, node0[q] + step + i0, &ws_patch, &mut wr);
-            } else {
-                let base = node0[q] as f64 + step as f64 * shift + i0 as f64;
-                for (k, o) in wr.iter_mut().enumerate() {
-                    *o = (road_at(t.w_nl, base + k as f64) + ws_patch[k]).max(0.0);
-                }
-            }
-            for (k, &r) in wr.iter().enumerate() {
-                let node = (i0 + k) * ny + q + margin;
-                // eq. 23: the contact load (E*/D) w_r, less the static pressure the belt
-                // already carries (module doc, "Static preload")
-                load[node] = kd_e * r - ps_patch[k];
-                if moving {
-                    kc_var[node] = if r > 0.0 { kd_e } else { 0.0 };
-                }
-            }
-        }
-    };
-
-    // The modal path needs K_d(x) the same on every cell across: the linear variant with no
-    // free margin strips. `Auto` takes it there and the block factor everywhere else.
-    let separable = variant == DynamicsVariant::Linear && margin == 0;
-    let solver_used = match params.solver {
-        BeltSolver::Auto if separable => BeltSolver::Modal,
-        BeltSolver::Auto => BeltSolver::Block,
-        BeltSolver::Modal if !separable => {
-            return Err(FdError::SolverNotApplicable {
-                solver: "modal",
-                reason: format!(
-                    "it needs the linear variant with no margin strips (here: {variant:?}, {margin} margin strips); use auto, block or sparse"
-                ),
+impl<'a> LoadField<'a> {
+    fn new(belt: &BeltSetup, input: &'a DynamicsInput<'a>) -> Result<Self, FdError> {
+        // The road's approach towards the rim beyond the static one, uniform over the patch.
+        if !input.approach.is_finite() {
+            return Err(FdError::InvalidParameter {
+                name: "approach",
+                value: input.approach,
+                reason: "must be finite",
             });
         }
-        chosen => chosen,
-    };
-    // Start from the static equilibrium of the loads at t = 0.
-    fill_loads(0, &mut load, &mut kc_var);
-    let kc_total0: Vec<f64> = (0..n)
-        .map(|k| kc_var[k] + kc_fixed.as_ref().map_or(0.0, |f| f[k]))
-        .collect();
-    let u0 = belt::static_displacement(&grid, &phys, &kc_total0, &load)?;
-    // d(force)/d(approach) of the static belt under the first instant's contacts: the load
-    // grows by E*/D on every node in contact, less what the belt's yield gives back.
-    let slope = if want_slope {
-        let mut dload = vec![0.0; n];
-        for i in i0..i1 {
-            for q in 0..nq {
-                let node = i * ny + q + margin;
-                // load = (E*/D) w_r - p_s: in contact where it exceeds -p_s
-                if load[node] + ps_patch[i - i0] > 0.0 {
-                    dload[node] = kd_e;
+        let (i0, i1) = (belt.i0, belt.i1);
+        let np = i1 - i0;
+        let ws_patch: Vec<f64> = belt.ws[i0..i1].iter().map(|w| w + input.approach).collect();
+        // The static preload on the patch rows: the belt moves about its static position, so
+        // its load is the contact pressure less the static pressure the static belt carries.
+        let ps_patch: Vec<f64> = if input.static_pressure.is_empty() {
+            vec![0.0; np]
+        } else {
+            belt.x[i0..i1]
+                .iter()
+                .map(|&xi| interpolate_uniform(input.static_x, input.static_pressure, xi).max(0.0))
+                .collect()
+        };
+        // contact force = belt load + preload: the preload's share of every step's force
+        let static_force = ps_patch.iter().sum::<f64>() * belt.nq as f64 * belt.grid.cell_area();
+        let nx = belt.grid.nx;
+        let node0 = input
+            .tracks
+            .iter()
+            .map(|t| {
+                let len = t.w_nl.len();
+                (t.start % len + len - (nx / 2) % len) % len
+            })
+            .collect();
+        let n = belt.grid.len();
+        Ok(Self {
+            tracks: &input.tracks,
+            node0,
+            ws_patch,
+            ps_patch,
+            static_force,
+            wr: vec![0.0; np],
+            load: vec![0.0; n],
+            kc_var: vec![0.0; n],
+        })
+    }
+
+    /// The loads at step `step` (time `step * dt`).
+    fn fill(&mut self, belt: &BeltSetup, step: usize) {
+        let integer_shift = (belt.shift - 1.0).abs() < 1e-9;
+        let moving = belt.moving();
+        for q in 0..belt.nq {
+            let t = &self.tracks[q];
+            if integer_shift {
+                penetration(
+                    t.w_nl,
+                    self.node0[q] + step + belt.i0,
+                    &self.ws_patch,
+                    &mut self.wr,
+                );
+            } else {
+                let base = self.node0[q] as f64 + step as f64 * belt.shift + belt.i0 as f64;
+                for (k, o) in self.wr.iter_mut().enumerate() {
+                    *o = (road_at(t.w_nl, base + k as f64) + self.ws_patch[k]).max(0.0);
+                }
+            }
+            for (k, &r) in self.wr.iter().enumerate() {
+                let node = belt.node(belt.i0 + k, q);
+                // eq. 23: the contact load (E*/D) w_r, less the static pressure the belt
+                // already carries (module doc, "Static preload")
+                self.load[node] = belt.kd_e * r - self.ps_patch[k];
+                if moving {
+                    self.kc_var[node] = if r > 0.0 { belt.kd_e } else { 0.0 };
                 }
             }
         }
-        let du = belt::static_displacement(&grid, &phys, &kc_total0, &dload)?;
-        (0..n).map(|k| dload[k] - kc_total0[k] * du[k]).sum::<f64>() * grid.cell_area()
-    } else {
-        0.0
-    };
-    let zero = vec![0.0; n];
-    let kd_x: Vec<f64> = kc_total0.iter().step_by(ny).copied().collect();
-    let mut solver: Box<dyn StepSolver> = match solver_used {
+    }
+
+    /// The patch cells and their contact stiffness as the loads stand.
+    fn cells<'s>(&'s self, belt: &'s BeltSetup, kd_x: &'s [f64]) -> PatchCells<'s> {
+        PatchCells {
+            i0: belt.i0,
+            i1: belt.i1,
+            ny: belt.grid.ny,
+            nq: belt.nq,
+            margin: belt.margin,
+            kc_var: &self.kc_var,
+            kc_fixed: belt.kc_fixed.as_deref(),
+            kd_x,
+            moving: belt.moving(),
+        }
+    }
+}
+
+/// The solver that runs for `requested`: the modal path needs K_d(x) the same on every cell
+/// across (the linear variant with no free margin strips); `Auto` takes it there and the
+/// block factor everywhere else.
+fn choose_solver(
+    requested: BeltSolver,
+    variant: DynamicsVariant,
+    margin: usize,
+) -> Result<BeltSolver, FdError> {
+    let separable = variant == DynamicsVariant::Linear && margin == 0;
+    match requested {
+        BeltSolver::Auto if separable => Ok(BeltSolver::Modal),
+        BeltSolver::Auto => Ok(BeltSolver::Block),
+        BeltSolver::Modal if !separable => Err(FdError::SolverNotApplicable {
+            solver: "modal",
+            reason: format!(
+                "it needs the linear variant with no margin strips (here: {variant:?}, {margin} margin strips); use auto, block or sparse"
+            ),
+        }),
+        chosen => Ok(chosen),
+    }
+}
+
+/// d(force)/d(approach) of the static belt under the first instant's contacts: the load
+/// grows by E*/D on every node in contact, less what the belt's yield gives back.
+fn approach_slope(
+    belt: &BeltSetup,
+    loads: &LoadField<'_>,
+    kc_total0: &[f64],
+) -> Result<f64, FdError> {
+    let n = belt.grid.len();
+    let mut dload = vec![0.0; n];
+    for i in belt.i0..belt.i1 {
+        for q in 0..belt.nq {
+            let node = belt.node(i, q);
+            // load = (E*/D) w_r - p_s: in contact where it exceeds -p_s
+            if loads.load[node] + loads.ps_patch[i - belt.i0] > 0.0 {
+                dload[node] = belt.kd_e;
+            }
+        }
+    }
+    let du = belt::static_displacement(&belt.grid, &belt.phys, kc_total0, &dload)?;
+    Ok((0..n).map(|k| dload[k] - kc_total0[k] * du[k]).sum::<f64>() * belt.grid.cell_area())
+}
+
+/// The solver `solver_used` set at rest at the displacement `u0` under the loads at t = 0.
+fn start_solver(
+    belt: &BeltSetup,
+    loads: &LoadField<'_>,
+    solver_used: BeltSolver,
+    u0: &[f64],
+    kd_x: &[f64],
+) -> Result<Box<dyn StepSolver>, FdError> {
+    let zero = vec![0.0; belt.grid.len()];
+    let kc_fixed = belt.kc_fixed.as_deref();
+    Ok(match solver_used {
         BeltSolver::Modal => {
-            let mut b = ModalBelt::new(grid, &phys, dt, &kd_x)?;
-            b.set_state(&u0, &zero, &load)?;
+            let mut b = ModalBelt::new(belt.grid, &belt.phys, belt.dt, kd_x)?;
+            b.set_state(u0, &zero, &loads.load)?;
             Box::new(b)
         }
         _ => {
             let mut b = if solver_used == BeltSolver::Sparse {
-                Belt::new(grid, phys.clone(), dt, kc_fixed.as_deref())?
+                Belt::new(belt.grid, belt.phys.clone(), belt.dt, kc_fixed)?
             } else {
-                Belt::new_block(grid, phys.clone(), dt, kc_fixed.as_deref())?
+                Belt::new_block(belt.grid, belt.phys.clone(), belt.dt, kc_fixed)?
             };
-            b.set_state(&u0, &zero, &load, moving.then_some(kc_var.as_slice()))?;
+            let kc_var = belt.moving().then_some(loads.kc_var.as_slice());
+            b.set_state(u0, &zero, &loads.load, kc_var)?;
             Box::new(b)
         }
-    };
+    })
+}
 
-    let probe_idx: Vec<usize> = input
+/// What the time loop records.
+struct Series {
+    force: Vec<f64>,
+    /// Belt x nodes of the probes.
+    probe_nodes: Vec<usize>,
+    probes: Vec<Vec<f64>>,
+    snapshots: Vec<Snapshot>,
+    steps: usize,
+    completed: bool,
+}
+
+/// Steps the belt `n_steps` times under the moving loads, recording the contact force, the
+/// probes and the snapshots; stops early when `cancel` is set.
+fn time_loop(
+    belt: &BeltSetup,
+    loads: &mut LoadField<'_>,
+    solver: &mut dyn StepSolver,
+    kd_x: &[f64],
+    input: &DynamicsInput<'_>,
+    cancel: &AtomicBool,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Series, FdError> {
+    let (nx, dx, dt, n_steps) = (belt.grid.nx, belt.grid.dx, belt.dt, belt.n_steps);
+    let probe_nodes: Vec<usize> = input
         .probes
         .iter()
         .map(|&p| {
@@ -1084,12 +1310,12 @@ fn run_once(
         })
         .collect();
     let mut force = Vec::with_capacity(n_steps);
-    let mut probes: Vec<Vec<f64>> = vec![Vec::with_capacity(n_steps); probe_idx.len()];
+    let mut probes: Vec<Vec<f64>> = vec![Vec::with_capacity(n_steps); probe_nodes.len()];
     let mut snap_times: Vec<f64> = input.snapshots.clone();
     snap_times.sort_by(f64::total_cmp);
     let mut snap_next = 0;
     let mut snapshots = Vec::new();
-    let area = grid.cell_area();
+    let area = belt.grid.cell_area();
     let mut steps = 0;
     let mut completed = true;
     for step in 1..=n_steps {
@@ -1097,21 +1323,11 @@ fn run_once(
             completed = false;
             break;
         }
-        fill_loads(step, &mut load, &mut kc_var);
-        let cells = PatchCells {
-            i0,
-            i1,
-            ny,
-            nq,
-            margin,
-            kc_var: &kc_var,
-            kc_fixed: kc_fixed.as_deref(),
-            kd_x: &kd_x,
-            moving,
-        };
-        solver.step(&load, &cells)?;
-        force.push(solver.contact_force(&load, &cells) * area + static_force);
-        for (p, &i) in probe_idx.iter().enumerate() {
+        loads.fill(belt, step);
+        let cells = loads.cells(belt, kd_x);
+        solver.step(&loads.load, &cells)?;
+        force.push(solver.contact_force(&loads.load, &cells) * area + loads.static_force);
+        for (p, &i) in probe_nodes.iter().enumerate() {
             probes[p].push(solver.probe(i, &cells));
         }
         let t = step as f64 * dt;
@@ -1128,37 +1344,12 @@ fn run_once(
         }
     }
     progress(steps, n_steps);
-    let third_octave = profile_core::spectrum::third_octave(&force, dt, 1.0)
-        .into_iter()
-        .map(|b| ForceBand {
-            centre_hz: b.centre,
-            level_db: b.level_db,
-        })
-        .collect();
-    Ok((
-        DynamicsResult {
-            variant,
-            dt,
-            x,
-            y,
-            force,
-            static_force,
-            probe_x: probe_idx
-                .iter()
-                .map(|&i| (i as f64 - (nx / 2) as f64) * dx)
-                .collect(),
-            displacement_probe: probes,
-            snapshots,
-            third_octave,
-            steps,
-            completed,
-            factorizations: solver.factorizations(),
-            solver: solver_used,
-            axle: Axle::Held,
-            approach: input.approach,
-            settle_rounds: 1,
-            settle_converged: true,
-        },
-        slope,
-    ))
+    Ok(Series {
+        force,
+        probe_nodes,
+        probes,
+        snapshots,
+        steps,
+        completed,
+    })
 }

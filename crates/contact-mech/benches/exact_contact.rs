@@ -4,6 +4,7 @@
 
 use contact_mech::exact::{ExactParams, ExactSolver};
 use criterion::{Criterion, criterion_group, criterion_main};
+use profile_core::Parallelism;
 use profile_core::synth::{ParticulateParams, particulate_surface};
 use std::hint::black_box;
 
@@ -25,7 +26,10 @@ fn bench(c: &mut Criterion) {
     let s = surface();
     let mut group = c.benchmark_group("exact_contact_512x512_0.2mm");
     group.sample_size(10);
-    for (name, parallel) in [("rayon", true), ("serial", false)] {
+    for (name, parallel) in [
+        ("rayon", Parallelism::Rayon),
+        ("serial", Parallelism::Serial),
+    ] {
         let params = ExactParams {
             parallel,
             ..ExactParams::default()

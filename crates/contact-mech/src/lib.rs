@@ -83,8 +83,9 @@
 //!   uniform array (eq. 3); the non-uniform surface at each level is replaced by its mean
 //!   `d_n`, `L_n` (section 4).
 //! - Indentation saturation `d -> L` makes `K_i` infinite; [`k_series`] treats it as rigid.
-//! - Strip sets ([`curves_for_strips`]) are independent and run in parallel; their mean is
-//!   the per-level mean of the per-strip numbers.
+//! - Strip sets ([`curves_for_strips`]) are independent and run on rayon's pool or serially
+//!   ([`Parallelism`], the same numbers either way); their mean is the per-level mean of the
+//!   per-strip numbers.
 
 mod bearing;
 mod curve;
@@ -106,10 +107,10 @@ pub use curve::{
 pub use error::ContactError;
 pub use fit::{EQ15_N, Eq13Fit, Eq15Fit};
 pub use params::{TYRE_RANGES, TyreParams};
+/// Serial or rayon, for the strips and the exact solver (re-exported from profile-core).
+pub use profile_core::Parallelism;
 pub use stiffness::{
     circle_segment_area, hertz_sphere_force, k_bending, k_indentation, k_series, k_tension_shear,
     particle_force, particle_stiffness, sphere_force_ratio_to_hertz, try_particle_force,
 };
-pub use strips::{
-    StripCurves, curve_for_profile, curves_for_strips, curves_for_strips_serial, mean_curve,
-};
+pub use strips::{StripCurves, curve_for_profile, curves_for_strips, mean_curve};

@@ -1,7 +1,6 @@
 //! The whole chain (decomposition, eq. 9-14) over a set of strip profiles.
 
-use profile_core::Profile;
-use rayon::prelude::*;
+use profile_core::{Parallelism, Profile};
 use serde::{Deserialize, Serialize};
 
 use crate::{ContactCurve, ContactError, LevelContact, TyreParams, contact_curve};
@@ -28,34 +27,22 @@ pub fn curve_for_profile(
     contact_curve(&d.levels, tyre)
 }
 
-/// The chain on every profile, in parallel with rayon; identical to
-/// [`curves_for_strips_serial`] whatever the thread count (each strip is computed alone,
-/// the mean is summed in input order).
+/// The chain on every profile, on rayon's pool or serially; the result is the same bit for
+/// bit whatever the choice and the thread count (each strip is computed alone, the mean is
+/// summed in input order).
 ///
-/// Errors: an empty set, any strip's decomposition or curve error, strips with different
-/// level counts ([`ContactError::LevelMismatch`]; give the strips equal lengths or a fixed
-/// level count).
+/// Errors: an empty set, any strip's decomposition or curve error (the first strip's in
+/// input order), strips with different level counts ([`ContactError::LevelMismatch`]; give
+/// the strips equal lengths or a fixed level count).
 pub fn curves_for_strips(
     profiles: &[Profile],
     env: &envelope::EnvelopeParams,
     tyre: &TyreParams,
+    par: Parallelism,
 ) -> Result<StripCurves, ContactError> {
-    let per_strip = profiles
-        .par_iter()
-        .map(|p| curve_for_profile(p, env, tyre))
-        .collect::<Result<Vec<_>, _>>()?;
-    assemble(per_strip)
-}
-
-/// Serial version of [`curves_for_strips`].
-pub fn curves_for_strips_serial(
-    profiles: &[Profile],
-    env: &envelope::EnvelopeParams,
-    tyre: &TyreParams,
-) -> Result<StripCurves, ContactError> {
-    let per_strip = profiles
-        .iter()
-        .map(|p| curve_for_profile(p, env, tyre))
+    let per_strip = par
+        .map_slice(profiles, |p| curve_for_profile(p, env, tyre))
+        .into_iter()
         .collect::<Result<Vec<_>, _>>()?;
     assemble(per_strip)
 }

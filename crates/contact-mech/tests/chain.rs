@@ -1,9 +1,8 @@
 //! The chain decompose -> contact_curve -> fits on profiles with known answers.
 
 use contact_mech::{
-    ContactCurve, ContactError, Eq13Fit, Eq15Fit, LevelContact, TyreParams, contact_curve,
-    curves_for_strips, curves_for_strips_serial, k_bending, k_indentation, k_series,
-    k_tension_shear,
+    ContactCurve, ContactError, Eq13Fit, Eq15Fit, LevelContact, Parallelism, TyreParams,
+    contact_curve, curves_for_strips, k_bending, k_indentation, k_series, k_tension_shear,
 };
 use envelope::{EnvelopeParams, Level, LevelSpec, decompose};
 use profile_core::Profile;
@@ -382,8 +381,8 @@ fn parallel_strips_equal_serial() {
         .collect();
     let env = EnvelopeParams::default();
     let tyre = TyreParams::default();
-    let par = curves_for_strips(&profiles, &env, &tyre).unwrap();
-    let ser = curves_for_strips_serial(&profiles, &env, &tyre).unwrap();
+    let par = curves_for_strips(&profiles, &env, &tyre, Parallelism::Rayon).unwrap();
+    let ser = curves_for_strips(&profiles, &env, &tyre, Parallelism::Serial).unwrap();
     assert_eq!(par, ser);
     // the mean is the per-level mean
     let i = 7;
@@ -397,7 +396,7 @@ fn parallel_strips_equal_serial() {
     // different level counts cannot be averaged
     let short = vec![profiles[0].clone(), random_profile(9, 300, 1e-4, 1e-3)];
     assert!(matches!(
-        curves_for_strips(&short, &env, &tyre),
+        curves_for_strips(&short, &env, &tyre, Parallelism::Rayon),
         Err(ContactError::LevelMismatch { strip: 1, .. })
     ));
 }

@@ -5,6 +5,7 @@ use std::f64::consts::PI;
 
 use contact_mech::ContactError;
 use contact_mech::exact::{Boundary, ExactParams, ExactSolver};
+use profile_core::Parallelism;
 use profile_core::synth::{ParticulateParams, particulate_surface};
 
 const E_STAR: f64 = 4e7;
@@ -218,7 +219,7 @@ fn parallel_equals_serial() {
     let n = 96;
     let z = particulate(n, 0.2e-3);
     for boundary in [Boundary::Periodic, Boundary::Isolated] {
-        let run = |parallel: bool| {
+        let run = |parallel: Parallelism| {
             let p = ExactParams {
                 parallel,
                 keep_field: true,
@@ -227,7 +228,7 @@ fn parallel_equals_serial() {
             let mut s = ExactSolver::from_grid(&z, n, n, 0.2e-3, 0.2e-3, p).unwrap();
             s.curve(&[1e4, 1e5, 1e6]).unwrap()
         };
-        let (a, b) = (run(true), run(false));
+        let (a, b) = (run(Parallelism::Rayon), run(Parallelism::Serial));
         assert_eq!(a, b, "{boundary:?}");
         for pt in &a.points {
             assert!(pt.residual <= 1e-8 && pt.iterations > 0);

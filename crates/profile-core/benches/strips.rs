@@ -7,7 +7,8 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use profile_core::strip::{StripVariant, strips_across, strips_across_serial};
+use profile_core::Parallelism;
+use profile_core::strip::{StripVariant, strips_across};
 use profile_core::synth::{ParticulateParams, default_surface, particulate_surface};
 
 fn bench(c: &mut Criterion) {
@@ -15,10 +16,10 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("strips_4000x600_b0.14_D0.01");
     for v in [StripVariant::Triple, StripVariant::Full] {
         g.bench_function(format!("{v}_parallel"), |b| {
-            b.iter(|| strips_across(black_box(&s), 0.14, 0.01, v).unwrap())
+            b.iter(|| strips_across(black_box(&s), 0.14, 0.01, v, Parallelism::Rayon).unwrap())
         });
         g.bench_function(format!("{v}_serial"), |b| {
-            b.iter(|| strips_across_serial(black_box(&s), 0.14, 0.01, v).unwrap())
+            b.iter(|| strips_across(black_box(&s), 0.14, 0.01, v, Parallelism::Serial).unwrap())
         });
     }
     g.finish();

@@ -16,6 +16,7 @@
 pub mod clean;
 mod error;
 pub mod limits;
+mod parallel;
 mod profile;
 pub mod read;
 pub mod spectrum;
@@ -25,4 +26,5 @@ pub mod texture;
 pub mod write;
 
 pub use error::{ProfileError, Result};
+pub use parallel::Parallelism;
 pub use profile::{Profile, Surface};

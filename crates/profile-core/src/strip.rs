@@ -13,18 +13,17 @@
 //!   adjacent strips share no row), or the nearest row when `D < dy`.
 //!
 //! A tyre of width `b` covers `floor(b/D)` adjacent strips centred in the surface width
-//! ([`strips_across`], in parallel with rayon; [`strips_across_serial`] gives the same
-//! profiles one by one). The surface width is `ny dy` (each row stands for a band `dy`
+//! ([`strips_across`], on rayon's pool or one by one as [`Parallelism`] says, the same
+//! profiles either way). The surface width is `ny dy` (each row stands for a band `dy`
 //! wide); a strip or tyre wider than it is an error.
 //!
 //! Speed (`cargo bench -p profile-core --bench strips`, 2 cores, default surface 4000 x 600):
 //! 14 triple strips across 0.14 m take about 0.2-0.3 ms (rayon gains nothing at this size),
 //! 14 full strips about 3.1 ms in parallel against 4.6 ms serial.
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::{Profile, ProfileError, Result, Surface};
+use crate::{Parallelism, Profile, ProfileError, Result, Surface};
 
 /// Which rows of a strip make its profile (module doc).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -177,29 +176,18 @@ pub fn strip_centres(surface: &Surface, tyre_width: f64, strip_width: f64) -> Re
         .collect())
 }
 
-/// The strip profiles across a tyre width, in parallel with rayon (module doc); identical
-/// to [`strips_across_serial`].
+/// The strip profiles across a tyre width (module doc), on rayon's pool or serially; the
+/// result is the same either way.
 pub fn strips_across(
     surface: &Surface,
     tyre_width: f64,
     strip_width: f64,
     variant: StripVariant,
+    par: Parallelism,
 ) -> Result<Vec<Profile>> {
-    strip_centres(surface, tyre_width, strip_width)?
-        .into_par_iter()
-        .map(|y| strip_profile(surface, y, strip_width, variant))
-        .collect()
-}
-
-/// The strip profiles across a tyre width, one after the other.
-pub fn strips_across_serial(
-    surface: &Surface,
-    tyre_width: f64,
-    strip_width: f64,
-    variant: StripVariant,
-) -> Result<Vec<Profile>> {
-    strip_centres(surface, tyre_width, strip_width)?
-        .into_iter()
-        .map(|y| strip_profile(surface, y, strip_width, variant))
-        .collect()
+    par.map_slice(&strip_centres(surface, tyre_width, strip_width)?, |&y| {
+        strip_profile(surface, y, strip_width, variant)
+    })
+    .into_iter()
+    .collect()
 }

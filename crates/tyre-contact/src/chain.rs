@@ -31,9 +31,9 @@ use std::sync::atomic::AtomicBool;
 use contact_mech::{ContactCurve, ContactError, Eq13Fit, Eq15Fit, TyreParams, contact_curve};
 use envelope::{Decomposition, EnvelopeParams, decompose};
 use indicatif::{ProgressBar, ProgressStyle};
-use profile_core::Profile;
 use profile_core::read::SurfaceData;
 use profile_core::strip::StripVariant;
+use profile_core::{Parallelism, Profile};
 use tyre_fd::FdError;
 use tyre_fd::dynamics::{DynamicsInput, DynamicsParams, DynamicsResult, DynamicsVariant};
 use tyre_fd::forces::full_pass_mean_force;
@@ -766,7 +766,7 @@ fn force_pass(s: &Scenario, p: &Prepared, hooks: Hooks<'_>) -> Result<ForcePass,
         statics: p.params.clone(),
         duration: Some(steps as f64 * tracks.dx / s.speed),
         envelope: s.envelope.clone(),
-        parallel: true,
+        parallel: Parallelism::Rayon,
         max_steps: s.max_steps,
     };
     let work = steps as u64 * tracks.len() as u64;

@@ -14,7 +14,7 @@ use profile_core::read::{
 };
 use profile_core::strip::{StripVariant, strip_profile, strips_across};
 use profile_core::synth::{DEFAULT_SEED, default_surface_with_seed};
-use profile_core::{Profile, ProfileError};
+use profile_core::{Parallelism, Profile, ProfileError};
 
 /// File format as given on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -232,8 +232,10 @@ impl LoadedInput {
     ) -> anyhow::Result<Vec<Profile>> {
         match &self.data {
             SurfaceData::Profile(m) => Ok(vec![m.profile.clone()]),
-            SurfaceData::Surface(s) => strips_across(s, tyre_width, strip_width, variant)
-                .with_context(|| format!("{}: strips across {tyre_width} m", self.name)),
+            SurfaceData::Surface(s) => {
+                strips_across(s, tyre_width, strip_width, variant, Parallelism::Rayon)
+                    .with_context(|| format!("{}: strips across {tyre_width} m", self.name))
+            }
         }
     }
 

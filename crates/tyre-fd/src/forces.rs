@@ -24,7 +24,7 @@
 //! summed over the runs of a strip (per-track force) and over the tracks (total force, number
 //! of contacts, total contact stiffness).
 
-use rayon::prelude::*;
+use profile_core::Parallelism;
 use serde::{Deserialize, Serialize};
 
 use crate::penetration::penetration;
@@ -104,14 +104,15 @@ pub struct ShortWave {
     pub stiffness: Vec<f64>,
 }
 
-/// Forces of every track over `steps` steps; tracks run on rayon's pool when `parallel`, and
-/// the sums are taken in track order either way, so the result is the same bit for bit.
+/// Forces of every track over `steps` steps; tracks run on rayon's pool or serially as `par`
+/// says, and the sums are taken in track order either way, so the result is the same bit for
+/// bit.
 pub fn short_wave_forces(
     tracks: &Tracks,
     w_s: &[f64],
     e_star: f64,
     steps: usize,
-    parallel: bool,
+    par: Parallelism,
     progress: &(dyn Fn(u64) + Sync),
 ) -> ShortWave {
     let one = |q: usize| {
@@ -126,11 +127,7 @@ pub fn short_wave_forces(
             progress,
         )
     };
-    let series: Vec<TrackSeries> = if parallel {
-        (0..tracks.len()).into_par_iter().map(one).collect()
-    } else {
-        (0..tracks.len()).map(one).collect()
-    };
+    let series: Vec<TrackSeries> = par.map_range(tracks.len(), one);
     let mut total = vec![0.0; steps];
     let mut contacts = vec![0u32; steps];
     let mut stiffness = vec![0.0; steps];

@@ -39,3 +39,5 @@ pub mod static_patch;
 pub mod tracks;
 
 pub use error::{FdError, Result};
+/// Serial or rayon, for the force pass (re-exported from profile-core).
+pub use profile_core::Parallelism;

@@ -21,6 +21,7 @@
 //! tracks the force pass reads, so the whole-pass mean force equals the static load.
 
 use envelope::EnvelopeParams;
+use profile_core::Parallelism;
 use profile_core::spectrum::{Band, third_octave};
 use serde::{Deserialize, Serialize};
 
@@ -40,8 +41,9 @@ pub struct RollingParams {
     pub duration: Option<f64>,
     /// Envelope decomposition of the tracks (default: coarsest search length 0.2 m).
     pub envelope: EnvelopeParams,
-    /// Run the tracks on rayon's pool (default true); the result does not depend on it.
-    pub parallel: bool,
+    /// Run the tracks on rayon's pool (default) or serially; the result does not depend on
+    /// it. Serialised as the boolean `parallel` (true: rayon).
+    pub parallel: Parallelism,
     /// Budget of time steps times tracks ([`crate::limits::DEFAULT_MAX_STEPS`]); a longer
     /// run is refused before it starts.
     #[serde(default = "default_max_steps")]
@@ -58,7 +60,7 @@ impl Default for RollingParams {
             statics: StaticParams::default(),
             duration: None,
             envelope: EnvelopeParams::default(),
-            parallel: true,
+            parallel: Parallelism::Rayon,
             max_steps: crate::limits::DEFAULT_MAX_STEPS,
         }
     }

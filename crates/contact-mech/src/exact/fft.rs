@@ -9,6 +9,7 @@
 
 use std::sync::Arc;
 
+use profile_core::Parallelism;
 use rayon::prelude::*;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex;
@@ -20,7 +21,7 @@ const BLOCK: usize = 8;
 /// Runs `f(state, index, chunk)` on consecutive chunks of `data`, in parallel with rayon or
 /// in order; `init` makes the per-task scratch state.
 pub(crate) fn for_each_chunk<T, S>(
-    parallel: bool,
+    par: Parallelism,
     data: &mut [T],
     chunk: usize,
     init: impl Fn() -> S + Sync + Send,
@@ -28,7 +29,7 @@ pub(crate) fn for_each_chunk<T, S>(
 ) where
     T: Send,
 {
-    if parallel {
+    if par.is_rayon() {
         data.par_chunks_mut(chunk)
             .enumerate()
             .for_each_init(&init, |s, (i, c)| f(s, i, c));
@@ -43,15 +44,11 @@ pub(crate) fn for_each_chunk<T, S>(
 /// Sums `K` per-row quantities: each row's partial sums are computed alone (in parallel or
 /// not) and then added in row order, so the result does not depend on the thread count.
 pub(crate) fn row_sums<const K: usize>(
-    parallel: bool,
+    par: Parallelism,
     rows: usize,
     f: impl Fn(usize) -> [f64; K] + Sync + Send,
 ) -> [f64; K] {
-    let partial: Vec<[f64; K]> = if parallel {
-        (0..rows).into_par_iter().map(&f).collect()
-    } else {
-        (0..rows).map(&f).collect()
-    };
+    let partial: Vec<[f64; K]> = par.map_range(rows, f);
     let mut total = [0.0; K];
     for p in &partial {
         for k in 0..K {
@@ -77,13 +74,19 @@ pub(crate) struct Convolver {
     kernel: Vec<f64>,
     rows: Vec<Complex<f64>>,
     cols: Vec<Complex<f64>>,
-    parallel: bool,
+    par: Parallelism,
 }
 
 impl Convolver {
     /// Plans the transforms; the kernel is set by [`Convolver::set_kernel_spectrum`] or
     /// [`Convolver::set_kernel_real`].
-    pub(crate) fn new(nx: usize, ny: usize, dom_nx: usize, dom_ny: usize, parallel: bool) -> Self {
+    pub(crate) fn new(
+        nx: usize,
+        ny: usize,
+        dom_nx: usize,
+        dom_ny: usize,
+        par: Parallelism,
+    ) -> Self {
         let mut real = RealFftPlanner::<f64>::new();
         let mut complex = FftPlanner::<f64>::new();
         let nh = nx / 2 + 1;
@@ -100,7 +103,7 @@ impl Convolver {
             kernel: vec![0.0; nh * ny],
             rows: vec![Complex::new(0.0, 0.0); nh * ny],
             cols: vec![Complex::new(0.0, 0.0); nh * ny],
-            parallel,
+            par,
         }
     }
 
@@ -115,7 +118,7 @@ impl Convolver {
         let scale = 1.0 / (self.nx as f64 * self.ny as f64);
         let ny = self.ny;
         for_each_chunk(
-            self.parallel,
+            self.par,
             &mut self.kernel,
             ny,
             || (),
@@ -145,7 +148,7 @@ impl Convolver {
         let (nx, nh, ny) = (self.nx, self.nh, self.ny);
         let r2c = &self.r2c;
         for_each_chunk(
-            self.parallel,
+            self.par,
             &mut self.rows,
             nh,
             || (vec![0.0; nx], r2c.make_scratch_vec()),
@@ -162,7 +165,7 @@ impl Convolver {
         );
         let rows = &self.rows;
         for_each_chunk(
-            self.parallel,
+            self.par,
             &mut self.cols,
             BLOCK * ny,
             || (),
@@ -179,7 +182,7 @@ impl Convolver {
         );
         let fwd = &self.col_fwd;
         for_each_chunk(
-            self.parallel,
+            self.par,
             &mut self.cols,
             ny,
             || vec![Complex::new(0.0, 0.0); fwd.get_inplace_scratch_len()],
@@ -197,7 +200,7 @@ impl Convolver {
         let (fwd, inv) = (&self.col_fwd, &self.col_inv);
         // Rows forward.
         for_each_chunk(
-            self.parallel,
+            self.par,
             &mut self.rows[..nh * dom_ny],
             nh,
             || (vec![0.0; nx], r2c.make_scratch_vec()),
@@ -212,7 +215,7 @@ impl Convolver {
         let rows = &self.rows;
         let kernel = &self.kernel;
         for_each_chunk(
-            self.parallel,
+            self.par,
             &mut self.cols,
             BLOCK * ny,
             || vec![Complex::new(0.0, 0.0); fwd.get_inplace_scratch_len()],
@@ -241,7 +244,7 @@ impl Convolver {
         let cols = &self.cols;
         let even = nx % 2 == 0;
         for_each_chunk(
-            self.parallel,
+            self.par,
             out,
             BLOCK * dom_nx,
             || {

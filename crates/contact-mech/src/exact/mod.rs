@@ -100,7 +100,7 @@ pub use compare::{
 };
 
 use ndarray::Array2;
-use profile_core::Surface;
+use profile_core::{Parallelism, Surface};
 use serde::{Deserialize, Serialize};
 
 use crate::{ContactError, TyreParams};
@@ -133,9 +133,9 @@ pub struct ExactParams {
     pub max_iterations: usize,
     /// Periodic (default) or isolated grid.
     pub boundary: Boundary,
-    /// FFT rows/columns and element-wise passes with rayon (default) or serially; the
-    /// results are identical.
-    pub parallel: bool,
+    /// FFT rows/columns and element-wise passes on rayon's pool (default) or serially; the
+    /// results are identical. Serialised as the boolean `parallel` (true: rayon).
+    pub parallel: Parallelism,
     /// Keep the pressure and gap fields in [`ExactPoint::field`]; default false.
     pub keep_field: bool,
 }
@@ -147,7 +147,7 @@ impl Default for ExactParams {
             tolerance: 1e-8,
             max_iterations: 10_000,
             boundary: Boundary::Periodic,
-            parallel: true,
+            parallel: Parallelism::Rayon,
             keep_field: false,
         }
     }
@@ -673,7 +673,7 @@ fn full_contact_limit(
 
 /// Applies `f(row, values)` to each row of `data` and adds the per-row results in order.
 fn map_rows<const K: usize>(
-    parallel: bool,
+    par: Parallelism,
     data: &mut [f64],
     nx: usize,
     f: impl Fn(usize, &mut [f64]) -> [f64; K] + Sync + Send,
@@ -683,7 +683,7 @@ fn map_rows<const K: usize>(
     {
         let cells: Vec<(&mut [f64], &mut [f64; K])> =
             data.chunks_mut(nx).zip(partial.iter_mut()).collect();
-        if parallel {
+        if par.is_rayon() {
             use rayon::prelude::*;
             cells
                 .into_par_iter()
@@ -705,12 +705,12 @@ fn map_rows<const K: usize>(
 }
 
 /// Scales `p` so that its sum is `target`.
-fn scale_to(parallel: bool, p: &mut [f64], nx: usize, target: f64) {
+fn scale_to(par: Parallelism, p: &mut [f64], nx: usize, target: f64) {
     let ny = p.len() / nx;
-    let [sum] = row_sums(parallel, ny, |j| [p[j * nx..(j + 1) * nx].iter().sum()]);
+    let [sum] = row_sums(par, ny, |j| [p[j * nx..(j + 1) * nx].iter().sum()]);
     let s = target / sum;
     for_each_chunk(
-        parallel,
+        par,
         p,
         nx,
         || (),

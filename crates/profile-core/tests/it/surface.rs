@@ -3,10 +3,11 @@
 use std::path::PathBuf;
 
 use ndarray::Array2;
+use profile_core::Parallelism;
 use profile_core::read::{
     DropoutPolicy, Format, ReadOptions, SurfaceData, Units, captif, csv_text, grid, read_path,
 };
-use profile_core::strip::{StripVariant, strip_profile, strips_across, strips_across_serial};
+use profile_core::strip::{StripVariant, strip_profile, strips_across};
 use profile_core::synth::{
     ParticulateParams, WmParams, default_surface, particulate_surface, weierstrass_mandelbrot,
     wm_phases,
@@ -401,8 +402,8 @@ fn strips_across_count_centres_and_parallel_equals_serial() {
     // 61 rows at 0.5 mm: 30.5 mm wide, centre y = 15 mm; a 25 mm tyre in 5 mm strips gives
     // 5 strips centred at 15 - 12.5 + 2.5 + 5k = 5, 10, 15, 20, 25 mm.
     let s = ramp_surface(61, 20, 0.5e-3);
-    let par = strips_across(&s, 0.025, 0.005, StripVariant::Full).unwrap();
-    let ser = strips_across_serial(&s, 0.025, 0.005, StripVariant::Full).unwrap();
+    let par = strips_across(&s, 0.025, 0.005, StripVariant::Full, Parallelism::Rayon).unwrap();
+    let ser = strips_across(&s, 0.025, 0.005, StripVariant::Full, Parallelism::Serial).unwrap();
     assert_eq!(par, ser);
     assert_eq!(par.len(), 5);
     // Full strip around 5 mm: rows with 2.5 <= y < 7.5 mm -> rows 5..=14, max row 14.
@@ -416,18 +417,18 @@ fn strips_across_count_centres_and_parallel_equals_serial() {
     }
     // floor(b/D): 27 mm -> still 5 strips.
     assert_eq!(
-        strips_across(&s, 0.027, 0.005, StripVariant::Single)
+        strips_across(&s, 0.027, 0.005, StripVariant::Single, Parallelism::Rayon)
             .unwrap()
             .len(),
         5
     );
     // Wider than the surface, or narrower than one strip: errors.
-    assert!(strips_across(&s, 0.031, 0.005, StripVariant::Triple).is_err());
-    assert!(strips_across(&s, 0.004, 0.005, StripVariant::Triple).is_err());
+    assert!(strips_across(&s, 0.031, 0.005, StripVariant::Triple, Parallelism::Rayon).is_err());
+    assert!(strips_across(&s, 0.004, 0.005, StripVariant::Triple, Parallelism::Rayon).is_err());
     // On the default surface: 14 strips of 10 mm across 0.14 m, parallel == serial.
     let d = default_surface();
-    let par = strips_across(&d, 0.14, 0.01, StripVariant::Triple).unwrap();
-    let ser = strips_across_serial(&d, 0.14, 0.01, StripVariant::Triple).unwrap();
+    let par = strips_across(&d, 0.14, 0.01, StripVariant::Triple, Parallelism::Rayon).unwrap();
+    let ser = strips_across(&d, 0.14, 0.01, StripVariant::Triple, Parallelism::Serial).unwrap();
     assert_eq!(par.len(), 14);
     assert_eq!(par, ser);
 }

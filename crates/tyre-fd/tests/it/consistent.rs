@@ -4,9 +4,9 @@
 
 use contact_mech::{ContactCurve, DEFAULT_OPERATING_PRESSURE, TyreParams, curves_for_strips};
 use envelope::EnvelopeParams;
-use profile_core::Profile;
 use profile_core::strip::{StripVariant, strips_across};
 use profile_core::synth::{default_surface, default_surface_with_seed};
+use profile_core::{Parallelism, Profile};
 use tyre_fd::forces::{full_pass_mean_force, penetration_pressure};
 use tyre_fd::road_law::{ConsistentRoadLaw, RoadLaw, RoadLawKind};
 use tyre_fd::rolling::{
@@ -101,13 +101,25 @@ fn strips_of(seed: u64) -> Vec<Profile> {
     } else {
         default_surface_with_seed(seed)
     };
-    strips_across(&surface, 0.14, 0.01, StripVariant::Triple).unwrap()
+    strips_across(
+        &surface,
+        0.14,
+        0.01,
+        StripVariant::Triple,
+        Parallelism::Rayon,
+    )
+    .unwrap()
 }
 
 fn curve_of(strips: &[Profile]) -> ContactCurve {
-    curves_for_strips(strips, &EnvelopeParams::default(), &TyreParams::default())
-        .unwrap()
-        .mean
+    curves_for_strips(
+        strips,
+        &EnvelopeParams::default(),
+        &TyreParams::default(),
+        Parallelism::Rayon,
+    )
+    .unwrap()
+    .mean
 }
 
 /// The chain of the rolling command on a set of strips: K_s0 first guess the curve's secant

@@ -2,9 +2,9 @@
 
 use contact_mech::{DEFAULT_OPERATING_PRESSURE, TyreParams, curves_for_strips};
 use envelope::EnvelopeParams;
-use profile_core::Profile;
 use profile_core::strip::{StripVariant, strips_across};
 use profile_core::synth::default_surface;
+use profile_core::{Parallelism, Profile};
 use tyre_fd::forces::{
     full_pass_mean_force, long_wave_force, mean_rms, penetration_pressure, short_wave_forces,
     track_forces,
@@ -53,7 +53,14 @@ fn separate_runs_are_separate_contacts() {
 }
 
 fn default_strips() -> Vec<Profile> {
-    strips_across(&default_surface(), 0.14, 0.01, StripVariant::Triple).unwrap()
+    strips_across(
+        &default_surface(),
+        0.14,
+        0.01,
+        StripVariant::Triple,
+        Parallelism::Rayon,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -72,8 +79,8 @@ fn tracks_in_parallel_are_identical_to_serial_and_sum_to_the_total() {
     let w_s: Vec<f64> = (0..401)
         .map(|i| 4e-4 * (1.0 - ((i as f64 - 200.0) / 200.0).powi(2)))
         .collect();
-    let par = short_wave_forces(&tracks, &w_s, 4e7, 1500, true, &no_progress);
-    let ser = short_wave_forces(&tracks, &w_s, 4e7, 1500, false, &no_progress);
+    let par = short_wave_forces(&tracks, &w_s, 4e7, 1500, Parallelism::Rayon, &no_progress);
+    let ser = short_wave_forces(&tracks, &w_s, 4e7, 1500, Parallelism::Serial, &no_progress);
     assert_eq!(par, ser);
     for k in 0..1500 {
         let sum: f64 = par.per_track.iter().map(|t| t[k]).sum();
@@ -177,7 +184,7 @@ fn mean_short_wave_force_is_of_the_order_of_the_wheel_load() {
     let strips = default_strips();
     let tyre = TyreParams::default();
     let env = EnvelopeParams::default();
-    let curves = curves_for_strips(&strips, &env, &tyre).unwrap();
+    let curves = curves_for_strips(&strips, &env, &tyre, Parallelism::Rayon).unwrap();
     let k_s0 = curves
         .mean
         .secant_stiffness(DEFAULT_OPERATING_PRESSURE)
@@ -260,7 +267,7 @@ fn rolling_with_a_linear_law_runs_and_is_deterministic() {
     let a = run_rolling(&params, &law, source, &no_progress).unwrap();
     let b = run_rolling(
         &RollingParams {
-            parallel: false,
+            parallel: Parallelism::Serial,
             ..params.clone()
         },
         &law,

@@ -3,15 +3,28 @@
 
 use contact_mech::{DEFAULT_OPERATING_PRESSURE, TyreParams, curves_for_strips};
 use envelope::EnvelopeParams;
+use profile_core::Parallelism;
 use profile_core::strip::{StripVariant, strips_across};
 use profile_core::synth::default_surface;
 use tyre_fd::road_law::{FittedRoadLaw, RoadLaw, TableRoadLaw};
 
 fn default_curve() -> contact_mech::ContactCurve {
-    let strips = strips_across(&default_surface(), 0.14, 0.01, StripVariant::Triple).unwrap();
-    curves_for_strips(&strips, &EnvelopeParams::default(), &TyreParams::default())
-        .unwrap()
-        .mean
+    let strips = strips_across(
+        &default_surface(),
+        0.14,
+        0.01,
+        StripVariant::Triple,
+        Parallelism::Rayon,
+    )
+    .unwrap();
+    curves_for_strips(
+        &strips,
+        &EnvelopeParams::default(),
+        &TyreParams::default(),
+        Parallelism::Rayon,
+    )
+    .unwrap()
+    .mean
 }
 
 /// The table's tangent stiffness is K_n at every level of the monotone curve, and the slope

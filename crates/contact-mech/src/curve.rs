@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::positive_finite;
 use crate::stiffness::{k_bending, k_indentation, k_series, k_tension_shear};
 use crate::{ContactError, TyreParams};
 
@@ -260,13 +261,11 @@ impl ContactCurve {
     /// Secant stiffness `K_s = p / w(p)` (N/m^3); at the operating pressure this is the
     /// `K_s0` of the rolling tyre (eq. 19). `p` must be positive.
     pub fn secant_stiffness(&self, p: f64) -> Result<f64, ContactError> {
-        if !(p.is_finite() && p > 0.0) {
-            return Err(ContactError::InvalidArgument {
-                name: "pressure",
-                value: p,
-                reason: "the secant stiffness needs a positive, finite pressure",
-            });
-        }
+        positive_finite(
+            "pressure",
+            p,
+            "the secant stiffness needs a positive, finite pressure",
+        )?;
         Ok(p / self.displacement_at_pressure(p)?)
     }
 

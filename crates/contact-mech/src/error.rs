@@ -202,3 +202,23 @@ pub enum ContactError {
         tolerance: f64,
     },
 }
+
+/// The reason of most positivity checks.
+pub(crate) const POSITIVE_FINITE: &str = "must be positive and finite";
+
+/// `value` when it is finite and positive, else [`ContactError::InvalidArgument`] naming it with `reason`.
+pub(crate) fn positive_finite(
+    name: &'static str,
+    value: f64,
+    reason: &'static str,
+) -> Result<f64, ContactError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ContactError::InvalidArgument {
+            name,
+            value,
+            reason,
+        })
+    }
+}

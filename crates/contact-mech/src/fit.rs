@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::positive_finite;
 use crate::{ContactCurve, ContactError};
 
 /// Exponent `n` of eq. 15 (the paper's value).
@@ -373,14 +374,9 @@ fn saturation(
     given: Option<f64>,
     last: Option<f64>,
 ) -> Result<f64, ContactError> {
-    let v = given.or(last).unwrap_or(f64::NAN);
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(ContactError::InvalidArgument {
-            name,
-            value: v,
-            reason: "saturation value must be positive and finite (given, or the last level's)",
-        })
-    }
+    positive_finite(
+        name,
+        given.or(last).unwrap_or(f64::NAN),
+        "saturation value must be positive and finite (given, or the last level's)",
+    )
 }

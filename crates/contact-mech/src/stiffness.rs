@@ -1,6 +1,7 @@
 //! Single-particle (eq. 1a,b) and uniform-array (eq. 10a-c, 9) stiffness.
 
 use crate::ContactError;
+use crate::error::{POSITIVE_FINITE, positive_finite};
 
 /// Single-particle contact stiffness (eq. 1a), `K_I = 2 E* a = E* d` (N/m).
 ///
@@ -50,8 +51,8 @@ pub fn try_particle_force(
     dx: f64,
     penetration: f64,
 ) -> Result<f64, ContactError> {
-    positive("e_star", e_star)?;
-    positive("dx", dx)?;
+    positive_finite("e_star", e_star, POSITIVE_FINITE)?;
+    positive_finite("dx", dx, POSITIVE_FINITE)?;
     if !(penetration.is_finite() && penetration >= 0.0) {
         return Err(ContactError::InvalidArgument {
             name: "penetration",
@@ -74,18 +75,6 @@ pub fn try_particle_force(
         });
     }
     Ok(particle_force(e_star, section, dx, penetration))
-}
-
-fn positive(name: &'static str, value: f64) -> Result<(), ContactError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(ContactError::InvalidArgument {
-            name,
-            value,
-            reason: "must be positive and finite",
-        })
-    }
 }
 
 /// Integral over a unit interval of `max(0, f)` for `f` linear from `a` to `b`.

@@ -13,6 +13,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::positive_finite;
 use crate::{ProfileError, Result};
 
 /// Removes the least-squares straight line from `z` (uniform spacing assumed), in place.
@@ -110,13 +111,7 @@ pub struct DropoutReport {
 /// assert_eq!(rep.filled, 2);
 /// ```
 pub fn fill_dropouts(z: &mut [f64], dx: f64, policy: &DropoutPolicy) -> Result<DropoutReport> {
-    if !(dx.is_finite() && dx > 0.0) {
-        return Err(ProfileError::InvalidParameter {
-            name: "dx",
-            value: dx,
-            reason: "sample spacing must be positive and finite",
-        });
-    }
+    positive_finite("dx", dx, "sample spacing must be positive and finite")?;
     policy.validate()?;
     if let Some(index) = z.iter().position(|v| v.is_infinite()) {
         return Err(ProfileError::NonFinite { index });
@@ -226,13 +221,7 @@ pub fn resample_bins(x: &[f64], z: &[f64], dx: f64) -> Result<(Vec<f64>, Vec<f64
             needed: 2,
         });
     }
-    if !(dx.is_finite() && dx > 0.0) {
-        return Err(ProfileError::InvalidParameter {
-            name: "dx",
-            value: dx,
-            reason: "resampling spacing must be positive and finite",
-        });
-    }
+    positive_finite("dx", dx, "resampling spacing must be positive and finite")?;
     if let Some(index) = x.iter().position(|v| !v.is_finite()) {
         return Err(ProfileError::NonFinite { index });
     }

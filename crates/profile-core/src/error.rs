@@ -167,3 +167,19 @@ pub enum ProfileError {
     #[error("{}", crate::limits::excerpt(.0, crate::limits::MESSAGE_BYTES))]
     Invalid(String),
 }
+
+/// The reason of most positivity checks.
+pub(crate) const POSITIVE_FINITE: &str = "must be positive and finite";
+
+/// `value` when it is finite and positive, else [`ProfileError::InvalidParameter`] naming it with `reason`.
+pub(crate) fn positive_finite(name: &'static str, value: f64, reason: &'static str) -> Result<f64> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ProfileError::InvalidParameter {
+            name,
+            value,
+            reason,
+        })
+    }
+}

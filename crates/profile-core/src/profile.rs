@@ -1,6 +1,7 @@
 use ndarray::Array2;
 use serde::{Deserialize, Serialize};
 
+use crate::error::positive_finite;
 use crate::{ProfileError, Result};
 
 /// A road profile: heights `z[r]` in metres at uniform spacing `dx` (m), `r = 0..R-1`.
@@ -18,13 +19,7 @@ impl Profile {
     /// A profile from heights and spacing; refuses a non-positive or non-finite spacing and
     /// non-finite heights.
     pub fn new(dx: f64, z: Vec<f64>) -> Result<Self> {
-        if !(dx.is_finite() && dx > 0.0) {
-            return Err(ProfileError::InvalidParameter {
-                name: "dx",
-                value: dx,
-                reason: "sample spacing must be positive and finite",
-            });
-        }
+        positive_finite("dx", dx, "sample spacing must be positive and finite")?;
         if let Some(index) = z.iter().position(|v| !v.is_finite()) {
             return Err(ProfileError::NonFinite { index });
         }
@@ -70,13 +65,7 @@ impl Surface {
     /// A surface from a grid and spacings; refuses bad spacings and non-finite heights.
     pub fn new(dx: f64, dy: f64, z: Array2<f64>) -> Result<Self> {
         for (name, v) in [("dx", dx), ("dy", dy)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(ProfileError::InvalidParameter {
-                    name,
-                    value: v,
-                    reason: "grid spacing must be positive and finite",
-                });
-            }
+            positive_finite(name, v, "grid spacing must be positive and finite")?;
         }
         if let Some(index) = z.iter().position(|v| !v.is_finite()) {
             return Err(ProfileError::NonFinite { index });

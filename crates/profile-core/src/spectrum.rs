@@ -45,6 +45,7 @@
 use rustfft::{FftPlannerScalar, num_complex::Complex};
 use serde::{Deserialize, Serialize};
 
+use crate::error::{POSITIVE_FINITE, positive_finite};
 use crate::{ProfileError, Result};
 
 /// Floor of a band level (dB): a band without power (a flat profile, a constant force) is
@@ -108,20 +109,12 @@ pub fn try_third_octave(
     reference: f64,
     window: Window,
 ) -> Result<Vec<Band>> {
-    if !(sample_interval.is_finite() && sample_interval > 0.0) {
-        return Err(ProfileError::InvalidParameter {
-            name: "sample_interval",
-            value: sample_interval,
-            reason: "must be positive and finite",
-        });
-    }
-    if !(reference.is_finite() && reference > 0.0) {
-        return Err(ProfileError::InvalidParameter {
-            name: "reference",
-            value: reference,
-            reason: "the reference level must be positive and finite",
-        });
-    }
+    positive_finite("sample_interval", sample_interval, POSITIVE_FINITE)?;
+    positive_finite(
+        "reference",
+        reference,
+        "the reference level must be positive and finite",
+    )?;
     let n = signal.len();
     if n < 4 {
         return Err(ProfileError::TooShort {

@@ -23,6 +23,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::positive_finite;
 use crate::{Parallelism, Profile, ProfileError, Result, Surface};
 
 /// Which rows of a strip make its profile (module doc).
@@ -74,13 +75,11 @@ pub fn strip_rows(
     width: f64,
     variant: StripVariant,
 ) -> Result<Vec<usize>> {
-    if !(width.is_finite() && width > 0.0) {
-        return Err(ProfileError::InvalidParameter {
-            name: "strip_width",
-            value: width,
-            reason: "the strip width must be positive and finite (m)",
-        });
-    }
+    positive_finite(
+        "strip_width",
+        width,
+        "the strip width must be positive and finite (m)",
+    )?;
     if surface.ny() == 0 || surface.nx() == 0 {
         return Err(ProfileError::Invalid("strip of an empty surface".into()));
     }
@@ -141,13 +140,7 @@ pub fn strip_profile(
 /// Centres of the `floor(b/D)` adjacent strips of width `D` centred in the surface width.
 pub fn strip_centres(surface: &Surface, tyre_width: f64, strip_width: f64) -> Result<Vec<f64>> {
     for (name, v) in [("tyre_width", tyre_width), ("strip_width", strip_width)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(ProfileError::InvalidParameter {
-                name,
-                value: v,
-                reason: "the width must be positive and finite (m)",
-            });
-        }
+        positive_finite(name, v, "the width must be positive and finite (m)")?;
     }
     // One profile of nx heights a strip: the count is checked before the strips are made.
     let count = crate::limits::check_budget(

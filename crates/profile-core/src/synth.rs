@@ -35,6 +35,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::error::{POSITIVE_FINITE, positive_finite};
 use crate::{Profile, ProfileError, Result, Surface};
 
 /// Parameters of [`particulate_surface`] (module doc); lengths in metres.
@@ -82,18 +83,6 @@ impl Default for ParticulateParams {
 /// Seed of the embedded default surface.
 pub const DEFAULT_SEED: u64 = 1;
 
-fn positive(name: &'static str, v: f64) -> Result<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(ProfileError::InvalidParameter {
-            name,
-            value: v,
-            reason: "must be positive and finite",
-        })
-    }
-}
-
 impl ParticulateParams {
     /// Checks the parameters (positive lengths, `d_min <= d_max`, fractions in range, at
     /// least two cells each way).
@@ -107,7 +96,7 @@ impl ParticulateParams {
             ("d_max", self.d_max),
             ("aspect", self.aspect),
         ] {
-            positive(n, v)?;
+            positive_finite(n, v, POSITIVE_FINITE)?;
         }
         if self.d_max < self.d_min {
             return Err(ProfileError::InvalidParameter {
@@ -275,7 +264,7 @@ pub fn weierstrass_mandelbrot(p: &WmParams) -> Result<Profile> {
         ("length", p.length),
         ("dx", p.dx),
     ] {
-        positive(n, v)?;
+        positive_finite(n, v, POSITIVE_FINITE)?;
     }
     if !(p.gamma.is_finite() && p.gamma > 1.0) {
         return Err(ProfileError::InvalidParameter {

@@ -15,6 +15,7 @@ pub use crg::{write_crg_profile, write_crg_surface};
 use std::io::Write;
 use std::path::Path;
 
+use crate::error::positive_finite;
 use crate::read::x3p::{hex, md5};
 use crate::{Profile, ProfileError, Result, Surface};
 
@@ -152,13 +153,7 @@ pub fn write_x3p_profile(path: &Path, profile: &Profile) -> Result<()> {
 
 fn write_x3p_grid(path: &Path, surface: &Surface, feature: &str) -> Result<()> {
     for (name, v) in [("dx", surface.dx), ("dy", surface.dy)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(ProfileError::InvalidParameter {
-                name,
-                value: v,
-                reason: "spacing must be positive and finite to write X3P",
-            });
-        }
+        positive_finite(name, v, "spacing must be positive and finite to write X3P")?;
     }
     if let Some(((j, i), _)) = surface.z.indexed_iter().find(|(_, v)| !v.is_finite()) {
         return Err(ProfileError::Invalid(format!(

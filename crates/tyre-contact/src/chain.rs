@@ -477,13 +477,14 @@ pub fn default_tracks(tyre: &TyreParams) -> usize {
     ((tyre.width / tyre.strip_width) + 1e-9).floor().max(1.0) as usize
 }
 
-fn positive(name: &'static str, v: f64) -> Result<(), ChainError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
+/// `value` when it is finite and positive, else [`ChainError::Parameter`] naming it.
+fn positive_finite(name: &'static str, value: f64) -> Result<f64, ChainError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
     } else {
         Err(ChainError::Parameter {
             name,
-            value: v,
+            value,
             reason: "must be positive and finite",
         })
     }
@@ -544,10 +545,10 @@ pub fn run(
 ) -> Result<ChainRun, ChainError> {
     let s = scenario;
     s.tyre.validate().map_err(ChainError::Tyre)?;
-    positive("operating pressure", s.operating_pressure)?;
-    positive("speed", s.speed)?;
+    positive_finite("operating pressure", s.operating_pressure)?;
+    positive_finite("speed", s.speed)?;
     if let Some(dx) = s.force_dx {
-        positive("force dx", dx)?;
+        positive_finite("force dx", dx)?;
     }
     let statics = static_params(s);
     // Refuse bad parameters (speed at or above the wave speed) before any heavy work.
@@ -810,7 +811,7 @@ fn dynamics_stage(
     hooks: Hooks<'_>,
     tracks_of: &dyn Fn(&[Profile], f64) -> tyre_fd::Result<Tracks>,
 ) -> Result<Dynamics, ChainError> {
-    positive("dynamics dx", d.dx)?;
+    positive_finite("dynamics dx", d.dx)?;
     let err = ChainError::Dynamics;
     let coarse;
     let tracks = if p.tracks.dx < d.dx * (1.0 - 1e-9) {

@@ -125,15 +125,18 @@ pub enum FdError {
 /// Result with [`FdError`].
 pub type Result<T> = std::result::Result<T, FdError>;
 
-/// `Ok(())` when `value` is finite and positive, else an [`FdError::InvalidParameter`].
-pub(crate) fn positive(name: &'static str, value: f64) -> Result<()> {
+/// The reason of most positivity checks.
+pub(crate) const POSITIVE_FINITE: &str = "must be positive and finite";
+
+/// `value` when it is finite and positive, else [`FdError::InvalidParameter`] naming it with `reason`.
+pub(crate) fn positive_finite(name: &'static str, value: f64, reason: &'static str) -> Result<f64> {
     if value.is_finite() && value > 0.0 {
-        Ok(())
+        Ok(value)
     } else {
         Err(FdError::InvalidParameter {
             name,
             value,
-            reason: "must be positive and finite",
+            reason,
         })
     }
 }

@@ -285,8 +285,8 @@ impl ConsistentRoadLaw {
         e_star: f64,
         width: f64,
     ) -> crate::Result<Self> {
-        crate::error::positive("e_star", e_star)?;
-        crate::error::positive("width", width)?;
+        crate::error::positive_finite("e_star", e_star, crate::error::POSITIVE_FINITE)?;
+        crate::error::positive_finite("width", width, crate::error::POSITIVE_FINITE)?;
         let q = tracks.len();
         if q == 0 {
             return Err(crate::FdError::InvalidParameter {

@@ -60,7 +60,7 @@ use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMat, Triplet};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{FdError, Result, positive};
+use crate::error::{FdError, POSITIVE_FINITE, Result, positive_finite};
 use crate::road_law::RoadLaw;
 
 /// How the load is set.
@@ -166,15 +166,28 @@ impl StaticParams {
     /// Checks every parameter the static solution uses.
     pub fn validate(&self) -> Result<()> {
         self.tyre.validate()?;
-        positive("tension", self.tyre.tension)?;
-        positive("sidewall_stiffness", self.tyre.sidewall_stiffness)?;
-        positive("static_contact_stiffness", self.static_contact_stiffness)?;
+        positive_finite("tension", self.tyre.tension, POSITIVE_FINITE)?;
+        positive_finite(
+            "sidewall_stiffness",
+            self.tyre.sidewall_stiffness,
+            POSITIVE_FINITE,
+        )?;
+        positive_finite(
+            "static_contact_stiffness",
+            self.static_contact_stiffness,
+            POSITIVE_FINITE,
+        )?;
         crate::limits::check_grid_spacing(self.grid.spacing)?;
-        positive("grid.decay_lengths", self.grid.decay_lengths)?;
-        match self.load {
-            LoadCase::Approach(d) => positive("approach", d)?,
-            LoadCase::Load(f) => positive("load", f)?,
-        }
+        positive_finite(
+            "grid.decay_lengths",
+            self.grid.decay_lengths,
+            POSITIVE_FINITE,
+        )?;
+        let (name, value) = match self.load {
+            LoadCase::Approach(d) => ("approach", d),
+            LoadCase::Load(f) => ("load", f),
+        };
+        positive_finite(name, value, POSITIVE_FINITE)?;
         if let LoadCase::Approach(d) = self.load {
             if d >= self.tyre.radius / 8.0 {
                 return Err(FdError::InvalidParameter {

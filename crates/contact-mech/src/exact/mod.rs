@@ -103,6 +103,7 @@ use ndarray::Array2;
 use profile_core::{Parallelism, Surface};
 use serde::{Deserialize, Serialize};
 
+use crate::error::positive_finite;
 use crate::{ContactError, TyreParams};
 use fft::{Convolver, for_each_chunk, row_sums};
 
@@ -156,13 +157,11 @@ impl Default for ExactParams {
 impl ExactParams {
     /// Checks `e_star > 0`, `0 < tolerance < 1` and `max_iterations >= 1`.
     pub fn validate(&self) -> Result<(), ContactError> {
-        if !(self.e_star.is_finite() && self.e_star > 0.0) {
-            return Err(ContactError::InvalidArgument {
-                name: "e_star",
-                value: self.e_star,
-                reason: "the plane-strain modulus must be positive and finite",
-            });
-        }
+        positive_finite(
+            "e_star",
+            self.e_star,
+            "the plane-strain modulus must be positive and finite",
+        )?;
         if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
             return Err(ContactError::InvalidArgument {
                 name: "tolerance",
@@ -288,13 +287,7 @@ impl ExactSolver {
     ) -> Result<Self, ContactError> {
         params.validate()?;
         for (name, v) in [("dx", dx), ("dy", dy)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(ContactError::InvalidArgument {
-                    name,
-                    value: v,
-                    reason: "the grid spacing must be positive and finite",
-                });
-            }
+            positive_finite(name, v, "the grid spacing must be positive and finite")?;
         }
         check_grid(nx, ny, params.boundary)?;
         if heights.len() != nx * ny {
@@ -727,13 +720,7 @@ fn scale_to(par: Parallelism, p: &mut [f64], nx: usize, target: f64) {
 pub fn centred_window(surface: &Surface, lx: f64, ly: f64) -> Result<Surface, ContactError> {
     let (nx, ny) = (surface.nx(), surface.ny());
     let cells = |name: &'static str, len: f64, d: f64, n: usize| {
-        if !(len.is_finite() && len > 0.0) {
-            return Err(ContactError::InvalidArgument {
-                name,
-                value: len,
-                reason: "the window must be positive and finite (m)",
-            });
-        }
+        positive_finite(name, len, "the window must be positive and finite (m)")?;
         let m = (len / d).round();
         if m > n as f64 {
             return Err(ContactError::InvalidArgument {

@@ -58,6 +58,7 @@ pub mod filter;
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::{POSITIVE_FINITE, positive_finite};
 use crate::spectrum::{self, WavelengthBand};
 use crate::{Profile, ProfileError, Result};
 
@@ -175,17 +176,7 @@ impl MpdParams {
     }
 
     fn check(&self) -> Result<()> {
-        let pos = |name: &'static str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(ProfileError::InvalidParameter {
-                    name,
-                    value: v,
-                    reason: "must be positive and finite",
-                })
-            }
-        };
+        let pos = |name: &'static str, v: f64| positive_finite(name, v, POSITIVE_FINITE);
         let frac = |name: &'static str, v: f64| {
             if (0.0..=1.0).contains(&v) {
                 Ok(())

@@ -33,6 +33,7 @@ use std::path::Path;
 
 use ndarray::Array2;
 
+use crate::error::positive_finite;
 use crate::read::crg::CrgVariant;
 use crate::{Profile, ProfileError, Result, Surface};
 
@@ -184,13 +185,11 @@ fn crg_bytes_of(z: &Array2<f64>, du: f64, dv: f64, variant: CrgVariant, what: &s
 /// Refuses grids that cannot be written: non-finite heights or spacings, too few samples.
 fn check(z: &Array2<f64>, du: f64, dv: f64) -> Result<()> {
     for (name, v) in [("dx", du), ("dy", dv)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(ProfileError::InvalidParameter {
-                name,
-                value: v,
-                reason: "spacing must be positive and finite to write OpenCRG",
-            });
-        }
+        positive_finite(
+            name,
+            v,
+            "spacing must be positive and finite to write OpenCRG",
+        )?;
     }
     if z.ncols() < 2 {
         return Err(ProfileError::TooShort {

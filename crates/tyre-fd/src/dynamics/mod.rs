@@ -235,6 +235,7 @@ use contact_mech::TyreParams;
 use serde::{Deserialize, Serialize};
 
 use crate::error::FdError;
+use crate::error::{POSITIVE_FINITE, positive_finite};
 use crate::penetration::penetration;
 use crate::static_patch::interpolate_uniform;
 use belt::{Belt, BeltGrid, BeltPhysics};
@@ -355,13 +356,7 @@ impl DynamicsParams {
             ("settle_tolerance", self.settle_tolerance),
         ];
         for (name, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(FdError::InvalidParameter {
-                    name,
-                    value,
-                    reason: "must be positive and finite",
-                });
-            }
+            positive_finite(name, value, POSITIVE_FINITE)?;
         }
         let non_negative = [
             ("sponge_length", self.sponge_length),
@@ -399,13 +394,7 @@ impl DynamicsParams {
             });
         }
         if let Some(dt) = self.time_step {
-            if !(dt.is_finite() && dt > 0.0) {
-                return Err(FdError::InvalidParameter {
-                    name: "time_step",
-                    value: dt,
-                    reason: "must be positive and finite",
-                });
-            }
+            positive_finite("time_step", dt, POSITIVE_FINITE)?;
         }
         Ok(())
     }
@@ -860,13 +849,7 @@ fn validate_input(variant: DynamicsVariant, input: &DynamicsInput<'_>) -> Result
         ("speed", input.speed),
         ("duration", input.duration),
     ] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(FdError::InvalidParameter {
-                name,
-                value,
-                reason: "must be positive and finite",
-            });
-        }
+        positive_finite(name, value, POSITIVE_FINITE)?;
     }
     if input.tracks.is_empty() {
         return Err(FdError::InvalidParameter {

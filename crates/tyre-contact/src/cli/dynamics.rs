@@ -232,8 +232,7 @@ pub fn to_json(r: &DynamicsResult, load: f64) -> serde_json::Value {
         "force": r.force,
         "displacement_probe": r.probe_x.iter().zip(&r.displacement_probe)
             .map(|(x, w)| json!({"x": x, "w": w})).collect::<Vec<_>>(),
-        "third_octave": r.third_octave.iter()
-            .map(|b| json!({"centre_hz": b.centre_hz, "level_db": b.level_db})).collect::<Vec<_>>(),
+        "third_octave": super::rolling::bands_json(&r.third_octave),
         "snapshots": r.snapshots.iter()
             .map(|s| json!({"time": s.time, "w": s.w})).collect::<Vec<_>>(),
         "x": r.x,

@@ -320,6 +320,22 @@ struct LawInfo {
     converged: bool,
 }
 
+/// The JSON of a one-third-octave force spectrum (the force pass's and the belt's): centre
+/// and edges in Hz, level in dB re 1 N.
+pub(crate) fn bands_json(bands: &[profile_core::spectrum::Band]) -> serde_json::Value {
+    bands
+        .iter()
+        .map(|b| {
+            json!({
+                "centre_hz": b.centre,
+                "lower_hz": b.lower,
+                "upper_hz": b.upper,
+                "level_db": b.level_db,
+            })
+        })
+        .collect()
+}
+
 /// The force series of the JSON, serialised from the result's own vectors: a run of many
 /// steps is written as it is serialised, not copied into a JSON tree and a string first.
 #[derive(serde::Serialize)]
@@ -424,12 +440,7 @@ fn to_json(params: &RollingParams, r: &RollingResult, law: &LawInfo) -> serde_js
             "k_l": r.k_l,
             "shifts": r.shifts,
             "levels": r.levels,
-            "third_octave": f.third_octave.iter().map(|b| json!({
-                "centre_hz": b.centre,
-                "lower_hz": b.lower,
-                "upper_hz": b.upper,
-                "level_db": b.level_db,
-            })).collect::<Vec<_>>(),
+            "third_octave": bands_json(&f.third_octave),
             "third_octave_reference": "1 N",
         },
     })

@@ -415,7 +415,7 @@ fn force_figures(
     if let Ok(d) = &r.dynamics {
         spectra.push((
             "belt dynamics (eq. 24a, linear)".to_string(),
-            d.third_octave.iter().map(|b| b.centre_hz).collect(),
+            d.third_octave.iter().map(|b| b.centre).collect(),
             d.third_octave.iter().map(|b| b.level_db).collect(),
         ));
     }

@@ -232,6 +232,7 @@ pub mod modal;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use contact_mech::TyreParams;
+use profile_core::spectrum::{Band, third_octave};
 use serde::{Deserialize, Serialize};
 
 use crate::error::FdError;
@@ -487,15 +488,6 @@ pub struct Snapshot {
     pub w: Vec<f64>,
 }
 
-/// One-third-octave band of the force spectrum.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ForceBand {
-    /// Band centre frequency (Hz).
-    pub centre_hz: f64,
-    /// Band level (dB re 1 N).
-    pub level_db: f64,
-}
-
 /// Time series and snapshots of a run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DynamicsResult {
@@ -519,8 +511,8 @@ pub struct DynamicsResult {
     pub displacement_probe: Vec<Vec<f64>>,
     /// Snapshots of w(x, y).
     pub snapshots: Vec<Snapshot>,
-    /// One-third-octave spectrum of the force (dB re 1 N).
-    pub third_octave: Vec<ForceBand>,
+    /// One-third-octave spectrum of the force (centres and edges in Hz, levels in dB re 1 N).
+    pub third_octave: Vec<Band>,
     /// Steps done.
     pub steps: usize,
     /// False when the run was cancelled before `duration`.
@@ -803,13 +795,7 @@ fn run_once(
         progress,
     )?;
 
-    let third_octave = profile_core::spectrum::third_octave(&series.force, belt.dt, 1.0)
-        .into_iter()
-        .map(|b| ForceBand {
-            centre_hz: b.centre,
-            level_db: b.level_db,
-        })
-        .collect();
+    let third_octave = third_octave(&series.force, belt.dt, 1.0);
     let (nx, dx) = (belt.grid.nx, belt.grid.dx);
     Ok((
         DynamicsResult {

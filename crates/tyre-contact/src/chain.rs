@@ -322,12 +322,12 @@ impl<T> Stage<T> {
         }
     }
 
-    /// The value by reference, or why there is none.
-    pub fn as_result(&self) -> Result<&T, String> {
+    /// The value by reference, or why there is none (the stage's own error, borrowed).
+    pub fn as_result(&self) -> Result<&T, StageMissing<&ChainError>> {
         match self {
             Self::Done(v) => Ok(v),
-            Self::Skipped(s) => Err(s.to_string()),
-            Self::Failed(e) => Err(e.to_string()),
+            Self::Skipped(s) => Err(StageMissing::Skipped(s.clone())),
+            Self::Failed(e) => Err(StageMissing::Failed(e)),
         }
     }
 
@@ -347,15 +347,16 @@ impl<T> Stage<T> {
     }
 }
 
-/// A stage a command needed that did not complete.
+/// A stage a command needed that did not complete: owned ([`Stage::require`]) or with the
+/// error borrowed from the stage ([`Stage::as_result`]).
 #[derive(Debug, thiserror::Error)]
-pub enum StageMissing {
+pub enum StageMissing<E = ChainError> {
     /// Not run.
     #[error("{0}")]
     Skipped(Skip),
     /// Failed.
     #[error(transparent)]
-    Failed(ChainError),
+    Failed(E),
 }
 
 /// The road profile of the scenario's strip variant, its decomposition and curve.

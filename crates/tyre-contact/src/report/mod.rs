@@ -165,13 +165,16 @@ struct Rolling<'a> {
     k_s0: f64,
     result: Option<&'a RollingResult>,
     tracks: Option<&'a Tracks>,
-    rolling_error: Option<String>,
-    dynamics: Result<&'a tyre_fd::dynamics::DynamicsResult, String>,
+    rolling_error: Option<&'a ChainError>,
+    dynamics: Result<&'a tyre_fd::dynamics::DynamicsResult, Missing<'a>>,
 }
+
+/// Why a stage of the chain has no value, its error borrowed from the run.
+type Missing<'a> = chain::StageMissing<&'a ChainError>;
 
 impl<'a> Rolling<'a> {
     /// The stages of `run` after the static solution, or why it is missing.
-    fn of(run: &'a ChainRun) -> Result<Self, String> {
+    fn of(run: &'a ChainRun) -> Result<Self, Missing<'a>> {
         let prepared = run.prepared.as_result()?;
         let force = run.force.done();
         Ok(Self {
@@ -179,7 +182,7 @@ impl<'a> Rolling<'a> {
             k_s0: prepared.params.static_contact_stiffness,
             result: force.map(|f| &f.result),
             tracks: force.map(|_| &prepared.tracks),
-            rolling_error: run.force.error().map(ToString::to_string),
+            rolling_error: run.force.error(),
             dynamics: run.dynamics.as_result().map(|d| &d.result),
         })
     }
@@ -264,8 +267,8 @@ pub fn generate(
     ));
     let main = &variants[main_idx];
     let exact_results = exact_comparisons(input, opts, &mut timings);
-    let fits: Result<(Eq13Fit, Eq15Fit), String> = run.fits.as_result().cloned();
-    let secant: Result<f64, String> = run.secant.as_result().copied();
+    let fits: Result<(Eq13Fit, Eq15Fit), Missing<'_>> = run.fits.as_result().cloned();
+    let secant: Result<f64, Missing<'_>> = run.secant.as_result().copied();
     let rolling = Rolling::of(&run);
     if let Err(e) = &rolling {
         missing.push(format!(
@@ -435,8 +438,8 @@ fn write_figures(
     opts: &ReportOptions,
     variants: &[Variant],
     main: &Variant,
-    fits: &Result<(Eq13Fit, Eq15Fit), String>,
-    rolling: &Result<Rolling<'_>, String>,
+    fits: &Result<(Eq13Fit, Eq15Fit), Missing<'_>>,
+    rolling: &Result<Rolling<'_>, Missing<'_>>,
     exact_results: &ExactResults,
     files: &mut Vec<PathBuf>,
     missing: &mut Vec<String>,
@@ -497,8 +500,7 @@ fn write_figures(
             _ => missing.push(format!(
                 "fig13 and the force figures: {}",
                 r.rolling_error
-                    .clone()
-                    .unwrap_or_else(|| "no rolling result".into())
+                    .map_or_else(|| "no rolling result".to_string(), ToString::to_string)
             )),
         }
         if let Err(e) = &r.dynamics {
@@ -596,7 +598,7 @@ fn strip_variants(
                 name,
                 profile: road.profile.clone(),
                 decomposition: road.decomposition.clone(),
-                curve: road.curve.as_result().cloned(),
+                curve: road.curve.as_result().cloned().map_err(|e| e.to_string()),
             });
             continue;
         }
@@ -676,7 +678,12 @@ impl ExactResults {
     }
 
     /// The section "Pressure laws against the exact contact".
-    fn section(&self, d: &mut Doc, opts: &ReportOptions, rolling: &Result<Rolling, String>) {
+    fn section(
+        &self,
+        d: &mut Doc,
+        opts: &ReportOptions,
+        rolling: &Result<Rolling<'_>, Missing<'_>>,
+    ) {
         let Some(eo) = &opts.exact else {
             return;
         };
@@ -703,7 +710,7 @@ impl ExactResults {
 fn fig09(
     dir: &Path,
     variants: &[Variant],
-    fits: &Result<(Eq13Fit, Eq15Fit), String>,
+    fits: &Result<(Eq13Fit, Eq15Fit), Missing<'_>>,
     opts: &ReportOptions,
     window: Option<&Result<exact::WindowComparison, String>>,
 ) -> Result<(Result<(PathBuf, PathBuf), plot::PlotError>, PathBuf), String> {
@@ -960,9 +967,9 @@ struct ReportInput<'a> {
     opts: &'a ReportOptions,
     variants: &'a [Variant],
     main: &'a Variant,
-    fits: &'a Result<(Eq13Fit, Eq15Fit), String>,
-    secant: &'a Result<f64, String>,
-    rolling: &'a Result<Rolling<'a>, String>,
+    fits: &'a Result<(Eq13Fit, Eq15Fit), Missing<'a>>,
+    secant: &'a Result<f64, Missing<'a>>,
+    rolling: &'a Result<Rolling<'a>, Missing<'a>>,
     exact_results: &'a ExactResults,
     files: &'a [PathBuf],
     missing: &'a [String],

@@ -212,6 +212,20 @@ fn particulate_grid_convergence() {
     assert!(d[2] < 0.01 * approach[3], "{d:?} {approach:?}");
 }
 
+/// The parameters written before the choice was an enum still read: `"parallel"` is the
+/// JSON boolean it was, and the names read too.
+#[test]
+fn parallel_reads_and_writes_the_json_boolean() {
+    let mut v = serde_json::to_value(ExactParams::default()).unwrap();
+    assert_eq!(v["parallel"], serde_json::json!(true));
+    v["parallel"] = serde_json::json!(false);
+    let p: ExactParams = serde_json::from_value(v.clone()).unwrap();
+    assert_eq!(p.parallel, Parallelism::Serial);
+    v["parallel"] = serde_json::json!("rayon");
+    let p: ExactParams = serde_json::from_value(v).unwrap();
+    assert_eq!(p.parallel, Parallelism::Rayon);
+}
+
 /// rayon and the serial loop give the same bits, periodic and isolated, over a warm-started
 /// curve.
 #[test]

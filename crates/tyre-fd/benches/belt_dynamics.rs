@@ -21,7 +21,7 @@ use rand_chacha::ChaCha8Rng;
 use tyre_fd::dynamics::belt::{Belt, BeltGrid, BeltPhysics};
 use tyre_fd::dynamics::modal::ModalBelt;
 use tyre_fd::dynamics::{
-    BeltSolver, DynamicsInput, DynamicsParams, DynamicsVariant, Track, run_dynamics, sponge_profile,
+    BeltSolver, DynamicsInput, DynamicsParams, DynamicsVariant, Track, run_dynamics,
 };
 use tyre_fd::penetration::penetration;
 
@@ -72,16 +72,7 @@ fn setup(ny: usize) -> Setup {
     let tyre = TyreParams::default();
     let p = DynamicsParams::default();
     let x: Vec<f64> = (0..NX).map(|i| (i as f64 - (NX / 2) as f64) * DX).collect();
-    let (alpha, beta) = p.rayleigh();
-    let phys = BeltPhysics {
-        mass_per_area: tyre.mass_per_area,
-        tension_x: tyre.tension,
-        tension_y: tyre.tension_y,
-        sidewall_stiffness: tyre.sidewall_stiffness,
-        alpha,
-        beta,
-        sponge: sponge_profile(&x, &p, tyre.wave_speed()),
-    };
+    let phys = BeltPhysics::of(&tyre, &p, &x);
     let dy = if ny == 1 {
         tyre.width
     } else {

@@ -53,7 +53,7 @@ use ndarray::Array2;
 use serde::{Deserialize, Serialize};
 
 use super::report::ReadReport;
-use super::{MeasuredProfile, ReadOptions, SurfaceData};
+use super::{MeasuredProfile, ReadOptions, SurfaceData, parse_error};
 use crate::clean::fill_dropouts;
 use crate::{Profile, ProfileError, Result, Surface};
 
@@ -226,14 +226,6 @@ fn parse_channel(text: &str) -> std::result::Result<Channel, String> {
         };
     }
     Err(format!("unknown channel `{text}`"))
-}
-
-fn parse_error(path: &Path, line: usize, message: String) -> ProfileError {
-    ProfileError::Parse {
-        path: path.to_path_buf(),
-        line,
-        message,
-    }
 }
 
 impl Header {

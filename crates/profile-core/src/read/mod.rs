@@ -197,6 +197,23 @@ fn check_plausible(path: &Path, data: &SurfaceData) -> Result<()> {
     checked.map_err(|e| in_file(path, e))
 }
 
+/// A [`ProfileError::Format`] of the file `path`.
+fn format_error(path: &Path, message: String) -> ProfileError {
+    ProfileError::Format {
+        path: path.to_path_buf(),
+        message,
+    }
+}
+
+/// A [`ProfileError::Parse`] of line `line` (one-based) of the file `path`.
+fn parse_error(path: &Path, line: usize, message: String) -> ProfileError {
+    ProfileError::Parse {
+        path: path.to_path_buf(),
+        line,
+        message,
+    }
+}
+
 /// `e` with the file it is about.
 fn in_file(path: &Path, e: ProfileError) -> ProfileError {
     ProfileError::InFile {

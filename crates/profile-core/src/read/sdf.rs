@@ -20,6 +20,7 @@ use std::path::Path;
 
 use ndarray::Array2;
 
+use super::{format_error, parse_error};
 use crate::clean::{DropoutPolicy, fill_dropouts};
 use crate::{ProfileError, Result, Surface};
 
@@ -68,21 +69,6 @@ pub fn read_sdf(path: &Path) -> Result<Surface> {
         }
     }
     Surface::new(h.dx, h.dy, z)
-}
-
-fn format_error(path: &Path, message: String) -> ProfileError {
-    ProfileError::Format {
-        path: path.to_path_buf(),
-        message,
-    }
-}
-
-fn parse_error(path: &Path, line: usize, message: String) -> ProfileError {
-    ProfileError::Parse {
-        path: path.to_path_buf(),
-        line,
-        message,
-    }
 }
 
 /// The header fields the reader uses: points per profile, profiles, the spacings and the

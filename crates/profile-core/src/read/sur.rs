@@ -38,9 +38,9 @@ use std::path::Path;
 
 use ndarray::Array2;
 
-use super::ReadOptions;
 use super::report::ReadReport;
 use super::units::parse_length_unit;
+use super::{ReadOptions, format_error};
 use crate::clean::fill_dropouts;
 use crate::{ProfileError, Result, Surface};
 
@@ -143,13 +143,6 @@ struct Layout {
     zmin: i32,
     zmax: i32,
     special: bool,
-}
-
-fn format_error(path: &Path, message: String) -> ProfileError {
-    ProfileError::Format {
-        path: path.to_path_buf(),
-        message,
-    }
 }
 
 fn field_error(path: &Path, name: &str, value: String, why: &str) -> ProfileError {

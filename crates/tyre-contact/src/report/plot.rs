@@ -690,13 +690,8 @@ where
             if let (Some(anno), Some(name)) = (anno, name) {
                 labelled = true;
                 let style = s.style;
-                let (ls, gap, cs, r) = legend_glyph(c, style);
-                anno.label(name).legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (12 - gap / 2, 0)], ls)
-                        + PathElement::new(vec![(12 + gap / 2, 0), (24, 0)], ls)
-                        + Circle::new((12, 0), r, cs)
-                });
+                anno.label(name)
+                    .legend(move |at| legend_element(c, style, at));
             }
         }
     }
@@ -736,13 +731,8 @@ where
             .map_err(e)?;
         if !l.name.is_empty() {
             labelled = true;
-            anno.label(l.name.clone()).legend(move |(x, y)| {
-                let (ls, gap, cs, r) = legend_glyph(c, Style::Dashed(2));
-                EmptyElement::at((x, y))
-                    + PathElement::new(vec![(0, 0), (12 - gap / 2, 0)], ls)
-                    + PathElement::new(vec![(12 + gap / 2, 0), (24, 0)], ls)
-                    + Circle::new((12, 0), r, cs)
-            });
+            anno.label(l.name.clone())
+                .legend(move |at| legend_element(c, Style::Dashed(2), at));
         }
     }
     Ok(labelled)
@@ -775,6 +765,20 @@ where
         .draw()
         .map_err(e)?;
     Ok(())
+}
+
+/// The legend entry of a style at `at`: a line in two pieces (a gap for a dashed style) and
+/// a circle (points), 24 pixels wide.
+fn legend_element<'a, DB: DrawingBackend + 'a>(
+    c: RGBColor,
+    style: Style,
+    at: (i32, i32),
+) -> impl IntoDynElement<'a, DB, (i32, i32)> {
+    let (ls, gap, cs, r) = legend_glyph(c, style);
+    EmptyElement::at(at)
+        + PathElement::new(vec![(0, 0), (12 - gap / 2, 0)], ls)
+        + PathElement::new(vec![(12 + gap / 2, 0), (24, 0)], ls)
+        + Circle::new((12, 0), r, cs)
 }
 
 /// The legend glyph of a style: the shape styles and sizes of two path pieces and a

@@ -644,6 +644,23 @@ fn road_at(w_nl: &[f64], s: f64) -> f64 {
     w_nl[i0] * (1.0 - f) + w_nl[i1] * f
 }
 
+impl BeltPhysics {
+    /// The belt of `tyre` with the Rayleigh damping and the end sponges of `params` on the
+    /// belt x nodes `x` (m, patch centre at 0).
+    pub fn of(tyre: &TyreParams, params: &DynamicsParams, x: &[f64]) -> Self {
+        let (alpha, beta) = params.rayleigh();
+        Self {
+            mass_per_area: tyre.mass_per_area,
+            tension_x: tyre.tension,
+            tension_y: tyre.tension_y,
+            sidewall_stiffness: tyre.sidewall_stiffness,
+            alpha,
+            beta,
+            sponge: sponge_profile(x, params, tyre.wave_speed()),
+        }
+    }
+}
+
 /// Sponge damping sigma(x) (1/s) at belt nodes `x` (m, patch centre at 0): zero inside
 /// `|x| <= domain_length/2 - sponge_length`, then `sigma_max s^2` with `s` the normalised
 /// depth into the sponge, `sigma_max = 3 c A / L_sp` for the round-trip attenuation `A`
@@ -969,16 +986,7 @@ impl BeltSetup {
         let grid = BeltGrid { nx, ny, dx, dy };
 
         let (ws, i0, i1) = static_patch_rows(&x, params, input)?;
-        let (alpha, beta) = params.rayleigh();
-        let phys = BeltPhysics {
-            mass_per_area: tyre.mass_per_area,
-            tension_x: tyre.tension,
-            tension_y: tyre.tension_y,
-            sidewall_stiffness: tyre.sidewall_stiffness,
-            alpha,
-            beta,
-            sponge: sponge_profile(&x, params, tyre.wave_speed()),
-        };
+        let phys = BeltPhysics::of(tyre, params, &x);
         if n_steps == 0 {
             return Err(FdError::InvalidParameter {
                 name: "duration",

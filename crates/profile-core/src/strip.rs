@@ -13,18 +13,18 @@
 //!   adjacent strips share no row), or the nearest row when `D < dy`.
 //!
 //! A tyre of width `b` covers `floor(b/D)` adjacent strips centred in the surface width
-//! ([`strips_across`], in parallel with rayon; [`strips_across_serial`] gives the same
-//! profiles one by one). The surface width is `ny dy` (each row stands for a band `dy`
+//! ([`strips_across`], on rayon's pool or one by one as [`Parallelism`] says, the same
+//! profiles either way). The surface width is `ny dy` (each row stands for a band `dy`
 //! wide); a strip or tyre wider than it is an error.
 //!
 //! Speed (`cargo bench -p profile-core --bench strips`, 2 cores, default surface 4000 x 600):
 //! 14 triple strips across 0.14 m take about 0.2-0.3 ms (rayon gains nothing at this size),
 //! 14 full strips about 3.1 ms in parallel against 4.6 ms serial.
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::{Profile, ProfileError, Result, Surface};
+use crate::error::positive_finite;
+use crate::{Parallelism, Profile, ProfileError, Result, Surface};
 
 /// Which rows of a strip make its profile (module doc).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -75,13 +75,11 @@ pub fn strip_rows(
     width: f64,
     variant: StripVariant,
 ) -> Result<Vec<usize>> {
-    if !(width.is_finite() && width > 0.0) {
-        return Err(ProfileError::InvalidParameter {
-            name: "strip_width",
-            value: width,
-            reason: "the strip width must be positive and finite (m)",
-        });
-    }
+    positive_finite(
+        "strip_width",
+        width,
+        "the strip width must be positive and finite (m)",
+    )?;
     if surface.ny() == 0 || surface.nx() == 0 {
         return Err(ProfileError::Invalid("strip of an empty surface".into()));
     }
@@ -142,13 +140,7 @@ pub fn strip_profile(
 /// Centres of the `floor(b/D)` adjacent strips of width `D` centred in the surface width.
 pub fn strip_centres(surface: &Surface, tyre_width: f64, strip_width: f64) -> Result<Vec<f64>> {
     for (name, v) in [("tyre_width", tyre_width), ("strip_width", strip_width)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(ProfileError::InvalidParameter {
-                name,
-                value: v,
-                reason: "the width must be positive and finite (m)",
-            });
-        }
+        positive_finite(name, v, "the width must be positive and finite (m)")?;
     }
     // One profile of nx heights a strip: the count is checked before the strips are made.
     let count = crate::limits::check_budget(
@@ -177,29 +169,18 @@ pub fn strip_centres(surface: &Surface, tyre_width: f64, strip_width: f64) -> Re
         .collect())
 }
 
-/// The strip profiles across a tyre width, in parallel with rayon (module doc); identical
-/// to [`strips_across_serial`].
+/// The strip profiles across a tyre width (module doc), on rayon's pool or serially; the
+/// result is the same either way.
 pub fn strips_across(
     surface: &Surface,
     tyre_width: f64,
     strip_width: f64,
     variant: StripVariant,
+    par: Parallelism,
 ) -> Result<Vec<Profile>> {
-    strip_centres(surface, tyre_width, strip_width)?
-        .into_par_iter()
-        .map(|y| strip_profile(surface, y, strip_width, variant))
-        .collect()
-}
-
-/// The strip profiles across a tyre width, one after the other.
-pub fn strips_across_serial(
-    surface: &Surface,
-    tyre_width: f64,
-    strip_width: f64,
-    variant: StripVariant,
-) -> Result<Vec<Profile>> {
-    strip_centres(surface, tyre_width, strip_width)?
-        .into_iter()
-        .map(|y| strip_profile(surface, y, strip_width, variant))
-        .collect()
+    par.map_slice(&strip_centres(surface, tyre_width, strip_width)?, |&y| {
+        strip_profile(surface, y, strip_width, variant)
+    })
+    .into_iter()
+    .collect()
 }

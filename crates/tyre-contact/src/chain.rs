@@ -31,9 +31,9 @@ use std::sync::atomic::AtomicBool;
 use contact_mech::{ContactCurve, ContactError, Eq13Fit, Eq15Fit, TyreParams, contact_curve};
 use envelope::{Decomposition, EnvelopeParams, decompose};
 use indicatif::{ProgressBar, ProgressStyle};
-use profile_core::Profile;
 use profile_core::read::SurfaceData;
 use profile_core::strip::StripVariant;
+use profile_core::{Parallelism, Profile};
 use tyre_fd::FdError;
 use tyre_fd::dynamics::{DynamicsInput, DynamicsParams, DynamicsResult, DynamicsVariant};
 use tyre_fd::forces::full_pass_mean_force;
@@ -322,12 +322,12 @@ impl<T> Stage<T> {
         }
     }
 
-    /// The value by reference, or why there is none.
-    pub fn as_result(&self) -> Result<&T, String> {
+    /// The value by reference, or why there is none (the stage's own error, borrowed).
+    pub fn as_result(&self) -> Result<&T, StageMissing<&ChainError>> {
         match self {
             Self::Done(v) => Ok(v),
-            Self::Skipped(s) => Err(s.to_string()),
-            Self::Failed(e) => Err(e.to_string()),
+            Self::Skipped(s) => Err(StageMissing::Skipped(s.clone())),
+            Self::Failed(e) => Err(StageMissing::Failed(e)),
         }
     }
 
@@ -347,15 +347,16 @@ impl<T> Stage<T> {
     }
 }
 
-/// A stage a command needed that did not complete.
+/// A stage a command needed that did not complete: owned ([`Stage::require`]) or with the
+/// error borrowed from the stage ([`Stage::as_result`]).
 #[derive(Debug, thiserror::Error)]
-pub enum StageMissing {
+pub enum StageMissing<E = ChainError> {
     /// Not run.
     #[error("{0}")]
     Skipped(Skip),
     /// Failed.
     #[error(transparent)]
-    Failed(ChainError),
+    Failed(E),
 }
 
 /// The road profile of the scenario's strip variant, its decomposition and curve.
@@ -477,13 +478,14 @@ pub fn default_tracks(tyre: &TyreParams) -> usize {
     ((tyre.width / tyre.strip_width) + 1e-9).floor().max(1.0) as usize
 }
 
-fn positive(name: &'static str, v: f64) -> Result<(), ChainError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
+/// `value` when it is finite and positive, else [`ChainError::Parameter`] naming it.
+fn positive_finite(name: &'static str, value: f64) -> Result<f64, ChainError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
     } else {
         Err(ChainError::Parameter {
             name,
-            value: v,
+            value,
             reason: "must be positive and finite",
         })
     }
@@ -544,10 +546,10 @@ pub fn run(
 ) -> Result<ChainRun, ChainError> {
     let s = scenario;
     s.tyre.validate().map_err(ChainError::Tyre)?;
-    positive("operating pressure", s.operating_pressure)?;
-    positive("speed", s.speed)?;
+    positive_finite("operating pressure", s.operating_pressure)?;
+    positive_finite("speed", s.speed)?;
     if let Some(dx) = s.force_dx {
-        positive("force dx", dx)?;
+        positive_finite("force dx", dx)?;
     }
     let statics = static_params(s);
     // Refuse bad parameters (speed at or above the wave speed) before any heavy work.
@@ -766,7 +768,7 @@ fn force_pass(s: &Scenario, p: &Prepared, hooks: Hooks<'_>) -> Result<ForcePass,
         statics: p.params.clone(),
         duration: Some(steps as f64 * tracks.dx / s.speed),
         envelope: s.envelope.clone(),
-        parallel: true,
+        parallel: Parallelism::Rayon,
         max_steps: s.max_steps,
     };
     let work = steps as u64 * tracks.len() as u64;
@@ -810,7 +812,7 @@ fn dynamics_stage(
     hooks: Hooks<'_>,
     tracks_of: &dyn Fn(&[Profile], f64) -> tyre_fd::Result<Tracks>,
 ) -> Result<Dynamics, ChainError> {
-    positive("dynamics dx", d.dx)?;
+    positive_finite("dynamics dx", d.dx)?;
     let err = ChainError::Dynamics;
     let coarse;
     let tracks = if p.tracks.dx < d.dx * (1.0 - 1e-9) {

@@ -100,9 +100,10 @@ pub use compare::{
 };
 
 use ndarray::Array2;
-use profile_core::Surface;
+use profile_core::{Parallelism, Surface};
 use serde::{Deserialize, Serialize};
 
+use crate::error::positive_finite;
 use crate::{ContactError, TyreParams};
 use fft::{Convolver, for_each_chunk, row_sums};
 
@@ -133,9 +134,9 @@ pub struct ExactParams {
     pub max_iterations: usize,
     /// Periodic (default) or isolated grid.
     pub boundary: Boundary,
-    /// FFT rows/columns and element-wise passes with rayon (default) or serially; the
-    /// results are identical.
-    pub parallel: bool,
+    /// FFT rows/columns and element-wise passes on rayon's pool (default) or serially; the
+    /// results are identical. Serialised as the boolean `parallel` (true: rayon).
+    pub parallel: Parallelism,
     /// Keep the pressure and gap fields in [`ExactPoint::field`]; default false.
     pub keep_field: bool,
 }
@@ -147,7 +148,7 @@ impl Default for ExactParams {
             tolerance: 1e-8,
             max_iterations: 10_000,
             boundary: Boundary::Periodic,
-            parallel: true,
+            parallel: Parallelism::Rayon,
             keep_field: false,
         }
     }
@@ -156,13 +157,11 @@ impl Default for ExactParams {
 impl ExactParams {
     /// Checks `e_star > 0`, `0 < tolerance < 1` and `max_iterations >= 1`.
     pub fn validate(&self) -> Result<(), ContactError> {
-        if !(self.e_star.is_finite() && self.e_star > 0.0) {
-            return Err(ContactError::InvalidArgument {
-                name: "e_star",
-                value: self.e_star,
-                reason: "the plane-strain modulus must be positive and finite",
-            });
-        }
+        positive_finite(
+            "e_star",
+            self.e_star,
+            "the plane-strain modulus must be positive and finite",
+        )?;
         if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
             return Err(ContactError::InvalidArgument {
                 name: "tolerance",
@@ -288,13 +287,7 @@ impl ExactSolver {
     ) -> Result<Self, ContactError> {
         params.validate()?;
         for (name, v) in [("dx", dx), ("dy", dy)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(ContactError::InvalidArgument {
-                    name,
-                    value: v,
-                    reason: "the grid spacing must be positive and finite",
-                });
-            }
+            positive_finite(name, v, "the grid spacing must be positive and finite")?;
         }
         check_grid(nx, ny, params.boundary)?;
         if heights.len() != nx * ny {
@@ -673,7 +666,7 @@ fn full_contact_limit(
 
 /// Applies `f(row, values)` to each row of `data` and adds the per-row results in order.
 fn map_rows<const K: usize>(
-    parallel: bool,
+    par: Parallelism,
     data: &mut [f64],
     nx: usize,
     f: impl Fn(usize, &mut [f64]) -> [f64; K] + Sync + Send,
@@ -683,7 +676,7 @@ fn map_rows<const K: usize>(
     {
         let cells: Vec<(&mut [f64], &mut [f64; K])> =
             data.chunks_mut(nx).zip(partial.iter_mut()).collect();
-        if parallel {
+        if par.is_rayon() {
             use rayon::prelude::*;
             cells
                 .into_par_iter()
@@ -705,12 +698,12 @@ fn map_rows<const K: usize>(
 }
 
 /// Scales `p` so that its sum is `target`.
-fn scale_to(parallel: bool, p: &mut [f64], nx: usize, target: f64) {
+fn scale_to(par: Parallelism, p: &mut [f64], nx: usize, target: f64) {
     let ny = p.len() / nx;
-    let [sum] = row_sums(parallel, ny, |j| [p[j * nx..(j + 1) * nx].iter().sum()]);
+    let [sum] = row_sums(par, ny, |j| [p[j * nx..(j + 1) * nx].iter().sum()]);
     let s = target / sum;
     for_each_chunk(
-        parallel,
+        par,
         p,
         nx,
         || (),
@@ -727,13 +720,7 @@ fn scale_to(parallel: bool, p: &mut [f64], nx: usize, target: f64) {
 pub fn centred_window(surface: &Surface, lx: f64, ly: f64) -> Result<Surface, ContactError> {
     let (nx, ny) = (surface.nx(), surface.ny());
     let cells = |name: &'static str, len: f64, d: f64, n: usize| {
-        if !(len.is_finite() && len > 0.0) {
-            return Err(ContactError::InvalidArgument {
-                name,
-                value: len,
-                reason: "the window must be positive and finite (m)",
-            });
-        }
+        positive_finite(name, len, "the window must be positive and finite (m)")?;
         let m = (len / d).round();
         if m > n as f64 {
             return Err(ContactError::InvalidArgument {

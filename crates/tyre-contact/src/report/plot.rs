@@ -627,6 +627,26 @@ where
         .draw()
         .map_err(e)?;
 
+    let series_labelled = draw_series_pieces(&mut chart, panel)?;
+    let lines_labelled = draw_reference_lines(&mut chart, panel, xlim, ylim)?;
+    if series_labelled || lines_labelled {
+        draw_legend(&mut chart, panel.legend)?;
+    }
+    Ok(())
+}
+
+/// Draws the panel's series, each split into the pieces both axes can show; true when one
+/// has a legend entry.
+fn draw_series_pieces<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    panel: &Panel,
+) -> Result<bool, String>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let mut labelled = false;
     for s in &panel.series {
         let c = colour(s.colour);
@@ -670,16 +690,29 @@ where
             if let (Some(anno), Some(name)) = (anno, name) {
                 labelled = true;
                 let style = s.style;
-                let (ls, gap, cs, r) = legend_glyph(c, style);
-                anno.label(name).legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (12 - gap / 2, 0)], ls)
-                        + PathElement::new(vec![(12 + gap / 2, 0), (24, 0)], ls)
-                        + Circle::new((12, 0), r, cs)
-                });
+                anno.label(name)
+                    .legend(move |at| legend_element(c, style, at));
             }
         }
     }
+    Ok(labelled)
+}
+
+/// Draws the panel's dashed reference lines across the axis limits; true when one has a
+/// legend entry.
+fn draw_reference_lines<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    panel: &Panel,
+    xlim: (f64, f64),
+    ylim: (f64, f64),
+) -> Result<bool, String>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let mut labelled = false;
     for l in &panel.lines {
         let c = colour(l.colour);
         let pts = if l.vertical {
@@ -698,33 +731,54 @@ where
             .map_err(e)?;
         if !l.name.is_empty() {
             labelled = true;
-            anno.label(l.name.clone()).legend(move |(x, y)| {
-                let (ls, gap, cs, r) = legend_glyph(c, Style::Dashed(2));
-                EmptyElement::at((x, y))
-                    + PathElement::new(vec![(0, 0), (12 - gap / 2, 0)], ls)
-                    + PathElement::new(vec![(12 + gap / 2, 0), (24, 0)], ls)
-                    + Circle::new((12, 0), r, cs)
-            });
+            anno.label(l.name.clone())
+                .legend(move |at| legend_element(c, Style::Dashed(2), at));
         }
     }
-    if labelled {
-        let pos = match panel.legend {
-            LegendPos::UpperLeft => SeriesLabelPosition::UpperLeft,
-            LegendPos::UpperRight => SeriesLabelPosition::UpperRight,
-            LegendPos::LowerLeft => SeriesLabelPosition::LowerLeft,
-            LegendPos::LowerRight => SeriesLabelPosition::LowerRight,
-        };
-        chart
-            .configure_series_labels()
-            .position(pos)
-            .label_font(("sans-serif", 17))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(150, 150, 150))
-            .margin(10)
-            .draw()
-            .map_err(e)?;
-    }
+    Ok(labelled)
+}
+
+/// Draws the legend box at `legend`.
+fn draw_legend<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    legend: LegendPos,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let pos = match legend {
+        LegendPos::UpperLeft => SeriesLabelPosition::UpperLeft,
+        LegendPos::UpperRight => SeriesLabelPosition::UpperRight,
+        LegendPos::LowerLeft => SeriesLabelPosition::LowerLeft,
+        LegendPos::LowerRight => SeriesLabelPosition::LowerRight,
+    };
+    chart
+        .configure_series_labels()
+        .position(pos)
+        .label_font(("sans-serif", 17))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(150, 150, 150))
+        .margin(10)
+        .draw()
+        .map_err(e)?;
     Ok(())
+}
+
+/// The legend entry of a style at `at`: a line in two pieces (a gap for a dashed style) and
+/// a circle (points), 24 pixels wide.
+fn legend_element<'a, DB: DrawingBackend + 'a>(
+    c: RGBColor,
+    style: Style,
+    at: (i32, i32),
+) -> impl IntoDynElement<'a, DB, (i32, i32)> {
+    let (ls, gap, cs, r) = legend_glyph(c, style);
+    EmptyElement::at(at)
+        + PathElement::new(vec![(0, 0), (12 - gap / 2, 0)], ls)
+        + PathElement::new(vec![(12 + gap / 2, 0), (24, 0)], ls)
+        + Circle::new((12, 0), r, cs)
 }
 
 /// The legend glyph of a style: the shape styles and sizes of two path pieces and a

@@ -110,6 +110,7 @@ use std::f64::consts::{FRAC_1_SQRT_2, PI};
 use profile_core::Profile;
 use serde::{Deserialize, Serialize};
 
+use crate::error::positive_finite;
 use crate::stiffness::{k_bending, k_series, k_tension_shear};
 use crate::{ContactCurve, ContactError, OperatingPoint, TyreParams};
 
@@ -369,6 +370,71 @@ fn bearing_curve_in(
 ) -> Result<BearingCurve, ContactError> {
     tyre.validate()?;
     params.validate()?;
+    let dx = check_strips(strips, rows)?;
+    let sorted: Vec<Vec<f64>> = strips
+        .iter()
+        .map(|s| {
+            let mut v = s.z.clone();
+            v.sort_unstable_by(f64::total_cmp);
+            v
+        })
+        .collect();
+    let top = sorted
+        .iter()
+        .map(|v| v[v.len() - 1])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let bottom = sorted.iter().map(|v| v[0]).fold(f64::INFINITY, f64::min);
+    let (first_contact, tail_join) =
+        first_contact_of(reference, strips, &sorted, rows, top, bottom, params)?;
+    if first_contact.is_nan() || bottom.is_nan() || first_contact <= bottom {
+        return Err(ContactError::BadLevels {
+            reason: "the strip profiles are flat: no depth to integrate".into(),
+        });
+    }
+    let m = params.depth_points;
+    let w_max = first_contact - bottom;
+    let depths: Vec<f64> = (0..m).map(|k| w_max * k as f64 / (m - 1) as f64).collect();
+    let thresholds: Vec<f64> = depths.iter().map(|w| first_contact - w).collect();
+    // strip statistics pooled over the strips
+    let mut above = vec![0usize; m];
+    let mut runs = vec![0usize; m];
+    let mut samples = 0usize;
+    for (s, v) in strips.iter().zip(&sorted) {
+        count_above(v, &thresholds, &mut above);
+        count_runs(&s.z, &thresholds, &mut runs);
+        samples += s.len();
+    }
+    let length = samples as f64 * dx;
+    let seen = SeenTable::new(rows, dx, length);
+    let mut points: Vec<BearingPoint> = (0..m)
+        .map(|k| {
+            let phi = above[k] as f64 / samples as f64;
+            let lambda = runs[k] as f64 / length;
+            bearing_point(depths[k], phi, lambda, &seen, tyre, params)
+        })
+        .collect();
+    let tail_depth = tail_join.map_or(0.0, |z| hertzian_tail(&mut points, first_contact - z));
+    let mut p = 0.0;
+    for k in 1..m {
+        p += 0.5 * (points[k].stiffness + points[k - 1].stiffness) * (depths[k] - depths[k - 1]);
+        points[k].pressure = p;
+    }
+    let full_contact = area_mean
+        .map(|mean| first_contact - mean)
+        .filter(|&w| w > 0.0 && w < w_max)
+        .inspect(|&w| end_at_full_contact(&mut points, w));
+    Ok(BearingCurve {
+        first_contact,
+        first_contact_offset: first_contact - top,
+        tail_depth,
+        full_contact,
+        points,
+    })
+}
+
+/// Checks the strips (at least one, 8 samples or more each, one spacing) and the row
+/// offsets; returns the spacing.
+fn check_strips(strips: &[Profile], rows: &[f64]) -> Result<f64, ContactError> {
     let Some(first) = strips.first() else {
         return Err(ContactError::BadLevels {
             reason: "the bearing law needs at least one strip profile".into(),
@@ -398,20 +464,21 @@ fn bearing_curve_in(
             reason: "the strip's row offsets must be finite, at least one",
         });
     }
-    let sorted: Vec<Vec<f64>> = strips
-        .iter()
-        .map(|s| {
-            let mut v = s.z.clone();
-            v.sort_unstable_by(f64::total_cmp);
-            v
-        })
-        .collect();
-    let top = sorted
-        .iter()
-        .map(|v| v[v.len() - 1])
-        .fold(f64::NEG_INFINITY, f64::max);
-    let bottom = sorted.iter().map(|v| v[0]).fold(f64::INFINITY, f64::min);
-    let (first_contact, tail_join) = match reference {
+    Ok(dx)
+}
+
+/// The height of first contact of `reference` and the height where the Hertzian tail joins
+/// the counted stiffness (none without a tail).
+fn first_contact_of(
+    reference: Reference,
+    strips: &[Profile],
+    sorted: &[Vec<f64>],
+    rows: &[f64],
+    top: f64,
+    bottom: f64,
+    params: &BearingParams,
+) -> Result<(f64, Option<f64>), ContactError> {
+    Ok(match reference {
         Reference::Height(h) => {
             if !(h.is_finite() && h >= top) {
                 return Err(ContactError::InvalidArgument {
@@ -423,29 +490,27 @@ fn bearing_curve_in(
             (h, None)
         }
         Reference::Highest => (top, None),
-        Reference::Extrapolated => extrapolate_top(&sorted, top, params.tail_bearing),
+        Reference::Extrapolated => extrapolate_top(sorted, top, params.tail_bearing),
         Reference::Clearance => {
-            let (_, join) = extrapolate_top(&sorted, top, params.tail_bearing);
-            let lines = lines_seen(strips, &sorted, rows, params.tail_bearing[1]);
+            let (_, join) = extrapolate_top(sorted, top, params.tail_bearing);
+            let lines = lines_seen(strips, sorted, rows, params.tail_bearing[1]);
             (
-                top + params.clearance * pooled_std(&sorted) / lines.powf(2.0 / 3.0),
+                top + params.clearance * pooled_std(sorted) / lines.powf(2.0 / 3.0),
                 join,
             )
         }
         Reference::AreaSummit { area_width } => {
             if let Some(b) = area_width {
-                if !(b.is_finite() && b > 0.0) {
-                    return Err(ContactError::InvalidArgument {
-                        name: "area_width",
-                        value: b,
-                        reason: "the area's width must be positive and finite",
-                    });
-                }
+                positive_finite(
+                    "area_width",
+                    b,
+                    "the area's width must be positive and finite",
+                )?;
             }
-            let (_, join) = extrapolate_top(&sorted, top, params.tail_bearing);
+            let (_, join) = extrapolate_top(sorted, top, params.tail_bearing);
             let offset = area_summit_offset(
                 strips,
-                &sorted,
+                sorted,
                 rows,
                 top,
                 bottom,
@@ -454,98 +519,72 @@ fn bearing_curve_in(
             );
             (top + offset, join)
         }
-    };
-    if first_contact.is_nan() || bottom.is_nan() || first_contact <= bottom {
-        return Err(ContactError::BadLevels {
-            reason: "the strip profiles are flat: no depth to integrate".into(),
-        });
-    }
-    let m = params.depth_points;
-    let w_max = first_contact - bottom;
-    let depths: Vec<f64> = (0..m).map(|k| w_max * k as f64 / (m - 1) as f64).collect();
-    let thresholds: Vec<f64> = depths.iter().map(|w| first_contact - w).collect();
-    // strip statistics pooled over the strips
-    let mut above = vec![0usize; m];
-    let mut runs = vec![0usize; m];
-    let mut samples = 0usize;
-    for (s, v) in strips.iter().zip(&sorted) {
-        count_above(v, &thresholds, &mut above);
-        count_runs(&s.z, &thresholds, &mut runs);
-        samples += s.len();
-    }
-    let length = samples as f64 * dx;
-    let seen = SeenTable::new(rows, dx, length);
-    let e_star = tyre.e_star();
-    let c_h = params.hertz_factor;
-    let mut points: Vec<BearingPoint> = (0..m)
-        .map(|k| {
-            let phi = above[k] as f64 / samples as f64;
-            let lambda = runs[k] as f64 / length;
-            let (n, d) = seen.invert(phi, lambda);
-            let phi_a = 1.0 - (-n * PI * d * d / 4.0).exp();
-            let frac = contact_fraction(c_h, phi_a);
-            let stiffness = if n > 0.0 && d > 0.0 {
-                let lift = (1.0 - params.interaction * frac.sqrt()).max(1e-3);
-                // real contact diameter: c_H d for isolated contacts, d at full contact
-                let dr = if phi_a > 0.0 {
-                    d * (frac / phi_a).sqrt()
-                } else {
-                    c_h * d
-                };
-                let ki = e_star * n * dr / lift;
-                if params.belt {
-                    let l = n.sqrt().recip();
-                    k_series(&[
-                        ki,
-                        k_tension_shear(tyre.tension, tyre.shear, l),
-                        k_bending(tyre.bending, l),
-                    ])
-                } else {
-                    ki
-                }
-            } else {
-                0.0
-            };
-            BearingPoint {
-                displacement: depths[k],
-                pressure: 0.0,
-                stiffness,
-                bearing_fraction: phi,
-                chords_per_metre: lambda,
-                contacts_per_area: n,
-                contact_diameter: d,
-                contact_fraction: frac,
-            }
-        })
-        .collect();
-    let mut tail_depth = 0.0;
-    if let Some(z_join) = tail_join {
-        let w_join = first_contact - z_join;
-        let j = depths.partition_point(|&w| w < w_join).min(m - 1);
-        if j > 0 {
-            let (wj, kj) = (depths[j], points[j].stiffness);
-            for pt in &mut points[..j] {
-                pt.stiffness = kj * (pt.displacement / wj).powf(1.5);
-            }
-            tail_depth = wj;
-        }
-    }
-    let mut p = 0.0;
-    for k in 1..m {
-        p += 0.5 * (points[k].stiffness + points[k - 1].stiffness) * (depths[k] - depths[k - 1]);
-        points[k].pressure = p;
-    }
-    let full_contact = area_mean
-        .map(|mean| first_contact - mean)
-        .filter(|&w| w > 0.0 && w < w_max)
-        .inspect(|&w| end_at_full_contact(&mut points, w));
-    Ok(BearingCurve {
-        first_contact,
-        first_contact_offset: first_contact - top,
-        tail_depth,
-        full_contact,
-        points,
     })
+}
+
+/// The stiffness of the contacts at depth `w` (module doc, step 3), from the strips'
+/// bearing fraction `phi` and chords per metre `lambda`; the pressure is filled in later.
+fn bearing_point(
+    w: f64,
+    phi: f64,
+    lambda: f64,
+    seen: &SeenTable,
+    tyre: &TyreParams,
+    params: &BearingParams,
+) -> BearingPoint {
+    let c_h = params.hertz_factor;
+    let (n, d) = seen.invert(phi, lambda);
+    let phi_a = 1.0 - (-n * PI * d * d / 4.0).exp();
+    let frac = contact_fraction(c_h, phi_a);
+    let stiffness = if n > 0.0 && d > 0.0 {
+        let lift = (1.0 - params.interaction * frac.sqrt()).max(1e-3);
+        // real contact diameter: c_H d for isolated contacts, d at full contact
+        let dr = if phi_a > 0.0 {
+            d * (frac / phi_a).sqrt()
+        } else {
+            c_h * d
+        };
+        let ki = tyre.e_star() * n * dr / lift;
+        if params.belt {
+            let l = n.sqrt().recip();
+            k_series(&[
+                ki,
+                k_tension_shear(tyre.tension, tyre.shear, l),
+                k_bending(tyre.bending, l),
+            ])
+        } else {
+            ki
+        }
+    } else {
+        0.0
+    };
+    BearingPoint {
+        displacement: w,
+        pressure: 0.0,
+        stiffness,
+        bearing_fraction: phi,
+        chords_per_metre: lambda,
+        contacts_per_area: n,
+        contact_diameter: d,
+        contact_fraction: frac,
+    }
+}
+
+/// The Greenwood-Williamson tail `K ~ w^{3/2}` above the depth `w_join`, joined to the
+/// counted stiffness at the first grid depth not above it; returns the tail's depth (0
+/// when the join is the first point).
+fn hertzian_tail(points: &mut [BearingPoint], w_join: f64) -> f64 {
+    let j = points
+        .partition_point(|q| q.displacement < w_join)
+        .min(points.len() - 1);
+    if j == 0 {
+        return 0.0;
+    }
+    let (wj, kj) = (points[j].displacement, points[j].stiffness);
+    for pt in &mut points[..j] {
+        pt.stiffness = kj * (pt.displacement / wj).powf(1.5);
+    }
+    wj
 }
 
 /// Ends the grid at the approach of full contact `w_full`: the last point is interpolated

@@ -2,7 +2,7 @@ use profile_core::Profile;
 use serde::{Deserialize, Serialize};
 
 use crate::EnvelopeError;
-use crate::register::Registration;
+use crate::register::{Registration, WindowMaxima};
 
 /// How the number of levels is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -271,8 +271,11 @@ fn decompose_heights(
             needed: 3,
         });
     }
-    if u32::try_from(r_len).is_err() {
-        // Peak indices are held in 32 bits; longer profiles take the level-by-level route.
+    let big_n = finest_level(params.levels, dx, r_len)?;
+    // The window maxima are held for two level-0 windows (capped at the profile's length);
+    // indices in 32 bits. Beyond either, the level-by-level route.
+    let height = big_n.min(ceil_log2(r_len));
+    if u32::try_from(r_len).is_err() || height > MAX_BLOCK_LOG2 {
         let profile = match heights {
             Heights::Borrowed(z) => Profile { dx, z: z.to_vec() },
             Heights::Owned(z) => Profile { dx, z },
@@ -280,111 +283,43 @@ fn decompose_heights(
         return crate::reference::decompose(&profile, params);
     }
     let first_non_finite = |z: &[f64]| z.iter().position(|v| !v.is_finite());
-    // The analysed heights, and the scan of them (which also copies borrowed heights that
-    // are not detrended). Detrending spreads a non-finite height over all, so the first one
-    // is looked for before.
-    let (z, scan) = match heights {
-        Heights::Borrowed(src) if !params.detrend => {
-            let mut z = Vec::with_capacity(r_len);
-            let scan = Scan::new(src, Some(&mut z));
-            (z, scan)
-        }
-        Heights::Borrowed(src) => {
-            if let Some(index) = first_non_finite(src) {
-                return Err(EnvelopeError::NonFinite { index });
-            }
-            let mut z = src.to_vec();
-            profile_core::clean::remove_trend(&mut z);
-            let scan = Scan::new(&z, None);
-            (z, scan)
-        }
-        Heights::Owned(mut z) => {
-            if params.detrend {
-                if let Some(index) = first_non_finite(&z) {
-                    return Err(EnvelopeError::NonFinite { index });
-                }
-                profile_core::clean::remove_trend(&mut z);
-            }
-            let scan = Scan::new(&z, None);
-            (z, scan)
-        }
+    let mut z = match heights {
+        Heights::Borrowed(src) => src.to_vec(),
+        Heights::Owned(z) => z,
     };
-    let Scan {
-        block_max,
+    if params.detrend {
+        // Detrending spreads a non-finite height over all, so the first one is looked for
+        // before.
+        if let Some(index) = first_non_finite(&z) {
+            return Err(EnvelopeError::NonFinite { index });
+        }
+        profile_core::clean::remove_trend(&mut z);
+    }
+
+    let Walk {
+        registered_at,
+        means,
+        counts,
         min,
         max,
-        profile_sum,
-        finite,
-    } = scan;
-    if !finite {
-        let index = first_non_finite(&z).unwrap_or(0);
-        return Err(EnvelopeError::NonFinite { index });
-    }
-    let big_n = finest_level(params.levels, dx, r_len)?;
-    let pyramid = Pyramid::new(block_max, big_n);
-
-    // registered_at: every sample is registered at N unless an earlier level took it.
-    let mut registered_at = vec![big_n as u8; r_len];
-    let mut means = Vec::with_capacity(big_n + 1);
-    let mut counts = Vec::with_capacity(big_n + 1);
-    let mut envelopes = params.keep_envelopes.then(Vec::new);
-    let mut keep = |peaks: &[u32]| {
-        if let Some(e) = envelopes.as_mut() {
-            let p: Vec<usize> = peaks.iter().map(|&c| c as usize).collect();
-            e.push(interpolate_peaks(&z, &p));
+    } = match walk(&z, big_n, height, params.rule) {
+        Ok(w) => w,
+        Err(()) => {
+            let index = first_non_finite(&z).unwrap_or(0);
+            return Err(EnvelopeError::NonFinite { index });
         }
     };
-
-    // Level 0: every window maximum.
-    let q0 = 1usize << big_n;
-    let mut peaks: Vec<u32> = (0..r_len.div_ceil(q0))
-        .map(|m| pyramid.argmax(&z, big_n, m) as u32)
-        .collect();
-    for &c in &peaks {
-        registered_at[c as usize] = 0;
-    }
-    if big_n > 0 {
-        means.push(envelope_sum(&z, &peaks) / r_len as f64);
-        counts.push(peaks.len());
-        keep(&peaks);
-    }
-    let mut next: Vec<u32> = Vec::new();
-    for n in 1..big_n {
-        let level = Registration {
-            z: &z,
-            pyramid: &pyramid,
-            k: big_n - n,
-            rule: params.rule,
-        };
-        // The last registered level's list is needed only for its envelope.
-        let store = n + 1 < big_n || params.keep_envelopes;
-        let done = if store {
-            let bound = level.bound(peaks.len());
-            if next.capacity() < bound {
-                // zeroed pages are mapped lazily: only the entries written are touched
-                next = vec![0; bound];
-            } else {
-                next.resize(bound, 0);
-            }
-            let done = level.register(&peaks, Some(&mut next), &mut registered_at, n as u8);
-            std::mem::swap(&mut peaks, &mut next);
-            keep(&peaks[..done.len]);
-            peaks.truncate(done.len);
-            done
-        } else {
-            level.register(&peaks, None, &mut registered_at, n as u8)
-        };
-        means.push(done.sum / r_len as f64);
-        counts.push(done.len);
-    }
-    means.push(profile_sum / r_len as f64);
-    counts.push(r_len);
-    if let Some(e) = envelopes.as_mut() {
-        let all: Vec<usize> = (0..r_len).collect();
-        e.push(interpolate_peaks(&z, &all));
-    }
-    drop(next);
-    drop(pyramid);
+    // The envelopes, when asked for, from the registered peaks of every level.
+    let envelopes = params.keep_envelopes.then(|| {
+        (0..=big_n)
+            .map(|n| {
+                let peaks: Vec<usize> = (0..r_len)
+                    .filter(|&r| registered_at[r] as usize <= n)
+                    .collect();
+                interpolate_peaks(&z, &peaks)
+            })
+            .collect::<Vec<_>>()
+    });
 
     let contacts = ContactCounter::new(&means, min, max).count(&z);
     let length = r_len as f64 * dx;
@@ -427,223 +362,198 @@ fn decompose_heights(
     })
 }
 
-/// Samples in a block of the maxima pyramid's base.
-const BLOCK: usize = 8;
-const BLOCK_LOG2: usize = 3;
+/// The largest level-0 window (in powers of two) held in the window maxima; its two windows
+/// take `24 * 2^MAX_BLOCK_LOG2` bytes.
+const MAX_BLOCK_LOG2: usize = 20;
 
-/// What one pass over the samples gives: the maximum of every block of [`BLOCK`] samples,
-/// the extremes, the closed-form sum of the last envelope (every sample a peak), in the
-/// order of the reference's gap-by-gap sum, and whether every sample is finite.
-struct Scan {
-    block_max: Vec<f64>,
+/// The smallest `K` with `2^K >= r`.
+fn ceil_log2(r: usize) -> usize {
+    let mut k = 0;
+    while (1usize << k) < r {
+        k += 1;
+    }
+    k
+}
+
+/// What the blocked walk gives: the registration level of every sample, every level's mean
+/// envelope and peak count, and the extremes of the heights.
+struct Walk {
+    registered_at: Vec<u8>,
+    means: Vec<f64>,
+    counts: Vec<usize>,
     min: f64,
     max: f64,
-    profile_sum: f64,
-    finite: bool,
 }
 
-impl Scan {
-    /// Scans `z`, appending it to `copy` when given (the analysed heights are then written in
-    /// the same pass that reads them).
-    fn new(z: &[f64], mut copy: Option<&mut Vec<f64>>) -> Self {
-        let r_len = z.len();
-        let mut block_max = Vec::with_capacity(r_len.div_ceil(BLOCK));
-        let mut lo = [f64::INFINITY; BLOCK];
-        let mut hi = [f64::NEG_INFINITY; BLOCK];
-        // `v * 0` is a zero for finite `v` and NaN otherwise, so these stay zero exactly when
-        // every sample is finite (one check in the same pass, without a branch).
-        let mut nonfinite = [0.0f64; BLOCK];
-        // The reference's sum over the gaps (a, a+1): g z_a + (z_b - z_a)(g - 1)/2 with g = 1,
-        // starting from z_0 * 0 and ending with z_{R-1} * 1.
-        let mut s = z[0] * 0.0;
-        let g = 1.0f64;
-        let chunks = z.chunks_exact(BLOCK);
-        let tail = chunks.remainder();
-        let full = chunks.len();
-        for (i, c) in chunks.enumerate() {
-            let c: &[f64; BLOCK] = c.try_into().expect("chunks_exact");
-            if let Some(out) = copy.as_mut() {
-                out.extend_from_slice(c);
+/// Every level's registration in one pass over the profile, level-0 window after level-0
+/// window (windows of `2^height` samples, `height = min(N, ceil(log2 R))`: coarser windows
+/// all hold the whole profile and add nothing).
+///
+/// A peak of level 0 stays registered at every level, and a window that holds a registered
+/// peak has that peak as its candidate (it is the first highest sample of a window that
+/// contains this one), so what any level registers between two consecutive peaks of level 0
+/// depends only on the samples between them. So once a window's maxima are built, the
+/// region from the previous window's level-0 peak to this one's passes through all the
+/// levels while its samples, its maxima and its lists are in cache, and nothing but the
+/// heights and `registered_at` is ever as long as the profile. Each level's envelope sum is
+/// carried from one region to the next, so its terms are added in the reference's order; the
+/// profile's own sum (the last level) is taken in the same pass.
+///
+/// `Err(())` when a height is not finite.
+fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, ()> {
+    let r_len = z.len();
+    let block = 1usize << height;
+    let windows = r_len.div_ceil(block);
+    let mut maxima = WindowMaxima::new(height);
+    let mut registered_at: Vec<u8> = Vec::with_capacity(r_len);
+    let mut level0: Vec<u32> = Vec::with_capacity(windows);
+    let mut stats = Stats::new(z);
+    // registration levels 1..N-1 (index n), each with its windows of 2^(N-n) samples
+    let mut sums = vec![0.0f64; big_n.max(1)];
+    let mut peaks = vec![0usize; big_n.max(1)];
+    let mut cur: Vec<u32> = vec![0; 2 * block + 2];
+    let mut next: Vec<u32> = vec![0; 2 * block + 2];
+    let mut region =
+        |maxima: &WindowMaxima, registered_at: &mut [u8], first: &[u32], head: bool, tail: bool| {
+            cur[..first.len()].copy_from_slice(first);
+            let mut len = first.len();
+            for n in 1..big_n {
+                let level = Registration {
+                    z,
+                    maxima: maxima.level(big_n - n),
+                    k: big_n - n,
+                    rule,
+                };
+                let done = level.region(
+                    &cur[..len],
+                    &mut next,
+                    &mut sums[n],
+                    registered_at,
+                    n as u8,
+                    head,
+                    tail,
+                );
+                // the region's last entry is the next region's first
+                peaks[n] += done - usize::from(!tail);
+                std::mem::swap(&mut cur, &mut next);
+                len = done;
             }
-            let m = max_of_eight(c);
-            for k in 0..BLOCK {
-                lo[k] = if c[k] < lo[k] { c[k] } else { lo[k] };
-                hi[k] = if c[k] > hi[k] { c[k] } else { hi[k] };
+        };
+    for w in 0..windows {
+        let start = w * block;
+        let end = (start + block).min(r_len);
+        if !stats.add(&z[start..end], z.get(end).copied()) {
+            return Err(());
+        }
+        maxima.build(z, w);
+        registered_at.resize(end, big_n as u8);
+        let p = maxima.top(w);
+        registered_at[p as usize] = 0;
+        level0.push(p);
+        if w == 0 {
+            region(&maxima, &mut registered_at, &[p], true, false);
+        } else {
+            region(
+                &maxima,
+                &mut registered_at,
+                &[level0[w - 1], p],
+                false,
+                false,
+            );
+        }
+    }
+    region(
+        &maxima,
+        &mut registered_at,
+        &[level0[windows - 1]],
+        false,
+        true,
+    );
+    let mut means = Vec::with_capacity(big_n + 1);
+    let mut counts = Vec::with_capacity(big_n + 1);
+    if big_n > 0 {
+        means.push(envelope_sum(z, &level0) / r_len as f64);
+        counts.push(level0.len());
+    }
+    for n in 1..big_n {
+        means.push(sums[n] / r_len as f64);
+        counts.push(peaks[n]);
+    }
+    let (profile_sum, min, max) = stats.finish(z);
+    means.push(profile_sum / r_len as f64);
+    counts.push(r_len);
+    Ok(Walk {
+        registered_at,
+        means,
+        counts,
+        min,
+        max,
+    })
+}
+
+/// The extremes, the finiteness and the closed-form sum of the last envelope (every sample a
+/// peak), in the order of the reference's gap-by-gap sum, gathered piece by piece.
+struct Stats {
+    lo: [f64; 8],
+    hi: [f64; 8],
+    /// The reference's sum over the gaps `(r, r+1)`, `g z_r + (z_{r+1} - z_r)(g - 1)/2` with
+    /// `g = 1`, started from `z_0 * 0`.
+    sum: f64,
+}
+
+impl Stats {
+    fn new(z: &[f64]) -> Self {
+        Self {
+            lo: [f64::INFINITY; 8],
+            hi: [f64::NEG_INFINITY; 8],
+            sum: z[0] * 0.0,
+        }
+    }
+
+    /// Adds the samples of `piece`, `next` the sample after it (none at the profile's end);
+    /// false when one of `piece` is not finite.
+    fn add(&mut self, piece: &[f64], next: Option<f64>) -> bool {
+        // `v * 0` is a zero for finite `v` and NaN otherwise, so this stays zero exactly when
+        // every sample is finite (one check in the same pass, without a branch).
+        let mut nonfinite = [0.0f64; 8];
+        let chunks = piece.chunks_exact(8);
+        let tail = chunks.remainder();
+        for c in chunks {
+            for k in 0..8 {
+                self.lo[k] = if c[k] < self.lo[k] { c[k] } else { self.lo[k] };
+                self.hi[k] = if c[k] > self.hi[k] { c[k] } else { self.hi[k] };
                 nonfinite[k] += c[k] * 0.0;
             }
-            block_max.push(m);
-            let next = if i + 1 < full {
-                z[(i + 1) * BLOCK]
-            } else {
-                tail.first().copied().unwrap_or(f64::NAN)
-            };
-            for k in 0..BLOCK - 1 {
-                s += g * c[k] + (c[k + 1] - c[k]) * (g - 1.0) / 2.0;
-            }
-            if i + 1 < full || !tail.is_empty() {
-                s += g * c[BLOCK - 1] + (next - c[BLOCK - 1]) * (g - 1.0) / 2.0;
-            }
         }
-        if let Some(out) = copy {
-            out.extend_from_slice(tail);
+        for (k, &v) in tail.iter().enumerate() {
+            self.lo[k] = if v < self.lo[k] { v } else { self.lo[k] };
+            self.hi[k] = if v > self.hi[k] { v } else { self.hi[k] };
+            nonfinite[k] += v * 0.0;
         }
-        if !tail.is_empty() {
-            let mut m = tail[0];
-            for k in 0..tail.len() {
-                m = if tail[k] > m { tail[k] } else { m };
-                lo[k] = if tail[k] < lo[k] { tail[k] } else { lo[k] };
-                hi[k] = if tail[k] > hi[k] { tail[k] } else { hi[k] };
-                nonfinite[k] += tail[k] * 0.0;
-            }
-            block_max.push(m);
-            for k in 0..tail.len() - 1 {
-                s += g * tail[k] + (tail[k + 1] - tail[k]) * (g - 1.0) / 2.0;
-            }
+        if !nonfinite.iter().all(|&v| v == 0.0) {
+            return false;
         }
-        let profile_sum = s + z[r_len - 1] * 1.0;
-        let min = lo.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = hi.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        Self {
-            block_max,
-            min,
-            max,
-            profile_sum,
-            finite: nonfinite.iter().all(|&v| v == 0.0),
+        // the gaps (r, r+1) that start in this piece, the last one's right end in the next
+        let g = 1.0f64;
+        let mut s = self.sum;
+        for pair in piece.windows(2) {
+            s += g * pair[0] + (pair[1] - pair[0]) * (g - 1.0) / 2.0;
         }
-    }
-}
-
-/// The maximum of eight values by a tree (a short dependency chain).
-#[inline]
-fn max_of_eight(c: &[f64; BLOCK]) -> f64 {
-    let hi = |a: f64, b: f64| if b > a { b } else { a };
-    hi(
-        hi(hi(c[0], c[1]), hi(c[2], c[3])),
-        hi(hi(c[4], c[5]), hi(c[6], c[7])),
-    )
-}
-
-/// Window maxima of every level above the base blocks: `maxima[k - BLOCK_LOG2]` holds the
-/// maximum of every window of `2^k` samples, for `BLOCK_LOG2 <= k < N`.
-pub(crate) struct Pyramid {
-    maxima: Vec<Vec<f64>>,
-}
-
-impl Pyramid {
-    fn new(base: Vec<f64>, big_n: usize) -> Self {
-        let mut maxima: Vec<Vec<f64>> = Vec::new();
-        if big_n > BLOCK_LOG2 {
-            maxima.push(base);
-            for _ in BLOCK_LOG2 + 1..big_n {
-                let below = maxima.last().expect("base level");
-                let pairs = below.chunks_exact(2);
-                let odd = pairs.remainder().first().copied();
-                let up: Vec<f64> = pairs
-                    .map(|p| if p[1] > p[0] { p[1] } else { p[0] })
-                    .chain(odd)
-                    .collect();
-                maxima.push(up);
-            }
+        if let (Some(&v), Some(next)) = (piece.last(), next) {
+            s += g * v + (next - v) * (g - 1.0) / 2.0;
         }
-        Self { maxima }
+        self.sum = s;
+        true
     }
 
-    /// Index of the highest sample of window `m` of `2^k` samples, the lowest index on ties
-    /// (as the reference's scan: the first sample equal to the window maximum).
-    #[inline]
-    fn argmax(&self, z: &[f64], k: usize, m: usize) -> usize {
-        if k <= BLOCK_LOG2 {
-            let start = m << k;
-            let end = (start + (1 << k)).min(z.len());
-            return start + window_argmax(&z[start..end]);
-        }
-        // Descend: the left child unless the right one is strictly higher.
-        let mut idx = m;
-        for j in (BLOCK_LOG2..k).rev() {
-            let level = &self.maxima[j - BLOCK_LOG2];
-            let left = 2 * idx;
-            idx = if left + 1 < level.len() && level[left + 1] > level[left] {
-                left + 1
-            } else {
-                left
-            };
-        }
-        let max = self.maxima[0][idx];
-        let start = idx * BLOCK;
-        let end = (start + BLOCK).min(z.len());
-        start + z[start..end].iter().position(|&v| v == max).unwrap_or(0)
+    /// The profile's sum, minimum and maximum.
+    fn finish(&self, z: &[f64]) -> (f64, f64, f64) {
+        (
+            self.sum + z[z.len() - 1] * 1.0,
+            self.lo.iter().copied().fold(f64::INFINITY, f64::min),
+            self.hi.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        )
     }
-
-    /// [`Self::argmax`] and the height there for a window of `2^k` samples (`k > 3`) that
-    /// lies wholly inside the profile: the descent picks a child by the comparison's value,
-    /// without a branch, and the base block of eight is a fixed tournament.
-    #[inline(always)]
-    pub(crate) fn argmax_whole(&self, z: &[f64], k: usize, m: usize) -> (usize, f64) {
-        let mut idx = m;
-        for level in self.maxima[..k - BLOCK_LOG2].iter().rev() {
-            let left = 2 * idx;
-            idx = left + (level[left + 1] > level[left]) as usize;
-        }
-        let start = idx * BLOCK;
-        let block: &[f64; BLOCK] = z[start..start + BLOCK].try_into().expect("whole block");
-        let (pos, v) = tournament::<BLOCK>(block);
-        (start + pos, v)
-    }
-
-    /// [`Self::argmax`] and the height there; the windows of two, four and eight samples by
-    /// a fixed tournament (no loop, no data-dependent branch).
-    #[inline(always)]
-    pub(crate) fn argmax_value(&self, z: &[f64], k: usize, m: usize) -> (usize, f64) {
-        let start = m << k;
-        let c = match k {
-            1..=3 if start + (1 << k) <= z.len() => {
-                start
-                    + match k {
-                        1 => tournament::<2>(z[start..start + 2].try_into().expect("2")).0,
-                        2 => tournament::<4>(z[start..start + 4].try_into().expect("4")).0,
-                        _ => tournament::<8>(z[start..start + 8].try_into().expect("8")).0,
-                    }
-            }
-            _ => self.argmax(z, k, m),
-        };
-        (c, z[c])
-    }
-}
-
-/// Position of the highest of `W` values (a power of two), the lowest on ties, and that
-/// value: pairs are compared level by level, the right one winning only when strictly higher.
-#[inline(always)]
-pub(crate) fn tournament<const W: usize>(w: &[f64; W]) -> (usize, f64) {
-    let mut val = *w;
-    let mut pos = [0usize; W];
-    for (i, p) in pos.iter_mut().enumerate() {
-        *p = i;
-    }
-    let mut width = W;
-    while width > 1 {
-        for i in 0..width / 2 {
-            let right = val[2 * i + 1] > val[2 * i];
-            pos[i] = if right { pos[2 * i + 1] } else { pos[2 * i] };
-            val[i] = if right { val[2 * i + 1] } else { val[2 * i] };
-        }
-        width /= 2;
-    }
-    (pos[0], val[0])
-}
-
-/// Index of the highest sample of a (non-empty) window, the lowest index on ties: one pass
-/// with a strict comparison, so a later equal value (`0.0` after `-0.0` included) never
-/// replaces the first; the reference's first position equal to the maximum.
-#[inline]
-fn window_argmax(w: &[f64]) -> usize {
-    let mut best = 0;
-    let mut max = w[0];
-    for (k, &v) in w.iter().enumerate().skip(1) {
-        let higher = v > max;
-        best = if higher { k } else { best };
-        max = if higher { v } else { max };
-    }
-    best
 }
 
 /// Sum over all samples of the envelope through `peaks` (sorted, non-empty), in closed form

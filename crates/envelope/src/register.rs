@@ -4,16 +4,6 @@
 //! walk.
 
 use crate::PeakRule;
-use crate::decompose::Pyramid;
-
-/// The merged peak list of one level and the sum over all samples of its envelope.
-pub(crate) struct Registered {
-    /// Length of the merged list.
-    pub(crate) len: usize,
-    /// Sum over all `R` samples of the envelope through the merged list, summed gap by gap
-    /// in the reference's order.
-    pub(crate) sum: f64,
-}
 
 /// Registration at the level `n` with windows of `2^k` samples (`k >= 1`) against the
 /// previous level's peaks `prev`. A candidate `c` in the gap `(a, b)` is registered when
@@ -24,137 +14,117 @@ pub(crate) struct Registered {
 /// the reference.
 pub(crate) struct Registration<'a> {
     pub(crate) z: &'a [f64],
-    pub(crate) pyramid: &'a Pyramid,
+    /// The highest sample of every window of `2^k` samples in the region.
+    pub(crate) maxima: LevelMaxima<'a>,
     /// Windows of `2^k` samples.
     pub(crate) k: usize,
     pub(crate) rule: PeakRule,
 }
 
 impl Registration<'_> {
-    /// Registers level `n` against `prev`, marks the new peaks in `registered_at` and, when
-    /// `out` is given, writes the merged list to its front (`out` must hold at least
-    /// [`Self::bound`] entries).
-    pub(crate) fn register(
-        &self,
-        prev: &[u32],
-        out: Option<&mut [u32]>,
-        registered_at: &mut [u8],
-        n: u8,
-    ) -> Registered {
-        match (self.rule, out) {
-            (PeakRule::MiddleThird, Some(out)) => {
-                self.walk::<false, true>(prev, out, registered_at, n)
-            }
-            (PeakRule::MiddleThird, None) => {
-                self.walk::<false, false>(prev, &mut [], registered_at, n)
-            }
-            (PeakRule::Ordered, Some(out)) => self.walk::<true, true>(prev, out, registered_at, n),
-            (PeakRule::Ordered, None) => self.walk::<true, false>(prev, &mut [], registered_at, n),
-        }
-    }
-
-    /// Entries the merged list may need, plus the one slot written past its end: the previous
-    /// peaks and at most one candidate a window.
-    pub(crate) fn bound(&self, prev_len: usize) -> usize {
-        let windows = self.z.len().div_ceil(1 << self.k);
-        (prev_len + windows).min(self.z.len()) + 1
-    }
-
-    fn walk<const ORDERED: bool, const STORE: bool>(
+    /// Registers level `n` in one region of the profile: `prev` is the previous level's list
+    /// there, from a peak kept at every level to the next (or to the profile's end), and the
+    /// region's merged list is written to the front of `out` (at least `prev`'s span plus two
+    /// entries). `sum` carries the level's envelope sum from the regions before, in the
+    /// reference's order: the region that holds the profile's start (`head`) starts it with
+    /// the flat part before the first peak, the one that holds its end (`tail`) closes it
+    /// with the flat part after the last. Returns the length of the merged list.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn region(
         &self,
         prev: &[u32],
         out: &mut [u32],
+        sum: &mut f64,
         registered_at: &mut [u8],
         n: u8,
-    ) -> Registered {
+        head: bool,
+        tail: bool,
+    ) -> usize {
+        match self.rule {
+            PeakRule::MiddleThird => {
+                self.walk::<false>(prev, out, sum, registered_at, n, head, tail)
+            }
+            PeakRule::Ordered => self.walk::<true>(prev, out, sum, registered_at, n, head, tail),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn walk<const ORDERED: bool>(
+        &self,
+        prev: &[u32],
+        out: &mut [u32],
+        sum: &mut f64,
+        registered_at: &mut [u8],
+        n: u8,
+        head: bool,
+        tail: bool,
+    ) -> usize {
         let z = self.z;
         let r_len = z.len();
         let first = prev[0] as usize;
         let last = prev[prev.len() - 1] as usize;
 
-        // The gap before the first peak (flat envelope z[first] there) starts the list.
-        let mut head: Vec<(usize, f64)> = Vec::new();
-        self.edge_gap::<ORDERED>(0, first, z[first], &mut head);
-        head.push((first, z[first]));
-        let (e0, z0) = head[0];
-        let mut e = Emitter::<STORE> {
-            out,
-            k: self.k,
-            len: 0,
-            sum: z0 * e0 as f64,
-            last: e0,
-            z_last: z0,
+        let mut e = if head {
+            // The gap before the first peak (flat envelope z[first] there) starts the list.
+            let mut found: Vec<(usize, f64)> = Vec::new();
+            self.edge_gap::<ORDERED>(0, first, z[first], &mut found);
+            found.push((first, z[first]));
+            let (e0, z0) = found[0];
+            out[0] = e0 as u32;
+            let mut e = Emitter {
+                out,
+                k: self.k,
+                len: 1,
+                sum: z0 * e0 as f64,
+                last: e0,
+                z_last: z0,
+            };
+            for &(c, zc) in &found[1..] {
+                e.push(c, zc, true);
+            }
+            for &(c, _) in &found[..found.len() - 1] {
+                registered_at[c] = n;
+            }
+            e
+        } else {
+            out[0] = first as u32;
+            Emitter {
+                out,
+                k: self.k,
+                len: 1,
+                sum: *sum,
+                last: first,
+                z_last: z[first],
+            }
         };
-        if STORE {
-            e.out[0] = e0 as u32;
-        }
-        e.len = 1;
-        for &(c, zc) in &head[1..] {
-            e.push(c, zc, true);
-        }
-        for &(c, _) in &head[..head.len() - 1] {
-            registered_at[c] = n;
-        }
 
-        // The gaps between peaks: windows wholly inside the profile for every `b` with
-        // `b + 2^k <= R` (the windows met lie before `hi + 2^k`), so the fine levels take
-        // their candidates by a fixed tournament there.
-        let k = self.k;
-        let bs = &prev[1..];
-        let safe = bs.partition_point(|&b| b as usize + (1 << k) <= r_len);
+        // The gaps between peaks, the candidate of every window looked up.
         let state = (first, z[first]);
-        let general = |m: usize| self.pyramid.argmax_value(z, k, m);
-        let state = match k {
-            1 => inside::<ORDERED, STORE, _>(
-                &bs[..safe],
-                state,
-                |m| fixed::<2>(z, m),
-                &mut e,
-                registered_at,
-                n,
-                z,
-            ),
-            2 => inside::<ORDERED, STORE, _>(
-                &bs[..safe],
-                state,
-                |m| fixed::<4>(z, m),
-                &mut e,
-                registered_at,
-                n,
-                z,
-            ),
-            3 => inside::<ORDERED, STORE, _>(
-                &bs[..safe],
-                state,
-                |m| fixed::<8>(z, m),
-                &mut e,
-                registered_at,
-                n,
-                z,
-            ),
-            _ => inside::<ORDERED, STORE, _>(
-                &bs[..safe],
-                state,
-                |m| self.pyramid.argmax_whole(z, k, m),
-                &mut e,
-                registered_at,
-                n,
-                z,
-            ),
-        };
-        inside::<ORDERED, STORE, _>(&bs[safe..], state, general, &mut e, registered_at, n, z);
+        let maxima = &self.maxima;
+        inside::<ORDERED, _>(
+            &prev[1..],
+            state,
+            |m| maxima.get(m),
+            &mut e,
+            registered_at,
+            n,
+            z,
+        );
 
-        // The gap after the last peak (flat envelope z[last] there) ends it.
-        let mut tail: Vec<(usize, f64)> = Vec::new();
-        self.edge_gap::<ORDERED>(last, r_len - 1, z[last], &mut tail);
-        for &(c, zc) in &tail {
-            registered_at[c] = n;
-            e.push(c, zc, true);
+        if tail {
+            // The gap after the last peak (flat envelope z[last] there) ends it.
+            let mut found: Vec<(usize, f64)> = Vec::new();
+            self.edge_gap::<ORDERED>(last, r_len - 1, z[last], &mut found);
+            for &(c, zc) in &found {
+                registered_at[c] = n;
+                e.push(c, zc, true);
+            }
+            *sum = e.sum + e.z_last * (r_len - e.last) as f64;
+        } else {
+            *sum = e.sum;
         }
-        Registered {
-            len: e.len,
-            sum: e.sum + e.z_last * (r_len - e.last) as f64,
-        }
+        e.len
     }
 
     /// The candidates registered in the gap before the first peak or after the last, where the
@@ -173,7 +143,7 @@ impl Registration<'_> {
         let lo = a + d.div_ceil(3);
         let hi = a + 2 * d / 3;
         for m in (lo >> self.k)..=(hi >> self.k) {
-            let (c, zc) = self.pyramid.argmax_value(self.z, self.k, m);
+            let (c, zc) = self.maxima.get(m);
             if c >= lo && c <= hi && (!ORDERED || zc <= w_prev) {
                 found.push((c, zc));
             }
@@ -184,11 +154,11 @@ impl Registration<'_> {
 /// The gaps from the peak `a` (height `za`) to each of `bs` in turn, the candidate of window
 /// `m` given by `argmax`; returns the last peak and its height.
 #[inline(always)]
-fn inside<const ORDERED: bool, const STORE: bool, F: Fn(usize) -> (usize, f64)>(
+fn inside<const ORDERED: bool, F: Fn(usize) -> (usize, f64)>(
     bs: &[u32],
     (mut a, mut za): (usize, f64),
     argmax: F,
-    e: &mut Emitter<'_, STORE>,
+    e: &mut Emitter<'_>,
     registered_at: &mut [u8],
     n: u8,
     z: &[f64],
@@ -227,15 +197,6 @@ fn inside<const ORDERED: bool, const STORE: bool, F: Fn(usize) -> (usize, f64)>(
     (a, za)
 }
 
-/// The highest sample of window `m` of `W` samples (wholly inside `z`) and its height.
-#[inline(always)]
-fn fixed<const W: usize>(z: &[f64], m: usize) -> (usize, f64) {
-    let start = m * W;
-    let w: &[f64; W] = z[start..start + W].try_into().expect("W samples");
-    let (pos, v) = crate::decompose::tournament::<W>(w);
-    (start + pos, v)
-}
-
 /// Marks `c` as registered at level `n` when `ok`, without a branch.
 #[inline(always)]
 fn mark(registered_at: &mut [u8], c: usize, ok: bool, n: u8) {
@@ -247,7 +208,7 @@ fn mark(registered_at: &mut [u8], c: usize, ok: bool, n: u8) {
 /// past the end and kept (the length advanced, the gap's closed-form term added) only when
 /// registered. Adding `-0.0` leaves every float unchanged, so the sum is bit for bit the one
 /// over the kept entries alone.
-struct Emitter<'o, const STORE: bool> {
+struct Emitter<'o> {
     out: &'o mut [u32],
     /// Windows of `2^k` samples.
     k: usize,
@@ -258,7 +219,7 @@ struct Emitter<'o, const STORE: bool> {
     z_last: f64,
 }
 
-impl<const STORE: bool> Emitter<'_, STORE> {
+impl Emitter<'_> {
     /// Window of `2^k` samples holding sample `r`.
     #[inline(always)]
     fn window(&self, r: usize) -> usize {
@@ -268,9 +229,7 @@ impl<const STORE: bool> Emitter<'_, STORE> {
     /// Appends an entry that is always kept (a previous level's peak).
     #[inline(always)]
     fn push_kept(&mut self, c: usize, zc: f64) {
-        if STORE {
-            self.out[self.len] = c as u32;
-        }
+        self.out[self.len] = c as u32;
         let g = (c - self.last) as f64;
         let za = self.z_last;
         self.sum += g * za + (zc - za) * (g - 1.0) / 2.0;
@@ -281,9 +240,7 @@ impl<const STORE: bool> Emitter<'_, STORE> {
 
     #[inline(always)]
     fn push(&mut self, c: usize, zc: f64, ok: bool) {
-        if STORE {
-            self.out[self.len] = c as u32;
-        }
+        self.out[self.len] = c as u32;
         // exact in f64 (indices below 2^32), and defined when c is not past `last`
         let g = c as f64 - self.last as f64;
         let za = self.z_last;
@@ -292,5 +249,121 @@ impl<const STORE: bool> Emitter<'_, STORE> {
         self.last = if ok { c } else { self.last };
         self.z_last = if ok { zc } else { self.z_last };
         self.len += ok as usize;
+    }
+}
+
+/// The highest sample (the first on ties) and its height of every window of `2^k` samples,
+/// `1 <= k <= H`, for the two latest level-0 windows of `2^H` samples: level `k` keeps
+/// `2 * 2^(H-k)` entries, window `m` at `m mod 2^(H-k+1)`. A window is built from its
+/// samples by pairwise reduction, the right one winning only when strictly higher; the part
+/// of the last window beyond the profile counts as minus infinity, which never wins.
+pub(crate) struct WindowMaxima {
+    height: usize,
+    /// Where level `k`'s entries start (`k = 1..=H`).
+    off: Vec<usize>,
+    pos: Vec<u32>,
+    val: Vec<f64>,
+    /// The last window padded with minus infinity, when the profile ends inside it.
+    padded: Vec<f64>,
+}
+
+impl WindowMaxima {
+    pub(crate) fn new(height: usize) -> Self {
+        let mut off = vec![0usize; height + 2];
+        for k in 1..=height {
+            off[k + 1] = off[k] + (2usize << (height - k));
+        }
+        let total = off[height + 1];
+        Self {
+            height,
+            off,
+            pos: vec![0; total],
+            val: vec![f64::NEG_INFINITY; total],
+            padded: Vec::new(),
+        }
+    }
+
+    /// Builds the entries of level-0 window `w` (samples `w 2^H ..`) of `z`.
+    pub(crate) fn build(&mut self, z: &[f64], w: usize) {
+        let h = self.height;
+        if h == 0 {
+            return;
+        }
+        let start = w << h;
+        let end = (start + (1 << h)).min(z.len());
+        let src: &[f64] = if end - start == 1 << h {
+            &z[start..end]
+        } else {
+            self.padded.clear();
+            self.padded.extend_from_slice(&z[start..end]);
+            self.padded.resize(1 << h, f64::NEG_INFINITY);
+            &self.padded
+        };
+        let slot = w & 1;
+        // windows of two samples
+        let half = 1usize << (h - 1);
+        let base = self.off[1] + slot * half;
+        let (pos, val) = (
+            &mut self.pos[base..base + half],
+            &mut self.val[base..base + half],
+        );
+        for (j, ((p, v), pair)) in pos
+            .iter_mut()
+            .zip(val.iter_mut())
+            .zip(src.chunks_exact(2))
+            .enumerate()
+        {
+            let right = pair[1] > pair[0];
+            *p = (start + 2 * j) as u32 + right as u32;
+            *v = if right { pair[1] } else { pair[0] };
+        }
+        // each coarser level from the one below
+        for k in 1..h {
+            let count = 1usize << (h - k);
+            let below = self.off[k] + slot * count;
+            let above = self.off[k + 1] + slot * count / 2;
+            for j in 0..count / 2 {
+                let (l, r) = (below + 2 * j, below + 2 * j + 1);
+                let right = self.val[r] > self.val[l];
+                self.pos[above + j] = if right { self.pos[r] } else { self.pos[l] };
+                self.val[above + j] = if right { self.val[r] } else { self.val[l] };
+            }
+        }
+    }
+
+    /// The highest sample of level-0 window `w` (after [`Self::build`]).
+    pub(crate) fn top(&self, w: usize) -> u32 {
+        if self.height == 0 {
+            return w as u32;
+        }
+        self.pos[self.off[self.height] + (w & 1)]
+    }
+
+    /// The entries of windows of `2^k` samples (`k >= 1`); a coarser window than the
+    /// level-0 one holds the whole profile, as the level-0 window does.
+    pub(crate) fn level(&self, k: usize) -> LevelMaxima<'_> {
+        let k = k.min(self.height).max(1);
+        let (a, b) = (self.off[k], self.off[k + 1]);
+        LevelMaxima {
+            pos: &self.pos[a..b],
+            val: &self.val[a..b],
+            mask: b - a - 1,
+        }
+    }
+}
+
+/// One level's entries of [`WindowMaxima`].
+pub(crate) struct LevelMaxima<'a> {
+    pos: &'a [u32],
+    val: &'a [f64],
+    mask: usize,
+}
+
+impl LevelMaxima<'_> {
+    /// The highest sample of window `m` and its height.
+    #[inline(always)]
+    pub(crate) fn get(&self, m: usize) -> (usize, f64) {
+        let i = m & self.mask;
+        (self.pos[i] as usize, self.val[i])
     }
 }

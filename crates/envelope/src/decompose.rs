@@ -442,10 +442,9 @@ fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, 
     for w in 0..windows {
         let start = w * block;
         let end = (start + block).min(r_len);
-        if !stats.add(&z[start..end], z.get(end).copied()) {
+        if !maxima.build(z, w, &mut stats) {
             return Err(());
         }
-        maxima.build(z, w);
         registered_at.resize(end, big_n as u8);
         let p = maxima.top(w);
         registered_at[p as usize] = 0;
@@ -493,65 +492,105 @@ fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, 
 
 /// The extremes, the finiteness and the closed-form sum of the last envelope (every sample a
 /// peak), in the order of the reference's gap-by-gap sum, gathered piece by piece.
-struct Stats {
-    lo: [f64; 8],
-    hi: [f64; 8],
+pub(crate) struct Stats {
+    lo: [f64; 2],
+    hi: [f64; 2],
     /// The reference's sum over the gaps `(r, r+1)`, `g z_r + (z_{r+1} - z_r)(g - 1)/2` with
-    /// `g = 1`, started from `z_0 * 0`.
+    /// `g = 1`, started from `z_0 * 0`, up to the gap that ends at the last sample added.
     sum: f64,
+    /// The last sample added (its gap ends in the next piece).
+    last: Option<f64>,
+}
+
+/// The reference's term of the gap `(r, r+1)` (`g = 1`) between heights `a` and `b`.
+#[inline(always)]
+fn unit_gap(a: f64, b: f64) -> f64 {
+    let g = 1.0f64;
+    g * a + (b - a) * (g - 1.0) / 2.0
 }
 
 impl Stats {
     fn new(z: &[f64]) -> Self {
         Self {
-            lo: [f64::INFINITY; 8],
-            hi: [f64::NEG_INFINITY; 8],
+            lo: [f64::INFINITY; 2],
+            hi: [f64::NEG_INFINITY; 2],
             sum: z[0] * 0.0,
+            last: None,
         }
     }
 
-    /// Adds the samples of `piece`, `next` the sample after it (none at the profile's end);
-    /// false when one of `piece` is not finite.
-    fn add(&mut self, piece: &[f64], next: Option<f64>) -> bool {
-        // `v * 0` is a zero for finite `v` and NaN otherwise, so this stays zero exactly when
-        // every sample is finite (one check in the same pass, without a branch).
-        let mut nonfinite = [0.0f64; 8];
-        let chunks = piece.chunks_exact(8);
-        let tail = chunks.remainder();
-        for c in chunks {
-            for k in 0..8 {
-                self.lo[k] = if c[k] < self.lo[k] { c[k] } else { self.lo[k] };
-                self.hi[k] = if c[k] > self.hi[k] { c[k] } else { self.hi[k] };
-                nonfinite[k] += c[k] * 0.0;
+    /// Adds the samples of `piece`; false when one of them is not finite.
+    pub(crate) fn add(&mut self, piece: &[f64]) -> bool {
+        let mut nonfinite = 0.0f64;
+        for &v in piece {
+            self.lo[0] = if v < self.lo[0] { v } else { self.lo[0] };
+            self.hi[0] = if v > self.hi[0] { v } else { self.hi[0] };
+            // `v * 0` is a zero for finite `v` and NaN otherwise
+            nonfinite += v * 0.0;
+            if let Some(a) = self.last {
+                self.sum += unit_gap(a, v);
             }
+            self.last = Some(v);
         }
-        for (k, &v) in tail.iter().enumerate() {
-            self.lo[k] = if v < self.lo[k] { v } else { self.lo[k] };
-            self.hi[k] = if v > self.hi[k] { v } else { self.hi[k] };
-            nonfinite[k] += v * 0.0;
-        }
-        if !nonfinite.iter().all(|&v| v == 0.0) {
-            return false;
-        }
-        // the gaps (r, r+1) that start in this piece, the last one's right end in the next
-        let g = 1.0f64;
+        nonfinite == 0.0
+    }
+
+    /// [`Self::add`] of `piece` (an even number of samples, the first at index `start`),
+    /// and the highest of each of its pairs with its index into `pos` and `val`, in one pass.
+    pub(crate) fn add_pairs(
+        &mut self,
+        piece: &[f64],
+        start: u32,
+        pos: &mut [u32],
+        val: &mut [f64],
+    ) -> bool {
+        let (mut lo, mut hi) = (self.lo, self.hi);
+        let mut nonfinite = [0.0f64; 2];
         let mut s = self.sum;
-        for pair in piece.windows(2) {
-            s += g * pair[0] + (pair[1] - pair[0]) * (g - 1.0) / 2.0;
+        if let (Some(a), Some(&b)) = (self.last, piece.first()) {
+            s += unit_gap(a, b);
         }
-        if let (Some(&v), Some(next)) = (piece.last(), next) {
-            s += g * v + (next - v) * (g - 1.0) / 2.0;
+        let mut index = start;
+        let mut pair = |p: &mut u32, v: &mut f64, a: f64, b: f64| {
+            let right = b > a;
+            *p = index + right as u32;
+            *v = if right { b } else { a };
+            index += 2;
+            for (k, x) in [a, b].into_iter().enumerate() {
+                lo[k] = if x < lo[k] { x } else { lo[k] };
+                hi[k] = if x > hi[k] { x } else { hi[k] };
+                nonfinite[k] += x * 0.0;
+            }
+        };
+        let last = pos.len() - 1;
+        // every pair but the last with the gap to the next one, then the last (the gap after
+        // it ends in the next piece)
+        for (((p, v), ab), bc) in pos[..last]
+            .iter_mut()
+            .zip(val[..last].iter_mut())
+            .zip(piece.chunks_exact(2))
+            .zip(piece[1..].chunks_exact(2))
+        {
+            pair(p, v, ab[0], ab[1]);
+            s += unit_gap(ab[0], ab[1]);
+            s += unit_gap(bc[0], bc[1]);
         }
+        let (a, b) = (piece[2 * last], piece[2 * last + 1]);
+        pair(&mut pos[last], &mut val[last], a, b);
+        s += unit_gap(a, b);
+        self.lo = lo;
+        self.hi = hi;
         self.sum = s;
-        true
+        self.last = piece.last().copied();
+        nonfinite == [0.0, 0.0]
     }
 
     /// The profile's sum, minimum and maximum.
     fn finish(&self, z: &[f64]) -> (f64, f64, f64) {
         (
             self.sum + z[z.len() - 1] * 1.0,
-            self.lo.iter().copied().fold(f64::INFINITY, f64::min),
-            self.hi.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            self.lo[0].min(self.lo[1]),
+            self.hi[0].max(self.hi[1]),
         )
     }
 }
@@ -637,9 +676,9 @@ impl ContactCounter {
         ((x + 4_503_599_627_370_496.0).to_bits() as usize) & (BUCKETS - 1)
     }
 
+    /// The rank of `v`, whose bucket is `i`.
     #[inline]
-    fn rank(&self, v: f64) -> usize {
-        let i = self.bucket(v);
+    fn rank_in(&self, i: usize, v: f64) -> usize {
         let mut r = self.first[i] as usize;
         let e = self.end[i] as usize;
         while r < e && v > self.sorted[r] {
@@ -655,19 +694,28 @@ impl ContactCounter {
         const WAYS: usize = 4;
         let mut hist = vec![0usize; WAYS * k * k];
         let mut prev = 0usize;
-        let chunks = z.chunks_exact(WAYS);
-        let tail = chunks.remainder();
-        for c in chunks {
-            for (w, &v) in c.iter().enumerate() {
-                let r = self.rank(v);
-                hist[w * k * k + prev * k + r] += 1;
+        // The buckets of a chunk first (a loop without branches, which vectorises), then the
+        // ranks and the histogram.
+        const CHUNK: usize = 256;
+        let mut buckets = [0u16; CHUNK];
+        for c in z.chunks(CHUNK) {
+            for (b, &v) in buckets.iter_mut().zip(c) {
+                *b = self.bucket(v) as u16;
+            }
+            let ways = c.chunks_exact(WAYS).zip(buckets.chunks_exact(WAYS));
+            let tail = c.len() - c.len() % WAYS;
+            for (vs, bs) in ways {
+                for w in 0..WAYS {
+                    let r = self.rank_in(bs[w] as usize, vs[w]);
+                    hist[w * k * k + prev * k + r] += 1;
+                    prev = r;
+                }
+            }
+            for (&v, &b) in c[tail..].iter().zip(&buckets[tail..]) {
+                let r = self.rank_in(b as usize, v);
+                hist[prev * k + r] += 1;
                 prev = r;
             }
-        }
-        for &v in tail {
-            let r = self.rank(v);
-            hist[prev * k + r] += 1;
-            prev = r;
         }
         let mut pairs = vec![0usize; k * k];
         for w in 0..WAYS {

@@ -4,6 +4,7 @@
 //! walk.
 
 use crate::PeakRule;
+use crate::decompose::Stats;
 
 /// Registration at the level `n` with windows of `2^k` samples (`k >= 1`) against the
 /// previous level's peaks `prev`. A candidate `c` in the gap `(a, b)` is registered when
@@ -174,22 +175,22 @@ fn inside<const ORDERED: bool, F: Fn(usize) -> (usize, f64)>(
         let below = |c: usize, zc: f64| {
             !ORDERED || zc <= za + (zb - za) * (c as f64 - a as f64) / (b as f64 - a as f64)
         };
-        let (c0, v0) = argmax(m0);
-        let ok0 = (c0 >= lo) & (c0 <= hi) & below(c0, v0);
-        mark(registered_at, c0, ok0, n);
-        e.push(c0, v0, ok0);
-        if m1 > m0 + 1 {
-            for m in m0 + 1..m1 {
+        // The first three windows from `m0` take the same test, without a branch: a window
+        // past `m1` starts past `hi` (and may hold stale entries, hence `m <= m1`).
+        for m in m0..m0 + 3 {
+            let (c, v) = argmax(m);
+            let ok = (m <= m1) & (c >= lo) & (c <= hi) & below(c, v);
+            mark(registered_at, c, ok, n);
+            e.push(c, v, ok);
+        }
+        if m1 > m0 + 2 {
+            for m in m0 + 3..=m1 {
                 let (c, v) = argmax(m);
-                let ok = below(c, v);
+                let ok = (c <= hi) & below(c, v);
                 mark(registered_at, c, ok, n);
                 e.push(c, v, ok);
             }
         }
-        let (c1, v1) = argmax(m1);
-        let ok1 = (m1 > m0) & (c1 <= hi) & below(c1, v1);
-        mark(registered_at, c1, ok1, n);
-        e.push(c1, v1, ok1);
         e.push_kept(b, zb);
         a = b;
         za = zb;
@@ -283,15 +284,23 @@ impl WindowMaxima {
         }
     }
 
-    /// Builds the entries of level-0 window `w` (samples `w 2^H ..`) of `z`.
-    pub(crate) fn build(&mut self, z: &[f64], w: usize) {
+    /// Builds the entries of level-0 window `w` (samples `w 2^H ..`) of `z`, and adds those
+    /// samples to `stats` (in the same pass when the window is whole); false when one of them
+    /// is not finite.
+    pub(crate) fn build(&mut self, z: &[f64], w: usize, stats: &mut Stats) -> bool {
         let h = self.height;
-        if h == 0 {
-            return;
-        }
         let start = w << h;
         let end = (start + (1 << h)).min(z.len());
-        let src: &[f64] = if end - start == 1 << h {
+        let whole = end - start == 1 << h;
+        if !whole || h == 0 {
+            if !stats.add(&z[start..end]) {
+                return false;
+            }
+        }
+        if h == 0 {
+            return true;
+        }
+        let src: &[f64] = if whole {
             &z[start..end]
         } else {
             self.padded.clear();
@@ -307,28 +316,46 @@ impl WindowMaxima {
             &mut self.pos[base..base + half],
             &mut self.val[base..base + half],
         );
-        for (j, ((p, v), pair)) in pos
-            .iter_mut()
-            .zip(val.iter_mut())
-            .zip(src.chunks_exact(2))
-            .enumerate()
-        {
-            let right = pair[1] > pair[0];
-            *p = (start + 2 * j) as u32 + right as u32;
-            *v = if right { pair[1] } else { pair[0] };
+        if whole {
+            if !stats.add_pairs(src, start as u32, pos, val) {
+                return false;
+            }
+        } else {
+            for (j, ((p, v), pair)) in pos
+                .iter_mut()
+                .zip(val.iter_mut())
+                .zip(src.chunks_exact(2))
+                .enumerate()
+            {
+                let right = pair[1] > pair[0];
+                // a pair past the profile's end points at its last sample, so that every
+                // entry names a sample (the registration looks at windows past the end)
+                *p = (start + 2 * j + right as usize).min(z.len() - 1) as u32;
+                *v = if right { pair[1] } else { pair[0] };
+            }
         }
         // each coarser level from the one below
         for k in 1..h {
             let count = 1usize << (h - k);
             let below = self.off[k] + slot * count;
             let above = self.off[k + 1] + slot * count / 2;
-            for j in 0..count / 2 {
-                let (l, r) = (below + 2 * j, below + 2 * j + 1);
-                let right = self.val[r] > self.val[l];
-                self.pos[above + j] = if right { self.pos[r] } else { self.pos[l] };
-                self.val[above + j] = if right { self.val[r] } else { self.val[l] };
+            let (pos_lo, pos_hi) = self.pos.split_at_mut(self.off[k + 1]);
+            let (val_lo, val_hi) = self.val.split_at_mut(self.off[k + 1]);
+            let above_pos = &mut pos_hi[above - self.off[k + 1]..][..count / 2];
+            let above_val = &mut val_hi[above - self.off[k + 1]..][..count / 2];
+            let below_pos = &pos_lo[below..below + count];
+            let below_val = &val_lo[below..below + count];
+            for ((p, v), (bp, bv)) in above_pos
+                .iter_mut()
+                .zip(above_val.iter_mut())
+                .zip(below_pos.chunks_exact(2).zip(below_val.chunks_exact(2)))
+            {
+                let right = bv[1] > bv[0];
+                *p = if right { bp[1] } else { bp[0] };
+                *v = if right { bv[1] } else { bv[0] };
             }
         }
+        true
     }
 
     /// The highest sample of level-0 window `w` (after [`Self::build`]).

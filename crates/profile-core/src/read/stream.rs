@@ -25,6 +25,7 @@ use std::path::{Path, PathBuf};
 use super::csv_text::{Layout, layout, scale};
 use super::report::ReadReport;
 use rayon::prelude::*;
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
 use super::table::{Separator, parse_number, parse_table, strip_comment};
 use super::units::split_name_unit;
@@ -160,9 +161,125 @@ impl LineFormat {
         (k == self.ncols).then_some(Line::Row(x, z))
     }
 
+    /// The lines of a piece of whole lines, in order, as `str::lines` cuts them and
+    /// [`Self::parse`] reads them. The common line (numbers between single separators, see
+    /// [`Self::parse_plain`]) is read straight from the bytes, its end found on the way;
+    /// any other line is cut out and goes through [`Self::parse`].
+    fn parse_piece(&self, piece: &str, out: &mut Vec<Line>) {
+        let bytes = piece.as_bytes();
+        let plain = self.plain_separator();
+        let mut i = 0;
+        while i < bytes.len() {
+            if let Some(sep) = plain {
+                if let Some((line, next)) = self.parse_plain_at(bytes, i, sep) {
+                    out.push(line);
+                    i = next;
+                    continue;
+                }
+            }
+            let end = bytes[i..]
+                .iter()
+                .position(|&b| b == b'\n')
+                .map_or(bytes.len(), |k| i + k);
+            let mut line = &piece[i..end];
+            if end < bytes.len() {
+                line = line.strip_suffix('\r').unwrap_or(line);
+            }
+            out.push(self.parse(line));
+            i = end + 1;
+        }
+    }
+
+    /// The separator byte of [`Self::parse_plain`]'s lines (a blank for a whitespace table),
+    /// `None` when no line is read that way.
+    fn plain_separator(&self) -> Option<u8> {
+        match self.separator {
+            _ if self.decimal_comma => None,
+            Separator::Comma => Some(b','),
+            Separator::Semicolon => Some(b';'),
+            Separator::Tab => Some(b'\t'),
+            Separator::Whitespace => Some(b' '),
+            Separator::Mixed => None,
+        }
+    }
+
+    /// [`Self::parse_plain`] of the line that starts at `bytes[i]`, read in place: the line
+    /// and the start of the next one. A line ends at `\n`, `\r\n`, or the piece's end (a
+    /// final `\r` there included).
+    #[inline]
+    fn parse_plain_at(&self, bytes: &[u8], mut i: usize, sep: u8) -> Option<(Line, usize)> {
+        let blanks = self.separator == Separator::Whitespace;
+        let len = bytes.len();
+        // the line ends at `j`: the index after its end, or None when it does not end there
+        let line_end = |j: usize| -> Option<usize> {
+            match bytes.get(j) {
+                None => Some(len),
+                Some(b'\n') => Some(j + 1),
+                Some(b'\r') => match bytes.get(j + 1) {
+                    None => Some(len),
+                    Some(b'\n') => Some(j + 2),
+                    Some(_) => None,
+                },
+                Some(_) => None,
+            }
+        };
+        let (mut x, mut z) = (0.0, f64::NAN);
+        let mut k = 0;
+        loop {
+            if blanks {
+                while matches!(bytes.get(i), Some(b' ' | b'\t')) {
+                    i += 1;
+                }
+                if let Some(next) = line_end(i) {
+                    return (k == self.ncols && k > 0).then_some((Line::Row(x, z), next));
+                }
+            }
+            if k == self.ncols {
+                return None;
+            }
+            let (v, after) = match fast_number(bytes, i) {
+                Some((v, after)) if is_field_end(bytes, after, sep, blanks) => (v, after),
+                _ => {
+                    let start = i;
+                    while matches!(
+                        bytes.get(i),
+                        Some(b'0'..=b'9' | b'.' | b'-' | b'+' | b'e' | b'E')
+                    ) {
+                        i += 1;
+                    }
+                    if i == start {
+                        return None;
+                    }
+                    (lexical_core::parse(&bytes[start..i]).ok()?, i)
+                }
+            };
+            i = after;
+            if k == self.z_col {
+                z = v;
+            }
+            if Some(k) == self.x_col {
+                x = v;
+            }
+            k += 1;
+            if let Some(next) = line_end(i) {
+                return (k == self.ncols).then_some((Line::Row(x, z), next));
+            }
+            match bytes[i] {
+                b' ' | b'\t' if blanks => {}
+                b if b == sep && !blanks => {
+                    i += 1;
+                    if line_end(i).is_some() {
+                        return None;
+                    }
+                }
+                _ => return None,
+            }
+        }
+    }
+
     /// The lines of a block of whole lines, in order; pieces of [`PIECE_BYTES`] cut at line
     /// ends are parsed in parallel.
-    fn parse_block(&self, text: &str) -> Vec<Line> {
+    fn parse_block(&self, text: &str) -> Vec<Vec<Line>> {
         let mut pieces = Vec::with_capacity(text.len() / PIECE_BYTES + 1);
         let mut rest = text;
         while rest.len() > PIECE_BYTES {
@@ -177,11 +294,137 @@ impl LineFormat {
         if !rest.is_empty() {
             pieces.push(rest);
         }
-        let parsed: Vec<Vec<Line>> = pieces
+        pieces
             .par_iter()
-            .map(|piece| piece.lines().map(|l| self.parse(l)).collect())
-            .collect();
-        parsed.concat()
+            .map(|piece| {
+                // a line is at least two bytes
+                let mut out = Vec::with_capacity(piece.len() / 16);
+                self.parse_piece(piece, &mut out);
+                out
+            })
+            .collect()
+    }
+}
+
+/// Whether a number read up to `bytes[i]` ends its field there: at a separator (a blank for
+/// a whitespace table), a line end or the end.
+#[inline]
+fn is_field_end(bytes: &[u8], i: usize, sep: u8, blanks: bool) -> bool {
+    match bytes.get(i) {
+        None | Some(b'\n' | b'\r') => true,
+        Some(b' ' | b'\t') if blanks => true,
+        Some(&b) => b == sep && !blanks,
+    }
+}
+
+/// Exact powers of ten up to `10^22`, the largest an `f64` holds exactly.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// A number at `bytes[i]` of the form `-?digits(.digits)?` with at most 19 digits whose value
+/// as an integer is below `2^53` and at most 22 after the point, and the index after it. The
+/// integer and the power of ten are then exact `f64`s, so their quotient is the correctly
+/// rounded value (Clinger's fast path): the number `str::parse` and `lexical-core` give.
+/// `None` for any other form (the caller then parses it the general way).
+#[inline]
+fn fast_number(bytes: &[u8], mut i: usize) -> Option<(f64, usize)> {
+    let negative = bytes.get(i) == Some(&b'-');
+    i += usize::from(negative);
+    let mut m: u64 = 0;
+    let mut digits = 0usize;
+    while let Some(d) = bytes
+        .get(i)
+        .map(|b| b.wrapping_sub(b'0'))
+        .filter(|&d| d < 10)
+    {
+        m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+        digits += 1;
+        i += 1;
+    }
+    if digits == 0 {
+        return None;
+    }
+    let mut fraction = 0usize;
+    if bytes.get(i) == Some(&b'.') {
+        i += 1;
+        while let Some(d) = bytes
+            .get(i)
+            .map(|b| b.wrapping_sub(b'0'))
+            .filter(|&d| d < 10)
+        {
+            m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+            fraction += 1;
+            i += 1;
+        }
+        if fraction == 0 {
+            return None;
+        }
+    }
+    if digits + fraction > 19 || m >= 1 << 53 || fraction > 22 {
+        return None;
+    }
+    // below 2^53, so the signed conversion (one instruction) is exact
+    let v = m as i64 as f64 / POW10[fraction];
+    Some((if negative { -v } else { v }, i))
+}
+
+/// A block of the body parsed by the reading thread: its pieces' lines and its bytes.
+type BlockResult = std::result::Result<(Vec<Vec<Line>>, u64), BlockError>;
+
+/// Why the reading thread stopped early.
+#[derive(Debug)]
+enum BlockError {
+    Io(std::io::Error),
+    /// The block is not UTF-8; `newlines` line ends precede the first bad byte in it.
+    NotUtf8 {
+        newlines: usize,
+    },
+}
+
+/// The reading thread: the body in blocks of [`BLOCK`] bytes cut at a line end, each checked
+/// as UTF-8 and parsed ([`LineFormat::parse_block`]) and sent in order; stops at the end of
+/// the file, at the first error (sent) or when the stream is gone.
+fn read_blocks(mut reader: BufReader<File>, format: LineFormat, send: SyncSender<BlockResult>) {
+    let mut carry: Vec<u8> = Vec::new();
+    loop {
+        let mut buf = std::mem::take(&mut carry);
+        let mut bytes = 0u64;
+        let mut eof = false;
+        loop {
+            let before = buf.len();
+            let n = match (&mut reader).take(BLOCK as u64).read_to_end(&mut buf) {
+                Ok(n) => n,
+                Err(e) => {
+                    let _ = send.send(Err(BlockError::Io(e)));
+                    return;
+                }
+            };
+            bytes += n as u64;
+            if n < BLOCK {
+                eof = true;
+                break;
+            }
+            // Whole lines only: the start of the last one waits for the next block.
+            if let Some(i) = buf[before..].iter().rposition(|&b| b == b'\n') {
+                carry = buf.split_off(before + i + 1);
+                break;
+            }
+        }
+        let parsed = match std::str::from_utf8(&buf) {
+            Ok(text) => Ok((format.parse_block(text), bytes)),
+            Err(e) => Err(BlockError::NotUtf8 {
+                newlines: buf[..e.valid_up_to()]
+                    .iter()
+                    .filter(|&&b| b == b'\n')
+                    .count(),
+            }),
+        };
+        let stop = eof || parsed.is_err();
+        if send.send(parsed).is_err() || stop {
+            return;
+        }
     }
 }
 
@@ -200,18 +443,15 @@ pub struct StreamReport {
 #[derive(Debug)]
 pub struct ProfileStream {
     path: PathBuf,
-    reader: BufReader<File>,
+    /// The parsed blocks of the body, from the reading thread.
+    blocks: Receiver<BlockResult>,
     total_bytes: u64,
     bytes_read: u64,
     /// Line number of the next line to read (one-based).
     line_no: usize,
-    format: LineFormat,
-    /// Parsed lines of the current block not yet handed out.
+    /// Parsed lines of the current piece, and the pieces of the block, not yet handed out.
     lines: std::vec::IntoIter<Line>,
-    /// The start of a line whose end is in the next block.
-    carry: Vec<u8>,
-    /// Set once the file's last byte was read.
-    eof: bool,
+    pieces: std::vec::IntoIter<Vec<Line>>,
     /// Column of `x` (for `x,z`), column of `z`, and their scales to metres.
     x_col: Option<(usize, f64)>,
     z_col: (usize, f64),
@@ -332,22 +572,28 @@ impl ProfileStream {
         }
         // Lines after the head's last data row: a trailer if the head ended with one.
         let trailer = table.trailer.first().map(|(l, _)| *l);
+        let format = LineFormat {
+            separator: table.separator,
+            decimal_comma: table.decimal_comma,
+            ncols: table.ncols,
+            x_col: x_col.map(|c| c.0),
+            z_col: z_col.0,
+        };
+        // The body is read and parsed a block ahead of the one handed out, by a thread of its
+        // own; it ends when the file does or when the stream is dropped.
+        let (send, blocks) = sync_channel(1);
+        std::thread::Builder::new()
+            .name("profile-stream".into())
+            .spawn(move || read_blocks(reader, format, send))
+            .map_err(io)?;
         Ok(Some(Self {
             path: path.to_path_buf(),
-            reader,
+            blocks,
             total_bytes,
             bytes_read,
             line_no: head_lines + 1,
-            format: LineFormat {
-                separator: table.separator,
-                decimal_comma: table.decimal_comma,
-                ncols: table.ncols,
-                x_col: x_col.map(|c| c.0),
-                z_col: z_col.0,
-            },
             lines: Vec::new().into_iter(),
-            carry: Vec::new(),
-            eof: false,
+            pieces: Vec::new().into_iter(),
             x_col,
             z_col,
             dx,
@@ -404,6 +650,10 @@ impl ProfileStream {
         }
         loop {
             let Some(line) = self.lines.next() else {
+                if let Some(piece) = self.pieces.next() {
+                    self.lines = piece.into_iter();
+                    continue;
+                }
                 if !self.next_block()? {
                     return Ok(None);
                 }
@@ -436,51 +686,29 @@ impl ProfileStream {
         }
     }
 
-    /// Reads and parses the next block of whole lines; `false` at the end of the file.
+    /// The next parsed block of whole lines; `false` at the end of the file.
     fn next_block(&mut self) -> Result<bool> {
-        if self.eof {
-            return Ok(false);
-        }
         let io = |path: &Path, e: std::io::Error| ProfileError::Io {
             path: path.to_path_buf(),
             source: e,
         };
-        let mut buf = std::mem::take(&mut self.carry);
-        loop {
-            let before = buf.len();
-            let n = (&mut self.reader)
-                .take(BLOCK as u64)
-                .read_to_end(&mut buf)
-                .map_err(|e| io(&self.path, e))?;
-            self.bytes_read += n as u64;
-            if n < BLOCK {
-                self.eof = true;
-                break;
+        match self.blocks.recv() {
+            // the reading thread is done
+            Err(_) => Ok(false),
+            Ok(Ok((pieces, bytes))) => {
+                self.bytes_read += bytes;
+                self.pieces = pieces.into_iter();
+                Ok(true)
             }
-            // Whole lines only: the start of the last one waits for the next block.
-            if let Some(i) = buf[before..].iter().rposition(|&b| b == b'\n') {
-                self.carry = buf.split_off(before + i + 1);
-                break;
-            }
-        }
-        let text = std::str::from_utf8(&buf).map_err(|e| {
-            io(
+            Ok(Err(BlockError::Io(e))) => Err(io(&self.path, e)),
+            Ok(Err(BlockError::NotUtf8 { newlines })) => Err(io(
                 &self.path,
                 std::io::Error::new(
                     std::io::ErrorKind::InvalidData,
-                    format!(
-                        "line {} is not UTF-8 text",
-                        self.line_no
-                            + buf[..e.valid_up_to()]
-                                .iter()
-                                .filter(|&&b| b == b'\n')
-                                .count()
-                    ),
+                    format!("line {} is not UTF-8 text", self.line_no + newlines),
                 ),
-            )
-        })?;
-        self.lines = self.format.parse_block(text).into_iter();
-        Ok(true)
+            )),
+        }
     }
 
     /// One row into the uniform profile: binning, then gap filling.
@@ -635,4 +863,109 @@ fn check_value(path: &Path, line: usize, v: f64, c: usize, what: &str, nan_ok: b
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The fast path gives `str::parse`'s number, bit for bit, wherever it answers, and
+    /// answers for the common decimals; other forms are left to the general parser.
+    #[test]
+    fn fast_numbers_are_those_of_str_parse() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut texts: Vec<String> = [
+            "0",
+            "-0",
+            "-0.0",
+            "0.0000",
+            "7",
+            "007.50",
+            "1.5",
+            "-1.2345",
+            "9007199254740991",
+            "9007199254740992",
+            "0.9007199254740991",
+            "1234567890123456789",
+            "12345678901234567890",
+            "0.0000000000000000000001",
+            "0.00000000000000000000001",
+            "1.",
+            ".5",
+            "1e5",
+            "-",
+            "",
+            "1.7976931348623157",
+            "4.9406564584124654",
+            "123456.78901234567",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        for _ in 0..20_000 {
+            let digits = rng.random_range(1..=15);
+            let point = rng.random_range(0..=digits);
+            let mut s = String::new();
+            if rng.random_bool(0.5) {
+                s.push('-');
+            }
+            for k in 0..digits {
+                if k == point && k > 0 {
+                    s.push('.');
+                }
+                s.push(char::from(b'0' + rng.random_range(0..10u8)));
+            }
+            texts.push(s);
+        }
+        let mut fast = 0;
+        for t in &texts {
+            let bytes = t.as_bytes();
+            if let Some((v, end)) = fast_number(bytes, 0) {
+                if end == bytes.len() {
+                    let want: f64 = t.parse().unwrap();
+                    assert_eq!(v.to_bits(), want.to_bits(), "{t}");
+                    fast += 1;
+                }
+            }
+        }
+        assert!(fast > 19_000, "{fast} of {} by the fast path", texts.len());
+        for t in [
+            "1.",
+            ".5",
+            "-",
+            "",
+            "12345678901234567890",
+            "9007199254740992",
+        ] {
+            assert!(fast_number(t.as_bytes(), 0).is_none(), "{t}");
+        }
+    }
+
+    /// A piece read in place gives the lines `str::lines` and [`LineFormat::parse`] give:
+    /// CRLF and LF ends, a final `\r`, blanks, trailing separators, exponents, text, comments.
+    #[test]
+    fn pieces_read_in_place_as_line_by_line() {
+        let text = "1.5,2.25\r\n-0.0,7\n1e3,2E-2\n3.5,4.5,\n\n# note\n5,6 \n 7,8\n9,10,11\nx,y\n\
+                    12345678901234567890,1\n-,1\n1.,2\n.5,3\n1,2\r";
+        for (separator, text) in [
+            (Separator::Comma, text.to_string()),
+            (Separator::Whitespace, text.replace(',', " ")),
+            (Separator::Tab, text.replace(',', "\t")),
+        ] {
+            for x_col in [None, Some(0)] {
+                let format = LineFormat {
+                    separator,
+                    decimal_comma: false,
+                    ncols: 2,
+                    x_col,
+                    z_col: 1,
+                };
+                let mut got = Vec::new();
+                format.parse_piece(&text, &mut got);
+                let want: Vec<Line> = text.lines().map(|l| format.parse(l)).collect();
+                assert_eq!(format!("{got:?}"), format!("{want:?}"), "{separator:?}");
+            }
+        }
+    }
 }

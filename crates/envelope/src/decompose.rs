@@ -200,16 +200,15 @@ pub(crate) fn interpolate_peaks(z: &[f64], peaks: &[usize]) -> Vec<f64> {
 ///
 /// The work is shared across levels (the result is bit for bit that of the level-by-level
 /// [`crate::reference::decompose`]):
-/// - one pass over the samples copies them into the result, checks that they are finite,
-///   takes the maximum of every block of eight and sums the last envelope (the profile
-///   itself); the block maxima of every coarser level follow by pairwise reduction, `R/4`
-///   values in all, and the highest sample of a window is found by descending that pyramid;
-/// - a level's registration walks the gaps between the previous level's peaks and looks only
-///   at the windows that meet a gap's middle third, without data-dependent branches, writing
-///   the merged peak list and summing the level's mean envelope in closed form per gap as it
-///   goes, in the reference's order;
-/// - one last pass over the samples counts the contact runs and the samples above every level's
-///   mean envelope at once (the contact counter).
+/// - one pass over the profile, level-0 window after level-0 window, checks the samples,
+///   sums the last envelope (the profile itself), builds the window's maxima of every level
+///   by pairwise reduction and runs the region up to the window's level-0 peak through every
+///   level's registration while it is in cache: the windows that meet a gap's middle third,
+///   without data-dependent branches, the merged peak list in a small buffer and the level's
+///   mean envelope summed in closed form per gap, carried from region to region in the
+///   reference's order;
+/// - a second pass counts the contact runs and the samples above every level's mean
+///   envelope at once (the contact counter).
 ///
 /// The crate docs' "Cost" section gives the measured figures.
 ///

@@ -28,24 +28,29 @@
 //! `L_n = R dx`.
 //!
 //! ## Cost
-//! [`decompose`] shares the work across levels:
-//! - one pass over the samples copies them into the result, checks that they are finite, takes
-//!   the maximum of every block of eight and the extremes, and sums the last envelope (the
-//!   profile itself) in the reference's order; [`decompose_owned`] takes the profile by value
-//!   and moves its heights into the result instead of copying them;
-//! - the coarser window maxima follow by pairwise reduction (`R/4` values);
-//! - a level's registration walks the gaps between the previous level's peaks. A gap's middle
-//!   third meets a first and a last window, whose candidates are tested, and windows between
-//!   them, whose candidates lie inside it. The candidate of a window of 2, 4 or 8 samples is a
-//!   fixed tournament over its samples, that of a coarser window a descent of the pyramid
-//!   that picks a child by the comparison's value; no branch depends on the data. Every
-//!   candidate is written past the end of the merged list and kept by advancing the length,
-//!   and the level's mean envelope is summed in closed form per gap in the same walk, in the
-//!   reference's order (a dropped candidate adds `-0.0`, which changes no float). The last
-//!   registered level keeps no list, only its sum and count;
-//! - one last pass counts the contact runs and bearing samples of every level at once.
+//! [`decompose`] shares the work across levels and reads the profile twice:
+//! - one pass, level-0 window after level-0 window: the window's samples are checked to be
+//!   finite, summed for the last envelope (the profile itself, in the reference's order) and
+//!   their extremes taken, in the loop that takes the highest of every pair; the highest
+//!   sample of every coarser window follows by pairwise reduction, kept for two level-0
+//!   windows (`WindowMaxima`, 24 bytes a sample of a window, so nothing as long as the profile
+//!   but the heights and `registered_at`);
+//! - in the same pass, the region between the previous level-0 peak and this window's goes
+//!   through every level's registration while its samples, its maxima and its lists are in
+//!   cache. That is exact: a level-0 peak stays registered at every level, and a window that
+//!   holds a registered peak has it as its candidate (the first highest sample of a window
+//!   that contains it), so what a level registers between two level-0 peaks depends only on
+//!   the samples between them. A region's level walks its gaps; three windows a gap meeting
+//!   the middle third are tested without a branch (more only when the gap is long), each
+//!   candidate written past the end of the merged list and kept by advancing its length, and
+//!   the level's envelope sum carried from region to region in closed form per gap, in the
+//!   reference's order (a dropped candidate adds `-0.0`, which changes no float);
+//! - a second pass counts the contact runs and bearing samples of every level at once. It
+//!   cannot join the first: its thresholds are the mean envelopes of the whole profile.
 //!
-//! The level-by-level [`reference`](mod@reference) takes about a dozen passes a level. All three give the same
+//! [`decompose_owned`] takes the profile by value and moves its heights into the result; the
+//! borrowing [`decompose`] copies them first. The level-by-level
+//! [`reference`](mod@reference) takes about a dozen passes a level. All three give the same
 //! numbers bit for bit (`tests/it/same_as_reference.rs`).
 //!
 //! Measured on the quiet 2-core machine before the shared-work implementation, with
@@ -58,45 +63,40 @@
 //! | 10^5 | 15.9 ms | 0.18 ms | 86 |
 //! | 10^7 | 1.12 s | 17.5 ms | 64 |
 //!
-//! The present implementation against the one before it (the one-pass window maximum, the
-//! registration scanning each gap's windows with branches, a separate pass for the finiteness
-//! check and for the copy), measured in turn on the 2-core machine at load average 5 to 9
-//! (`uptime`; other builds running). Criterion's wall times scattered by a factor of two
-//! between runs there, so the table gives CPU time (the thread's user + system time, page
-//! faults included), from
+//! The builds since, in CPU time (the thread's user + system time, page faults included) from
 //! `cargo run --profile bench -p envelope --example cpu_time -- 10000000 10` (and
-//! `1000000 100`), two runs each; `vector_max` is the bench's maximum with eight accumulators,
-//! the floor of any pass over the samples:
+//! `1000000 100`), two runs each on the 2-core machine with other builds running (load
+//! average in brackets, `uptime`); `vector_max` is the bench's maximum with eight
+//! accumulators, the floor of any pass over the samples. "Level by level" is the build that
+//! walked each level over the whole profile with a profile-long pyramid of block maxima;
+//! "blocked" is the present one:
 //!
-//! | samples | before | `decompose` | `decompose_owned` | copy into fresh memory | `vector_max` | `decompose` / `vector_max` | `decompose_owned` / `vector_max` |
+//! | samples | build | `decompose` | `decompose_owned` | copy into fresh memory | `vector_max` | `decompose` / `vector_max` | `decompose_owned` / `vector_max` |
 //! |---|---|---|---|---|---|---|---|
-//! | 10^6 | 69 to 80 ms | 33 to 52 ms | 32 to 49 ms | 1.6 to 3.0 ms | 0.87 to 1.6 ms | 33 to 38 | 30 to 37 |
-//! | 10^7 | 709 to 770 ms | 581 to 636 ms | 466 to 522 ms | 116 to 125 ms | 13.2 to 15.0 ms | 42 to 44 | 35 |
+//! | 10^6 | level by level (5 to 9) | 33 to 52 ms | 32 to 49 ms | 1.6 to 3.0 ms | 0.87 to 1.6 ms | 33 to 38 | 30 to 37 |
+//! | 10^7 | level by level (4) | 447 to 545 ms | 381 to 477 ms | 102 to 109 ms | 12.6 to 13.7 ms | 36 to 40 | 30 to 35 |
+//! | 10^6 | blocked (6) | 24.4 ms | 22.9 ms | 2.3 ms | 0.85 ms | 29 | 27 |
+//! | 10^7 | blocked (6 to 7) | 298 to 335 ms | 201 to 232 ms | 95 to 103 ms | 12.6 to 12.8 ms | 24 to 26 | 16 to 18 |
 //!
-//! Criterion (wall time, the same runs' conditions, medians):
-//! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3 'envelope_search/(decompose|decompose_owned|vector_max|copy)/(1000000|10000000)$'`
-//! gave at 10^6 `decompose` 43 ms (the build before: 126 ms in the run just before it, 62 ms
-//! half an hour earlier), `decompose_owned` 42 ms, `vector_max` 0.80 ms, `copy` 2.0 ms; at
-//! 10^7 `decompose` 0.68 to 1.4 s (the build before: 0.83 to 0.93 s), `decompose_owned`
-//! 0.77 s, `vector_max` 22 ms, `copy` 0.18 to 0.20 s.
+//! Criterion (wall time, medians, load average 5 to 6):
+//! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3 'envelope_search/(decompose|decompose_owned|vector_max)/10000000$'`
+//! gave `decompose` 458 ms, `decompose_owned` 325 ms, `vector_max` 16.0 ms (29 and 20
+//! passes; wall time on the loaded machine runs above the CPU time).
 //!
-//! **The goal of 10 vectorised passes is not met**: the decomposition of 10^7 samples costs
-//! about 35 (`decompose_owned`) to 43 (`decompose`) of them in CPU time, against 50 to 55
-//! before, and about 35 at 10^6 (against some 80 before). The copy that the borrowing
-//! [`decompose`] puts in its result alone costs 8 passes here: fresh memory is mapped a page
-//! at a time, and a page fault costs some 5 us on this virtual machine.
+//! **The goal of 10 vectorised passes is not met**: `decompose_owned`, the case that can
+//! reach it, costs 16 to 18 of them in CPU time at 10^7 samples (30 to 35 before the blocked
+//! walk), `decompose` 24 to 26. The borrowing [`decompose`] cannot reach it: the copy that its
+//! result holds costs 8 passes alone (fresh memory is mapped a page at a time, and a page
+//! fault costs some 5 us on this virtual machine), so `decompose_owned` is the bench's
+//! headline case and both stay in the bench.
 //!
-//! Where the time goes now (10^7 samples, 12 levels, four calls timed per phase, wall time at
-//! load average 7): the first scan and the copy 18 %, the registrations 64 % (the finest level,
-//! windows of two samples, 15 %; the next 12 %; then 7, 7, 7, 5, 4, 3, 2, 2 %), the contact
-//! counter 13 %, the pyramid 3 %, the allocation of `registered_at` 3 %. The registrations of
-//! the fine levels each stream through all the samples (the gaps are a few samples long) and
-//! write the merged list into fresh memory; the envelope sums are chains of dependent
-//! additions that must keep the reference's order to stay bit for bit equal (the profile's
-//! own sum alone is `R` additions in a row). What would go further: the levels' walks run
-//! together over blocks of the profile that stay in cache (each level consumes the previous
-//! level's list as it is written, so no list reaches memory), and the buffers kept from one
-//! level to the next.
+//! Where the time goes now (10^7 samples, 12 levels, `perf record` of the example, in
+//! vectorised passes): the registrations about 10 (the sum of each level is a chain of
+//! dependent additions, four a gap, that must keep the reference's order to stay bit for
+//! bit equal; the fine levels have a gap every six samples), the contact counter about 4
+//! (a rank through a bucket table and a pair histogram, scalar, a sample at a time), the
+//! first pass's pair maxima and profile sum about 2.5 (the profile's sum alone is `R`
+//! additions in a row), the page faults of `registered_at` about 1.
 
 mod decompose;
 mod long_wave;

@@ -6,8 +6,9 @@
 //! returns. The head of the file (its first 256 KiB) goes through the in-memory table reader,
 //! which finds the separator, decimal mark, header, units and columns; the rest is read in
 //! blocks of [`BLOCK`] bytes cut at a line end, whose lines are parsed with those settings
-//! (each field once, nothing allocated a line), the pieces of a block in parallel (rayon),
-//! then handed out in order. Dropout gaps are filled as they close, with the
+//! (each field once, read in place, nothing allocated a line; the common decimals by an exact
+//! fast path), the pieces of a block in parallel (rayon), by a thread of the stream that
+//! works one block ahead of the one handed out, in order. Dropout gaps are filled as they close, with the
 //! same interpolation; the limit on the dropout fraction, a property of the whole file, is
 //! checked by [`ProfileStream::finish`].
 //!

@@ -124,18 +124,22 @@ fn run_stream(
                   out: &mut std::io::StdoutLock<'_>,
                   open: &mut bool|
      -> anyhow::Result<()> {
-        let done: Vec<Decomposition> = segs
-            .par_iter()
-            .map(|s| s.decompose())
+        // each segment's heights moved into its decomposition, not copied
+        let done: Vec<(usize, usize, Decomposition)> = segs
+            .into_par_iter()
+            .map(|s| {
+                let (index, start) = (s.index, s.start);
+                s.into_decomposition().map(|d| (index, start, d))
+            })
             .collect::<Result<_, _>>()
             .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
         let mut text = String::new();
-        for (s, d) in segs.iter().zip(&done) {
+        for (index, start, d) in done {
             if args.jsonl {
-                text += &segment_line(s.index, s.start, dx, d).to_string();
+                text += &segment_line(index, start, dx, &d).to_string();
                 text.push('\n');
             }
-            per_segment.push((d.samples, d.levels.clone()));
+            per_segment.push((d.samples, d.levels));
         }
         if *open && !text.is_empty() {
             *open = emit(out, &text)?;

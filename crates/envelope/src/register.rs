@@ -292,10 +292,8 @@ impl WindowMaxima {
         let start = w << h;
         let end = (start + (1 << h)).min(z.len());
         let whole = end - start == 1 << h;
-        if !whole || h == 0 {
-            if !stats.add(&z[start..end]) {
-                return false;
-            }
+        if (!whole || h == 0) && !stats.add(&z[start..end]) {
+            return false;
         }
         if h == 0 {
             return true;

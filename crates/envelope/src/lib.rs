@@ -48,6 +48,11 @@
 //! - a second pass counts the contact runs and bearing samples of every level at once. It
 //!   cannot join the first: its thresholds are the mean envelopes of the whole profile.
 //!
+//! A level-0 window longer than 2^20 samples (a profile of more than 2^20 samples searched
+//! from more than 2^20 spacings) would make those two windows' maxima larger than a cache,
+//! and such a search takes the level-by-level [`reference`](mod@reference), as a profile
+//! of 2^32 samples or more does.
+//!
 //! [`decompose_owned`] takes the profile by value and moves its heights into the result; the
 //! borrowing [`decompose`] copies them first. The level-by-level
 //! [`reference`](mod@reference) takes about a dozen passes a level. All three give the same

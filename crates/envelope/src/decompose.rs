@@ -627,8 +627,8 @@ pub(crate) struct ContactCounter {
     origin: f64,
     scale: f64,
     /// For every bucket: the first threshold in it (the count below it) and one past the last.
-    first: Vec<u8>,
-    end: Vec<u8>,
+    first: Box<[u8; BUCKETS]>,
+    end: Box<[u8; BUCKETS]>,
 }
 
 const BUCKETS: usize = 4096;
@@ -655,8 +655,8 @@ impl ContactCounter {
             index_of,
             origin: min,
             scale,
-            first: vec![0; BUCKETS],
-            end: vec![0; BUCKETS],
+            first: Box::new([0; BUCKETS]),
+            end: Box::new([0; BUCKETS]),
         };
         let buckets: Vec<usize> = c.sorted.iter().map(|&u| c.bucket(u)).collect();
         for i in 0..BUCKETS {
@@ -678,6 +678,7 @@ impl ContactCounter {
     /// The rank of `v`, whose bucket is `i`.
     #[inline]
     fn rank_in(&self, i: usize, v: f64) -> usize {
+        let i = i & (BUCKETS - 1);
         let mut r = self.first[i] as usize;
         let e = self.end[i] as usize;
         while r < e && v > self.sorted[r] {

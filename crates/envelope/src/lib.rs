@@ -80,8 +80,8 @@
 //! |---|---|---|---|---|---|---|---|
 //! | 10^6 | level by level (5 to 9) | 33 to 52 ms | 32 to 49 ms | 1.6 to 3.0 ms | 0.87 to 1.6 ms | 33 to 38 | 30 to 37 |
 //! | 10^7 | level by level (4) | 447 to 545 ms | 381 to 477 ms | 102 to 109 ms | 12.6 to 13.7 ms | 36 to 40 | 30 to 35 |
-//! | 10^6 | blocked (6) | 24.4 ms | 22.9 ms | 2.3 ms | 0.85 ms | 29 | 27 |
-//! | 10^7 | blocked (6 to 7) | 298 to 335 ms | 201 to 232 ms | 95 to 103 ms | 12.6 to 12.8 ms | 24 to 26 | 16 to 18 |
+//! | 10^6 | blocked (3 to 6) | 24.4 to 25.0 ms | 21.2 to 22.9 ms | 2.3 to 3.0 ms | 0.68 to 0.85 ms | 29 to 37 | 27 to 31 |
+//! | 10^7 | blocked (3 to 7) | 297 to 335 ms | 201 to 232 ms | 95 to 103 ms | 12.6 to 12.9 ms | 24 to 26 | 16 to 18 |
 //!
 //! Criterion (wall time, medians, load average 5 to 6):
 //! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3 'envelope_search/(decompose|decompose_owned|vector_max)/10000000$'`

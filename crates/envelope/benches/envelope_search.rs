@@ -20,16 +20,18 @@ fn bench(c: &mut Criterion) {
         let p = profile(samples);
         group.throughput(Throughput::Elements(samples as u64));
         let params = params();
-        group.bench_with_input(BenchmarkId::new("decompose", samples), &p, |b, p| {
-            b.iter(|| decompose(black_box(p), &params).unwrap().levels.len())
-        });
-        // the profile cloned outside the timing, one clone per run
+        // The headline case: the profile given away (cloned outside the timing, one clone per
+        // run), as a survey's segments are.
         group.bench_with_input(BenchmarkId::new("decompose_owned", samples), &p, |b, p| {
             b.iter_batched(
                 || p.clone(),
                 |p| decompose_owned(p, &params).unwrap().levels.len(),
                 BatchSize::PerIteration,
             )
+        });
+        // the profile borrowed: its heights copied into the result
+        group.bench_with_input(BenchmarkId::new("decompose", samples), &p, |b, p| {
+            b.iter(|| decompose(black_box(p), &params).unwrap().levels.len())
         });
         group.bench_with_input(BenchmarkId::new("reference", samples), &p, |b, p| {
             b.iter(|| {

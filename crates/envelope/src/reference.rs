@@ -63,56 +63,12 @@ pub fn decompose(
             // q_N = 1: every sample is registered; the envelope is the profile.
             added.extend((0..r_len).filter(|&r| registered_at[r] == u8::MAX));
         } else {
-            let mut j = 0usize; // first index of `peaks` with peaks[j] >= c
-            let mut start = 0usize;
-            while start < r_len {
-                let end = (start + q).min(r_len);
-                let c = start + window_argmax(&z[start..end]);
-                start = end;
-                if n == 0 {
-                    added.push(c);
-                    continue;
-                }
-                while j < peaks.len() && peaks[j] < c {
-                    j += 1;
-                }
-                if j < peaks.len() && peaks[j] == c {
-                    continue;
-                }
-                let a = if j > 0 { peaks[j - 1] } else { 0 };
-                let b = if j < peaks.len() { peaks[j] } else { r_len - 1 };
-                let (ca, ba) = (3 * (c - a), b - a);
-                if c > a && c < b && ca >= ba && ca <= 2 * ba {
-                    if params.rule == PeakRule::Ordered {
-                        // previous envelope at c: the chord a-b, or flat beyond the end peaks
-                        let w_prev = match (j > 0, j < peaks.len()) {
-                            (true, true) => z[a] + (z[b] - z[a]) * (c - a) as f64 / (b - a) as f64,
-                            (false, _) => z[b],
-                            (true, false) => z[a],
-                        };
-                        if z[c] > w_prev {
-                            continue;
-                        }
-                    }
-                    added.push(c);
-                }
-            }
+            register_level(&z, q, n == 0, &peaks, params.rule, &mut added);
         }
         for &c in &added {
             registered_at[c] = n as u8;
         }
-        // merge the sorted lists
-        merged.clear();
-        let (mut i, mut k) = (0, 0);
-        while i < peaks.len() || k < added.len() {
-            if k >= added.len() || (i < peaks.len() && peaks[i] < added[k]) {
-                merged.push(peaks[i]);
-                i += 1;
-            } else {
-                merged.push(added[k]);
-                k += 1;
-            }
-        }
+        merge_sorted(&peaks, &added, &mut merged);
         std::mem::swap(&mut peaks, &mut merged);
 
         let wbar = envelope_sum(&z, &peaks) / r_len as f64;
@@ -120,28 +76,7 @@ pub fn decompose(
             wbar0 = wbar;
             wbar_prev = wbar;
         }
-        let (contacts, in_runs) = contact_runs(&z, wbar);
-        let length = r_len as f64 * dx;
-        let (contact_diameter, mean_interval) = if contacts == 0 {
-            (0.0, length)
-        } else {
-            (
-                in_runs as f64 * dx / contacts as f64,
-                length / contacts as f64,
-            )
-        };
-        levels.push(Level {
-            n,
-            q,
-            search_length: q as f64 * dx,
-            peaks: peaks.len(),
-            mean_envelope: wbar,
-            step: wbar_prev - wbar,
-            displacement: wbar0 - wbar,
-            contacts,
-            contact_diameter,
-            mean_interval,
-        });
+        levels.push(level_of(&z, dx, n, q, peaks.len(), wbar, wbar_prev, wbar0));
         wbar_prev = wbar;
         if let Some(e) = envelopes.as_mut() {
             e.push(interpolate_peaks(&z, &peaks));
@@ -155,6 +90,107 @@ pub fn decompose(
         registered_at,
         envelopes,
     })
+}
+
+/// The candidates level `n` (windows of `q` samples) adds to the registered `peaks`: every
+/// window's highest sample at level 0, else those in the middle third of the gap between
+/// the neighbouring registered peaks (eq. 5; [`PeakRule::Ordered`] also asks them not to
+/// stand above the previous envelope).
+fn register_level(
+    z: &[f64],
+    q: usize,
+    first: bool,
+    peaks: &[usize],
+    rule: PeakRule,
+    added: &mut Vec<usize>,
+) {
+    let r_len = z.len();
+    let mut j = 0usize; // first index of `peaks` with peaks[j] >= c
+    let mut start = 0usize;
+    while start < r_len {
+        let end = (start + q).min(r_len);
+        let c = start + window_argmax(&z[start..end]);
+        start = end;
+        if first {
+            added.push(c);
+            continue;
+        }
+        while j < peaks.len() && peaks[j] < c {
+            j += 1;
+        }
+        if j < peaks.len() && peaks[j] == c {
+            continue;
+        }
+        let a = if j > 0 { peaks[j - 1] } else { 0 };
+        let b = if j < peaks.len() { peaks[j] } else { r_len - 1 };
+        let (ca, ba) = (3 * (c - a), b - a);
+        if c > a && c < b && ca >= ba && ca <= 2 * ba {
+            if rule == PeakRule::Ordered {
+                // previous envelope at c: the chord a-b, or flat beyond the end peaks
+                let w_prev = match (j > 0, j < peaks.len()) {
+                    (true, true) => z[a] + (z[b] - z[a]) * (c - a) as f64 / (b - a) as f64,
+                    (false, _) => z[b],
+                    (true, false) => z[a],
+                };
+                if z[c] > w_prev {
+                    continue;
+                }
+            }
+            added.push(c);
+        }
+    }
+}
+
+/// Merges two sorted index lists into `out`.
+fn merge_sorted(peaks: &[usize], added: &[usize], out: &mut Vec<usize>) {
+    out.clear();
+    let (mut i, mut k) = (0, 0);
+    while i < peaks.len() || k < added.len() {
+        if k >= added.len() || (i < peaks.len() && peaks[i] < added[k]) {
+            out.push(peaks[i]);
+            i += 1;
+        } else {
+            out.push(added[k]);
+            k += 1;
+        }
+    }
+}
+
+/// The record of level `n`: its mean envelope `wbar`, the step from the previous level's
+/// and the displacement from level 0's, and the contact runs above `wbar`.
+#[allow(clippy::too_many_arguments)]
+fn level_of(
+    z: &[f64],
+    dx: f64,
+    n: usize,
+    q: usize,
+    peaks: usize,
+    wbar: f64,
+    wbar_prev: f64,
+    wbar0: f64,
+) -> Level {
+    let (contacts, in_runs) = contact_runs(z, wbar);
+    let length = z.len() as f64 * dx;
+    let (contact_diameter, mean_interval) = if contacts == 0 {
+        (0.0, length)
+    } else {
+        (
+            in_runs as f64 * dx / contacts as f64,
+            length / contacts as f64,
+        )
+    };
+    Level {
+        n,
+        q,
+        search_length: q as f64 * dx,
+        peaks,
+        mean_envelope: wbar,
+        step: wbar_prev - wbar,
+        displacement: wbar0 - wbar,
+        contacts,
+        contact_diameter,
+        mean_interval,
+    }
 }
 
 /// Index of the highest sample of a window, the lowest index on ties. The maximum is found

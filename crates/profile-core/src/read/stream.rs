@@ -28,8 +28,8 @@ use super::report::ReadReport;
 use rayon::prelude::*;
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
-use super::table::{Separator, parse_number, parse_table, strip_comment};
-use super::units::split_name_unit;
+use super::table::{Separator, Table, parse_number, parse_table, strip_comment};
+use super::units::{ColumnName, split_name_unit};
 use super::{ReadOptions, check_spacing};
 use crate::{ProfileError, Result};
 
@@ -477,6 +477,74 @@ pub struct ProfileStream {
     trailer: Option<usize>,
 }
 
+/// The head of the file, whole lines only (the rest of the last one is read with the body),
+/// and the bytes read; `None` when it is compressed, UTF-16 or not UTF-8 text.
+fn read_head(reader: &mut BufReader<File>) -> std::io::Result<Option<(String, u64)>> {
+    let mut head = Vec::with_capacity(HEAD);
+    reader.take(HEAD as u64).read_to_end(&mut head)?;
+    if head.starts_with(&[0x1f, 0x8b])
+        || head.starts_with(&[0xff, 0xfe])
+        || head.starts_with(&[0xfe, 0xff])
+    {
+        return Ok(None);
+    }
+    let mut bytes_read = head.len() as u64;
+    if head.len() == HEAD {
+        let cut = head.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        let mut rest = head.split_off(cut);
+        let mut line = Vec::new();
+        reader.read_until(b'\n', &mut line)?;
+        rest.extend_from_slice(&line);
+        bytes_read += line.len() as u64;
+        head.extend_from_slice(&rest);
+    }
+    Ok(String::from_utf8(head).ok().map(|t| (t, bytes_read)))
+}
+
+/// The names and length units of the header's columns, if it has a header.
+fn column_names(path: &Path, table: &Table) -> Result<Option<Vec<ColumnName>>> {
+    let Some((line, _, fields)) = &table.header else {
+        return Ok(None);
+    };
+    let mut v = Vec::with_capacity(fields.len());
+    for (k, f) in fields.iter().enumerate() {
+        v.push(split_name_unit(f).map_err(|u| ProfileError::Parse {
+            path: path.to_path_buf(),
+            line: *line,
+            message: format!(
+                "column {} {f:?}: unit `{u}` is not a length unit (m, cm, mm, µm, nm, Å)",
+                k + 1
+            ),
+        })?);
+    }
+    Ok(Some(v))
+}
+
+/// The head's rows `(x, z)` scaled to metres, checked as the in-memory reader checks its
+/// columns.
+fn head_rows(
+    path: &Path,
+    table: &Table,
+    x_col: Option<(usize, f64)>,
+    z_col: (usize, f64),
+) -> Result<Vec<(f64, f64)>> {
+    let mut rows = Vec::with_capacity(table.nrows());
+    for r in 0..table.nrows() {
+        let line = table.row_lines[r];
+        let z = table.get(r, z_col.0);
+        let x = match x_col {
+            Some((cx, _)) => table.get(r, cx),
+            None => 0.0,
+        };
+        check_value(path, line, z, z_col.0, "z", true)?;
+        if let Some((cx, _)) = x_col {
+            check_value(path, line, x, cx, "x", false)?;
+        }
+        rows.push((x * x_col.map_or(1.0, |c| c.1), z * z_col.1));
+    }
+    Ok(rows)
+}
+
 impl ProfileStream {
     /// Opens `path`; `Ok(None)` when the file is not a column profile this reader streams
     /// (module documentation).
@@ -491,50 +559,12 @@ impl ProfileStream {
         let file = File::open(path).map_err(io)?;
         let total_bytes = file.metadata().map_err(io)?.len();
         let mut reader = BufReader::with_capacity(1 << 20, file);
-        let mut head = Vec::with_capacity(HEAD);
-        (&mut reader)
-            .take(HEAD as u64)
-            .read_to_end(&mut head)
-            .map_err(io)?;
-        if head.starts_with(&[0x1f, 0x8b])
-            || head.starts_with(&[0xff, 0xfe])
-            || head.starts_with(&[0xfe, 0xff])
-        {
-            return Ok(None);
-        }
-        // Whole lines only: the rest of the last one is read with the body.
-        let mut bytes_read = head.len() as u64;
-        if head.len() == HEAD {
-            let cut = head.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-            let mut rest = head.split_off(cut);
-            let mut line = Vec::new();
-            reader.read_until(b'\n', &mut line).map_err(io)?;
-            rest.extend_from_slice(&line);
-            bytes_read += line.len() as u64;
-            head.extend_from_slice(&rest);
-        }
-        let Ok(text) = String::from_utf8(head) else {
+        let Some((text, bytes_read)) = read_head(&mut reader).map_err(io)? else {
             return Ok(None);
         };
         let head_lines = text.lines().count();
         let table = parse_table(path, &text)?;
-        let names = match &table.header {
-            None => None,
-            Some((line, _, fields)) => {
-                let mut v = Vec::with_capacity(fields.len());
-                for (k, f) in fields.iter().enumerate() {
-                    v.push(split_name_unit(f).map_err(|u| ProfileError::Parse {
-                        path: path.to_path_buf(),
-                        line: *line,
-                        message: format!(
-                            "column {} {f:?}: unit `{u}` is not a length unit (m, cm, mm, µm, nm, Å)",
-                            k + 1
-                        ),
-                    })?);
-                }
-                Some(v)
-            }
-        };
+        let names = column_names(path, &table)?;
         let names = names.as_deref();
         let mut rep = ReadReport::default();
         let (x_col, z_col) = match layout(&table, names, &mut rep) {
@@ -556,21 +586,7 @@ impl ProfileStream {
             return Ok(None);
         };
         let dx = check_spacing("dx", dx)?;
-        // The head's rows, checked as the in-memory reader checks its columns.
-        let mut rows = Vec::with_capacity(table.nrows());
-        for r in 0..table.nrows() {
-            let line = table.row_lines[r];
-            let z = table.get(r, z_col.0);
-            let x = match x_col {
-                Some((cx, _)) => table.get(r, cx),
-                None => 0.0,
-            };
-            check_value(path, line, z, z_col.0, "z", true)?;
-            if let Some((cx, _)) = x_col {
-                check_value(path, line, x, cx, "x", false)?;
-            }
-            rows.push((x * x_col.map_or(1.0, |c| c.1), z * z_col.1));
-        }
+        let rows = head_rows(path, &table, x_col, z_col)?;
         // Lines after the head's last data row: a trailer if the head ended with one.
         let trailer = table.trailer.first().map(|(l, _)| *l);
         let format = LineFormat {

@@ -239,3 +239,42 @@ fn pressure_compare_exact_json() {
         "one line {line} against one full strip {strip}"
     );
 }
+
+/// On a 50 mm window the paper's triple and full strips run out of levels before 2e6 Pa:
+/// `--compare-exact` compares each law over the pressures it reaches instead of failing.
+#[test]
+fn compare_exact_over_the_pressures_a_law_reaches() {
+    let v = json(&[
+        "pressure",
+        "--json",
+        "--compare-exact",
+        "--window",
+        "0.05x0.05",
+        "--pressures",
+        "1e5,2e6",
+    ]);
+    let c = &v["compare_exact"];
+    let exact = c["pressures"].as_array().unwrap();
+    assert_eq!(exact.len(), 2);
+    let mut short = 0;
+    for var in c["variants"].as_array().unwrap() {
+        let pts = var["points"].as_array().unwrap();
+        assert!(!pts.is_empty() && pts.len() <= 2);
+        // the points it has are the exact curve's first pressures, and its RMS is theirs
+        let mut ms = 0.0;
+        for (p, e) in pts.iter().zip(exact) {
+            assert_eq!(num(p, "pressure"), num(e, "pressure"));
+            ms += num(p, "relative_difference").powi(2);
+        }
+        let rms = (ms / pts.len() as f64).sqrt();
+        assert!((num(var, "rms_relative_difference") - rms).abs() < 1e-12);
+        short += usize::from(pts.len() < 2);
+    }
+    assert!(
+        short > 0,
+        "a paper law stops short of 2e6 Pa on this window"
+    );
+    for b in c["bearing"].as_array().unwrap() {
+        assert_eq!(b["points"].as_array().unwrap().len(), 2);
+    }
+}

@@ -26,7 +26,7 @@ use std::path::Path;
 
 use crate::input::InputArgs;
 use anyhow::Context;
-use contact_mech::exact::{ExactCurve, VariantComparison, compare_variants};
+use contact_mech::exact::{ExactCurve, VariantComparison, compare, model_curve};
 use contact_mech::{
     BearingCurve, BearingParams, ContactCurve, DEFAULT_OPERATING_PRESSURE, Eq13Fit, Eq15Fit,
     PressureLaw, PressureModel, Reference, TyreParams, bearing_curve, compare_law, contact_curve,
@@ -105,7 +105,21 @@ pub fn compare_exact(
         StripVariant::Triple,
         StripVariant::Full,
     ];
-    let cmp = compare_variants(&surface, &exact, &variants, env, tyre)
+    // the paper's law over the pressures its levels reach (its last level can stop short)
+    let cmp = variants
+        .iter()
+        .map(|&variant| {
+            let curve = model_curve(&surface, variant, env, tyre)?;
+            let mut within = exact.clone();
+            within.points.retain(|e| e.pressure <= curve.max_pressure());
+            let comparison = compare(&curve, &within)?;
+            Ok(VariantComparison {
+                variant,
+                curve,
+                comparison,
+            })
+        })
+        .collect::<Result<Vec<_>, contact_mech::ContactError>>()
         .with_context(|| format!("{}: model against exact", loaded.name))?;
     let bearing = variants
         .iter()
@@ -222,10 +236,14 @@ fn compare_text(
         out += &format!(" {name:>15}");
     }
     out += "\n";
-    for (k, e) in exact.points.iter().enumerate() {
+    for e in &exact.points {
         out += &format!("{:>11.4e} {:>10.5}", e.pressure, e.approach * 1e3);
         for (_, c) in &columns {
-            out += &format!(" {:>15.5}", c.points[k].model_displacement * 1e3);
+            // a law whose last level stops short of this pressure has no point here
+            match c.points.iter().find(|q| q.pressure == e.pressure) {
+                Some(q) => out += &format!(" {:>15.5}", q.model_displacement * 1e3),
+                None => out += &format!(" {:>15}", "-"),
+            }
         }
         out += "\n";
     }

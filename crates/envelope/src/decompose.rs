@@ -1,8 +1,8 @@
 use profile_core::Profile;
 use serde::{Deserialize, Serialize};
 
-use crate::EnvelopeError;
 use crate::register::{Registration, WindowMaxima};
+use crate::{EnvelopeError, positive_finite};
 
 /// How the number of levels is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -151,13 +151,11 @@ pub(crate) fn finest_level(
             Ok(n)
         }
         LevelSpec::Coarsest(len) => {
-            if !(len.is_finite() && len > 0.0) {
-                return Err(EnvelopeError::InvalidParameter {
-                    name: "coarsest",
-                    value: len,
-                    reason: "the coarsest search length must be positive and finite",
-                });
-            }
+            positive_finite(
+                "coarsest",
+                len,
+                "the coarsest search length must be positive and finite",
+            )?;
             let want = (len / dx).max(1.0);
             let mut n = 0usize;
             while ((1u64 << n) as f64) < want * (1.0 - 1e-12) && n < 40 {

@@ -149,3 +149,20 @@ pub enum EnvelopeError {
         index: usize,
     },
 }
+
+/// `value` when it is finite and positive, else [`EnvelopeError::InvalidParameter`] naming it with `reason`.
+pub(crate) fn positive_finite(
+    name: &'static str,
+    value: f64,
+    reason: &'static str,
+) -> Result<f64, EnvelopeError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(EnvelopeError::InvalidParameter {
+            name,
+            value,
+            reason,
+        })
+    }
+}

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use crate::decompose::finest_level;
 use crate::{
     Decomposition, EnvelopeError, EnvelopeParams, Level, LevelSpec, decompose, decompose_owned,
+    positive_finite,
 };
 
 /// How a long profile is cut into segments.
@@ -89,13 +90,11 @@ pub fn decompose_segmented(
             }
         }
         SegmentSpec::Length(l) => {
-            if !(l.is_finite() && l > 0.0) {
-                return Err(EnvelopeError::InvalidParameter {
-                    name: "segment",
-                    value: l,
-                    reason: "the segment length must be positive and finite",
-                });
-            }
+            positive_finite(
+                "segment",
+                l,
+                "the segment length must be positive and finite",
+            )?;
             l.min(total)
         }
     };
@@ -142,13 +141,11 @@ fn asked_length(segments: SegmentSpec) -> Result<Option<f64>, EnvelopeError> {
         SegmentSpec::Whole => Ok(None),
         SegmentSpec::Auto => Ok(Some(AUTO_SEGMENT)),
         SegmentSpec::Length(l) => {
-            if !(l.is_finite() && l > 0.0) {
-                return Err(EnvelopeError::InvalidParameter {
-                    name: "segment",
-                    value: l,
-                    reason: "the segment length must be positive and finite",
-                });
-            }
+            positive_finite(
+                "segment",
+                l,
+                "the segment length must be positive and finite",
+            )?;
             Ok(Some(l))
         }
     }
@@ -237,13 +234,7 @@ impl SegmentStream {
         params: &EnvelopeParams,
         segments: SegmentSpec,
     ) -> Result<Self, EnvelopeError> {
-        if !(dx.is_finite() && dx > 0.0) {
-            return Err(EnvelopeError::InvalidParameter {
-                name: "dx",
-                value: dx,
-                reason: "the sample spacing must be positive and finite",
-            });
-        }
+        positive_finite("dx", dx, "the sample spacing must be positive and finite")?;
         let asked = asked_length(segments)?;
         // Checks the level parameters now rather than at the first segment.
         finest_level(params.levels, dx, 3)?;

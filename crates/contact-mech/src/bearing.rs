@@ -942,13 +942,11 @@ impl BearingCurve {
 
     /// Secant stiffness `p / w(p)` (N/m^3), the `K_s0` of the rolling model at `p_s0`.
     pub fn secant_stiffness(&self, p: f64) -> Result<f64, ContactError> {
-        if !(p.is_finite() && p > 0.0) {
-            return Err(ContactError::InvalidArgument {
-                name: "pressure",
-                value: p,
-                reason: "the secant stiffness needs a positive, finite pressure",
-            });
-        }
+        positive_finite(
+            "pressure",
+            p,
+            "the secant stiffness needs a positive, finite pressure",
+        )?;
         Ok(p / self.displacement_at_pressure(p)?)
     }
 

@@ -145,9 +145,9 @@ pub fn scenario(
         return Ok(None);
     };
     let dx = args.dynamics_dx;
-    if !(dx.is_finite() && dx > 0.0) {
-        anyhow::bail!("--dynamics-dx {dx}: must be a positive length in metres");
-    }
+    super::positive_flag(dx, || {
+        format!("--dynamics-dx {dx}: must be a positive length in metres")
+    })?;
     if let Some(t) = args
         .snapshot
         .iter()
@@ -159,9 +159,9 @@ pub fn scenario(
         anyhow::bail!("--probe {x}: must be a finite position in metres");
     }
     if let Some(dt) = args.dynamics_dt {
-        if !(dt.is_finite() && dt > 0.0) {
-            anyhow::bail!("--dynamics-dt {dt}: must be a positive time in seconds");
-        }
+        super::positive_flag(dt, || {
+            format!("--dynamics-dt {dt}: must be a positive time in seconds")
+        })?;
     }
     Ok(Some(DynamicsScenario {
         variant: variant.into(),

@@ -11,6 +11,16 @@ pub mod rolling;
 pub mod survey;
 pub mod texture;
 
+/// `value` when it is finite and positive, else an error with `message`: the one check of a
+/// positive option, each caller keeping its own wording (flag, unit, what it is).
+pub(crate) fn positive_flag(value: f64, message: impl FnOnce() -> String) -> anyhow::Result<f64> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(anyhow::Error::msg(message()))
+    }
+}
+
 /// `--road-law`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum RoadLawArg {

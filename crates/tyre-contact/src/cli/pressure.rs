@@ -344,9 +344,9 @@ pub fn compute(
     loaded: &crate::input::LoadedInput,
 ) -> anyhow::Result<Computed> {
     let p_op = args.operating_pressure;
-    if !(p_op.is_finite() && p_op > 0.0) {
-        anyhow::bail!("invalid --operating-pressure {p_op}: must be positive and finite (Pa)");
-    }
+    super::positive_flag(p_op, || {
+        format!("invalid --operating-pressure {p_op}: must be positive and finite (Pa)")
+    })?;
     let profile = loaded.road_profile(args.input.strip, tyre.strip_width)?;
     let params = EnvelopeParams {
         levels: match args.levels {
@@ -420,9 +420,9 @@ pub fn compute(
 pub fn run(args: Args) -> anyhow::Result<()> {
     let tyre = tyre_of(&args)?;
     let p_op = args.operating_pressure;
-    if !(p_op.is_finite() && p_op > 0.0) {
-        anyhow::bail!("invalid --operating-pressure {p_op}: must be positive and finite (Pa)");
-    }
+    super::positive_flag(p_op, || {
+        format!("invalid --operating-pressure {p_op}: must be positive and finite (Pa)")
+    })?;
     let loaded = args.input.load()?;
     let c = compute(&args, tyre, &loaded)?;
     if args.json {

@@ -195,9 +195,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 fn check_speed_arg(args: &Args) -> anyhow::Result<()> {
-    if !(args.speed.is_finite() && args.speed > 0.0) {
-        anyhow::bail!("--speed {} km/h: must be positive and finite", args.speed);
-    }
+    super::positive_flag(args.speed, || {
+        format!("--speed {} km/h: must be positive and finite", args.speed)
+    })?;
     Ok(())
 }
 

@@ -236,9 +236,9 @@ pub fn generate(
     .into_iter()
     .chain(opts.duration.map(|d| ("duration", d)))
     {
-        if !(v.is_finite() && v > 0.0) {
-            anyhow::bail!("report: {name} = {v} must be positive and finite");
-        }
+        crate::cli::positive_flag(v, || {
+            format!("report: {name} = {v} must be positive and finite")
+        })?;
     }
     std::fs::create_dir_all(out_dir).with_context(|| format!("creating {}", out_dir.display()))?;
     let mut files = Vec::new();

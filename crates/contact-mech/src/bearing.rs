@@ -384,8 +384,18 @@ fn bearing_curve_in(
         .map(|v| v[v.len() - 1])
         .fold(f64::NEG_INFINITY, f64::max);
     let bottom = sorted.iter().map(|v| v[0]).fold(f64::INFINITY, f64::min);
-    let (first_contact, tail_join) =
-        first_contact_of(reference, strips, &sorted, rows, top, bottom, params)?;
+    let samples: usize = strips.iter().map(|s| s.len()).sum();
+    let length = samples as f64 * dx;
+    let seen = SeenTable::new(rows, dx, length);
+    let (first_contact, tail_join) = first_contact_of(
+        reference,
+        strips,
+        &sorted,
+        rows,
+        &seen,
+        (top, bottom),
+        params,
+    )?;
     if first_contact.is_nan() || bottom.is_nan() || first_contact <= bottom {
         return Err(ContactError::BadLevels {
             reason: "the strip profiles are flat: no depth to integrate".into(),
@@ -398,14 +408,10 @@ fn bearing_curve_in(
     // strip statistics pooled over the strips
     let mut above = vec![0usize; m];
     let mut runs = vec![0usize; m];
-    let mut samples = 0usize;
     for (s, v) in strips.iter().zip(&sorted) {
         count_above(v, &thresholds, &mut above);
         count_runs(&s.z, &thresholds, &mut runs);
-        samples += s.len();
     }
-    let length = samples as f64 * dx;
-    let seen = SeenTable::new(rows, dx, length);
     let mut points: Vec<BearingPoint> = (0..m)
         .map(|k| {
             let phi = above[k] as f64 / samples as f64;
@@ -474,10 +480,16 @@ fn first_contact_of(
     strips: &[Profile],
     sorted: &[Vec<f64>],
     rows: &[f64],
-    top: f64,
-    bottom: f64,
+    seen: &SeenTable,
+    (top, bottom): (f64, f64),
     params: &BearingParams,
 ) -> Result<(f64, Option<f64>), ContactError> {
+    // the heights of all strips in one sorted list, for the references that read it
+    let pooled = || {
+        let mut all: Vec<f64> = sorted.iter().flatten().copied().collect();
+        all.sort_unstable_by(f64::total_cmp);
+        all
+    };
     Ok(match reference {
         Reference::Height(h) => {
             if !(h.is_finite() && h >= top) {
@@ -490,10 +502,11 @@ fn first_contact_of(
             (h, None)
         }
         Reference::Highest => (top, None),
-        Reference::Extrapolated => extrapolate_top(sorted, top, params.tail_bearing),
+        Reference::Extrapolated => extrapolate_top(&pooled(), top, params.tail_bearing),
         Reference::Clearance => {
-            let (_, join) = extrapolate_top(sorted, top, params.tail_bearing);
-            let lines = lines_seen(strips, sorted, rows, params.tail_bearing[1]);
+            let all = pooled();
+            let (_, join) = extrapolate_top(&all, top, params.tail_bearing);
+            let lines = lines_seen(strips, sorted, &all, rows, seen, params.tail_bearing[1]);
             (
                 top + params.clearance * pooled_std(sorted) / lines.powf(2.0 / 3.0),
                 join,
@@ -507,7 +520,7 @@ fn first_contact_of(
                     "the area's width must be positive and finite",
                 )?;
             }
-            let (_, join) = extrapolate_top(sorted, top, params.tail_bearing);
+            let (_, join) = extrapolate_top(&pooled(), top, params.tail_bearing);
             let offset = area_summit_offset(
                 strips,
                 sorted,
@@ -616,9 +629,7 @@ fn end_at_full_contact(points: &mut Vec<BearingPoint>, w_full: f64) {
 /// highest sample; with the height where the fit starts (`phi = lo`), where the tail joins.
 /// Falls back to the highest sample when too few samples lie in the range or the fit does
 /// not rise towards the top.
-fn extrapolate_top(sorted: &[Vec<f64>], top: f64, [lo, hi]: [f64; 2]) -> (f64, Option<f64>) {
-    let mut all: Vec<f64> = sorted.iter().flatten().copied().collect();
-    all.sort_unstable_by(f64::total_cmp);
+fn extrapolate_top(all: &[f64], top: f64, [lo, hi]: [f64; 2]) -> (f64, Option<f64>) {
     let r = all.len();
     let i0 = ((r as f64) * (1.0 - hi)).floor() as usize;
     let i1 = ((r as f64) * (1.0 - lo)).floor() as usize;
@@ -660,9 +671,14 @@ fn contact_fraction(c_h: f64, phi_a: f64) -> f64 {
 /// Boolean model's contact diameter `d` at the pooled bearing fraction `phi` (1 for one
 /// line, about `(D + d) / d` for a full strip of width `D`); 1 when no contact is counted
 /// there.
-fn lines_seen(strips: &[Profile], sorted: &[Vec<f64>], rows: &[f64], phi: f64) -> f64 {
-    let mut all: Vec<f64> = sorted.iter().flatten().copied().collect();
-    all.sort_unstable_by(f64::total_cmp);
+fn lines_seen(
+    strips: &[Profile],
+    sorted: &[Vec<f64>],
+    all: &[f64],
+    rows: &[f64],
+    seen: &SeenTable,
+    phi: f64,
+) -> f64 {
     let r = all.len();
     let i = (((r as f64) * (1.0 - phi)).floor() as usize).min(r - 1);
     let threshold = [all[i]];
@@ -671,9 +687,7 @@ fn lines_seen(strips: &[Profile], sorted: &[Vec<f64>], rows: &[f64], phi: f64) -
         count_above(v, &threshold, &mut above);
         count_runs(&s.z, &threshold, &mut runs);
     }
-    let dx = strips[0].dx;
-    let length = r as f64 * dx;
-    let seen = SeenTable::new(rows, dx, length);
+    let length = r as f64 * strips[0].dx;
     let (_, d) = seen.invert(above[0] as f64 / r as f64, runs[0] as f64 / length);
     let mut y: Vec<f64> = rows.to_vec();
     y.sort_unstable_by(f64::total_cmp);
@@ -1140,13 +1154,16 @@ mod tests {
         let p = Profile::new(1e-4, z).unwrap();
         let mut sorted = p.z.clone();
         sorted.sort_unstable_by(f64::total_cmp);
+        let all = sorted.clone();
         let sorted = [sorted];
-        assert_eq!(
-            lines_seen(std::slice::from_ref(&p), &sorted, &[0.0], 0.03),
-            1.0
-        );
+        let strips = std::slice::from_ref(&p);
+        let seen_by = |rows: &[f64]| {
+            let table = SeenTable::new(rows, p.dx, p.len() as f64 * p.dx);
+            lines_seen(strips, &sorted, &all, rows, &table, 0.03)
+        };
+        assert_eq!(seen_by(&[0.0]), 1.0);
         let rows: Vec<f64> = (0..40).map(|j| (j as f64 - 19.5) * 2.5e-4).collect();
-        let strip = lines_seen(std::slice::from_ref(&p), &sorted, &rows, 0.03);
+        let strip = seen_by(&rows);
         assert!(strip > 2.0, "{strip}");
         // the clearance of a line: c sigma above its highest sample
         let law = bearing_curve(

@@ -159,14 +159,24 @@ fn figures(grading: usize, params: &BearingParams) -> Figures {
     f
 }
 
+/// The highest point of a case's surface.
+fn area_top(c: &Case) -> f64 {
+    c.surface
+        .z
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 /// Signed differences of the single-profile bearing law (the centre strip of `variant`
-/// alone, first contact at `reference`) on each seed of `seeds`, with the first contact's
-/// height above the strip's highest sample, modelled and true (the area's highest point).
+/// alone, first contact at `reference` of the case) on each seed of `seeds`, with the first
+/// contact's height above the strip's highest sample, modelled and true (the area's highest
+/// point).
 fn strip_errors(
     grading: usize,
     seeds: &[u64],
     variant: StripVariant,
-    reference: Reference,
+    reference: impl Fn(&Case) -> Reference,
     params: &BearingParams,
 ) -> (Vec<Vec<f64>>, Vec<(f64, f64)>) {
     let tyre = tyre_of(grading);
@@ -174,19 +184,36 @@ fn strip_errors(
     let mut offsets = vec![];
     for c in cases_of(grading, seeds) {
         let centre = (c.surface.ny() as f64 - 1.0) * c.surface.dy / 2.0;
-        let strip = strip_bearing_curve_from(&c.surface, centre, variant, reference, &tyre, params)
-            .unwrap();
-        let area_top = c
-            .surface
-            .z
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
+        let strip =
+            strip_bearing_curve_from(&c.surface, centre, variant, reference(c), &tyre, params)
+                .unwrap();
         let strip_top = strip.first_contact - strip.first_contact_offset;
-        offsets.push((strip.first_contact_offset, area_top - strip_top));
+        offsets.push((strip.first_contact_offset, area_top(c) - strip_top));
         errs.push(errors(&strip, &c.exact).0);
     }
     (errs, offsets)
+}
+
+/// The index of the grid value that fits every grading but `out` best: the least sum of
+/// `costs[g][i]` over the other gradings.
+fn fitted_without(costs: &[Vec<f64>], out: usize) -> usize {
+    let fit = |i: usize| {
+        (0..costs.len())
+            .filter(|&g| g != out)
+            .map(|g| costs[g][i])
+            .sum::<f64>()
+    };
+    (0..costs[0].len())
+        .min_by(|&a, &b| fit(a).total_cmp(&fit(b)))
+        .unwrap()
+}
+
+/// The squares of a table's entries.
+fn squares(table: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    table
+        .iter()
+        .map(|row| row.iter().map(|v| v * v).collect())
+        .collect()
 }
 
 fn check_grading(grading: usize) {
@@ -231,7 +258,7 @@ fn check_single_strip(grading: usize, variant: StripVariant, bound: f64) {
             grading,
             &STRIP_SEEDS,
             variant,
-            reference,
+            |_| reference,
             &BearingParams::default(),
         );
         let per_seed: Vec<f64> = e.iter().map(|v| rms(v)).collect();
@@ -250,30 +277,14 @@ fn check_single_strip(grading: usize, variant: StripVariant, bound: f64) {
         seed_means.push(seed_mean);
     }
     // the floor: the profile's law with each seed's true first contact (the area's top)
-    let tyre = tyre_of(grading);
-    let given: Vec<Vec<f64>> = cases_of(grading, &STRIP_SEEDS)
-        .into_iter()
-        .map(|c| {
-            let centre = (c.surface.ny() as f64 - 1.0) * c.surface.dy / 2.0;
-            let top = c
-                .surface
-                .z
-                .iter()
-                .copied()
-                .fold(f64::NEG_INFINITY, f64::max);
-            let params = BearingParams::default();
-            let law = strip_bearing_curve_from(
-                &c.surface,
-                centre,
-                variant,
-                Reference::Height(top),
-                &tyre,
-                &params,
-            )
-            .unwrap();
-            errors(&law, &c.exact).0
-        })
-        .collect();
+    let given = strip_errors(
+        grading,
+        &STRIP_SEEDS,
+        variant,
+        |c| Reference::Height(area_top(c)),
+        &BearingParams::default(),
+    )
+    .0;
     println!(
         "grading {:.0}-{:.0} mm, one {variant:?} profile, the true first contact given: seed-mean curve {:.3}, mean of the per-seed RMS {:.3}",
         d_min * 1e3,
@@ -347,7 +358,7 @@ fn clearance_leave_one_grading_out() {
             grading,
             &STRIP_SEEDS,
             StripVariant::Full,
-            Reference::Clearance,
+            |_| Reference::Clearance,
             &params,
         )
         .0;
@@ -356,16 +367,9 @@ fn clearance_leave_one_grading_out() {
     let table: Vec<Vec<f64>> = (0..GRADINGS.len())
         .map(|g| grid.iter().map(|&c| score(g, c)).collect())
         .collect();
+    let costs = squares(&table);
     for out in 0..GRADINGS.len() {
-        let fit = |i: usize| {
-            (0..GRADINGS.len())
-                .filter(|&g| g != out)
-                .map(|g| table[g][i] * table[g][i])
-                .sum::<f64>()
-        };
-        let i = (0..grid.len())
-            .min_by(|&a, &b| fit(a).total_cmp(&fit(b)))
-            .unwrap();
+        let i = fitted_without(&costs, out);
         let default = score(out, CLEARANCE);
         println!(
             "left out grading {out}: fitted clearance {:.2} (default {CLEARANCE}), held-out seed-mean RMS {:.3}, with the default {default:.3}",
@@ -395,7 +399,7 @@ fn area_summit_count_leave_one_grading_out() {
                         summits,
                         ..BearingParams::default()
                     };
-                    let reference = Reference::AreaSummit { area_width: None };
+                    let reference = |_: &Case| Reference::AreaSummit { area_width: None };
                     let e = strip_errors(g, &STRIP_SEEDS, StripVariant::Full, reference, &params);
                     rms_of_mean(&e.0)
                 })
@@ -405,16 +409,9 @@ fn area_summit_count_leave_one_grading_out() {
     for (g, row) in table.iter().enumerate() {
         println!("grading {g}: seed-mean RMS by summit count {counts:?}: {row:.3?}");
     }
+    let costs = squares(&table);
     for out in 0..GRADINGS.len() {
-        let fit = |i: usize| {
-            (0..GRADINGS.len())
-                .filter(|&g| g != out)
-                .map(|g| table[g][i] * table[g][i])
-                .sum::<f64>()
-        };
-        let i = (0..counts.len())
-            .min_by(|&a, &b| fit(a).total_cmp(&fit(b)))
-            .unwrap();
+        let i = fitted_without(&costs, out);
         println!(
             "left out grading {out}: chosen summits {}, held-out seed-mean RMS {:.3}",
             counts[i], table[out][i]
@@ -447,15 +444,7 @@ fn interaction_constant_leave_one_grading_out() {
         .map(|g| grid.iter().map(|&c| score(g, c)).collect())
         .collect();
     for out in 0..GRADINGS.len() {
-        let fit = |i: usize| {
-            (0..3)
-                .filter(|&g| g != out)
-                .map(|g| table[g][i])
-                .sum::<f64>()
-        };
-        let i_best = (0..grid.len())
-            .min_by(|&a, &b| fit(a).total_cmp(&fit(b)))
-            .unwrap();
+        let i_best = fitted_without(&table, out);
         let best = grid[i_best];
         let held = (table[out][i_best] / SEEDS.len() as f64).sqrt();
         println!(

@@ -87,6 +87,42 @@ pub struct Level {
     pub mean_interval: f64,
 }
 
+impl Level {
+    /// The record of level `n` (windows of `q` samples, `peaks` registered) of a profile of
+    /// `samples` at spacing `dx`: `means` holds `wbar_0`, `wbar_{n-1}` and `wbar_n`, and
+    /// `runs` the contact runs above `wbar_n` and the samples in them (module doc).
+    pub(crate) fn from_counts(
+        n: usize,
+        q: usize,
+        peaks: usize,
+        (dx, samples): (f64, usize),
+        [wbar0, wbar_prev, wbar]: [f64; 3],
+        (contacts, in_runs): (usize, usize),
+    ) -> Self {
+        let length = samples as f64 * dx;
+        let (contact_diameter, mean_interval) = if contacts == 0 {
+            (0.0, length)
+        } else {
+            (
+                in_runs as f64 * dx / contacts as f64,
+                length / contacts as f64,
+            )
+        };
+        Level {
+            n,
+            q,
+            search_length: q as f64 * dx,
+            peaks,
+            mean_envelope: wbar,
+            step: wbar_prev - wbar,
+            displacement: wbar0 - wbar,
+            contacts,
+            contact_diameter,
+            mean_interval,
+        }
+    }
+}
+
 /// The decomposition of one profile.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Decomposition {
@@ -319,34 +355,20 @@ fn decompose_heights(
     });
 
     let contacts = ContactCounter::new(&means, min, max).count(&z);
-    let length = r_len as f64 * dx;
     let wbar0 = means[0];
     let mut wbar_prev = wbar0;
     let mut levels = Vec::with_capacity(big_n + 1);
     for n in 0..=big_n {
         let q = 1usize << (big_n - n);
         let wbar = means[n];
-        let (contacts, in_runs) = contacts[n];
-        let (contact_diameter, mean_interval) = if contacts == 0 {
-            (0.0, length)
-        } else {
-            (
-                in_runs as f64 * dx / contacts as f64,
-                length / contacts as f64,
-            )
-        };
-        levels.push(Level {
+        levels.push(Level::from_counts(
             n,
             q,
-            search_length: q as f64 * dx,
-            peaks: counts[n],
-            mean_envelope: wbar,
-            step: wbar_prev - wbar,
-            displacement: wbar0 - wbar,
-            contacts,
-            contact_diameter,
-            mean_interval,
-        });
+            counts[n],
+            (dx, r_len),
+            [wbar0, wbar_prev, wbar],
+            contacts[n],
+        ));
         wbar_prev = wbar;
     }
     Ok(Decomposition {

@@ -76,7 +76,14 @@ pub fn decompose(
             wbar0 = wbar;
             wbar_prev = wbar;
         }
-        levels.push(level_of(&z, dx, n, q, peaks.len(), wbar, wbar_prev, wbar0));
+        levels.push(Level::from_counts(
+            n,
+            q,
+            peaks.len(),
+            (dx, r_len),
+            [wbar0, wbar_prev, wbar],
+            contact_runs(&z, wbar),
+        ));
         wbar_prev = wbar;
         if let Some(e) = envelopes.as_mut() {
             e.push(interpolate_peaks(&z, &peaks));
@@ -153,43 +160,6 @@ fn merge_sorted(peaks: &[usize], added: &[usize], out: &mut Vec<usize>) {
             out.push(added[k]);
             k += 1;
         }
-    }
-}
-
-/// The record of level `n`: its mean envelope `wbar`, the step from the previous level's
-/// and the displacement from level 0's, and the contact runs above `wbar`.
-#[allow(clippy::too_many_arguments)]
-fn level_of(
-    z: &[f64],
-    dx: f64,
-    n: usize,
-    q: usize,
-    peaks: usize,
-    wbar: f64,
-    wbar_prev: f64,
-    wbar0: f64,
-) -> Level {
-    let (contacts, in_runs) = contact_runs(z, wbar);
-    let length = z.len() as f64 * dx;
-    let (contact_diameter, mean_interval) = if contacts == 0 {
-        (0.0, length)
-    } else {
-        (
-            in_runs as f64 * dx / contacts as f64,
-            length / contacts as f64,
-        )
-    };
-    Level {
-        n,
-        q,
-        search_length: q as f64 * dx,
-        peaks,
-        mean_envelope: wbar,
-        step: wbar_prev - wbar,
-        displacement: wbar0 - wbar,
-        contacts,
-        contact_diameter,
-        mean_interval,
     }
 }
 

@@ -260,6 +260,25 @@ pub(crate) fn scale(
     }
 }
 
+/// The names and length units of the header's columns, if the table has a header.
+pub(crate) fn column_names(path: &Path, table: &Table) -> Result<Option<Vec<ColumnName>>> {
+    let Some((line, _, fields)) = &table.header else {
+        return Ok(None);
+    };
+    let mut v = Vec::with_capacity(fields.len());
+    for (k, f) in fields.iter().enumerate() {
+        v.push(split_name_unit(f).map_err(|u| ProfileError::Parse {
+            path: path.to_path_buf(),
+            line: *line,
+            message: format!(
+                "column {} {f:?}: unit `{u}` is not a length unit (m, cm, mm, µm, nm, Å)",
+                k + 1
+            ),
+        })?);
+    }
+    Ok(Some(v))
+}
+
 /// Reads a text table of columns (module doc), filling `rep`.
 pub fn read_columns(path: &Path, opts: &ReadOptions, rep: &mut ReadReport) -> Result<SurfaceData> {
     let d = read_decoded(path)?;
@@ -267,23 +286,7 @@ pub fn read_columns(path: &Path, opts: &ReadOptions, rep: &mut ReadReport) -> Re
     rep.gzip = d.gzip;
     let t = parse_table(path, &d.text)?;
     describe_table(&t, rep);
-    let names = match &t.header {
-        None => None,
-        Some((line, _, fields)) => {
-            let mut v = Vec::with_capacity(fields.len());
-            for (k, f) in fields.iter().enumerate() {
-                v.push(split_name_unit(f).map_err(|u| ProfileError::Parse {
-                    path: path.to_path_buf(),
-                    line: *line,
-                    message: format!(
-                        "column {} {f:?}: unit `{u}` is not a length unit (m, cm, mm, µm, nm, Å)",
-                        k + 1
-                    ),
-                })?);
-            }
-            Some(v)
-        }
-    };
+    let names = column_names(path, &t)?;
     let names = names.as_deref();
     rep.values = t.nrows();
     match layout(&t, names, rep) {

@@ -6,8 +6,8 @@
 //! returns. The head of the file (its first 256 KiB) goes through the in-memory table reader,
 //! which finds the separator, decimal mark, header, units and columns; the rest is read in
 //! blocks of [`BLOCK`] bytes cut at a line end, whose lines are parsed with those settings
-//! (each field once, read in place, nothing allocated a line; the common decimals by an exact
-//! fast path), the pieces of a block in parallel (rayon), by a thread of the stream that
+//! (each field once, read in place by `lexical-core`'s partial parse, nothing allocated a
+//! line), the pieces of a block in parallel (rayon), by a thread of the stream that
 //! works one block ahead of the one handed out, in order. Dropout gaps are filled as they close, with the
 //! same interpolation; the limit on the dropout fraction, a property of the whole file, is
 //! checked by [`ProfileStream::finish`].
@@ -23,13 +23,12 @@ use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 
-use super::csv_text::{Layout, layout, scale};
+use super::csv_text::{Layout, column_names, layout, scale};
 use super::report::ReadReport;
 use rayon::prelude::*;
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
 use super::table::{Separator, Table, parse_number, parse_table, strip_comment};
-use super::units::{ColumnName, split_name_unit};
 use super::{ReadOptions, check_spacing};
 use crate::{ProfileError, Result};
 
@@ -238,22 +237,8 @@ impl LineFormat {
             if k == self.ncols {
                 return None;
             }
-            let (v, after) = match fast_number(bytes, i) {
-                Some((v, after)) if is_field_end(bytes, after, sep, blanks) => (v, after),
-                _ => {
-                    let start = i;
-                    while matches!(
-                        bytes.get(i),
-                        Some(b'0'..=b'9' | b'.' | b'-' | b'+' | b'e' | b'E')
-                    ) {
-                        i += 1;
-                    }
-                    if i == start {
-                        return None;
-                    }
-                    (lexical_core::parse(&bytes[start..i]).ok()?, i)
-                }
-            };
+            let (v, after) = field_number(bytes, i)
+                .filter(|&(_, after)| is_field_end(bytes, after, sep, blanks))?;
             i = after;
             if k == self.z_col {
                 z = v;
@@ -318,57 +303,19 @@ fn is_field_end(bytes: &[u8], i: usize, sep: u8, blanks: bool) -> bool {
     }
 }
 
-/// Exact powers of ten up to `10^22`, the largest an `f64` holds exactly.
-const POW10: [f64; 23] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
-    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
-];
-
-/// A number at `bytes[i]` of the form `-?digits(.digits)?` with at most 19 digits whose value
-/// as an integer is below `2^53` and at most 22 after the point, and the index after it. The
-/// integer and the power of ten are then exact `f64`s, so their quotient is the correctly
-/// rounded value (Clinger's fast path): the number `str::parse` and `lexical-core` give.
-/// `None` for any other form (the caller then parses it the general way).
+/// The finite number at `bytes[i]` and the index after it, by `lexical-core` (correctly
+/// rounded, as `str::parse`); `None` for anything else, which the caller then reads the
+/// general way (words such as `NaN`, overflow, text).
 #[inline]
-fn fast_number(bytes: &[u8], mut i: usize) -> Option<(f64, usize)> {
-    let negative = bytes.get(i) == Some(&b'-');
-    i += usize::from(negative);
-    let mut m: u64 = 0;
-    let mut digits = 0usize;
-    while let Some(d) = bytes
-        .get(i)
-        .map(|b| b.wrapping_sub(b'0'))
-        .filter(|&d| d < 10)
-    {
-        m = m.wrapping_mul(10).wrapping_add(u64::from(d));
-        digits += 1;
-        i += 1;
-    }
-    if digits == 0 {
+fn field_number(bytes: &[u8], i: usize) -> Option<(f64, usize)> {
+    let rest = bytes.get(i..)?;
+    if !matches!(rest.first(), Some(b'0'..=b'9' | b'.' | b'-' | b'+')) {
         return None;
     }
-    let mut fraction = 0usize;
-    if bytes.get(i) == Some(&b'.') {
-        i += 1;
-        while let Some(d) = bytes
-            .get(i)
-            .map(|b| b.wrapping_sub(b'0'))
-            .filter(|&d| d < 10)
-        {
-            m = m.wrapping_mul(10).wrapping_add(u64::from(d));
-            fraction += 1;
-            i += 1;
-        }
-        if fraction == 0 {
-            return None;
-        }
+    match lexical_core::parse_partial::<f64>(rest) {
+        Ok((v, n)) if n > 0 && v.is_finite() => Some((v, i + n)),
+        _ => None,
     }
-    if digits + fraction > 19 || m >= 1 << 53 || fraction > 22 {
-        return None;
-    }
-    // below 2^53, so the signed conversion (one instruction) is exact
-    let v = m as i64 as f64 / POW10[fraction];
-    Some((if negative { -v } else { v }, i))
 }
 
 /// A block of the body parsed by the reading thread: its pieces' lines and its bytes.
@@ -499,25 +446,6 @@ fn read_head(reader: &mut BufReader<File>) -> std::io::Result<Option<(String, u6
         head.extend_from_slice(&rest);
     }
     Ok(String::from_utf8(head).ok().map(|t| (t, bytes_read)))
-}
-
-/// The names and length units of the header's columns, if it has a header.
-fn column_names(path: &Path, table: &Table) -> Result<Option<Vec<ColumnName>>> {
-    let Some((line, _, fields)) = &table.header else {
-        return Ok(None);
-    };
-    let mut v = Vec::with_capacity(fields.len());
-    for (k, f) in fields.iter().enumerate() {
-        v.push(split_name_unit(f).map_err(|u| ProfileError::Parse {
-            path: path.to_path_buf(),
-            line: *line,
-            message: format!(
-                "column {} {f:?}: unit `{u}` is not a length unit (m, cm, mm, µm, nm, Å)",
-                k + 1
-            ),
-        })?);
-    }
-    Ok(Some(v))
 }
 
 /// The head's rows `(x, z)` scaled to metres, checked as the in-memory reader checks its
@@ -887,10 +815,10 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
 
-    /// The fast path gives `str::parse`'s number, bit for bit, wherever it answers, and
-    /// answers for the common decimals; other forms are left to the general parser.
+    /// A field's number is `str::parse`'s, bit for bit, for every decimal `str::parse` reads;
+    /// what is not a number is left to the general parser.
     #[test]
-    fn fast_numbers_are_those_of_str_parse() {
+    fn field_numbers_are_those_of_str_parse() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let mut texts: Vec<String> = [
             "0",
@@ -935,27 +863,19 @@ mod tests {
             }
             texts.push(s);
         }
-        let mut fast = 0;
+        let mut read = 0;
         for t in &texts {
-            let bytes = t.as_bytes();
-            if let Some((v, end)) = fast_number(bytes, 0) {
-                if end == bytes.len() {
-                    let want: f64 = t.parse().unwrap();
-                    assert_eq!(v.to_bits(), want.to_bits(), "{t}");
-                    fast += 1;
-                }
-            }
+            let Ok(want) = t.parse::<f64>() else {
+                continue;
+            };
+            let (v, end) = field_number(t.as_bytes(), 0).unwrap_or_else(|| panic!("{t}"));
+            assert_eq!(end, t.len(), "{t}");
+            assert_eq!(v.to_bits(), want.to_bits(), "{t}");
+            read += 1;
         }
-        assert!(fast > 19_000, "{fast} of {} by the fast path", texts.len());
-        for t in [
-            "1.",
-            ".5",
-            "-",
-            "",
-            "12345678901234567890",
-            "9007199254740992",
-        ] {
-            assert!(fast_number(t.as_bytes(), 0).is_none(), "{t}");
+        assert!(read > 20_000, "{read} of {}", texts.len());
+        for t in ["-", "", "+", "NaN", "inf", "-inf", "1e400", "x1"] {
+            assert!(field_number(t.as_bytes(), 0).is_none(), "{t}");
         }
     }
 

@@ -659,35 +659,25 @@ where
             };
             first = false;
             let anno = match s.style {
-                Style::Line(w) => Some(
-                    chart
-                        .draw_series(LineSeries::new(piece, c.stroke_width(w)))
-                        .map_err(e)?,
-                ),
-                Style::Dashed(w) => Some(
-                    chart
-                        .draw_series(DashedLineSeries::new(piece, 10, 6, c.stroke_width(w)))
-                        .map_err(e)?,
-                ),
-                Style::Points(r) => Some(
-                    chart
-                        .draw_series(piece.into_iter().map(|p| Circle::new(p, r, c.filled())))
-                        .map_err(e)?,
-                ),
+                Style::Line(w) => chart
+                    .draw_series(LineSeries::new(piece, c.stroke_width(w)))
+                    .map_err(e)?,
+                Style::Dashed(w) => chart
+                    .draw_series(DashedLineSeries::new(piece, 10, 6, c.stroke_width(w)))
+                    .map_err(e)?,
+                Style::Points(r) => chart
+                    .draw_series(piece.into_iter().map(|p| Circle::new(p, r, c.filled())))
+                    .map_err(e)?,
                 Style::LinePoints(w) => {
                     chart
                         .draw_series(LineSeries::new(piece.clone(), c.stroke_width(w)))
                         .map_err(e)?;
-                    Some(
-                        chart
-                            .draw_series(
-                                piece.into_iter().map(|p| Circle::new(p, w + 3, c.filled())),
-                            )
-                            .map_err(e)?,
-                    )
+                    chart
+                        .draw_series(piece.into_iter().map(|p| Circle::new(p, w + 3, c.filled())))
+                        .map_err(e)?
                 }
             };
-            if let (Some(anno), Some(name)) = (anno, name) {
+            if let Some(name) = name {
                 labelled = true;
                 let style = s.style;
                 anno.label(name)

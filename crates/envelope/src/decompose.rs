@@ -426,7 +426,7 @@ fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, 
     let mut maxima = WindowMaxima::new(height);
     let mut registered_at: Vec<u8> = Vec::with_capacity(r_len);
     let mut level0: Vec<u32> = Vec::with_capacity(windows);
-    let mut stats = Stats::new(z);
+    let mut stats = Stats::new();
     // registration levels 1..N-1 (index n), each with its windows of 2^(N-n) samples
     let mut sums = vec![0.0f64; big_n.max(1)];
     let mut peaks = vec![0usize; big_n.max(1)];
@@ -497,7 +497,7 @@ fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, 
         means.push(sums[n] / r_len as f64);
         counts.push(peaks[n]);
     }
-    let (profile_sum, min, max) = stats.finish(z);
+    let (profile_sum, min, max) = stats.finish();
     means.push(profile_sum / r_len as f64);
     counts.push(r_len);
     Ok(Walk {
@@ -509,32 +509,69 @@ fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, 
     })
 }
 
-/// The extremes, the finiteness and the closed-form sum of the last envelope (every sample a
-/// peak), in the order of the reference's gap-by-gap sum, gathered piece by piece.
+/// The sum of the last envelope, the profile itself (every sample a peak), in four lanes: the
+/// sample of index `r` goes to lane `r mod 4` and the lanes are added pairwise at the end, so
+/// the additions do not wait on each other and the sum is the same however the samples
+/// arrive ([`crate::reference`] sums in one piece).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LaneSum {
+    lanes: [f64; 4],
+    /// Index of the next sample.
+    next: usize,
+}
+
+impl LaneSum {
+    pub(crate) fn new() -> Self {
+        Self {
+            lanes: [0.0; 4],
+            next: 0,
+        }
+    }
+
+    /// Adds the next samples.
+    pub(crate) fn add(&mut self, piece: &[f64]) {
+        let mut piece = piece;
+        while self.next % 4 != 0 {
+            let Some((&v, rest)) = piece.split_first() else {
+                return;
+            };
+            self.lanes[self.next % 4] += v;
+            self.next += 1;
+            piece = rest;
+        }
+        let quads = piece.chunks_exact(4);
+        let rest = quads.remainder();
+        for q in quads {
+            for k in 0..4 {
+                self.lanes[k] += q[k];
+            }
+        }
+        for (k, &v) in rest.iter().enumerate() {
+            self.lanes[k] += v;
+        }
+        self.next += piece.len();
+    }
+
+    /// The sum of the samples added.
+    pub(crate) fn total(&self) -> f64 {
+        (self.lanes[0] + self.lanes[1]) + (self.lanes[2] + self.lanes[3])
+    }
+}
+
+/// The extremes, the finiteness and the sum ([`LaneSum`]) of the heights, gathered piece by
+/// piece.
 pub(crate) struct Stats {
     lo: [f64; 2],
     hi: [f64; 2],
-    /// The reference's sum over the gaps `(r, r+1)`, `g z_r + (z_{r+1} - z_r)(g - 1)/2` with
-    /// `g = 1`, started from `z_0 * 0`, up to the gap that ends at the last sample added.
-    sum: f64,
-    /// The last sample added (its gap ends in the next piece).
-    last: Option<f64>,
-}
-
-/// The reference's term of the gap `(r, r+1)` (`g = 1`) between heights `a` and `b`.
-#[inline(always)]
-fn unit_gap(a: f64, b: f64) -> f64 {
-    let g = 1.0f64;
-    g * a + (b - a) * (g - 1.0) / 2.0
+    sum: LaneSum,
 }
 
 impl Stats {
-    fn new(z: &[f64]) -> Self {
+    fn new() -> Self {
         Self {
             lo: [f64::INFINITY; 2],
             hi: [f64::NEG_INFINITY; 2],
-            sum: z[0] * 0.0,
-            last: None,
+            sum: LaneSum::new(),
         }
     }
 
@@ -546,16 +583,16 @@ impl Stats {
             self.hi[0] = if v > self.hi[0] { v } else { self.hi[0] };
             // `v * 0` is a zero for finite `v` and NaN otherwise
             nonfinite += v * 0.0;
-            if let Some(a) = self.last {
-                self.sum += unit_gap(a, v);
-            }
-            self.last = Some(v);
         }
+        self.sum.add(piece);
         nonfinite == 0.0
     }
 
-    /// [`Self::add`] of `piece` (an even number of samples, the first at index `start`),
-    /// and the highest of each of its pairs with its index into `pos` and `val`, in one pass.
+    /// [`Self::add`] of `piece` (a multiple of four samples, the first at index `start`, a
+    /// multiple of four), and the highest of each of its pairs with its index into `pos` and
+    /// `val`, in one pass: two pairs a step, each of the four samples in its own lane of the
+    /// sum, of the finiteness check and (with the one two on) of the extremes, so that nothing
+    /// waits on the step before.
     pub(crate) fn add_pairs(
         &mut self,
         piece: &[f64],
@@ -563,51 +600,44 @@ impl Stats {
         pos: &mut [u32],
         val: &mut [f64],
     ) -> bool {
-        let (mut lo, mut hi) = (self.lo, self.hi);
-        let mut nonfinite = [0.0f64; 2];
-        let mut s = self.sum;
-        if let (Some(a), Some(&b)) = (self.last, piece.first()) {
-            s += unit_gap(a, b);
-        }
-        let mut index = start;
-        let mut pair = |p: &mut u32, v: &mut f64, a: f64, b: f64| {
+        debug_assert!(piece.len() % 4 == 0 && start % 4 == 0 && self.sum.next % 4 == 0);
+        let mut lo = [self.lo[0], self.lo[1], self.lo[0], self.lo[1]];
+        let mut hi = [self.hi[0], self.hi[1], self.hi[0], self.hi[1]];
+        let mut nonfinite = [0.0f64; 4];
+        let mut sum = self.sum.lanes;
+        let highest = |p: &mut u32, v: &mut f64, index: u32, a: f64, b: f64| {
             let right = b > a;
             *p = index + right as u32;
             *v = if right { b } else { a };
-            index += 2;
-            for (k, x) in [a, b].into_iter().enumerate() {
+        };
+        let mut index = start;
+        for ((p, v), q) in pos
+            .chunks_exact_mut(2)
+            .zip(val.chunks_exact_mut(2))
+            .zip(piece.chunks_exact(4))
+        {
+            highest(&mut p[0], &mut v[0], index, q[0], q[1]);
+            highest(&mut p[1], &mut v[1], index + 2, q[2], q[3]);
+            for k in 0..4 {
+                let x = q[k];
                 lo[k] = if x < lo[k] { x } else { lo[k] };
                 hi[k] = if x > hi[k] { x } else { hi[k] };
                 nonfinite[k] += x * 0.0;
+                sum[k] += x;
             }
-        };
-        let last = pos.len() - 1;
-        // every pair but the last with the gap to the next one, then the last (the gap after
-        // it ends in the next piece)
-        for (((p, v), ab), bc) in pos[..last]
-            .iter_mut()
-            .zip(val[..last].iter_mut())
-            .zip(piece.chunks_exact(2))
-            .zip(piece[1..].chunks_exact(2))
-        {
-            pair(p, v, ab[0], ab[1]);
-            s += unit_gap(ab[0], ab[1]);
-            s += unit_gap(bc[0], bc[1]);
+            index += 4;
         }
-        let (a, b) = (piece[2 * last], piece[2 * last + 1]);
-        pair(&mut pos[last], &mut val[last], a, b);
-        s += unit_gap(a, b);
-        self.lo = lo;
-        self.hi = hi;
-        self.sum = s;
-        self.last = piece.last().copied();
-        nonfinite == [0.0, 0.0]
+        self.lo = [lo[0].min(lo[2]), lo[1].min(lo[3])];
+        self.hi = [hi[0].max(hi[2]), hi[1].max(hi[3])];
+        self.sum.lanes = sum;
+        self.sum.next += piece.len();
+        nonfinite == [0.0; 4]
     }
 
     /// The profile's sum, minimum and maximum.
-    fn finish(&self, z: &[f64]) -> (f64, f64, f64) {
+    fn finish(&self) -> (f64, f64, f64) {
         (
-            self.sum + z[z.len() - 1] * 1.0,
+            self.sum.total(),
             self.lo[0].min(self.lo[1]),
             self.hi[0].max(self.hi[1]),
         )

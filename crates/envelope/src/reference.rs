@@ -9,7 +9,7 @@
 
 use profile_core::Profile;
 
-use crate::decompose::{finest_level, interpolate_peaks};
+use crate::decompose::{LaneSum, finest_level, interpolate_peaks};
 use crate::{Decomposition, EnvelopeError, EnvelopeParams, Level, PeakRule};
 
 /// Sum over all samples of the envelope through `peaks`, in closed form per gap.
@@ -71,7 +71,15 @@ pub fn decompose(
         merge_sorted(&peaks, &added, &mut merged);
         std::mem::swap(&mut peaks, &mut merged);
 
-        let wbar = envelope_sum(&z, &peaks) / r_len as f64;
+        // the last envelope is the profile: its sum in the decomposition's lanes
+        let sum = if n == big_n {
+            let mut lanes = LaneSum::new();
+            lanes.add(&z);
+            lanes.total()
+        } else {
+            envelope_sum(&z, &peaks)
+        };
+        let wbar = sum / r_len as f64;
         if n == 0 {
             wbar0 = wbar;
             wbar_prev = wbar;

@@ -49,6 +49,10 @@ impl Registration<'_> {
         }
     }
 
+    /// The region's merged list first (candidates written past its end and kept by advancing
+    /// its length), then its envelope sum and the marks of the new peaks in one walk over the
+    /// kept entries: a dropped candidate costs no arithmetic, and the sum adds the kept gaps'
+    /// terms in the reference's order.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn walk<const ORDERED: bool>(
@@ -66,66 +70,51 @@ impl Registration<'_> {
         let first = prev[0] as usize;
         let last = prev[prev.len() - 1] as usize;
 
-        let mut e = if head {
+        let mut len = 0;
+        let mut found: Vec<usize> = Vec::new();
+        if head {
             // The gap before the first peak (flat envelope z[first] there) starts the list.
-            let mut found: Vec<(usize, f64)> = Vec::new();
             self.edge_gap::<ORDERED>(0, first, z[first], &mut found);
-            found.push((first, z[first]));
-            let (e0, z0) = found[0];
-            out[0] = e0 as u32;
-            let mut e = Emitter {
-                out,
-                k: self.k,
-                len: 1,
-                sum: z0 * e0 as f64,
-                last: e0,
-                z_last: z0,
-            };
-            for &(c, zc) in &found[1..] {
-                e.push(c, zc, true);
+            for &c in &found {
+                out[len] = c as u32;
+                len += 1;
             }
-            for &(c, _) in &found[..found.len() - 1] {
-                registered_at[c] = n;
-            }
-            e
-        } else {
-            out[0] = first as u32;
-            Emitter {
-                out,
-                k: self.k,
-                len: 1,
-                sum: *sum,
-                last: first,
-                z_last: z[first],
-            }
-        };
-
-        // The gaps between peaks, the candidate of every window looked up.
-        let state = (first, z[first]);
-        let maxima = &self.maxima;
-        inside::<ORDERED, _>(
-            &prev[1..],
-            state,
-            |m| maxima.get(m),
-            &mut e,
-            registered_at,
-            n,
-            z,
-        );
-
+        }
+        out[len] = first as u32;
+        len += 1;
+        len = self.gaps::<ORDERED>(&prev[1..], first, out, len);
         if tail {
             // The gap after the last peak (flat envelope z[last] there) ends it.
-            let mut found: Vec<(usize, f64)> = Vec::new();
+            found.clear();
             self.edge_gap::<ORDERED>(last, r_len - 1, z[last], &mut found);
-            for &(c, zc) in &found {
-                registered_at[c] = n;
-                e.push(c, zc, true);
+            for &c in &found {
+                out[len] = c as u32;
+                len += 1;
             }
-            *sum = e.sum + e.z_last * (r_len - e.last) as f64;
-        } else {
-            *sum = e.sum;
         }
-        e.len
+
+        // A previous level's peak keeps its (lower) level, a new one takes `n`.
+        let e0 = out[0] as usize;
+        registered_at[e0] = registered_at[e0].min(n);
+        let mut z_last = z[e0];
+        let mut s = if head { z_last * e0 as f64 } else { *sum };
+        let mut at = e0 as u32;
+        for &c in &out[1..len] {
+            let zc = z[c as usize];
+            // a gap's length in 32 bits converts to a float in one instruction
+            let g = f64::from(c - at);
+            s += g * z_last + (zc - z_last) * (g - 1.0) / 2.0;
+            let slot = &mut registered_at[c as usize];
+            *slot = (*slot).min(n);
+            at = c;
+            z_last = zc;
+        }
+        *sum = if tail {
+            s + z_last * (r_len - at as usize) as f64
+        } else {
+            s
+        };
+        len
     }
 
     /// The candidates registered in the gap before the first peak or after the last, where the
@@ -135,7 +124,7 @@ impl Registration<'_> {
         a: usize,
         b: usize,
         w_prev: f64,
-        found: &mut Vec<(usize, f64)>,
+        found: &mut Vec<usize>,
     ) {
         let d = b.saturating_sub(a);
         if d < 2 {
@@ -146,110 +135,64 @@ impl Registration<'_> {
         for m in (lo >> self.k)..=(hi >> self.k) {
             let (c, zc) = self.maxima.get(m);
             if c >= lo && c <= hi && (!ORDERED || zc <= w_prev) {
-                found.push((c, zc));
+                found.push(c);
             }
         }
     }
-}
 
-/// The gaps from the peak `a` (height `za`) to each of `bs` in turn, the candidate of window
-/// `m` given by `argmax`; returns the last peak and its height.
-#[inline(always)]
-fn inside<const ORDERED: bool, F: Fn(usize) -> (usize, f64)>(
-    bs: &[u32],
-    (mut a, mut za): (usize, f64),
-    argmax: F,
-    e: &mut Emitter<'_>,
-    registered_at: &mut [u8],
-    n: u8,
-    z: &[f64],
-) -> (usize, f64) {
-    for &b in bs {
-        let b = b as usize;
-        let zb = z[b];
-        let d = b - a;
-        let lo = a + d.div_ceil(3);
-        let hi = a + 2 * d / 3;
-        let (m0, m1) = (e.window(lo), e.window(hi));
-        // below the chord a-b (the previous envelope) when the rule asks for it
-        let below = |c: usize, zc: f64| {
-            !ORDERED || zc <= za + (zb - za) * (c as f64 - a as f64) / (b as f64 - a as f64)
-        };
-        // The first three windows from `m0` take the same test, without a branch: a window
-        // past `m1` starts past `hi` (and may hold stale entries, hence `m <= m1`).
-        for m in m0..m0 + 3 {
-            let (c, v) = argmax(m);
-            let ok = (m <= m1) & (c >= lo) & (c <= hi) & below(c, v);
-            mark(registered_at, c, ok, n);
-            e.push(c, v, ok);
-        }
-        if m1 > m0 + 2 {
-            for m in m0 + 3..=m1 {
-                let (c, v) = argmax(m);
-                let ok = (c <= hi) & below(c, v);
-                mark(registered_at, c, ok, n);
-                e.push(c, v, ok);
+    /// The gaps from the peak `a` to each of `bs` in turn: every gap's candidates that meet
+    /// its middle third (and, for the ordered rule, stand on or below its chord) and then its
+    /// end appended to `out` from `len`; returns the new length.
+    #[inline(always)]
+    fn gaps<const ORDERED: bool>(
+        &self,
+        bs: &[u32],
+        mut a: usize,
+        out: &mut [u32],
+        mut len: usize,
+    ) -> usize {
+        let z = self.z;
+        let maxima = &self.maxima;
+        let k = self.k;
+        for &b in bs {
+            let b = b as usize;
+            // in 32 bits (indices are), where a division by three is a cheaper multiplication
+            let d = (b - a) as u32;
+            let lo = a + d.div_ceil(3) as usize;
+            let hi = a + (2 * u64::from(d) / 3) as usize;
+            let (m0, m1) = (lo >> k, hi >> k);
+            let width = hi.wrapping_sub(lo);
+            // below the chord a-b (the previous envelope) when the rule asks for it
+            let candidate = |m: usize| {
+                if ORDERED {
+                    let (c, zc) = maxima.get(m);
+                    let (za, zb) = (z[a], z[b]);
+                    let chord = za + (zb - za) * (c as f64 - a as f64) / (b as f64 - a as f64);
+                    (c, zc <= chord)
+                } else {
+                    (maxima.position(m), true)
+                }
+            };
+            // The first three windows from `m0` take the same test, without a branch: a window
+            // past `m1` starts past `hi` (and may hold stale entries, hence `m <= m1`).
+            for m in m0..m0 + 3 {
+                let (c, below) = candidate(m);
+                out[len] = c as u32;
+                // lo <= c <= hi in one comparison
+                len += ((m <= m1) & (c.wrapping_sub(lo) <= width) & below) as usize;
             }
+            if m1 > m0 + 2 {
+                for m in m0 + 3..=m1 {
+                    let (c, below) = candidate(m);
+                    out[len] = c as u32;
+                    len += ((c <= hi) & below) as usize;
+                }
+            }
+            out[len] = b as u32;
+            len += 1;
+            a = b;
         }
-        e.push_kept(b, zb);
-        a = b;
-        za = zb;
-    }
-    (a, za)
-}
-
-/// Marks `c` as registered at level `n` when `ok`, without a branch.
-#[inline(always)]
-fn mark(registered_at: &mut [u8], c: usize, ok: bool, n: u8) {
-    let slot = &mut registered_at[c];
-    *slot = if ok { n } else { *slot };
-}
-
-/// Appends to the merged list and to its envelope sum: every candidate is written to the slot
-/// past the end and kept (the length advanced, the gap's closed-form term added) only when
-/// registered. Adding `-0.0` leaves every float unchanged, so the sum is bit for bit the one
-/// over the kept entries alone.
-struct Emitter<'o> {
-    out: &'o mut [u32],
-    /// Windows of `2^k` samples.
-    k: usize,
-    len: usize,
-    sum: f64,
-    /// The last kept entry and its height.
-    last: usize,
-    z_last: f64,
-}
-
-impl Emitter<'_> {
-    /// Window of `2^k` samples holding sample `r`.
-    #[inline(always)]
-    fn window(&self, r: usize) -> usize {
-        r >> self.k
-    }
-
-    /// Appends an entry that is always kept (a previous level's peak).
-    #[inline(always)]
-    fn push_kept(&mut self, c: usize, zc: f64) {
-        self.out[self.len] = c as u32;
-        let g = (c - self.last) as f64;
-        let za = self.z_last;
-        self.sum += g * za + (zc - za) * (g - 1.0) / 2.0;
-        self.last = c;
-        self.z_last = zc;
-        self.len += 1;
-    }
-
-    #[inline(always)]
-    fn push(&mut self, c: usize, zc: f64, ok: bool) {
-        self.out[self.len] = c as u32;
-        // exact in f64 (indices below 2^32), and defined when c is not past `last`
-        let g = c as f64 - self.last as f64;
-        let za = self.z_last;
-        let term = g * za + (zc - za) * (g - 1.0) / 2.0;
-        self.sum += if ok { term } else { -0.0 };
-        self.last = if ok { c } else { self.last };
-        self.z_last = if ok { zc } else { self.z_last };
-        self.len += ok as usize;
+        len
     }
 }
 
@@ -292,7 +235,9 @@ impl WindowMaxima {
         let start = w << h;
         let end = (start + (1 << h)).min(z.len());
         let whole = end - start == 1 << h;
-        if (!whole || h == 0) && !stats.add(&z[start..end]) {
+        // a whole window of four samples or more takes the pairs and the statistics in one pass
+        let paired = whole && h >= 2;
+        if !paired && !stats.add(&z[start..end]) {
             return false;
         }
         if h == 0 {
@@ -314,7 +259,7 @@ impl WindowMaxima {
             &mut self.pos[base..base + half],
             &mut self.val[base..base + half],
         );
-        if whole {
+        if paired {
             if !stats.add_pairs(src, start as u32, pos, val) {
                 return false;
             }
@@ -385,6 +330,12 @@ pub(crate) struct LevelMaxima<'a> {
 }
 
 impl LevelMaxima<'_> {
+    /// The highest sample of window `m`.
+    #[inline(always)]
+    pub(crate) fn position(&self, m: usize) -> usize {
+        self.pos[m & self.mask] as usize
+    }
+
     /// The highest sample of window `m` and its height.
     #[inline(always)]
     pub(crate) fn get(&self, m: usize) -> (usize, f64) {

@@ -317,29 +317,28 @@ impl WindowMaxima {
         LevelMaxima {
             pos: &self.pos[a..b],
             val: &self.val[a..b],
-            mask: b - a - 1,
         }
     }
 }
 
-/// One level's entries of [`WindowMaxima`].
+/// One level's entries of [`WindowMaxima`], a power of two of them: window `m` at
+/// `m mod len`, taken as `m & (len - 1)`, which the compiler sees is in bounds.
 pub(crate) struct LevelMaxima<'a> {
     pos: &'a [u32],
     val: &'a [f64],
-    mask: usize,
 }
 
 impl LevelMaxima<'_> {
     /// The highest sample of window `m`.
     #[inline(always)]
     pub(crate) fn position(&self, m: usize) -> usize {
-        self.pos[m & self.mask] as usize
+        self.pos[m & (self.pos.len() - 1)] as usize
     }
 
     /// The highest sample of window `m` and its height.
     #[inline(always)]
     pub(crate) fn get(&self, m: usize) -> (usize, f64) {
-        let i = m & self.mask;
-        (self.pos[i] as usize, self.val[i])
+        let i = m & (self.pos.len() - 1);
+        (self.pos[i] as usize, self.val[i & (self.val.len() - 1)])
     }
 }

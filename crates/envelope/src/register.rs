@@ -156,10 +156,10 @@ impl Registration<'_> {
         let k = self.k;
         for &b in bs {
             let b = b as usize;
-            // in 32 bits (indices are), where a division by three is a cheaper multiplication
-            let d = (b - a) as u32;
-            let lo = a + d.div_ceil(3) as usize;
-            let hi = a + (2 * u64::from(d) / 3) as usize;
+            // ceil(d/3) and floor(2d/3), each a multiplication by a constant
+            let d = (b - a) as u64;
+            let lo = a + ((d + 2) / 3) as usize;
+            let hi = a + (2 * d / 3) as usize;
             let (m0, m1) = (lo >> k, hi >> k);
             let width = hi.wrapping_sub(lo);
             // below the chord a-b (the previous envelope) when the rule asks for it

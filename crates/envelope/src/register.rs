@@ -156,9 +156,9 @@ impl Registration<'_> {
         let k = self.k;
         for &b in bs {
             let b = b as usize;
-            // ceil(d/3) and floor(2d/3), each a multiplication by a constant
+            // ceil(d/3) and floor(2d/3) in 64 bits, by multiplications by constants
             let d = (b - a) as u64;
-            let lo = a + ((d + 2) / 3) as usize;
+            let lo = a + d.div_ceil(3) as usize;
             let hi = a + (2 * d / 3) as usize;
             let (m0, m1) = (lo >> k, hi >> k);
             let width = hi.wrapping_sub(lo);

@@ -238,9 +238,9 @@ pub(crate) fn interpolate_peaks(z: &[f64], peaks: &[usize]) -> Vec<f64> {
 ///   sums the last envelope (the profile itself), builds the window's maxima of every level
 ///   by pairwise reduction and runs the region up to the window's level-0 peak through every
 ///   level's registration while it is in cache: the windows that meet a gap's middle third,
-///   without data-dependent branches, the merged peak list in a small buffer and the level's
-///   mean envelope summed in closed form per gap, carried from region to region in the
-///   reference's order;
+///   without data-dependent branches, into the merged peak list in a small buffer, then the
+///   level's mean envelope summed over that list in closed form per gap, carried from region
+///   to region in the reference's order;
 /// - a second pass counts the contact runs and the samples above every level's mean
 ///   envelope at once (the contact counter).
 ///
@@ -416,7 +416,7 @@ struct Walk {
 /// levels while its samples, its maxima and its lists are in cache, and nothing but the
 /// heights and `registered_at` is ever as long as the profile. Each level's envelope sum is
 /// carried from one region to the next, so its terms are added in the reference's order; the
-/// profile's own sum (the last level) is taken in the same pass.
+/// profile's own sum (the last level) is taken in the same pass, in four lanes ([`LaneSum`]).
 ///
 /// `Err(())` when a height is not finite.
 fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, ()> {

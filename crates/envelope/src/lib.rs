@@ -30,8 +30,10 @@
 //! ## Cost
 //! [`decompose`] shares the work across levels and reads the profile twice:
 //! - one pass, level-0 window after level-0 window: the window's samples are checked to be
-//!   finite, summed for the last envelope (the profile itself, in the reference's order) and
-//!   their extremes taken, in the loop that takes the highest of every pair; the highest
+//!   finite, summed for the last envelope (the profile itself: sample `r` into lane `r mod 4`
+//!   of four sums added pairwise at the end, so that the additions do not wait on each other;
+//!   the reference sums its last level the same way) and their extremes taken, in the loop
+//!   that takes the highest of every pair; the highest
 //!   sample of every coarser window follows by pairwise reduction, kept for two level-0
 //!   windows (`WindowMaxima`, 24 bytes a sample of a window, so nothing as long as the profile
 //!   but the heights and `registered_at`);
@@ -42,9 +44,11 @@
 //!   that contains it), so what a level registers between two level-0 peaks depends only on
 //!   the samples between them. A region's level walks its gaps; three windows a gap meeting
 //!   the middle third are tested without a branch (more only when the gap is long), each
-//!   candidate written past the end of the merged list and kept by advancing its length, and
-//!   the level's envelope sum carried from region to region in closed form per gap, in the
-//!   reference's order (a dropped candidate adds `-0.0`, which changes no float);
+//!   candidate written past the end of the merged list and kept by advancing its length; one
+//!   walk over the kept list then adds every gap's closed-form term to the level's envelope
+//!   sum, carried from region to region in the reference's order, and marks the new peaks
+//!   (a peak keeps the lowest level that registered it), so a dropped candidate costs no
+//!   arithmetic;
 //! - a second pass counts the contact runs and bearing samples of every level at once. It
 //!   cannot join the first: its thresholds are the mean envelopes of the whole profile.
 //!

@@ -1,7 +1,7 @@
 //! A level's registration (`docs/method.md`, section 2, eq. 5): the candidates of the windows
 //! that meet the middle thirds of the previous level's gaps, tested without data-dependent
-//! branches, with the merged peak list and its closed-form envelope sum written in the same
-//! walk.
+//! branches into the merged peak list, then the list's closed-form envelope sum and the marks
+//! of its new peaks in one walk over it.
 
 use crate::PeakRule;
 use crate::decompose::Stats;

@@ -53,7 +53,26 @@ enum Line {
     Text,
 }
 
-/// How the lines of the body are parsed: the head's separator, decimal mark and columns.
+/// A piece of the body, parsed.
+#[derive(Debug)]
+enum Piece {
+    /// Every line a row of plain numbers (see [`LineFormat::parse_plain`]), in metres, and,
+    /// for `x,z` columns, one row a bin: positions that do not decrease and bins that follow
+    /// one another ([`LineFormat::parse_rows`]).
+    Rows(Rows),
+    /// Any other piece: its lines.
+    Lines(Vec<Line>),
+}
+
+/// The rows of a [`Piece::Rows`]: `x` (empty without an `x` column) and `z`, in metres.
+#[derive(Debug, Default)]
+struct Rows {
+    x: Vec<f64>,
+    z: Vec<f64>,
+}
+
+/// How the lines of the body are parsed: the head's separator, decimal mark and columns,
+/// and the scales and binning that [`LineFormat::parse_rows`] applies.
 #[derive(Debug, Clone, Copy)]
 struct LineFormat {
     separator: Separator,
@@ -61,6 +80,12 @@ struct LineFormat {
     ncols: usize,
     x_col: Option<usize>,
     z_col: usize,
+    /// Scales of `x` and `z` to metres.
+    x_scale: f64,
+    z_scale: f64,
+    /// The first position (m) and the bin width (m) of `x,z` rows; `None` when the head has
+    /// no row (every piece is then read as lines).
+    bins: Option<(f64, f64)>,
 }
 
 impl LineFormat {
@@ -263,9 +288,46 @@ impl LineFormat {
         }
     }
 
-    /// The lines of a block of whole lines, in order; pieces of [`PIECE_BYTES`] cut at line
-    /// ends are parsed in parallel.
-    fn parse_block(&self, text: &str) -> Vec<Vec<Line>> {
+    /// The rows of a piece of whole lines when every line is a plain row
+    /// ([`Self::parse_plain_at`]) and, for `x,z` columns, the rows fill bins that follow one
+    /// another (each row's bin `round((x - x0) / dx)` one more than the row's before, `x`
+    /// not decreasing); `None` for any other piece, which is then read as lines.
+    fn parse_rows(&self, piece: &str) -> Option<Rows> {
+        let sep = self.plain_separator()?;
+        let bytes = piece.as_bytes();
+        let lines = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
+        let mut rows = Rows {
+            x: Vec::with_capacity(if self.x_col.is_some() { lines } else { 0 }),
+            z: Vec::with_capacity(lines),
+        };
+        let mut i = 0;
+        while i < bytes.len() {
+            let (Line::Row(x, z), next) = self.parse_plain_at(bytes, i, sep)? else {
+                return None;
+            };
+            if self.x_col.is_some() {
+                rows.x.push(x * self.x_scale);
+            }
+            rows.z.push(z * self.z_scale);
+            i = next;
+        }
+        if self.x_col.is_some() {
+            let (x0, dx) = self.bins?;
+            let bin = |x: f64| ((x - x0) / dx).round() as usize;
+            let regular = rows
+                .x
+                .windows(2)
+                .all(|w| w[1] >= w[0] && bin(w[1]) == bin(w[0]).wrapping_add(1));
+            if !regular {
+                return None;
+            }
+        }
+        Some(rows)
+    }
+
+    /// The pieces of a block of whole lines, in order; pieces of [`PIECE_BYTES`] cut at line
+    /// ends are parsed in parallel, each as rows ([`Self::parse_rows`]) or else as lines.
+    fn parse_block(&self, text: &str) -> Vec<Piece> {
         let mut pieces = Vec::with_capacity(text.len() / PIECE_BYTES + 1);
         let mut rest = text;
         while rest.len() > PIECE_BYTES {
@@ -283,10 +345,13 @@ impl LineFormat {
         pieces
             .par_iter()
             .map(|piece| {
+                if let Some(rows) = self.parse_rows(piece) {
+                    return Piece::Rows(rows);
+                }
                 // a line is at least two bytes
                 let mut out = Vec::with_capacity(piece.len() / 16);
                 self.parse_piece(piece, &mut out);
-                out
+                Piece::Lines(out)
             })
             .collect()
     }
@@ -318,8 +383,8 @@ fn field_number(bytes: &[u8], i: usize) -> Option<(f64, usize)> {
     }
 }
 
-/// A block of the body parsed by the reading thread: its pieces' lines and its bytes.
-type BlockResult = std::result::Result<(Vec<Vec<Line>>, u64), BlockError>;
+/// A block of the body parsed by the reading thread: its pieces and its bytes.
+type BlockResult = std::result::Result<(Vec<Piece>, u64), BlockError>;
 
 /// Why the reading thread stopped early.
 #[derive(Debug)]
@@ -397,9 +462,12 @@ pub struct ProfileStream {
     bytes_read: u64,
     /// Line number of the next line to read (one-based).
     line_no: usize,
-    /// Parsed lines of the current piece, and the pieces of the block, not yet handed out.
+    /// Parsed lines of the current piece, the rows of the current piece and the next one to
+    /// hand out, and the pieces of the block, not yet handed out.
     lines: std::vec::IntoIter<Line>,
-    pieces: std::vec::IntoIter<Vec<Line>>,
+    rows: Rows,
+    rows_at: usize,
+    pieces: std::vec::IntoIter<Piece>,
     /// Column of `x` (for `x,z`), column of `z`, and their scales to metres.
     x_col: Option<(usize, f64)>,
     z_col: (usize, f64),
@@ -523,6 +591,10 @@ impl ProfileStream {
             ncols: table.ncols,
             x_col: x_col.map(|c| c.0),
             z_col: z_col.0,
+            x_scale: x_col.map_or(1.0, |c| c.1),
+            z_scale: z_col.1,
+            // the first row's position is the first bin's
+            bins: rows.first().map(|r| (r.0, dx)),
         };
         // The body is read and parsed a block ahead of the one handed out, by a thread of its
         // own; it ends when the file does or when the stream is dropped.
@@ -538,6 +610,8 @@ impl ProfileStream {
             bytes_read,
             line_no: head_lines + 1,
             lines: Vec::new().into_iter(),
+            rows: Rows::default(),
+            rows_at: 0,
             pieces: Vec::new().into_iter(),
             x_col,
             z_col,
@@ -580,55 +654,92 @@ impl ProfileStream {
     pub fn read(&mut self, out: &mut Vec<f64>, want: usize) -> Result<usize> {
         let before = out.len();
         while out.len() - before < want {
-            let Some((x, z)) = self.next_row()? else {
+            if let Some((x, z)) = self.head_rows.next() {
+                self.row(x, z, out)?;
+            } else if self.rows_at < self.rows.z.len() {
+                self.take_rows(out, want - (out.len() - before))?;
+            } else if let Some(line) = self.lines.next() {
+                self.line(line, out)?;
+            } else if let Some(piece) = self.pieces.next() {
+                match piece {
+                    Piece::Rows(rows) => {
+                        self.rows = rows;
+                        self.rows_at = 0;
+                    }
+                    Piece::Lines(lines) => self.lines = lines.into_iter(),
+                }
+            } else if !self.next_block()? {
                 break;
-            };
-            self.row(x, z, out)?;
+            }
         }
         Ok(out.len() - before)
     }
 
-    /// The next data row `(x, z)` in metres, `None` at the end.
-    fn next_row(&mut self) -> Result<Option<(f64, f64)>> {
-        if let Some(r) = self.head_rows.next() {
-            return Ok(Some(r));
-        }
-        loop {
-            let Some(line) = self.lines.next() else {
-                if let Some(piece) = self.pieces.next() {
-                    self.lines = piece.into_iter();
-                    continue;
+    /// One line of a [`Piece::Lines`]: a row into the profile, a blank or comment skipped,
+    /// the trailer's start noted.
+    fn line(&mut self, line: Line, out: &mut Vec<f64>) -> Result<()> {
+        let line_no = self.line_no;
+        self.line_no += 1;
+        match (self.trailer, line) {
+            (_, Line::Skip) => {}
+            (None, Line::Row(x, z)) => {
+                check_value(&self.path, line_no, z, self.z_col.0, "z", true)?;
+                if let Some((cx, _)) = self.x_col {
+                    check_value(&self.path, line_no, x, cx, "x", false)?;
                 }
-                if !self.next_block()? {
-                    return Ok(None);
-                }
-                continue;
-            };
-            let line_no = self.line_no;
-            self.line_no += 1;
-            match (self.trailer, line) {
-                (_, Line::Skip) => {}
-                (None, Line::Row(x, z)) => {
-                    check_value(&self.path, line_no, z, self.z_col.0, "z", true)?;
-                    if let Some((cx, _)) = self.x_col {
-                        check_value(&self.path, line_no, x, cx, "x", false)?;
-                    }
-                    return Ok(Some((
-                        x * self.x_col.map_or(1.0, |c| c.1),
-                        z * self.z_col.1,
-                    )));
-                }
-                (Some(trailer), Line::Row(..)) => {
-                    return Err(ProfileError::Parse {
-                        path: self.path.clone(),
-                        line: trailer,
-                        message: "a line that is not numbers amid the data".into(),
-                    });
-                }
-                (None, Line::Text) => self.trailer = Some(line_no),
-                (Some(_), Line::Text) => {}
+                self.row(x * self.x_col.map_or(1.0, |c| c.1), z * self.z_col.1, out)?;
             }
+            (Some(trailer), Line::Row(..)) => return Err(self.amid_the_data(trailer)),
+            (None, Line::Text) => self.trailer = Some(line_no),
+            (Some(_), Line::Text) => {}
         }
+        Ok(())
+    }
+
+    fn amid_the_data(&self, trailer: usize) -> ProfileError {
+        ProfileError::Parse {
+            path: self.path.clone(),
+            line: trailer,
+            message: "a line that is not numbers amid the data".into(),
+        }
+    }
+
+    /// Rows of the current [`Piece::Rows`] into the profile, about `budget` of them. The
+    /// first row (which may close bins of earlier rows) and, for `x,z`, the second (whose
+    /// bin may hold rows of the piece before), and any row while a gap is open, go through
+    /// [`Self::row`]; after them each row closes the one-row bin of the row before (`x,z`)
+    /// or is a sample (`z`), with no gap open, and the heights are copied as
+    /// [`Self::close_bin`] and [`Self::sample`] would hand them out.
+    fn take_rows(&mut self, out: &mut Vec<f64>, budget: usize) -> Result<()> {
+        if let Some(trailer) = self.trailer {
+            return Err(self.amid_the_data(trailer));
+        }
+        let has_x = self.x_col.is_some();
+        let i = self.rows_at;
+        let n = self.rows.z.len();
+        if i < 1 + usize::from(has_x) || self.gap > 0 {
+            self.rows_at += 1;
+            self.line_no += 1;
+            let x = if has_x { self.rows.x[i] } else { 0.0 };
+            return self.row(x, self.rows.z[i], out);
+        }
+        let k = budget.clamp(1, n - i);
+        // the heights handed out: a bin of one row, summed from 0 (`x,z`); one value a bin,
+        // summed from 0 (`z`, as the in-memory reader bins `r dx`)
+        let done = if has_x { i - 1..i - 1 + k } else { i..i + k };
+        let z = &self.rows.z[done];
+        out.extend(z.iter().map(|&z| (0.0 + z) / 1.0));
+        self.last_valid = out.last().copied();
+        self.samples += k;
+        if has_x {
+            self.bin += k;
+            self.bin_sum = 0.0 + self.rows.z[i + k - 1];
+            self.bin_count = 1;
+            self.last_x = self.rows.x[i + k - 1];
+        }
+        self.rows_at += k;
+        self.line_no += k;
+        Ok(())
     }
 
     /// The next parsed block of whole lines; `false` at the end of the file.
@@ -897,6 +1008,9 @@ mod tests {
                     ncols: 2,
                     x_col,
                     z_col: 1,
+                    x_scale: 1.0,
+                    z_scale: 1.0,
+                    bins: None,
                 };
                 let mut got = Vec::new();
                 format.parse_piece(&text, &mut got);

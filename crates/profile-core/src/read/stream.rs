@@ -38,8 +38,9 @@ const HEAD: usize = 256 * 1024;
 /// Bytes of text parsed at a time after the head (more when a line is longer).
 pub const BLOCK: usize = 4 << 20;
 
-/// Bytes of a block parsed by one task.
-const PIECE_BYTES: usize = 256 * 1024;
+/// Bytes of a block parsed by one task (more when a line is longer): a piece ends with the
+/// line that holds its last byte.
+pub const PIECE_BYTES: usize = 256 * 1024;
 
 /// One line of the body, parsed.
 #[derive(Debug, Clone, Copy)]
@@ -295,7 +296,7 @@ impl LineFormat {
     fn parse_rows(&self, piece: &str) -> Option<Rows> {
         let sep = self.plain_separator()?;
         let bytes = piece.as_bytes();
-        let lines = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
+        let lines = newlines(bytes) + 1;
         let mut rows = Rows {
             x: Vec::with_capacity(if self.x_col.is_some() { lines } else { 0 }),
             z: Vec::with_capacity(lines),
@@ -313,13 +314,13 @@ impl LineFormat {
         }
         if self.x_col.is_some() {
             let (x0, dx) = self.bins?;
-            let bin = |x: f64| ((x - x0) / dx).round() as usize;
-            let regular = rows
-                .x
-                .windows(2)
-                .all(|w| w[1] >= w[0] && bin(w[1]) == bin(w[0]).wrapping_add(1));
-            if !regular {
-                return None;
+            let (mut last_x, mut last_bin) = (f64::NEG_INFINITY, None::<usize>);
+            for &x in &rows.x {
+                let bin = bin_index((x - x0) / dx);
+                if x < last_x || last_bin.is_some_and(|b| bin != b.wrapping_add(1)) {
+                    return None;
+                }
+                (last_x, last_bin) = (x, Some(bin));
             }
         }
         Some(rows)
@@ -355,6 +356,28 @@ impl LineFormat {
             })
             .collect()
     }
+}
+
+/// `t.round() as usize` (rounding half away from zero, saturating, 0 for a negative `t` or
+/// NaN), without the call to `round`: the integer part and whether the fraction, exact, is a
+/// half or more.
+#[inline]
+fn bin_index(t: f64) -> usize {
+    if !(t > 0.0) {
+        return 0;
+    }
+    let i = t as usize;
+    i.saturating_add(usize::from(t - i as f64 >= 0.5))
+}
+
+/// The line ends in `bytes`, counted in chunks that the compiler vectorises.
+fn newlines(bytes: &[u8]) -> usize {
+    let mut chunks = bytes.chunks_exact(128);
+    let mut n = 0;
+    for c in &mut chunks {
+        n += usize::from(c.iter().fold(0u8, |a, &b| a + u8::from(b == b'\n')));
+    }
+    n + chunks.remainder().iter().filter(|&&b| b == b'\n').count()
 }
 
 /// Whether a number read up to `bytes[i]` ends its field there: at a separator (a blank for
@@ -402,7 +425,9 @@ enum BlockError {
 fn read_blocks(mut reader: BufReader<File>, format: LineFormat, send: SyncSender<BlockResult>) {
     let mut carry: Vec<u8> = Vec::new();
     loop {
-        let mut buf = std::mem::take(&mut carry);
+        // room for the carried line and a block, so that the block is read in place
+        let mut buf = Vec::with_capacity(carry.len() + BLOCK);
+        buf.append(&mut carry);
         let mut bytes = 0u64;
         let mut eof = false;
         loop {
@@ -988,6 +1013,56 @@ mod tests {
         for t in ["-", "", "+", "NaN", "inf", "-inf", "1e400", "x1"] {
             assert!(field_number(t.as_bytes(), 0).is_none(), "{t}");
         }
+    }
+
+    /// The bin of a position is `round` of it as a count, on halves, near-halves, integers,
+    /// negatives, NaN and beyond `usize`.
+    #[test]
+    fn bin_index_is_round_as_usize() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut ts = vec![
+            0.0,
+            -0.0,
+            0.5,
+            0.49999999999999994,
+            1.5,
+            2.5,
+            -0.5,
+            -0.49,
+            -3.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            4503599627370495.5,
+            4503599627370497.0,
+            9007199254740993.0,
+            1.8446744073709552e19,
+            1e300,
+            f64::MIN_POSITIVE,
+        ];
+        for _ in 0..100_000 {
+            let k = rng.random_range(0..1u64 << 40) as f64;
+            ts.push(k + 0.5);
+            ts.push(k + 0.5 - k.max(1.0) * f64::EPSILON);
+            ts.push(k + rng.random::<f64>());
+            ts.push(rng.random::<f64>() * 10f64.powi(rng.random_range(-5..25)));
+        }
+        for t in ts {
+            assert_eq!(bin_index(t), t.round() as usize, "{t:e}");
+        }
+    }
+
+    /// Line ends are counted over chunks and a remainder.
+    #[test]
+    fn newlines_are_counted() {
+        for n in [0, 1, 127, 128, 129, 1000] {
+            let text: Vec<u8> = (0..n)
+                .map(|i| if i % 3 == 1 { b'\n' } else { b'7' })
+                .collect();
+            let want = text.iter().filter(|&&b| b == b'\n').count();
+            assert_eq!(newlines(&text), want, "{n}");
+        }
+        assert_eq!(newlines(&[b'\n'; 300]), 300);
     }
 
     /// A piece read in place gives the lines `str::lines` and [`LineFormat::parse`] give:

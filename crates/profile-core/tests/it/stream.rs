@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use profile_core::read::stream::{BLOCK, ProfileStream};
+use profile_core::read::stream::{BLOCK, PIECE_BYTES, ProfileStream};
 use profile_core::read::{ReadOptions, SurfaceData, read_path};
 
 fn tmp(name: &str) -> PathBuf {
@@ -141,3 +141,125 @@ fn bytes_as(v: &mut Vec<u8>) -> impl std::fmt::Write + '_ {
     }
     W(v)
 }
+
+/// `x,z` rows of plain numbers whose bins do not follow one another everywhere: two rows in
+/// one bin (also the last row of a piece and the first of the next, at every line of a
+/// stretch longer than a piece), positions a little off the grid, bins skipped (a gap filled),
+/// heights `-0` and `-0.0`; and a position that decreases deep in the file, named by its line.
+#[test]
+fn xz_rows_off_one_a_bin_equal_the_in_memory_profile() {
+    let path = tmp("xz-bins.csv");
+    let mut text = String::from("x_mm,z_mm\n");
+    let mut x = 0.0f64;
+    let mut rows = 0;
+    while text.len() < 2 * BLOCK + BLOCK / 5 {
+        let z = match rows % 1013 {
+            3 => "-0".to_string(),
+            4 => "-0.0".to_string(),
+            _ => format!("{:.4}", height(rows)),
+        };
+        writeln!(text, "{x:.4},{z}").unwrap();
+        rows += 1;
+        x += match rows % 40_009 {
+            // a bin skipped
+            17 => 0.3,
+            // two rows in one bin, for a stretch of some 2 pieces
+            r if (20_000..50_000).contains(&rows) && r % 2 == 0 => 0.0,
+            // a row a little off the grid
+            r if r % 97 == 0 => 0.13,
+            r if r % 97 == 1 => 0.07,
+            _ => 0.1,
+        };
+    }
+    std::fs::write(&path, &text).unwrap();
+    let expected = in_memory(&path);
+    for piece in [777, 1 << 16] {
+        let z = streamed(&path, piece).unwrap();
+        assert_eq!(z.len(), expected.len());
+        let same = z
+            .iter()
+            .zip(&expected)
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+        assert!(same, "piece {piece}");
+    }
+    // a position that decreases, on line `bad` of a piece of plain rows
+    let mut lines: Vec<&str> = text.lines().collect();
+    let bad = 2 * BLOCK / 20 + 5;
+    let decreasing = format!("{:.4},1.0", 1.0);
+    lines[bad - 1] = &decreasing;
+    std::fs::write(&path, lines.join("\n")).unwrap();
+    let e = streamed(&path, 1 << 16).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!("positions decrease at line {bad}:")),
+        "{e}"
+    );
+}
+
+/// A single column of plain heights after a dropout closes it with the interpolated gap, and
+/// `-0` is handed out as the in-memory reader hands it out (`+0`).
+#[test]
+fn z_rows_after_a_dropout_and_negative_zero() {
+    let path = tmp("z-gap.csv");
+    let mut text = String::from("z_mm\n");
+    let n = 3 * BLOCK / 9;
+    for i in 0..n {
+        match i {
+            _ if i == n / 2 => text.push_str("NaN\n"),
+            _ if i % 5003 == 0 => text.push_str("-0\n"),
+            _ => writeln!(text, "{:.4}", height(i)).unwrap(),
+        }
+    }
+    std::fs::write(&path, &text).unwrap();
+    let expected = in_memory(&path);
+    let z = streamed(&path, 1000).unwrap();
+    assert_eq!(z.len(), n);
+    assert!(
+        z.iter()
+            .zip(&expected)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
+    assert_eq!(z[5003].to_bits(), 0.0f64.to_bits());
+}
+
+/// Two rows in one bin where the body's first piece of [`PIECE_BYTES`] ends: the last row of
+/// one piece and the first of the next (the second row is put after each of the rows around
+/// the cut, which the head's end and the piece's size place).
+#[test]
+fn a_bin_across_two_pieces() {
+    let row = |i: usize| format!("{:.4},{:.4}\n", i as f64 * 0.1, height(i));
+    let header = "x_mm,z_mm\n";
+    let mut text = String::from(header);
+    let mut starts = Vec::new();
+    for i in 0..(HEAD_BYTES + 2 * PIECE_BYTES) / 16 {
+        starts.push(text.len());
+        text.push_str(&row(i));
+    }
+    // the head ends with the line holding its last byte (or the line after, at a line end);
+    // the first piece with the line holding the byte `PIECE_BYTES` into the body
+    let line_of = |b: usize| starts.partition_point(|&s| s <= b) - 1;
+    let body = starts[line_of(HEAD_BYTES - 1) + 1];
+    let cut = line_of(body + PIECE_BYTES);
+    for last in cut - 2..=cut + 2 {
+        let path = tmp(&format!("xz-cut-{last}.csv"));
+        let mut text = String::from(header);
+        for i in 0..starts.len() {
+            text.push_str(&row(i));
+            if i == last {
+                // a second row at row `last`'s position: one bin of two rows
+                text.push_str(&format!("{:.4},1.2345\n", i as f64 * 0.1));
+            }
+        }
+        std::fs::write(&path, &text).unwrap();
+        let expected = in_memory(&path);
+        let z = streamed(&path, 4096).unwrap();
+        assert_eq!(z.len(), expected.len());
+        let same = z
+            .iter()
+            .zip(&expected)
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+        assert!(same, "duplicate at line {last} (cut at {cut})");
+    }
+}
+
+/// Bytes of the head read by the in-memory table reader.
+const HEAD_BYTES: usize = 256 * 1024;

@@ -63,6 +63,8 @@ enum Piece {
     Rows(Rows),
     /// Any other piece: its lines.
     Lines(Vec<Line>),
+    /// A piece that is not UTF-8; `newlines` line ends precede the first bad byte in it.
+    NotUtf8 { newlines: usize },
 }
 
 /// The rows of a [`Piece::Rows`]: `x` (empty without an `x` column) and `z`, in metres.
@@ -293,9 +295,8 @@ impl LineFormat {
     /// ([`Self::parse_plain_at`]) and, for `x,z` columns, the rows fill bins that follow one
     /// another (each row's bin `round((x - x0) / dx)` one more than the row's before, `x`
     /// not decreasing); `None` for any other piece, which is then read as lines.
-    fn parse_rows(&self, piece: &str) -> Option<Rows> {
+    fn parse_rows(&self, bytes: &[u8]) -> Option<Rows> {
         let sep = self.plain_separator()?;
-        let bytes = piece.as_bytes();
         let lines = newlines(bytes) + 1;
         let mut rows = Rows {
             x: Vec::with_capacity(if self.x_col.is_some() { lines } else { 0 }),
@@ -327,12 +328,13 @@ impl LineFormat {
     }
 
     /// The pieces of a block of whole lines, in order; pieces of [`PIECE_BYTES`] cut at line
-    /// ends are parsed in parallel, each as rows ([`Self::parse_rows`]) or else as lines.
-    fn parse_block(&self, text: &str) -> Vec<Piece> {
+    /// ends are parsed in parallel, each as rows ([`Self::parse_rows`], which read ASCII
+    /// only) or else, checked as UTF-8, as lines.
+    fn parse_block(&self, text: &[u8]) -> Vec<Piece> {
         let mut pieces = Vec::with_capacity(text.len() / PIECE_BYTES + 1);
         let mut rest = text;
         while rest.len() > PIECE_BYTES {
-            let cut = rest.as_bytes()[PIECE_BYTES..]
+            let cut = rest[PIECE_BYTES..]
                 .iter()
                 .position(|&b| b == b'\n')
                 .map_or(rest.len(), |i| PIECE_BYTES + i + 1);
@@ -349,9 +351,17 @@ impl LineFormat {
                 if let Some(rows) = self.parse_rows(piece) {
                     return Piece::Rows(rows);
                 }
+                let text = match std::str::from_utf8(piece) {
+                    Ok(text) => text,
+                    Err(e) => {
+                        return Piece::NotUtf8 {
+                            newlines: newlines(&piece[..e.valid_up_to()]),
+                        };
+                    }
+                };
                 // a line is at least two bytes
-                let mut out = Vec::with_capacity(piece.len() / 16);
-                self.parse_piece(piece, &mut out);
+                let mut out = Vec::with_capacity(text.len() / 16);
+                self.parse_piece(text, &mut out);
                 Piece::Lines(out)
             })
             .collect()
@@ -407,21 +417,11 @@ fn field_number(bytes: &[u8], i: usize) -> Option<(f64, usize)> {
 }
 
 /// A block of the body parsed by the reading thread: its pieces and its bytes.
-type BlockResult = std::result::Result<(Vec<Piece>, u64), BlockError>;
+type BlockResult = std::io::Result<(Vec<Piece>, u64)>;
 
-/// Why the reading thread stopped early.
-#[derive(Debug)]
-enum BlockError {
-    Io(std::io::Error),
-    /// The block is not UTF-8; `newlines` line ends precede the first bad byte in it.
-    NotUtf8 {
-        newlines: usize,
-    },
-}
-
-/// The reading thread: the body in blocks of [`BLOCK`] bytes cut at a line end, each checked
-/// as UTF-8 and parsed ([`LineFormat::parse_block`]) and sent in order; stops at the end of
-/// the file, at the first error (sent) or when the stream is gone.
+/// The reading thread: the body in blocks of [`BLOCK`] bytes cut at a line end, each parsed
+/// ([`LineFormat::parse_block`]) and sent in order; stops at the end of the file, at the
+/// first error or piece that is not UTF-8 (sent) or when the stream is gone.
 fn read_blocks(mut reader: BufReader<File>, format: LineFormat, send: SyncSender<BlockResult>) {
     let mut carry: Vec<u8> = Vec::new();
     loop {
@@ -435,7 +435,7 @@ fn read_blocks(mut reader: BufReader<File>, format: LineFormat, send: SyncSender
             let n = match (&mut reader).take(BLOCK as u64).read_to_end(&mut buf) {
                 Ok(n) => n,
                 Err(e) => {
-                    let _ = send.send(Err(BlockError::Io(e)));
+                    let _ = send.send(Err(e));
                     return;
                 }
             };
@@ -450,17 +450,10 @@ fn read_blocks(mut reader: BufReader<File>, format: LineFormat, send: SyncSender
                 break;
             }
         }
-        let parsed = match std::str::from_utf8(&buf) {
-            Ok(text) => Ok((format.parse_block(text), bytes)),
-            Err(e) => Err(BlockError::NotUtf8 {
-                newlines: buf[..e.valid_up_to()]
-                    .iter()
-                    .filter(|&&b| b == b'\n')
-                    .count(),
-            }),
-        };
-        let stop = eof || parsed.is_err();
-        if send.send(parsed).is_err() || stop {
+        let pieces = format.parse_block(&buf);
+        // the stream stops at a piece that is not UTF-8
+        let stop = eof || pieces.iter().any(|p| matches!(p, Piece::NotUtf8 { .. }));
+        if send.send(Ok((pieces, bytes))).is_err() || stop {
             return;
         }
     }
@@ -692,6 +685,15 @@ impl ProfileStream {
                         self.rows_at = 0;
                     }
                     Piece::Lines(lines) => self.lines = lines.into_iter(),
+                    Piece::NotUtf8 { newlines } => {
+                        return Err(ProfileError::Io {
+                            path: self.path.clone(),
+                            source: std::io::Error::new(
+                                std::io::ErrorKind::InvalidData,
+                                format!("line {} is not UTF-8 text", self.line_no + newlines),
+                            ),
+                        });
+                    }
                 }
             } else if !self.next_block()? {
                 break;
@@ -781,14 +783,7 @@ impl ProfileStream {
                 self.pieces = pieces.into_iter();
                 Ok(true)
             }
-            Ok(Err(BlockError::Io(e))) => Err(io(&self.path, e)),
-            Ok(Err(BlockError::NotUtf8 { newlines })) => Err(io(
-                &self.path,
-                std::io::Error::new(
-                    std::io::ErrorKind::InvalidData,
-                    format!("line {} is not UTF-8 text", self.line_no + newlines),
-                ),
-            )),
+            Ok(Err(e)) => Err(io(&self.path, e)),
         }
     }
 

@@ -5,12 +5,18 @@
 //! uniform, dropout-filled heights in pieces, identical to the profile the in-memory reader
 //! returns. The head of the file (its first 256 KiB) goes through the in-memory table reader,
 //! which finds the separator, decimal mark, header, units and columns; the rest is read in
-//! blocks of [`BLOCK`] bytes cut at a line end, whose lines are parsed with those settings
-//! (each field once, read in place by `lexical-core`'s partial parse, nothing allocated a
-//! line), the pieces of a block in parallel (rayon), by a thread of the stream that
-//! works one block ahead of the one handed out, in order. Dropout gaps are filled as they close, with the
-//! same interpolation; the limit on the dropout fraction, a property of the whole file, is
-//! checked by [`ProfileStream::finish`].
+//! blocks of [`BLOCK`] bytes cut at a line end, by a thread of the stream that works one
+//! block ahead of the one handed out. The pieces of [`PIECE_BYTES`] of a block are parsed in
+//! parallel (rayon) with the head's settings, each field once, read in place by
+//! `lexical-core`'s partial parse. A piece whose lines are all plain rows (numbers between
+//! single separators) becomes its rows in metres, and for `x,z` columns one row a bin (each
+//! row's bin one more than the row's before, as the in-memory reader's binning computes it):
+//! such rows are handed out by copying their heights, with only the first rows of the piece
+//! (and any row while a gap is open) through the binning and gap filling of every row. Any
+//! other piece (comments, blank lines, dropouts, text, two rows in a bin, skipped bins)
+//! becomes its lines, checked as UTF-8 and read one by one, with the same result. Dropout
+//! gaps are filled as they close, with the same interpolation; the limit on the dropout
+//! fraction, a property of the whole file, is checked by [`ProfileStream::finish`].
 //!
 //! Not streamed ([`ProfileStream::open`] returns `None`, and the caller reads the file in
 //! memory): gzip and UTF-16 files, surfaces, `x,z` columns without [`ReadOptions::dx`] (their

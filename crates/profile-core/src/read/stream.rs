@@ -379,7 +379,8 @@ impl LineFormat {
 /// half or more.
 #[inline]
 fn bin_index(t: f64) -> usize {
-    if !(t > 0.0) {
+    // negative, zero or NaN
+    if t.is_nan() || t <= 0.0 {
         return 0;
     }
     let i = t as usize;

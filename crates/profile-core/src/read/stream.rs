@@ -5,12 +5,18 @@
 //! uniform, dropout-filled heights in pieces, identical to the profile the in-memory reader
 //! returns. The head of the file (its first 256 KiB) goes through the in-memory table reader,
 //! which finds the separator, decimal mark, header, units and columns; the rest is read in
-//! blocks of [`BLOCK`] bytes cut at a line end, whose lines are parsed with those settings
-//! (each field once, read in place by `lexical-core`'s partial parse, nothing allocated a
-//! line), the pieces of a block in parallel (rayon), by a thread of the stream that
-//! works one block ahead of the one handed out, in order. Dropout gaps are filled as they close, with the
-//! same interpolation; the limit on the dropout fraction, a property of the whole file, is
-//! checked by [`ProfileStream::finish`].
+//! blocks of [`BLOCK`] bytes cut at a line end, by a thread of the stream that works one
+//! block ahead of the one handed out. The pieces of [`PIECE_BYTES`] of a block are parsed in
+//! parallel (rayon) with the head's settings, each field once, read in place by
+//! `lexical-core`'s partial parse. A piece whose lines are all plain rows (numbers between
+//! single separators) becomes its rows in metres, and for `x,z` columns one row a bin (each
+//! row's bin one more than the row's before, as the in-memory reader's binning computes it):
+//! such rows are handed out by copying their heights, with only the first rows of the piece
+//! (and any row while a gap is open) through the binning and gap filling of every row. Any
+//! other piece (comments, blank lines, dropouts, text, two rows in a bin, skipped bins)
+//! becomes its lines, checked as UTF-8 and read one by one, with the same result. Dropout
+//! gaps are filled as they close, with the same interpolation; the limit on the dropout
+//! fraction, a property of the whole file, is checked by [`ProfileStream::finish`].
 //!
 //! Not streamed ([`ProfileStream::open`] returns `None`, and the caller reads the file in
 //! memory): gzip and UTF-16 files, surfaces, `x,z` columns without [`ReadOptions::dx`] (their
@@ -38,8 +44,9 @@ const HEAD: usize = 256 * 1024;
 /// Bytes of text parsed at a time after the head (more when a line is longer).
 pub const BLOCK: usize = 4 << 20;
 
-/// Bytes of a block parsed by one task.
-const PIECE_BYTES: usize = 256 * 1024;
+/// Bytes of a block parsed by one task (more when a line is longer): a piece ends with the
+/// line that holds its last byte.
+pub const PIECE_BYTES: usize = 256 * 1024;
 
 /// One line of the body, parsed.
 #[derive(Debug, Clone, Copy)]
@@ -53,7 +60,28 @@ enum Line {
     Text,
 }
 
-/// How the lines of the body are parsed: the head's separator, decimal mark and columns.
+/// A piece of the body, parsed.
+#[derive(Debug)]
+enum Piece {
+    /// Every line a row of plain numbers (see [`LineFormat::parse_plain`]), in metres, and,
+    /// for `x,z` columns, one row a bin: positions that do not decrease and bins that follow
+    /// one another ([`LineFormat::parse_rows`]).
+    Rows(Rows),
+    /// Any other piece: its lines.
+    Lines(Vec<Line>),
+    /// A piece that is not UTF-8; `newlines` line ends precede the first bad byte in it.
+    NotUtf8 { newlines: usize },
+}
+
+/// The rows of a [`Piece::Rows`]: `x` (empty without an `x` column) and `z`, in metres.
+#[derive(Debug, Default)]
+struct Rows {
+    x: Vec<f64>,
+    z: Vec<f64>,
+}
+
+/// How the lines of the body are parsed: the head's separator, decimal mark and columns,
+/// and the scales and binning that [`LineFormat::parse_rows`] applies.
 #[derive(Debug, Clone, Copy)]
 struct LineFormat {
     separator: Separator,
@@ -61,6 +89,12 @@ struct LineFormat {
     ncols: usize,
     x_col: Option<usize>,
     z_col: usize,
+    /// Scales of `x` and `z` to metres.
+    x_scale: f64,
+    z_scale: f64,
+    /// The first position (m) and the bin width (m) of `x,z` rows; `None` when the head has
+    /// no row (every piece is then read as lines).
+    bins: Option<(f64, f64)>,
 }
 
 impl LineFormat {
@@ -263,13 +297,50 @@ impl LineFormat {
         }
     }
 
-    /// The lines of a block of whole lines, in order; pieces of [`PIECE_BYTES`] cut at line
-    /// ends are parsed in parallel.
-    fn parse_block(&self, text: &str) -> Vec<Vec<Line>> {
+    /// The rows of a piece of whole lines when every line is a plain row
+    /// ([`Self::parse_plain_at`]) and, for `x,z` columns, the rows fill bins that follow one
+    /// another (each row's bin `round((x - x0) / dx)` one more than the row's before, `x`
+    /// not decreasing); `None` for any other piece, which is then read as lines.
+    fn parse_rows(&self, bytes: &[u8]) -> Option<Rows> {
+        let sep = self.plain_separator()?;
+        let lines = newlines(bytes) + 1;
+        let mut rows = Rows {
+            x: Vec::with_capacity(if self.x_col.is_some() { lines } else { 0 }),
+            z: Vec::with_capacity(lines),
+        };
+        let mut i = 0;
+        while i < bytes.len() {
+            let (Line::Row(x, z), next) = self.parse_plain_at(bytes, i, sep)? else {
+                return None;
+            };
+            if self.x_col.is_some() {
+                rows.x.push(x * self.x_scale);
+            }
+            rows.z.push(z * self.z_scale);
+            i = next;
+        }
+        if self.x_col.is_some() {
+            let (x0, dx) = self.bins?;
+            let (mut last_x, mut last_bin) = (f64::NEG_INFINITY, None::<usize>);
+            for &x in &rows.x {
+                let bin = bin_index((x - x0) / dx);
+                if x < last_x || last_bin.is_some_and(|b| bin != b.wrapping_add(1)) {
+                    return None;
+                }
+                (last_x, last_bin) = (x, Some(bin));
+            }
+        }
+        Some(rows)
+    }
+
+    /// The pieces of a block of whole lines, in order; pieces of [`PIECE_BYTES`] cut at line
+    /// ends are parsed in parallel, each as rows ([`Self::parse_rows`], which read ASCII
+    /// only) or else, checked as UTF-8, as lines.
+    fn parse_block(&self, text: &[u8]) -> Vec<Piece> {
         let mut pieces = Vec::with_capacity(text.len() / PIECE_BYTES + 1);
         let mut rest = text;
         while rest.len() > PIECE_BYTES {
-            let cut = rest.as_bytes()[PIECE_BYTES..]
+            let cut = rest[PIECE_BYTES..]
                 .iter()
                 .position(|&b| b == b'\n')
                 .map_or(rest.len(), |i| PIECE_BYTES + i + 1);
@@ -283,13 +354,47 @@ impl LineFormat {
         pieces
             .par_iter()
             .map(|piece| {
+                if let Some(rows) = self.parse_rows(piece) {
+                    return Piece::Rows(rows);
+                }
+                let text = match std::str::from_utf8(piece) {
+                    Ok(text) => text,
+                    Err(e) => {
+                        return Piece::NotUtf8 {
+                            newlines: newlines(&piece[..e.valid_up_to()]),
+                        };
+                    }
+                };
                 // a line is at least two bytes
-                let mut out = Vec::with_capacity(piece.len() / 16);
-                self.parse_piece(piece, &mut out);
-                out
+                let mut out = Vec::with_capacity(text.len() / 16);
+                self.parse_piece(text, &mut out);
+                Piece::Lines(out)
             })
             .collect()
     }
+}
+
+/// `t.round() as usize` (rounding half away from zero, saturating, 0 for a negative `t` or
+/// NaN), without the call to `round`: the integer part and whether the fraction, exact, is a
+/// half or more.
+#[inline]
+fn bin_index(t: f64) -> usize {
+    // negative, zero or NaN
+    if t.is_nan() || t <= 0.0 {
+        return 0;
+    }
+    let i = t as usize;
+    i.saturating_add(usize::from(t - i as f64 >= 0.5))
+}
+
+/// The line ends in `bytes`, counted in chunks that the compiler vectorises.
+fn newlines(bytes: &[u8]) -> usize {
+    let mut chunks = bytes.chunks_exact(128);
+    let mut n = 0;
+    for c in &mut chunks {
+        n += usize::from(c.iter().fold(0u8, |a, &b| a + u8::from(b == b'\n')));
+    }
+    n + chunks.remainder().iter().filter(|&&b| b == b'\n').count()
 }
 
 /// Whether a number read up to `bytes[i]` ends its field there: at a separator (a blank for
@@ -318,26 +423,18 @@ fn field_number(bytes: &[u8], i: usize) -> Option<(f64, usize)> {
     }
 }
 
-/// A block of the body parsed by the reading thread: its pieces' lines and its bytes.
-type BlockResult = std::result::Result<(Vec<Vec<Line>>, u64), BlockError>;
+/// A block of the body parsed by the reading thread: its pieces and its bytes.
+type BlockResult = std::io::Result<(Vec<Piece>, u64)>;
 
-/// Why the reading thread stopped early.
-#[derive(Debug)]
-enum BlockError {
-    Io(std::io::Error),
-    /// The block is not UTF-8; `newlines` line ends precede the first bad byte in it.
-    NotUtf8 {
-        newlines: usize,
-    },
-}
-
-/// The reading thread: the body in blocks of [`BLOCK`] bytes cut at a line end, each checked
-/// as UTF-8 and parsed ([`LineFormat::parse_block`]) and sent in order; stops at the end of
-/// the file, at the first error (sent) or when the stream is gone.
+/// The reading thread: the body in blocks of [`BLOCK`] bytes cut at a line end, each parsed
+/// ([`LineFormat::parse_block`]) and sent in order; stops at the end of the file, at the
+/// first error or piece that is not UTF-8 (sent) or when the stream is gone.
 fn read_blocks(mut reader: BufReader<File>, format: LineFormat, send: SyncSender<BlockResult>) {
     let mut carry: Vec<u8> = Vec::new();
     loop {
-        let mut buf = std::mem::take(&mut carry);
+        // room for the carried line and a block, so that the block is read in place
+        let mut buf = Vec::with_capacity(carry.len() + BLOCK);
+        buf.append(&mut carry);
         let mut bytes = 0u64;
         let mut eof = false;
         loop {
@@ -345,7 +442,7 @@ fn read_blocks(mut reader: BufReader<File>, format: LineFormat, send: SyncSender
             let n = match (&mut reader).take(BLOCK as u64).read_to_end(&mut buf) {
                 Ok(n) => n,
                 Err(e) => {
-                    let _ = send.send(Err(BlockError::Io(e)));
+                    let _ = send.send(Err(e));
                     return;
                 }
             };
@@ -360,17 +457,10 @@ fn read_blocks(mut reader: BufReader<File>, format: LineFormat, send: SyncSender
                 break;
             }
         }
-        let parsed = match std::str::from_utf8(&buf) {
-            Ok(text) => Ok((format.parse_block(text), bytes)),
-            Err(e) => Err(BlockError::NotUtf8 {
-                newlines: buf[..e.valid_up_to()]
-                    .iter()
-                    .filter(|&&b| b == b'\n')
-                    .count(),
-            }),
-        };
-        let stop = eof || parsed.is_err();
-        if send.send(parsed).is_err() || stop {
+        let pieces = format.parse_block(&buf);
+        // the stream stops at a piece that is not UTF-8
+        let stop = eof || pieces.iter().any(|p| matches!(p, Piece::NotUtf8 { .. }));
+        if send.send(Ok((pieces, bytes))).is_err() || stop {
             return;
         }
     }
@@ -397,9 +487,12 @@ pub struct ProfileStream {
     bytes_read: u64,
     /// Line number of the next line to read (one-based).
     line_no: usize,
-    /// Parsed lines of the current piece, and the pieces of the block, not yet handed out.
+    /// Parsed lines of the current piece, the rows of the current piece and the next one to
+    /// hand out, and the pieces of the block, not yet handed out.
     lines: std::vec::IntoIter<Line>,
-    pieces: std::vec::IntoIter<Vec<Line>>,
+    rows: Rows,
+    rows_at: usize,
+    pieces: std::vec::IntoIter<Piece>,
     /// Column of `x` (for `x,z`), column of `z`, and their scales to metres.
     x_col: Option<(usize, f64)>,
     z_col: (usize, f64),
@@ -523,6 +616,10 @@ impl ProfileStream {
             ncols: table.ncols,
             x_col: x_col.map(|c| c.0),
             z_col: z_col.0,
+            x_scale: x_col.map_or(1.0, |c| c.1),
+            z_scale: z_col.1,
+            // the first row's position is the first bin's
+            bins: rows.first().map(|r| (r.0, dx)),
         };
         // The body is read and parsed a block ahead of the one handed out, by a thread of its
         // own; it ends when the file does or when the stream is dropped.
@@ -538,6 +635,8 @@ impl ProfileStream {
             bytes_read,
             line_no: head_lines + 1,
             lines: Vec::new().into_iter(),
+            rows: Rows::default(),
+            rows_at: 0,
             pieces: Vec::new().into_iter(),
             x_col,
             z_col,
@@ -580,55 +679,101 @@ impl ProfileStream {
     pub fn read(&mut self, out: &mut Vec<f64>, want: usize) -> Result<usize> {
         let before = out.len();
         while out.len() - before < want {
-            let Some((x, z)) = self.next_row()? else {
+            if let Some((x, z)) = self.head_rows.next() {
+                self.row(x, z, out)?;
+            } else if self.rows_at < self.rows.z.len() {
+                self.take_rows(out, want - (out.len() - before))?;
+            } else if let Some(line) = self.lines.next() {
+                self.line(line, out)?;
+            } else if let Some(piece) = self.pieces.next() {
+                match piece {
+                    Piece::Rows(rows) => {
+                        self.rows = rows;
+                        self.rows_at = 0;
+                    }
+                    Piece::Lines(lines) => self.lines = lines.into_iter(),
+                    Piece::NotUtf8 { newlines } => {
+                        return Err(ProfileError::Io {
+                            path: self.path.clone(),
+                            source: std::io::Error::new(
+                                std::io::ErrorKind::InvalidData,
+                                format!("line {} is not UTF-8 text", self.line_no + newlines),
+                            ),
+                        });
+                    }
+                }
+            } else if !self.next_block()? {
                 break;
-            };
-            self.row(x, z, out)?;
+            }
         }
         Ok(out.len() - before)
     }
 
-    /// The next data row `(x, z)` in metres, `None` at the end.
-    fn next_row(&mut self) -> Result<Option<(f64, f64)>> {
-        if let Some(r) = self.head_rows.next() {
-            return Ok(Some(r));
-        }
-        loop {
-            let Some(line) = self.lines.next() else {
-                if let Some(piece) = self.pieces.next() {
-                    self.lines = piece.into_iter();
-                    continue;
+    /// One line of a [`Piece::Lines`]: a row into the profile, a blank or comment skipped,
+    /// the trailer's start noted.
+    fn line(&mut self, line: Line, out: &mut Vec<f64>) -> Result<()> {
+        let line_no = self.line_no;
+        self.line_no += 1;
+        match (self.trailer, line) {
+            (_, Line::Skip) => {}
+            (None, Line::Row(x, z)) => {
+                check_value(&self.path, line_no, z, self.z_col.0, "z", true)?;
+                if let Some((cx, _)) = self.x_col {
+                    check_value(&self.path, line_no, x, cx, "x", false)?;
                 }
-                if !self.next_block()? {
-                    return Ok(None);
-                }
-                continue;
-            };
-            let line_no = self.line_no;
-            self.line_no += 1;
-            match (self.trailer, line) {
-                (_, Line::Skip) => {}
-                (None, Line::Row(x, z)) => {
-                    check_value(&self.path, line_no, z, self.z_col.0, "z", true)?;
-                    if let Some((cx, _)) = self.x_col {
-                        check_value(&self.path, line_no, x, cx, "x", false)?;
-                    }
-                    return Ok(Some((
-                        x * self.x_col.map_or(1.0, |c| c.1),
-                        z * self.z_col.1,
-                    )));
-                }
-                (Some(trailer), Line::Row(..)) => {
-                    return Err(ProfileError::Parse {
-                        path: self.path.clone(),
-                        line: trailer,
-                        message: "a line that is not numbers amid the data".into(),
-                    });
-                }
-                (None, Line::Text) => self.trailer = Some(line_no),
-                (Some(_), Line::Text) => {}
+                self.row(x * self.x_col.map_or(1.0, |c| c.1), z * self.z_col.1, out)?;
             }
+            (Some(trailer), Line::Row(..)) => return Err(self.amid_the_data(trailer)),
+            (None, Line::Text) => self.trailer = Some(line_no),
+            (Some(_), Line::Text) => {}
         }
+        Ok(())
+    }
+
+    fn amid_the_data(&self, trailer: usize) -> ProfileError {
+        ProfileError::Parse {
+            path: self.path.clone(),
+            line: trailer,
+            message: "a line that is not numbers amid the data".into(),
+        }
+    }
+
+    /// Rows of the current [`Piece::Rows`] into the profile, about `budget` of them. The
+    /// first row (which may close bins of earlier rows) and, for `x,z`, the second (whose
+    /// bin may hold rows of the piece before), and any row while a gap is open, go through
+    /// [`Self::row`]; after them each row closes the one-row bin of the row before (`x,z`)
+    /// or is a sample (`z`), with no gap open, and the heights are copied as
+    /// [`Self::close_bin`] and [`Self::sample`] would hand them out.
+    fn take_rows(&mut self, out: &mut Vec<f64>, budget: usize) -> Result<()> {
+        if let Some(trailer) = self.trailer {
+            return Err(self.amid_the_data(trailer));
+        }
+        let has_x = self.x_col.is_some();
+        let i = self.rows_at;
+        let n = self.rows.z.len();
+        if i < 1 + usize::from(has_x) || self.gap > 0 {
+            self.rows_at += 1;
+            self.line_no += 1;
+            let x = if has_x { self.rows.x[i] } else { 0.0 };
+            return self.row(x, self.rows.z[i], out);
+        }
+        let k = budget.clamp(1, n - i);
+        // the heights handed out: a bin of one row, summed from 0 (`x,z`); one value a bin,
+        // summed from 0 (`z`, as the in-memory reader bins `r dx`)
+        let done = if has_x { i - 1..i - 1 + k } else { i..i + k };
+        let z = &self.rows.z[done];
+        out.extend(z.iter().map(|&z| (0.0 + z) / 1.0));
+        self.last_valid = out.last().copied();
+        self.samples += k;
+        if has_x {
+            self.bin += k;
+            self.bin_sum = 0.0 + self.rows.z[i + k - 1];
+            self.bin_count = 1;
+            self.last_x = self.rows.x[i + k - 1];
+        }
+        self.rows_at += k;
+        self.line_no += k;
+        Ok(())
     }
 
     /// The next parsed block of whole lines; `false` at the end of the file.
@@ -645,14 +790,7 @@ impl ProfileStream {
                 self.pieces = pieces.into_iter();
                 Ok(true)
             }
-            Ok(Err(BlockError::Io(e))) => Err(io(&self.path, e)),
-            Ok(Err(BlockError::NotUtf8 { newlines })) => Err(io(
-                &self.path,
-                std::io::Error::new(
-                    std::io::ErrorKind::InvalidData,
-                    format!("line {} is not UTF-8 text", self.line_no + newlines),
-                ),
-            )),
+            Ok(Err(e)) => Err(io(&self.path, e)),
         }
     }
 
@@ -879,6 +1017,56 @@ mod tests {
         }
     }
 
+    /// The bin of a position is `round` of it as a count, on halves, near-halves, integers,
+    /// negatives, NaN and beyond `usize`.
+    #[test]
+    fn bin_index_is_round_as_usize() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut ts = vec![
+            0.0,
+            -0.0,
+            0.5,
+            0.49999999999999994,
+            1.5,
+            2.5,
+            -0.5,
+            -0.49,
+            -3.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            4503599627370495.5,
+            4503599627370497.0,
+            9007199254740993.0,
+            1.8446744073709552e19,
+            1e300,
+            f64::MIN_POSITIVE,
+        ];
+        for _ in 0..100_000 {
+            let k = rng.random_range(0..1u64 << 40) as f64;
+            ts.push(k + 0.5);
+            ts.push(k + 0.5 - k.max(1.0) * f64::EPSILON);
+            ts.push(k + rng.random::<f64>());
+            ts.push(rng.random::<f64>() * 10f64.powi(rng.random_range(-5..25)));
+        }
+        for t in ts {
+            assert_eq!(bin_index(t), t.round() as usize, "{t:e}");
+        }
+    }
+
+    /// Line ends are counted over chunks and a remainder.
+    #[test]
+    fn newlines_are_counted() {
+        for n in [0, 1, 127, 128, 129, 1000] {
+            let text: Vec<u8> = (0..n)
+                .map(|i| if i % 3 == 1 { b'\n' } else { b'7' })
+                .collect();
+            let want = text.iter().filter(|&&b| b == b'\n').count();
+            assert_eq!(newlines(&text), want, "{n}");
+        }
+        assert_eq!(newlines(&[b'\n'; 300]), 300);
+    }
+
     /// A piece read in place gives the lines `str::lines` and [`LineFormat::parse`] give:
     /// CRLF and LF ends, a final `\r`, blanks, trailing separators, exponents, text, comments.
     #[test]
@@ -897,6 +1085,9 @@ mod tests {
                     ncols: 2,
                     x_col,
                     z_col: 1,
+                    x_scale: 1.0,
+                    z_scale: 1.0,
+                    bins: None,
                 };
                 let mut got = Vec::new();
                 format.parse_piece(&text, &mut got);

@@ -20,6 +20,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tyre_fd::dynamics::belt::{Belt, BeltGrid, BeltPhysics};
 use tyre_fd::dynamics::modal::ModalBelt;
+use tyre_fd::dynamics::split::SplitBelt;
 use tyre_fd::dynamics::{
     BeltSolver, DynamicsInput, DynamicsParams, DynamicsVariant, Track, run_dynamics,
 };
@@ -186,6 +187,30 @@ fn bench(c: &mut Criterion) {
             blk.step(black_box(&s.loads[k]), Some(&s.kcs[k])).unwrap();
         })
     });
+    // The same moving-stiffness step on the split belt: the free belt outside the patch in
+    // cosine modes, the patch rows by strips.
+    let (r0, r1) = s.patch;
+    let mut split = SplitBelt::new(s.grid, &s.phys, s.dt, &zero, s.patch).unwrap();
+    split
+        .set_state(&zero, &zero, &s.loads[0], Some(&s.kcs[0][r0 * NQ..r1 * NQ]))
+        .unwrap();
+    let mut k = 0;
+    c.bench_function("split_moving_2d_step", |b| {
+        b.iter(|| {
+            k = (k + 1) % 64;
+            split
+                .step(
+                    black_box(&s.loads[k][r0 * NQ..r1 * NQ]),
+                    Some(&s.kcs[k][r0 * NQ..r1 * NQ]),
+                )
+                .unwrap();
+        })
+    });
+    eprintln!(
+        "split belt: {:.2} sweeps a step, contraction bound {:.3}",
+        split.sweeps() as f64 / split.refactorizations() as f64,
+        split.contraction()
+    );
     let mut rhs = s.loads[1].clone();
     c.bench_function("block_solve_2d", |b| {
         b.iter(|| {
@@ -203,6 +228,20 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % 64;
             one.step(black_box(&s1.loads[k]), Some(&s1.kcs[k])).unwrap();
+        })
+    });
+    let (q0, q1) = s1.patch;
+    let mut one_s = SplitBelt::new(s1.grid, &s1.phys, s1.dt, &zero1, s1.patch).unwrap();
+    one_s
+        .set_state(&zero1, &zero1, &s1.loads[0], Some(&s1.kcs[0][q0..q1]))
+        .unwrap();
+    let mut k = 0;
+    c.bench_function("split_moving_1d_step", |b| {
+        b.iter(|| {
+            k = (k + 1) % 64;
+            one_s
+                .step(black_box(&s1.loads[k][q0..q1]), Some(&s1.kcs[k][q0..q1]))
+                .unwrap();
         })
     });
     let mut one_b = Belt::new_block(s1.grid, s1.phys.clone(), s1.dt, None).unwrap();

@@ -43,7 +43,8 @@ impl From<VariantArg> for DynamicsVariant {
 /// Which linear solver a belt step uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum SolverArg {
-    /// The modal path for the linear variant, the block factorization otherwise.
+    /// The modal path for the linear variant, the split belt otherwise (the block
+    /// factorization where the split belt's patch iteration would contract slowly).
     Auto,
     /// faer sparse Cholesky of the whole belt (every variant; the reference).
     Sparse,
@@ -51,6 +52,8 @@ pub enum SolverArg {
     Block,
     /// Cosine modes across, tridiagonal solves along (linear variant only).
     Modal,
+    /// The belt split at the patch: cosine modes outside it, strips inside it (every variant).
+    Split,
 }
 
 impl From<SolverArg> for BeltSolver {
@@ -60,6 +63,7 @@ impl From<SolverArg> for BeltSolver {
             SolverArg::Sparse => BeltSolver::Sparse,
             SolverArg::Block => BeltSolver::Block,
             SolverArg::Modal => BeltSolver::Modal,
+            SolverArg::Split => BeltSolver::Split,
         }
     }
 }

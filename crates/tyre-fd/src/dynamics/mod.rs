@@ -228,6 +228,7 @@
 pub mod belt;
 pub mod block;
 pub mod modal;
+pub mod split;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -241,6 +242,7 @@ use crate::penetration::penetration;
 use crate::static_patch::interpolate_uniform;
 use belt::{Belt, BeltGrid, BeltPhysics};
 use modal::ModalBelt;
+use split::SplitBelt;
 
 /// Which belt equation to integrate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -271,6 +273,10 @@ pub enum BeltSolver {
     /// Cosine modes across and tridiagonal solves along ([`modal::ModalBelt`]): the linear
     /// variant with `margin_strips = 0` only (elsewhere a typed error).
     Modal,
+    /// The belt split at the patch ([`split::SplitBelt`]), every variant: the free belt
+    /// outside the patch rows in cosine modes, eliminated exactly, the patch rows by strips,
+    /// iterated across to round-off.
+    Split,
 }
 
 /// Where the axle stands during a run (module doc, "The axle settles under its load").
@@ -634,6 +640,48 @@ impl StepSolver for ModalBelt {
     }
 }
 
+impl StepSolver for SplitBelt {
+    fn step(&mut self, load: &[f64], c: &PatchCells<'_>) -> Result<(), FdError> {
+        let patch = c.i0 * c.ny..c.i1 * c.ny;
+        SplitBelt::step(
+            self,
+            &load[patch.clone()],
+            c.moving.then(|| &c.kc_var[patch]),
+        )
+    }
+
+    fn contact_force(&self, load: &[f64], c: &PatchCells<'_>) -> f64 {
+        // the split belt's patch rows are the run's patch rows
+        let u = self.patch_displacement();
+        let mut f = 0.0;
+        for i in c.i0..c.i1 {
+            for q in 0..c.nq {
+                let k = i * c.ny + q + c.margin;
+                let kc = c.kc_var[k] + c.kc_fixed.map_or(0.0, |f| f[k]);
+                f += load[k] - kc * u[k - c.i0 * c.ny];
+            }
+        }
+        f
+    }
+
+    fn probe(&self, i: usize, c: &PatchCells<'_>) -> f64 {
+        if c.margin == 0 {
+            return self.row_sum(i) / c.nq as f64;
+        }
+        let mut row = vec![0.0; c.ny];
+        self.displacement_row(i, &mut row);
+        row[c.margin..c.margin + c.nq].iter().sum::<f64>() / c.nq as f64
+    }
+
+    fn full(&self) -> Vec<f64> {
+        self.displacement()
+    }
+
+    fn factorizations(&self) -> usize {
+        self.refactorizations()
+    }
+}
+
 /// Road value at fractional sample position `s` (wrapping), linear interpolation.
 fn road_at(w_nl: &[f64], s: f64) -> f64 {
     let n = w_nl.len();
@@ -801,7 +849,7 @@ fn run_once(
         0.0
     };
     let kd_x: Vec<f64> = kc_total0.iter().step_by(belt.grid.ny).copied().collect();
-    let mut solver = start_solver(&belt, &loads, solver_used, &u0, &kd_x)?;
+    let (mut solver, solver_used) = start_solver(&belt, &loads, solver_used, &u0, &kd_x)?;
     let series = time_loop(
         &belt,
         &mut loads,
@@ -1183,8 +1231,9 @@ impl<'a> LoadField<'a> {
 }
 
 /// The solver that runs for `requested`: the modal path needs K_d(x) the same on every cell
-/// across (the linear variant with no free margin strips); `Auto` takes it there and the
-/// block factor everywhere else.
+/// across (the linear variant with no free margin strips), and `Auto` takes it there;
+/// elsewhere `Auto` is left for [`start_solver`], which takes the split belt where its patch
+/// iteration contracts fast enough and the block factor otherwise.
 fn choose_solver(
     requested: BeltSolver,
     variant: DynamicsVariant,
@@ -1193,11 +1242,10 @@ fn choose_solver(
     let separable = variant == DynamicsVariant::Linear && margin == 0;
     match requested {
         BeltSolver::Auto if separable => Ok(BeltSolver::Modal),
-        BeltSolver::Auto => Ok(BeltSolver::Block),
         BeltSolver::Modal if !separable => Err(FdError::SolverNotApplicable {
             solver: "modal",
             reason: format!(
-                "it needs the linear variant with no margin strips (here: {variant:?}, {margin} margin strips); use auto, block or sparse"
+                "it needs the linear variant with no margin strips (here: {variant:?}, {margin} margin strips); use auto, split, block or sparse"
             ),
         }),
         chosen => Ok(chosen),
@@ -1226,31 +1274,43 @@ fn approach_slope(
     Ok((0..n).map(|k| dload[k] - kc_total0[k] * du[k]).sum::<f64>() * belt.grid.cell_area())
 }
 
-/// The solver `solver_used` set at rest at the displacement `u0` under the loads at t = 0.
+/// The solver `requested` (after [`choose_solver`]) set at rest at the displacement `u0`
+/// under the loads at t = 0, and the solver that runs (`Auto` resolved).
 fn start_solver(
     belt: &BeltSetup,
     loads: &LoadField<'_>,
-    solver_used: BeltSolver,
+    requested: BeltSolver,
     u0: &[f64],
     kd_x: &[f64],
-) -> Result<Box<dyn StepSolver>, FdError> {
+) -> Result<(Box<dyn StepSolver>, BeltSolver), FdError> {
     let zero = vec![0.0; belt.grid.len()];
     let kc_fixed = belt.kc_fixed.as_deref();
-    Ok(match solver_used {
+    let kc_var = belt.moving().then_some(loads.kc_var.as_slice());
+    if matches!(requested, BeltSolver::Auto | BeltSolver::Split) {
+        let fixed = kc_fixed.map_or_else(|| zero.clone(), <[f64]>::to_vec);
+        let mut b = SplitBelt::new(belt.grid, &belt.phys, belt.dt, &fixed, (belt.i0, belt.i1))?;
+        if requested == BeltSolver::Split || b.contraction() <= split::AUTO_MAX_CONTRACTION {
+            let ny = belt.grid.ny;
+            let patch = belt.i0 * ny..belt.i1 * ny;
+            b.set_state(u0, &zero, &loads.load, kc_var.map(|k| &k[patch]))?;
+            return Ok((Box::new(b), BeltSolver::Split));
+        }
+    }
+    Ok(match requested {
         BeltSolver::Modal => {
             let mut b = ModalBelt::new(belt.grid, &belt.phys, belt.dt, kd_x)?;
             b.set_state(u0, &zero, &loads.load)?;
-            Box::new(b)
+            (Box::new(b), BeltSolver::Modal)
+        }
+        BeltSolver::Sparse => {
+            let mut b = Belt::new(belt.grid, belt.phys.clone(), belt.dt, kc_fixed)?;
+            b.set_state(u0, &zero, &loads.load, kc_var)?;
+            (Box::new(b), BeltSolver::Sparse)
         }
         _ => {
-            let mut b = if solver_used == BeltSolver::Sparse {
-                Belt::new(belt.grid, belt.phys.clone(), belt.dt, kc_fixed)?
-            } else {
-                Belt::new_block(belt.grid, belt.phys.clone(), belt.dt, kc_fixed)?
-            };
-            let kc_var = belt.moving().then_some(loads.kc_var.as_slice());
+            let mut b = Belt::new_block(belt.grid, belt.phys.clone(), belt.dt, kc_fixed)?;
             b.set_state(u0, &zero, &loads.load, kc_var)?;
-            Box::new(b)
+            (Box::new(b), BeltSolver::Block)
         }
     })
 }

@@ -32,6 +32,36 @@
 use super::belt::{BeltGrid, BeltPhysics};
 use crate::error::FdError;
 
+/// The orthonormal cosine (DCT-II) vectors across `ny` cells, `phi[m * ny + j]` (module
+/// docs).
+pub(crate) fn cosine_modes(ny: usize) -> Vec<f64> {
+    let pi = std::f64::consts::PI;
+    let mut phi = vec![0.0; ny * ny];
+    for m in 0..ny {
+        let c = if m == 0 {
+            1.0 / ny as f64
+        } else {
+            2.0 / ny as f64
+        }
+        .sqrt();
+        for j in 0..ny {
+            phi[m * ny + j] = c * (pi * m as f64 * (j as f64 + 0.5) / ny as f64).cos();
+        }
+    }
+    phi
+}
+
+/// The eigenvalue of the cell-centred $N_y \delta_{yy}$ with free edges per cosine mode
+/// (N/m^3).
+pub(crate) fn mode_eigenvalues(grid: &BeltGrid, phys: &BeltPhysics) -> Vec<f64> {
+    let ny = grid.ny;
+    let cy = phys.tension_y / (grid.dy * grid.dy);
+    let pi = std::f64::consts::PI;
+    (0..ny)
+        .map(|m| 4.0 * cy * (pi * m as f64 / (2.0 * ny as f64)).sin().powi(2))
+        .collect()
+}
+
 /// The linear belt in cosine modes across (see the module docs). Same physics, time step and
 /// Newmark scheme as [`super::belt::Belt`] with a fixed contact stiffness `K_d(x)`.
 #[derive(Debug, Clone)]
@@ -70,23 +100,8 @@ impl ModalBelt {
         super::belt::check_belt(&grid, phys, dt)?;
         super::belt::check_stiffness(kd_x, grid.nx)?;
         let (nx, ny) = (grid.nx, grid.ny);
-        let pi = std::f64::consts::PI;
-        let mut phi = vec![0.0; ny * ny];
-        for m in 0..ny {
-            let c = if m == 0 {
-                1.0 / ny as f64
-            } else {
-                2.0 / ny as f64
-            }
-            .sqrt();
-            for j in 0..ny {
-                phi[m * ny + j] = c * (pi * m as f64 * (j as f64 + 0.5) / ny as f64).cos();
-            }
-        }
-        let cy = phys.tension_y / (grid.dy * grid.dy);
-        let lambda: Vec<f64> = (0..ny)
-            .map(|m| 4.0 * cy * (pi * m as f64 / (2.0 * ny as f64)).sin().powi(2))
-            .collect();
+        let phi = cosine_modes(ny);
+        let lambda = mode_eigenvalues(&grid, phys);
         let mass = phys.mass_per_area;
         let damp: Vec<f64> = (0..nx)
             .map(|i| (phys.alpha + phys.sponge.get(i).copied().unwrap_or(0.0)) * mass)

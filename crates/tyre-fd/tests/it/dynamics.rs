@@ -10,6 +10,7 @@ use rand_chacha::ChaCha8Rng;
 use tyre_fd::FdError;
 use tyre_fd::dynamics::belt::{Belt, BeltGrid, BeltPhysics, static_displacement};
 use tyre_fd::dynamics::modal::ModalBelt;
+use tyre_fd::dynamics::split::SplitBelt;
 use tyre_fd::dynamics::{
     BeltSolver, DynamicsInput, DynamicsParams, DynamicsVariant, Track, run_dynamics, sponge_profile,
 };
@@ -930,6 +931,136 @@ fn block_factor_is_the_sparse_factor() {
                 .all(|(a, b)| (a - b).abs() <= 1e-12 * xmax)
         );
     }
+}
+
+/// The split belt (free belt in cosine modes outside the patch rows, eliminated exactly; the
+/// patch rows by strips, iterated across to round-off) is the sparse Cholesky's solve: a
+/// moving contact stiffness changing every step on the patch rows, a fixed K_d there too,
+/// damping and a sponge, 300 steps from a random state; 2-D with the contacts on every cell
+/// across and with free margin cells either side, 1-D, and a patch that starts at the belt's
+/// first row (no left exterior). The belt here couples its strips more strongly (N_y = 2e4
+/// N/m on a 2 mm grid: contraction bound 0.05 a sweep) than the default tyre does.
+#[test]
+fn split_belt_is_the_sparse_belt() {
+    for (ny, margin, (r0, r1)) in [
+        (6usize, 0usize, (80usize, 121usize)),
+        (8, 2, (80, 121)),
+        (1, 0, (80, 121)),
+        (6, 0, (0, 41)),
+    ] {
+        let grid = BeltGrid {
+            nx: 201,
+            ny,
+            dx: 2e-3,
+            dy: if ny == 1 { 0.14 } else { 0.01 },
+        };
+        let n = grid.len();
+        let (_, phys) = damped_belt(&grid);
+        let contact = |node: usize| {
+            (r0..r1).contains(&(node / ny)) && {
+                let j = node % ny;
+                j >= margin && j < ny - margin
+            }
+        };
+        let kd: Vec<f64> = (0..n)
+            .map(|k| if contact(k) { 1.5e9 } else { 0.0 })
+            .collect();
+        let dt = 1e-3 / 13.9;
+        let mut sparse = Belt::new(grid, phys.clone(), dt, Some(&kd)).unwrap();
+        let mut split = SplitBelt::new(grid, &phys, dt, &kd, (r0, r1)).unwrap();
+        let theta = split.contraction();
+        assert!(theta < 0.07, "contraction bound {theta}");
+        if ny == 1 {
+            assert_eq!(theta, 0.0);
+        }
+        let (u0, v0) = random_state(n, 21);
+        let mut rng = ChaCha8Rng::seed_from_u64(22);
+        let patch = r0 * ny..r1 * ny;
+        let draw = |rng: &mut ChaCha8Rng| -> (Vec<f64>, Vec<f64>) {
+            let (mut f, mut k) = (vec![0.0; n], vec![0.0; n]);
+            for node in patch.clone() {
+                if contact(node) && rng.random_range(0.0..1.0) < 0.3 {
+                    f[node] = rng.random_range(0.0..2e5);
+                    k[node] = 4e9;
+                }
+            }
+            (f, k)
+        };
+        let (f0, k0) = draw(&mut rng);
+        sparse.set_state(&u0, &v0, &f0, Some(&k0)).unwrap();
+        split
+            .set_state(&u0, &v0, &f0, Some(&k0[patch.clone()]))
+            .unwrap();
+        let mut worst = 0.0f64;
+        let steps = 300;
+        for _ in 0..steps {
+            let (f, k) = draw(&mut rng);
+            sparse.step(&f, Some(&k)).unwrap();
+            split
+                .step(&f[patch.clone()], Some(&k[patch.clone()]))
+                .unwrap();
+            let (a, b) = (sparse.displacement(), split.displacement());
+            let umax = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let err = a
+                .iter()
+                .zip(&b)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            worst = worst.max(err / umax);
+        }
+        // the 1-D belt's sparse reference itself differs from the block factor by 5e-13
+        let tol = if ny == 1 { 1e-12 } else { 2e-13 };
+        assert!(
+            worst < tol,
+            "ny = {ny}, margin = {margin}, patch {r0}..{r1}: split vs sparse {worst:e}"
+        );
+        assert_eq!(sparse.refactorizations(), split.refactorizations());
+        // one sweep is the direct solve in 1-D; in 2-D the bound 0.05 needs about a dozen
+        let per_step = split.sweeps() as f64 / steps as f64;
+        if ny == 1 {
+            assert_eq!(split.sweeps(), steps);
+        } else {
+            assert!((3.0..=14.0).contains(&per_step), "{per_step} sweeps a step");
+        }
+        // rows read back on their own are the same numbers
+        let mut row = vec![0.0; ny];
+        for i in [0, r0, r1 - 1, r1, grid.nx - 1] {
+            split.displacement_row(i, &mut row);
+            assert_eq!(row, split.displacement()[i * ny..(i + 1) * ny]);
+        }
+    }
+}
+
+/// The default tyre's belt on the bench's grid (1 mm, 14 strips of 10 mm): the split belt's
+/// contraction bound is that of the coupling across, 2 kappa N_y/dy^2 over the strips' margin
+/// (0.083), plus the end rows' corners, below 0.15.
+#[test]
+fn split_belt_contraction_of_the_default_tyre() {
+    let tyre = TyreParams::default();
+    let p = DynamicsParams::default();
+    let nx = 1001;
+    let x: Vec<f64> = (0..nx).map(|i| (i as f64 - 500.0) * 1e-3).collect();
+    let phys = BeltPhysics::of(&tyre, &p, &x);
+    let grid = BeltGrid {
+        nx,
+        ny: 14,
+        dx: 1e-3,
+        dy: tyre.strip_width,
+    };
+    let dt = 1e-3 / (50.0 / 3.6);
+    let split = SplitBelt::new(grid, &phys, dt, &vec![0.0; grid.len()], (451, 550)).unwrap();
+    // 2 kappa N_y / dy^2 over M (4/dt^2 + 2 alpha/dt) + kappa (K_w + N_y/dy^2)
+    let kappa = 1.0 + 2.0 * phys.beta / dt;
+    let cy = tyre.tension_y / (tyre.strip_width * tyre.strip_width);
+    let margin = tyre.mass_per_area * (4.0 / (dt * dt) + 2.0 * phys.alpha / dt)
+        + kappa * (tyre.sidewall_stiffness + cy);
+    let across = 2.0 * kappa * cy;
+    let theta = split.contraction();
+    // the strips' coupling (0.083) and the end rows' corners
+    assert!(
+        theta >= across / margin && theta < 0.15,
+        "{theta} vs {}",
+        across / margin
+    );
 }
 
 /// The time-mean of the linear belt over whole passes of a periodic road is the static

@@ -1,0 +1,850 @@
+//! The moving-stiffness belt split at the patch: cosine modes outside it, strips inside it.
+//!
+//! The contact stiffness (the moving $(E^\ast /D)\ w_{r0}$ of eq. 23 or the fixed $K_d$)
+//! acts only on the patch rows $p_0 \le i < p_1$. Outside them the effective matrix of
+//! [`super::belt::Belt`] is the free belt's, which separates
+//! ([`super::modal`]): in the cosine modes $\phi_m$ across it is $n_y$ independent
+//! tridiagonal systems along x, with diagonal $a_i + \kappa\lambda_m$,
+//! $a_i = \kappa(2c_x + K_w) + M(4/\Delta t^2 + 2(\alpha+\sigma_i)/\Delta t)$ and
+//! off-diagonal $-c$, $c = \kappa N_x/\Delta x^2$, $\kappa = 1 + 2\beta/\Delta t$. The state
+//! of the exterior rows is kept in modal coordinates, that of the patch rows in physical
+//! ones.
+//!
+//! ## Eliminating the exterior
+//!
+//! Eliminating the left exterior rows $0 \dots p_0 - 1$ mode by mode from the left end (the
+//! pivots $d_{im} = a_i + \kappa\lambda_m - c^2/d_{i-1,m}$ are fixed, computed once) leaves,
+//! on the first patch row, the constant correction and the swept load
+//!
+//! $$ G_L = c^2\ \Phi^T \mathrm{diag}(1/d_{p_0-1,m})\ \Phi, \qquad
+//!    g_{p_0} \mathrel{+}= c\ \Phi^T \bigl(\hat y_{p_0-1}/d_{p_0-1}\bigr), $$
+//!
+//! $\hat y_i = \hat r_i + c\ \hat y_{i-1}/d_{i-1}$ the forward recurrence of the exterior's
+//! right-hand side; the right exterior likewise from the right end onto the last patch row.
+//! The patch then solves its own block-tridiagonal system $S x_P = g$, $S$ its rows of the
+//! effective matrix with $G_L$, $G_R$ taken off the end rows' diagonal blocks, and the
+//! exterior follows by the back recurrence from the patch's end rows outwards,
+//! $\hat x_{p_0-1} = (\hat y_{p_0-1} + c\ \Phi x_{p_0})/d_{p_0-1}$ and so on. Up to the
+//! patch solve this is a direct solve of the whole belt.
+//!
+//! ## The patch by strips
+//!
+//! Along x a cell is coupled by $c = \kappa N_x/\Delta x^2$ (3.4e10 N/m^3 for the default
+//! tyre on a 1 mm grid), across by $\kappa N_y/\Delta y^2$ (3.4e6 N/m^3 on 10 mm strips):
+//! the strips are nearly independent. $S = T - Y$ with $T$ the strips' own tridiagonal
+//! systems along x (the diagonal of $S$, the contact stiffness included, and the $-c$
+//! couplings) and $Y$ the couplings across (the neighbouring strips and the off-diagonal
+//! part of $G_L$, $G_R$). $T$ is refactored exactly whenever the contact set changes
+//! ($n_p n_y$ scalar pivots), and the block Jacobi iteration
+//! $x^{k+1} = T^{-1}(g + Y x^k)$, started from the last step's displacement, contracts the
+//! error by at least
+//!
+//! $$ \theta = \frac{\max_k \sum_l |Y_{kl}|}{\min_k \bigl(T_{kk} - \sum_{l \ne k} |T_{kl}|\bigr)} $$
+//!
+//! a sweep in the max norm (the row-sum bound of $\|T^{-1}\|_\infty \|Y\|_\infty$; $T$ is a
+//! diagonally dominant M-matrix whose margin is at least the mass and foundation terms),
+//! 9e-4 for the default tyre on the bench's grid. The sweeps stop when the bound on the
+//! remaining error, $\theta/(1-\theta)\ \|x^{k+1} - x^k\|_\infty$, is below [`TOLERANCE`]
+//! times $\|x^{k+1}\|_\infty$: the solve is then exact to round-off (equal to the sparse
+//! Cholesky to 1e-14 over hundreds of steps with a contact set changing every step,
+//! `tests/it/dynamics.rs`), in about five sweeps. With one cell across (the 1-D belt)
+//! $Y = 0$, $\theta = 0$ and one sweep is the direct solve. [`super::BeltSolver::Auto`]
+//! takes this path when $\theta \le$ [`AUTO_MAX_CONTRACTION`] and the block factor
+//! otherwise.
+
+use super::belt::{BeltGrid, BeltPhysics};
+use super::modal::{cosine_modes, mode_eigenvalues};
+use crate::error::FdError;
+
+/// Relative bound on the patch solve's remaining error (max norm) at which the sweeps stop.
+pub const TOLERANCE: f64 = 1e-15;
+
+/// The largest contraction bound per sweep with which [`super::BeltSolver::Auto`] takes the
+/// split path (at most about 25 sweeps a step to [`TOLERANCE`]).
+pub const AUTO_MAX_CONTRACTION: f64 = 0.25;
+
+/// Most sweeps of a patch solve before it is reported as not converging.
+const MAX_SWEEPS: usize = 200;
+
+/// The belt split at the patch (see the module docs). Same physics, time step and Newmark
+/// scheme as [`super::belt::Belt`], with the contact stiffness confined to the patch rows.
+#[derive(Debug, Clone)]
+pub struct SplitBelt {
+    grid: BeltGrid,
+    /// Patch rows `p0 .. p1`.
+    p0: usize,
+    p1: usize,
+    /// `phi[m * ny + j]`, orthonormal.
+    phi: Vec<f64>,
+    mass: f64,
+    beta: f64,
+    dt: f64,
+    /// Mass-proportional damping per x node, (alpha + sigma_i) M.
+    damp: Vec<f64>,
+    /// `beta (K_w + lambda_m + 2 c_x)` per mode: the diagonal of beta K_0 in a modal row.
+    bk_modal: Vec<f64>,
+    /// `beta (K_w + 2 c_x + c_y nb_j)` per cell across: the diagonal of beta K_0 in a
+    /// physical row.
+    bk_phys: Vec<f64>,
+    /// `beta c_x`, `beta c_y`.
+    bcx: f64,
+    bcy: f64,
+    /// Coupling of neighbouring rows, `c = kappa c_x`, and of neighbouring strips,
+    /// `kappa c_y`.
+    c: f64,
+    cyk: f64,
+    /// Exterior rows: the inverted pivots of the elimination from the nearer belt end, per
+    /// node `i * ny + m` (zero on the patch rows), and `c` times them.
+    inv_e: Vec<f64>,
+    cinv_e: Vec<f64>,
+    /// Patch diagonal without the moving stiffness, `(i - p0) * ny + j`, with the diagonals
+    /// of `G_L`, `G_R` taken off the end rows.
+    base_p: Vec<f64>,
+    /// The off-diagonal parts of `G_L`, `G_R` (`ny * ny`, zero diagonal; empty without that
+    /// exterior).
+    g_left: Vec<f64>,
+    g_right: Vec<f64>,
+    /// Fixed and moving stiffness on the patch rows.
+    kc_fixed_p: Vec<f64>,
+    kc_p: Vec<f64>,
+    /// The physics (for the consistent acceleration of a new state).
+    phys: BeltPhysics,
+    /// The strips' tridiagonal LDL^T: inverted pivots and `c` times them, patch layout.
+    inv_t: Vec<f64>,
+    cinv_t: Vec<f64>,
+    /// Contraction bound per sweep.
+    theta: f64,
+    u: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    y: Vec<f64>,
+    rhs: Vec<f64>,
+    /// Scratch: the patch's right-hand side and the forward sweep of a patch solve, four
+    /// rows across.
+    g: Vec<f64>,
+    w: Vec<f64>,
+    rows: Vec<f64>,
+    refactorizations: usize,
+    sweeps: usize,
+}
+
+/// `out[m] = sum_j phi[m][j] w[j]`.
+fn to_modes(phi: &[f64], w: &[f64], out: &mut [f64]) {
+    let ny = w.len();
+    for (o, p) in out.iter_mut().zip(phi.chunks_exact(ny)) {
+        *o = p.iter().zip(w).map(|(a, b)| a * b).sum();
+    }
+}
+
+/// `out[j] = sum_m phi[m][j] w_hat[m]`.
+fn to_phys(phi: &[f64], w_hat: &[f64], out: &mut [f64]) {
+    let ny = w_hat.len();
+    out.fill(0.0);
+    for (&c, p) in w_hat.iter().zip(phi.chunks_exact(ny)) {
+        for (o, &pj) in out.iter_mut().zip(p) {
+            *o += c * pj;
+        }
+    }
+}
+
+/// `out += m w` for the dense `ny x ny` block `m` (row major).
+fn add_block_mul(m: &[f64], w: &[f64], out: &mut [f64]) {
+    let ny = w.len();
+    for (o, row) in out.iter_mut().zip(m.chunks_exact(ny)) {
+        *o += row.iter().zip(w).map(|(a, b)| a * b).sum::<f64>();
+    }
+}
+
+impl SplitBelt {
+    /// Builds the split belt of `grid` and `phys` at time step `dt` with the patch rows
+    /// `patch.0 .. patch.1` and the fixed contact stiffness `kc_fixed` (per node, N/m^3,
+    /// `i * ny + j`; zero off the patch rows). The belt starts at rest.
+    pub fn new(
+        grid: BeltGrid,
+        phys: &BeltPhysics,
+        dt: f64,
+        kc_fixed: &[f64],
+        patch: (usize, usize),
+    ) -> Result<Self, FdError> {
+        super::belt::check_belt(&grid, phys, dt)?;
+        let (nx, ny) = (grid.nx, grid.ny);
+        super::belt::check_stiffness(kc_fixed, nx * ny)?;
+        let (p0, p1) = patch;
+        if p0 >= p1 || p1 > nx {
+            return Err(FdError::InvalidParameter {
+                name: "patch rows",
+                value: p1 as f64,
+                reason: "the patch needs at least one row, inside the belt",
+            });
+        }
+        if let Some(k) = kc_fixed
+            .iter()
+            .enumerate()
+            .position(|(k, &s)| s != 0.0 && !(p0..p1).contains(&(k / ny)))
+        {
+            return Err(FdError::InvalidParameter {
+                name: "k_dynamic",
+                value: kc_fixed[k],
+                reason: "the split belt needs the contact stiffness on the patch rows only",
+            });
+        }
+        let phi = cosine_modes(ny);
+        let lambda = mode_eigenvalues(&grid, phys);
+        let mass = phys.mass_per_area;
+        let kscale = 1.0 + 2.0 * phys.beta / dt;
+        let cx = phys.tension_x / (grid.dx * grid.dx);
+        let cy = phys.tension_y / (grid.dy * grid.dy);
+        let kw = phys.sidewall_stiffness;
+        let c = kscale * cx;
+        let damp: Vec<f64> = (0..nx)
+            .map(|i| (phys.alpha + phys.sponge.get(i).copied().unwrap_or(0.0)) * mass)
+            .collect();
+        let row_mass = |i: usize| mass * 4.0 / (dt * dt) + 2.0 * damp[i] / dt;
+        let nbrs = |j: usize| ((j > 0) as usize + (j + 1 < ny) as usize) as f64;
+        // The exterior pivots from either end.
+        let mut inv_e = vec![0.0; nx * ny];
+        let pivot_row = |i: usize, prev: Option<usize>, inv_e: &mut [f64]| {
+            for m in 0..ny {
+                let diag = kscale * (2.0 * cx + kw + lambda[m]) + row_mass(i);
+                let p = match prev {
+                    Some(r) => diag - c * c * inv_e[r * ny + m],
+                    None => diag,
+                };
+                if !(p.is_finite() && p > 0.0) {
+                    return Err(FdError::Solver(format!(
+                        "split belt: free belt not positive definite at x node {i}, mode {m}"
+                    )));
+                }
+                inv_e[i * ny + m] = 1.0 / p;
+            }
+            Ok(())
+        };
+        for i in 0..p0 {
+            pivot_row(i, i.checked_sub(1), &mut inv_e)?;
+        }
+        for i in (p1..nx).rev() {
+            pivot_row(i, (i + 1 < nx).then_some(i + 1), &mut inv_e)?;
+        }
+        let cinv_e: Vec<f64> = inv_e.iter().map(|v| c * v).collect();
+        // The corner corrections c^2 Phi^T diag(1/d) Phi, in physical coordinates.
+        let corner = |row: usize| -> Vec<f64> {
+            let mut g = vec![0.0; ny * ny];
+            for j in 0..ny {
+                for l in 0..ny {
+                    g[j * ny + l] = (0..ny)
+                        .map(|m| c * c * phi[m * ny + j] * inv_e[row * ny + m] * phi[m * ny + l])
+                        .sum();
+                }
+            }
+            g
+        };
+        let mut g_left = if p0 > 0 { corner(p0 - 1) } else { Vec::new() };
+        let mut g_right = if p1 < nx { corner(p1) } else { Vec::new() };
+        let np = p1 - p0;
+        let mut base_p = vec![0.0; np * ny];
+        for i in p0..p1 {
+            for j in 0..ny {
+                let k = (i - p0) * ny + j;
+                base_p[k] =
+                    kscale * (2.0 * cx + cy * nbrs(j) + kw) + row_mass(i) + kc_fixed[i * ny + j];
+                if i == p0 && !g_left.is_empty() {
+                    base_p[k] -= g_left[j * ny + j];
+                }
+                if i + 1 == p1 && !g_right.is_empty() {
+                    base_p[k] -= g_right[j * ny + j];
+                }
+            }
+        }
+        // The contraction bound: the rows' coupling across over the strips' margin.
+        let mut worst_coupling = 0.0f64;
+        let mut least_margin = f64::INFINITY;
+        for i in p0..p1 {
+            let along = (i > p0) as usize + (i + 1 < p1) as usize;
+            for j in 0..ny {
+                let mut across = kscale * cy * nbrs(j);
+                for (g, on) in [(&g_left, i == p0), (&g_right, i + 1 == p1)] {
+                    if on && !g.is_empty() {
+                        across += (0..ny)
+                            .filter(|&l| l != j)
+                            .map(|l| g[j * ny + l].abs())
+                            .sum::<f64>();
+                    }
+                }
+                worst_coupling = worst_coupling.max(across);
+                least_margin = least_margin.min(base_p[(i - p0) * ny + j] - along as f64 * c);
+            }
+        }
+        if !(least_margin.is_finite() && least_margin > 0.0) {
+            return Err(FdError::Solver(format!(
+                "split belt: the strips' systems are not diagonally dominant (margin {least_margin:e})"
+            )));
+        }
+        let theta = worst_coupling / least_margin;
+        for g in [&mut g_left, &mut g_right] {
+            for j in 0..ny.min(g.len()) {
+                g[j * ny + j] = 0.0;
+            }
+        }
+        let n = grid.len();
+        let mut belt = Self {
+            grid,
+            p0,
+            p1,
+            phi,
+            mass,
+            beta: phys.beta,
+            dt,
+            bk_modal: lambda
+                .iter()
+                .map(|l| phys.beta * (kw + l + 2.0 * cx))
+                .collect(),
+            bk_phys: (0..ny)
+                .map(|j| phys.beta * (kw + 2.0 * cx + cy * nbrs(j)))
+                .collect(),
+            damp,
+            bcx: phys.beta * cx,
+            bcy: phys.beta * cy,
+            c,
+            cyk: kscale * cy,
+            inv_e,
+            cinv_e,
+            base_p,
+            g_left,
+            g_right,
+            kc_fixed_p: kc_fixed[p0 * ny..p1 * ny].to_vec(),
+            kc_p: vec![0.0; np * ny],
+            phys: phys.clone(),
+            inv_t: vec![0.0; np * ny],
+            cinv_t: vec![0.0; np * ny],
+            theta,
+            u: vec![0.0; n],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+            y: vec![0.0; n],
+            rhs: vec![0.0; n],
+            g: vec![0.0; np * ny],
+            w: vec![0.0; np * ny],
+            rows: vec![0.0; 4 * ny],
+            refactorizations: 0,
+            sweeps: 0,
+        };
+        belt.factor_strips()?;
+        Ok(belt)
+    }
+
+    /// The contraction bound per sweep of the patch solve (module docs).
+    pub fn contraction(&self) -> f64 {
+        self.theta
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &BeltGrid {
+        &self.grid
+    }
+
+    /// The patch rows `(p0, p1)`.
+    pub fn patch(&self) -> (usize, usize) {
+        (self.p0, self.p1)
+    }
+
+    /// Factorizations of the strips' systems so far (1 after `new`, one more for each
+    /// change of the moving stiffness).
+    pub fn refactorizations(&self) -> usize {
+        self.refactorizations
+    }
+
+    /// Block Jacobi sweeps of the patch solves so far.
+    pub fn sweeps(&self) -> usize {
+        self.sweeps
+    }
+
+    /// The strips' tridiagonal LDL^T under the current moving stiffness.
+    fn factor_strips(&mut self) -> Result<(), FdError> {
+        let ny = self.grid.ny;
+        let c2 = self.c * self.c;
+        for r in 0..self.p1 - self.p0 {
+            let k = r * ny;
+            for j in 0..ny {
+                let mut p = self.base_p[k + j] + self.kc_p[k + j];
+                if r > 0 {
+                    p -= c2 * self.inv_t[k - ny + j];
+                }
+                if !(p.is_finite() && p > 0.0) {
+                    return Err(FdError::Solver(format!(
+                        "split belt: strip {j} not positive definite at patch row {r}"
+                    )));
+                }
+                self.inv_t[k + j] = 1.0 / p;
+            }
+        }
+        for (ci, &i) in self.cinv_t.iter_mut().zip(&self.inv_t) {
+            *ci = self.c * i;
+        }
+        self.refactorizations += 1;
+        Ok(())
+    }
+
+    /// Takes the moving stiffness `kc` of the patch rows (None = zero) and refactors the
+    /// strips if it changed.
+    fn update_kc(&mut self, kc: Option<&[f64]>) -> Result<(), FdError> {
+        let changed = match kc {
+            None => {
+                let any = self.kc_p.iter().any(|&k| k != 0.0);
+                self.kc_p.fill(0.0);
+                any
+            }
+            Some(k) => {
+                if k.len() != self.kc_p.len() {
+                    return Err(FdError::InvalidParameter {
+                        name: "moving contact stiffness",
+                        value: k.len() as f64,
+                        reason: "length does not match the patch rows",
+                    });
+                }
+                if k != self.kc_p.as_slice() {
+                    if let Some(&bad) = k.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+                        return Err(FdError::InvalidParameter {
+                            name: "contact stiffness",
+                            value: bad,
+                            reason: "must be non-negative and finite",
+                        });
+                    }
+                    self.kc_p.copy_from_slice(k);
+                    true
+                } else {
+                    false
+                }
+            }
+        };
+        if changed {
+            self.factor_strips()?;
+        }
+        Ok(())
+    }
+
+    /// Whether row `i` is kept in modal coordinates.
+    fn is_exterior(&self, i: usize) -> bool {
+        i < self.p0 || i >= self.p1
+    }
+
+    /// Sets the physical displacement `u`, velocity `v`, load `f` (full grids,
+    /// `i * ny + j`) and the moving stiffness `kc` of the patch rows (None = zero), and the
+    /// consistent acceleration, as [`super::belt::Belt::set_state`].
+    pub fn set_state(
+        &mut self,
+        u: &[f64],
+        v: &[f64],
+        f: &[f64],
+        kc: Option<&[f64]>,
+    ) -> Result<(), FdError> {
+        let n = self.grid.len();
+        for (what, s) in [("displacement", u), ("velocity", v), ("load", f)] {
+            if s.len() != n {
+                return Err(FdError::InvalidParameter {
+                    name: what,
+                    value: s.len() as f64,
+                    reason: "length does not match the belt grid",
+                });
+            }
+        }
+        if f.iter()
+            .enumerate()
+            .any(|(k, &s)| s != 0.0 && self.is_exterior(k / self.grid.ny))
+        {
+            return Err(FdError::InvalidParameter {
+                name: "load",
+                value: 0.0,
+                reason: "the split belt carries loads on the patch rows only",
+            });
+        }
+        self.update_kc(kc)?;
+        let (nx, ny, p0) = (self.grid.nx, self.grid.ny, self.p0);
+        let mut k0u = vec![0.0; n];
+        let mut k0v = vec![0.0; n];
+        super::belt::apply_k0(&self.grid, &self.phys, u, &mut k0u);
+        super::belt::apply_k0(&self.grid, &self.phys, v, &mut k0v);
+        let mut acc = vec![0.0; n];
+        for k in 0..n {
+            let i = k / ny;
+            let kc = if self.is_exterior(i) {
+                0.0
+            } else {
+                self.kc_p[k - p0 * ny] + self.kc_fixed_p[k - p0 * ny]
+            };
+            acc[k] =
+                (f[k] - self.damp[i] * v[k] - self.beta * k0v[k] - k0u[k] - kc * u[k]) / self.mass;
+        }
+        for i in 0..nx {
+            let r = i * ny..(i + 1) * ny;
+            if self.is_exterior(i) {
+                to_modes(&self.phi, &u[r.clone()], &mut self.u[r.clone()]);
+                to_modes(&self.phi, &v[r.clone()], &mut self.v[r.clone()]);
+                to_modes(&self.phi, &acc[r.clone()], &mut self.a[r]);
+            } else {
+                self.u[r.clone()].copy_from_slice(&u[r.clone()]);
+                self.v[r.clone()].copy_from_slice(&v[r.clone()]);
+                self.a[r.clone()].copy_from_slice(&acc[r]);
+            }
+        }
+        Ok(())
+    }
+
+    /// Advances one step under the load per area `f_p` (N/m^2) and the moving contact
+    /// stiffness `kc` (N/m^3, None = zero) on the patch rows (`(i - p0) * ny + j`,
+    /// physical); the load is zero on every other row.
+    pub fn step(&mut self, f_p: &[f64], kc: Option<&[f64]>) -> Result<(), FdError> {
+        let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
+        if f_p.len() != (p1 - p0) * ny {
+            return Err(FdError::InvalidParameter {
+                name: "load",
+                value: f_p.len() as f64,
+                reason: "length does not match the patch rows",
+            });
+        }
+        self.update_kc(kc)?;
+        let dt = self.dt;
+        let (c0, c1, c2) = (4.0 / (dt * dt), 4.0 / dt, 2.0 / dt);
+        for ((y, &u), &v) in self.y.iter_mut().zip(&self.u).zip(&self.v) {
+            *y = c2 * u + v;
+        }
+        // The rows next to the interfaces in the other side's coordinates: the exterior's
+        // neighbours of the patch in physical ones, the patch's end rows in modal ones.
+        let mut rows = std::mem::take(&mut self.rows);
+        let (yl_phys, rest) = rows.split_at_mut(ny);
+        let (yr_phys, rest) = rest.split_at_mut(ny);
+        let (yl_modal, yr_modal) = rest.split_at_mut(ny);
+        if p0 > 0 {
+            to_phys(&self.phi, &self.y[(p0 - 1) * ny..p0 * ny], yl_phys);
+            to_modes(&self.phi, &self.y[p0 * ny..(p0 + 1) * ny], yl_modal);
+        }
+        if p1 < nx {
+            to_phys(&self.phi, &self.y[p1 * ny..(p1 + 1) * ny], yr_phys);
+            to_modes(&self.phi, &self.y[(p1 - 1) * ny..p1 * ny], yr_modal);
+        }
+        let mut rhs = std::mem::take(&mut self.rhs);
+        // The exterior rows: the right-hand side and the forward recurrence towards the
+        // patch, from either end.
+        let (mc0, mc1) = (self.mass * c0, self.mass * c1);
+        let zero = vec![0.0; ny];
+        for i in 0..p0 {
+            let left = if i > 0 {
+                &self.y[(i - 1) * ny..i * ny]
+            } else {
+                &zero[..]
+            };
+            let right = if i + 1 < p0 {
+                &self.y[(i + 1) * ny..(i + 2) * ny]
+            } else {
+                &*yl_modal
+            };
+            self.exterior_rhs(i, left, right, &mut rhs[i * ny..(i + 1) * ny], mc0, mc1);
+            if i > 0 {
+                let (done, cur) = rhs.split_at_mut(i * ny);
+                let prev = &done[(i - 1) * ny..];
+                let ci = &self.cinv_e[(i - 1) * ny..i * ny];
+                for ((o, &p), &m) in cur[..ny].iter_mut().zip(prev).zip(ci) {
+                    *o += m * p;
+                }
+            }
+        }
+        for i in (p1..nx).rev() {
+            let left = if i > p1 {
+                &self.y[(i - 1) * ny..i * ny]
+            } else {
+                &*yr_modal
+            };
+            let right = if i + 1 < nx {
+                &self.y[(i + 1) * ny..(i + 2) * ny]
+            } else {
+                &zero[..]
+            };
+            self.exterior_rhs(i, left, right, &mut rhs[i * ny..(i + 1) * ny], mc0, mc1);
+            if i + 1 < nx {
+                let (cur, next) = rhs.split_at_mut((i + 1) * ny);
+                let ci = &self.cinv_e[(i + 1) * ny..(i + 2) * ny];
+                for ((o, &p), &m) in cur[i * ny..].iter_mut().zip(&next[..ny]).zip(ci) {
+                    *o += m * p;
+                }
+            }
+        }
+        // The patch rows' right-hand side, physical.
+        let mut g = std::mem::take(&mut self.g);
+        for i in p0..p1 {
+            let r = i * ny..(i + 1) * ny;
+            let left = if i > p0 {
+                &self.y[(i - 1) * ny..i * ny]
+            } else if p0 > 0 {
+                &*yl_phys
+            } else {
+                &zero[..]
+            };
+            let right = if i + 1 < p1 {
+                &self.y[(i + 1) * ny..(i + 2) * ny]
+            } else if p1 < nx {
+                &*yr_phys
+            } else {
+                &zero[..]
+            };
+            let damp = self.damp[i];
+            let (u, v, a, y) = (
+                &self.u[r.clone()],
+                &self.v[r.clone()],
+                &self.a[r.clone()],
+                &self.y[r.clone()],
+            );
+            let out = &mut g[(i - p0) * ny..(i - p0 + 1) * ny];
+            let f = &f_p[(i - p0) * ny..(i - p0 + 1) * ny];
+            for j in 0..ny {
+                let mut across = 0.0;
+                if j > 0 {
+                    across += y[j - 1];
+                }
+                if j + 1 < ny {
+                    across += y[j + 1];
+                }
+                out[j] = f[j]
+                    + mc0 * u[j]
+                    + mc1 * v[j]
+                    + self.mass * a[j]
+                    + damp * y[j]
+                    + self.bk_phys[j] * y[j]
+                    - self.bcx * (left[j] + right[j])
+                    - self.bcy * across;
+            }
+        }
+        // The exteriors' swept loads onto the patch's end rows.
+        if p0 > 0 {
+            let k = (p0 - 1) * ny;
+            for m in 0..ny {
+                yl_modal[m] = rhs[k + m] * self.cinv_e[k + m];
+            }
+            to_phys(&self.phi, yl_modal, yl_phys);
+            for (o, &s) in g[..ny].iter_mut().zip(&*yl_phys) {
+                *o += s;
+            }
+        }
+        if p1 < nx {
+            let k = p1 * ny;
+            for m in 0..ny {
+                yr_modal[m] = rhs[k + m] * self.cinv_e[k + m];
+            }
+            to_phys(&self.phi, yr_modal, yr_phys);
+            let last = (p1 - p0 - 1) * ny;
+            for (o, &s) in g[last..last + ny].iter_mut().zip(&*yr_phys) {
+                *o += s;
+            }
+        }
+        // The patch solve, from the last displacement; the new one into rhs.
+        rhs[p0 * ny..p1 * ny].copy_from_slice(&self.u[p0 * ny..p1 * ny]);
+        let sweeps = self.solve_patch(&g, &mut rhs[p0 * ny..p1 * ny])?;
+        self.sweeps += sweeps;
+        self.g = g;
+        // The exterior's back recurrences outwards from the patch's end rows.
+        if p0 > 0 {
+            to_modes(&self.phi, &rhs[p0 * ny..(p0 + 1) * ny], yl_modal);
+            let k = (p0 - 1) * ny;
+            for m in 0..ny {
+                rhs[k + m] = rhs[k + m] * self.inv_e[k + m] + self.cinv_e[k + m] * yl_modal[m];
+            }
+            for i in (0..p0 - 1).rev() {
+                let (cur, next) = rhs.split_at_mut((i + 1) * ny);
+                let k = i * ny;
+                let (inv, cinv) = (&self.inv_e[k..k + ny], &self.cinv_e[k..k + ny]);
+                for (((o, &x), &iv), &ci) in cur[k..].iter_mut().zip(&next[..ny]).zip(inv).zip(cinv)
+                {
+                    *o = *o * iv + ci * x;
+                }
+            }
+        }
+        if p1 < nx {
+            to_modes(&self.phi, &rhs[(p1 - 1) * ny..p1 * ny], yr_modal);
+            let k = p1 * ny;
+            for m in 0..ny {
+                rhs[k + m] = rhs[k + m] * self.inv_e[k + m] + self.cinv_e[k + m] * yr_modal[m];
+            }
+            for i in p1 + 1..nx {
+                let (prev, cur) = rhs.split_at_mut(i * ny);
+                let k = i * ny;
+                let (inv, cinv) = (&self.inv_e[k..k + ny], &self.cinv_e[k..k + ny]);
+                for (((o, &x), &iv), &ci) in
+                    cur[..ny].iter_mut().zip(&prev[k - ny..]).zip(inv).zip(cinv)
+                {
+                    *o = *o * iv + ci * x;
+                }
+            }
+        }
+        self.rows = rows;
+        // Newmark's update, every node in its own coordinates.
+        for (((u, v), a), &un) in self
+            .u
+            .iter_mut()
+            .zip(&mut self.v)
+            .zip(&mut self.a)
+            .zip(&rhs)
+        {
+            let du = un - *u;
+            let an = c0 * du - c1 * *v - *a;
+            *v = c2 * du - *v;
+            *a = an;
+            *u = un;
+        }
+        self.rhs = rhs;
+        if let Some(k) = self.u.iter().position(|v| !v.is_finite()) {
+            return Err(FdError::NonFinite {
+                what: "belt displacement",
+                index: k,
+            });
+        }
+        Ok(())
+    }
+
+    /// The right-hand side of exterior row `i` (modal) with its neighbours' `y`.
+    fn exterior_rhs(
+        &self,
+        i: usize,
+        left: &[f64],
+        right: &[f64],
+        out: &mut [f64],
+        mc0: f64,
+        mc1: f64,
+    ) {
+        let ny = self.grid.ny;
+        let r = i * ny..(i + 1) * ny;
+        let damp = self.damp[i];
+        let (u, v, a, y) = (
+            &self.u[r.clone()],
+            &self.v[r.clone()],
+            &self.a[r.clone()],
+            &self.y[r],
+        );
+        for m in 0..ny {
+            out[m] =
+                mc0 * u[m] + mc1 * v[m] + self.mass * a[m] + damp * y[m] + self.bk_modal[m] * y[m]
+                    - self.bcx * (left[m] + right[m]);
+        }
+    }
+
+    /// Solves the patch system `S x = g` by block Jacobi sweeps over the strips from the
+    /// start `x` (module docs); returns the sweeps taken.
+    fn solve_patch(&mut self, g: &[f64], x: &mut [f64]) -> Result<usize, FdError> {
+        let ny = self.grid.ny;
+        let np = self.p1 - self.p0;
+        let theta = self.theta;
+        let bound = if theta > 0.0 {
+            theta / (1.0 - theta)
+        } else {
+            0.0
+        };
+        let mut w = std::mem::take(&mut self.w);
+        let mut across = vec![0.0; ny];
+        for sweep in 1..=MAX_SWEEPS {
+            // Forward: w_r = g_r + Y x_r + c inv_{r-1} w_{r-1}.
+            for r in 0..np {
+                let k = r * ny;
+                let xr = &x[k..k + ny];
+                across.fill(0.0);
+                if ny > 1 {
+                    for j in 0..ny {
+                        let mut s = 0.0;
+                        if j > 0 {
+                            s += xr[j - 1];
+                        }
+                        if j + 1 < ny {
+                            s += xr[j + 1];
+                        }
+                        across[j] = self.cyk * s;
+                    }
+                    if r == 0 && !self.g_left.is_empty() {
+                        add_block_mul(&self.g_left, xr, &mut across);
+                    }
+                    if r + 1 == np && !self.g_right.is_empty() {
+                        add_block_mul(&self.g_right, xr, &mut across);
+                    }
+                }
+                let (done, cur) = w.split_at_mut(k);
+                let out = &mut cur[..ny];
+                if r > 0 {
+                    let prev = &done[k - ny..];
+                    let ci = &self.cinv_t[k - ny..k];
+                    for j in 0..ny {
+                        out[j] = g[k + j] + across[j] + ci[j] * prev[j];
+                    }
+                } else {
+                    for j in 0..ny {
+                        out[j] = g[k + j] + across[j];
+                    }
+                }
+            }
+            // Back: x_r = inv_r w_r + c inv_r x_{r+1}, and the size of the change.
+            let (mut change, mut size) = (0.0f64, 0.0f64);
+            for r in (0..np).rev() {
+                let k = r * ny;
+                let (cur, next) = x.split_at_mut(k + ny);
+                let cur = &mut cur[k..];
+                let (inv, cinv, wr) = (
+                    &self.inv_t[k..k + ny],
+                    &self.cinv_t[k..k + ny],
+                    &w[k..k + ny],
+                );
+                for j in 0..ny {
+                    let mut xn = inv[j] * wr[j];
+                    if r + 1 < np {
+                        xn += cinv[j] * next[j];
+                    }
+                    change = change.max((xn - cur[j]).abs());
+                    size = size.max(xn.abs());
+                    cur[j] = xn;
+                }
+            }
+            if bound * change <= TOLERANCE * size || change == 0.0 {
+                self.w = w;
+                return Ok(sweep);
+            }
+            if !change.is_finite() {
+                break;
+            }
+        }
+        self.w = w;
+        Err(FdError::Solver(format!(
+            "split belt: the patch solve did not converge in {MAX_SWEEPS} sweeps (contraction bound {theta:e}); use the block solver"
+        )))
+    }
+
+    /// Physical displacement of row `i` into `out` (`ny` values).
+    pub fn displacement_row(&self, i: usize, out: &mut [f64]) {
+        let ny = self.grid.ny;
+        let r = i * ny..(i + 1) * ny;
+        if self.is_exterior(i) {
+            to_phys(&self.phi, &self.u[r], out);
+        } else {
+            out.copy_from_slice(&self.u[r]);
+        }
+    }
+
+    /// Physical displacement of the patch rows, `(i - p0) * ny + j`.
+    pub fn patch_displacement(&self) -> &[f64] {
+        let ny = self.grid.ny;
+        &self.u[self.p0 * ny..self.p1 * ny]
+    }
+
+    /// Sum of the physical displacement across row `i`.
+    pub fn row_sum(&self, i: usize) -> f64 {
+        let ny = self.grid.ny;
+        if self.is_exterior(i) {
+            // only the uniform mode has a non-zero sum
+            self.u[i * ny] * (ny as f64).sqrt()
+        } else {
+            self.u[i * ny..(i + 1) * ny].iter().sum()
+        }
+    }
+
+    /// The whole physical displacement field, `i * ny + j`.
+    pub fn displacement(&self) -> Vec<f64> {
+        let ny = self.grid.ny;
+        let mut out = vec![0.0; self.grid.len()];
+        for (i, row) in out.chunks_exact_mut(ny).enumerate() {
+            self.displacement_row(i, row);
+        }
+        out
+    }
+}

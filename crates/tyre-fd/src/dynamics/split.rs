@@ -126,9 +126,12 @@ pub struct SplitBelt {
     rows: Vec<f64>,
     refactorizations: usize,
     sweeps: usize,
+    /// The vector extensions the step runs with.
+    arch: pulp::Arch,
 }
 
 /// `out[m] = sum_j phi[m][j] w[j]`.
+#[inline(always)]
 fn to_modes(phi: &[f64], w: &[f64], out: &mut [f64]) {
     let ny = w.len();
     for (o, p) in out.iter_mut().zip(phi.chunks_exact(ny)) {
@@ -137,6 +140,7 @@ fn to_modes(phi: &[f64], w: &[f64], out: &mut [f64]) {
 }
 
 /// `out[j] = sum_m phi[m][j] w_hat[m]`.
+#[inline(always)]
 fn to_phys(phi: &[f64], w_hat: &[f64], out: &mut [f64]) {
     let ny = w_hat.len();
     out.fill(0.0);
@@ -148,6 +152,7 @@ fn to_phys(phi: &[f64], w_hat: &[f64], out: &mut [f64]) {
 }
 
 /// `out += m w` for the dense `ny x ny` block `m` (row major).
+#[inline(always)]
 fn add_block_mul(m: &[f64], w: &[f64], out: &mut [f64]) {
     let ny = w.len();
     for (o, row) in out.iter_mut().zip(m.chunks_exact(ny)) {
@@ -327,6 +332,7 @@ impl SplitBelt {
             rows: vec![0.0; 4 * ny],
             refactorizations: 0,
             sweeps: 0,
+            arch: pulp::Arch::new(),
         };
         belt.factor_strips()?;
         Ok(belt)
@@ -359,6 +365,7 @@ impl SplitBelt {
     }
 
     /// The strips' tridiagonal LDL^T under the current moving stiffness.
+    #[inline(always)]
     fn factor_strips(&mut self) -> Result<(), FdError> {
         let ny = self.grid.ny;
         let c2 = self.c * self.c;
@@ -386,6 +393,7 @@ impl SplitBelt {
 
     /// Takes the moving stiffness `kc` of the patch rows (None = zero) and refactors the
     /// strips if it changed.
+    #[inline(always)]
     fn update_kc(&mut self, kc: Option<&[f64]>) -> Result<(), FdError> {
         let changed = match kc {
             None => {
@@ -493,6 +501,14 @@ impl SplitBelt {
     /// stiffness `kc` (N/m^3, None = zero) on the patch rows (`(i - p0) * ny + j`,
     /// physical); the load is zero on every other row.
     pub fn step(&mut self, f_p: &[f64], kc: Option<&[f64]>) -> Result<(), FdError> {
+        // compiled for the CPU's vector extensions where it has them (the same operations in
+        // the same order: the results do not depend on it)
+        let arch = self.arch;
+        arch.dispatch(|| self.step_inner(f_p, kc))
+    }
+
+    #[inline(always)]
+    fn step_inner(&mut self, f_p: &[f64], kc: Option<&[f64]>) -> Result<(), FdError> {
         let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
         if f_p.len() != (p1 - p0) * ny {
             return Err(FdError::InvalidParameter {
@@ -699,6 +715,7 @@ impl SplitBelt {
     }
 
     /// The right-hand side of exterior row `i` (modal) with its neighbours' `y`.
+    #[inline(always)]
     fn exterior_rhs(
         &self,
         i: usize,
@@ -726,6 +743,7 @@ impl SplitBelt {
 
     /// Solves the patch system `S x = g` by block Jacobi sweeps over the strips from the
     /// start `x` (module docs); returns the sweeps taken.
+    #[inline(always)]
     fn solve_patch(&mut self, g: &[f64], x: &mut [f64]) -> Result<usize, FdError> {
         let ny = self.grid.ny;
         let np = self.p1 - self.p0;

@@ -207,7 +207,8 @@ fn bench(c: &mut Criterion) {
         })
     });
     eprintln!(
-        "split belt: {:.2} sweeps a step, contraction bound {:.3}",
+        "split belt: {} steps, {:.2} sweeps a step, contraction bound {:.3}",
+        split.refactorizations(),
         split.sweeps() as f64 / split.refactorizations() as f64,
         split.contraction()
     );

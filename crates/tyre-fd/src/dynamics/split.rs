@@ -81,11 +81,9 @@ pub struct SplitBelt {
     dt: f64,
     /// Mass-proportional damping per x node, (alpha + sigma_i) M.
     damp: Vec<f64>,
-    /// `beta (K_w + lambda_m + 2 c_x)` per mode: the diagonal of beta K_0 in a modal row.
-    bk_modal: Vec<f64>,
-    /// `beta (K_w + 2 c_x + c_y nb_j)` per cell across: the diagonal of beta K_0 in a
-    /// physical row.
-    bk_phys: Vec<f64>,
+    /// The coefficient of `y = 2 u / dt + v` on the diagonal of the right-hand side per
+    /// node, `(alpha + sigma_i) M` plus the diagonal of `beta K_0` (modal or physical).
+    ydiag: Vec<f64>,
     /// `beta c_x`, `beta c_y`.
     bcx: f64,
     bcy: f64,
@@ -119,10 +117,16 @@ pub struct SplitBelt {
     a: Vec<f64>,
     y: Vec<f64>,
     rhs: Vec<f64>,
-    /// Scratch: the patch's right-hand side and the forward sweep of a patch solve, four
-    /// rows across.
+    /// Position of strip `j` in a row of the patch solve: the even strips first, then the
+    /// odd ones (red-black order).
+    perm: Vec<usize>,
+    /// Scratch: the patch's right-hand side, the patch solve's right-hand side, iterate and
+    /// forward sweep in red-black order, one row's coupling across, and four rows across.
     g: Vec<f64>,
+    pg: Vec<f64>,
+    px: Vec<f64>,
     w: Vec<f64>,
+    across: Vec<f64>,
     rows: Vec<f64>,
     refactorizations: usize,
     sweeps: usize,
@@ -151,12 +155,20 @@ fn to_phys(phi: &[f64], w_hat: &[f64], out: &mut [f64]) {
     }
 }
 
-/// `out += m w` for the dense `ny x ny` block `m` (row major).
-#[inline(always)]
-fn add_block_mul(m: &[f64], w: &[f64], out: &mut [f64]) {
-    let ny = w.len();
-    for (o, row) in out.iter_mut().zip(m.chunks_exact(ny)) {
-        *o += row.iter().zip(w).map(|(a, b)| a * b).sum::<f64>();
+/// One step of the split belt as a [`pulp::WithSimd`] operation, so that the whole step is
+/// inlined into, and compiled for, the vector extensions the CPU has.
+struct StepOp<'a> {
+    belt: &'a mut SplitBelt,
+    f_p: &'a [f64],
+    kc: Option<&'a [f64]>,
+}
+
+impl pulp::WithSimd for StepOp<'_> {
+    type Output = Result<(), FdError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        self.belt.step_inner(self.f_p, self.kc)
     }
 }
 
@@ -285,12 +297,49 @@ impl SplitBelt {
             )));
         }
         let theta = worst_coupling / least_margin;
+        // The solve reads the corners' off-diagonal parts in red-black order.
+        let perm: Vec<usize> = (0..ny)
+            .map(|j| {
+                if j % 2 == 0 {
+                    j / 2
+                } else {
+                    ny.div_ceil(2) + j / 2
+                }
+            })
+            .collect();
         for g in [&mut g_left, &mut g_right] {
-            for j in 0..ny.min(g.len()) {
-                g[j * ny + j] = 0.0;
+            if g.is_empty() {
+                continue;
             }
+            let mut p = vec![0.0; ny * ny];
+            for j in 0..ny {
+                for l in 0..ny {
+                    if l != j {
+                        p[perm[j] * ny + perm[l]] = g[j * ny + l];
+                    }
+                }
+            }
+            *g = p;
         }
         let n = grid.len();
+        let bk_modal: Vec<f64> = lambda
+            .iter()
+            .map(|l| phys.beta * (kw + l + 2.0 * cx))
+            .collect();
+        let bk_phys: Vec<f64> = (0..ny)
+            .map(|j| phys.beta * (kw + 2.0 * cx + cy * nbrs(j)))
+            .collect();
+        let ydiag: Vec<f64> = (0..n)
+            .map(|k| {
+                let (i, j) = (k / ny, k % ny);
+                damp[i]
+                    + if (p0..p1).contains(&i) {
+                        bk_phys[j]
+                    } else {
+                        bk_modal[j]
+                    }
+            })
+            .collect();
         let mut belt = Self {
             grid,
             p0,
@@ -299,13 +348,7 @@ impl SplitBelt {
             mass,
             beta: phys.beta,
             dt,
-            bk_modal: lambda
-                .iter()
-                .map(|l| phys.beta * (kw + l + 2.0 * cx))
-                .collect(),
-            bk_phys: (0..ny)
-                .map(|j| phys.beta * (kw + 2.0 * cx + cy * nbrs(j)))
-                .collect(),
+            ydiag,
             damp,
             bcx: phys.beta * cx,
             bcy: phys.beta * cy,
@@ -327,8 +370,12 @@ impl SplitBelt {
             a: vec![0.0; n],
             y: vec![0.0; n],
             rhs: vec![0.0; n],
+            perm,
             g: vec![0.0; np * ny],
+            pg: vec![0.0; np * ny],
+            px: vec![0.0; np * ny],
             w: vec![0.0; np * ny],
+            across: vec![0.0; ny],
             rows: vec![0.0; 4 * ny],
             refactorizations: 0,
             sweeps: 0,
@@ -372,16 +419,17 @@ impl SplitBelt {
         for r in 0..self.p1 - self.p0 {
             let k = r * ny;
             for j in 0..ny {
+                let q = self.perm[j];
                 let mut p = self.base_p[k + j] + self.kc_p[k + j];
                 if r > 0 {
-                    p -= c2 * self.inv_t[k - ny + j];
+                    p -= c2 * self.inv_t[k - ny + q];
                 }
                 if !(p.is_finite() && p > 0.0) {
                     return Err(FdError::Solver(format!(
                         "split belt: strip {j} not positive definite at patch row {r}"
                     )));
                 }
-                self.inv_t[k + j] = 1.0 / p;
+                self.inv_t[k + q] = 1.0 / p;
             }
         }
         for (ci, &i) in self.cinv_t.iter_mut().zip(&self.inv_t) {
@@ -504,7 +552,11 @@ impl SplitBelt {
         // compiled for the CPU's vector extensions where it has them (the same operations in
         // the same order: the results do not depend on it)
         let arch = self.arch;
-        arch.dispatch(|| self.step_inner(f_p, kc))
+        arch.dispatch(StepOp {
+            belt: self,
+            f_p,
+            kc,
+        })
     }
 
     #[inline(always)]
@@ -538,78 +590,86 @@ impl SplitBelt {
             to_modes(&self.phi, &self.y[(p1 - 1) * ny..p1 * ny], yr_modal);
         }
         let mut rhs = std::mem::take(&mut self.rhs);
-        // The exterior rows: the right-hand side and the forward recurrence towards the
-        // patch, from either end.
-        let (mc0, mc1) = (self.mass * c0, self.mass * c1);
-        let zero = vec![0.0; ny];
-        for i in 0..p0 {
-            let left = if i > 0 {
-                &self.y[(i - 1) * ny..i * ny]
-            } else {
-                &zero[..]
-            };
-            let right = if i + 1 < p0 {
-                &self.y[(i + 1) * ny..(i + 2) * ny]
-            } else {
-                &*yl_modal
-            };
-            self.exterior_rhs(i, left, right, &mut rhs[i * ny..(i + 1) * ny], mc0, mc1);
-            if i > 0 {
-                let (done, cur) = rhs.split_at_mut(i * ny);
-                let prev = &done[(i - 1) * ny..];
-                let ci = &self.cinv_e[(i - 1) * ny..i * ny];
-                for ((o, &p), &m) in cur[..ny].iter_mut().zip(prev).zip(ci) {
-                    *o += m * p;
-                }
-            }
-        }
-        for i in (p1..nx).rev() {
-            let left = if i > p1 {
-                &self.y[(i - 1) * ny..i * ny]
-            } else {
-                &*yr_modal
-            };
-            let right = if i + 1 < nx {
-                &self.y[(i + 1) * ny..(i + 2) * ny]
-            } else {
-                &zero[..]
-            };
-            self.exterior_rhs(i, left, right, &mut rhs[i * ny..(i + 1) * ny], mc0, mc1);
-            if i + 1 < nx {
-                let (cur, next) = rhs.split_at_mut((i + 1) * ny);
-                let ci = &self.cinv_e[(i + 1) * ny..(i + 2) * ny];
-                for ((o, &p), &m) in cur[i * ny..].iter_mut().zip(&next[..ny]).zip(ci) {
-                    *o += m * p;
-                }
-            }
-        }
-        // The patch rows' right-hand side, physical.
-        let mut g = std::mem::take(&mut self.g);
-        for i in p0..p1 {
-            let r = i * ny..(i + 1) * ny;
-            let left = if i > p0 {
-                &self.y[(i - 1) * ny..i * ny]
-            } else if p0 > 0 {
-                &*yl_phys
-            } else {
-                &zero[..]
-            };
-            let right = if i + 1 < p1 {
-                &self.y[(i + 1) * ny..(i + 2) * ny]
-            } else if p1 < nx {
-                &*yr_phys
-            } else {
-                &zero[..]
-            };
-            let damp = self.damp[i];
-            let (u, v, a, y) = (
-                &self.u[r.clone()],
-                &self.v[r.clone()],
-                &self.a[r.clone()],
-                &self.y[r.clone()],
+        let (mc0, mc1, mass, bcx) = (self.mass * c0, self.mass * c1, self.mass, self.bcx);
+        // Every row as if both its neighbours were in its own coordinates,
+        //   M (c0 u + c1 v + a) + ((alpha + sigma_i) M + beta K_0 diag) y - beta c_x (y_{i-1} + y_{i+1}),
+        // in one pass; the rows at the belt's ends and at the interfaces are redone below.
+        let n = nx * ny;
+        if nx >= 3 {
+            let inner = ny..n - ny;
+            let (u, v, a, y, d) = (
+                &self.u[inner.clone()],
+                &self.v[inner.clone()],
+                &self.a[inner.clone()],
+                &self.y[inner.clone()],
+                &self.ydiag[inner.clone()],
             );
-            let out = &mut g[(i - p0) * ny..(i - p0 + 1) * ny];
-            let f = &f_p[(i - p0) * ny..(i - p0 + 1) * ny];
+            let (yl, yr) = (&self.y[..n - 2 * ny], &self.y[2 * ny..]);
+            for (k, o) in rhs[inner].iter_mut().enumerate() {
+                *o = mc0 * u[k] + mc1 * v[k] + mass * a[k] + d[k] * y[k] - bcx * (yl[k] + yr[k]);
+            }
+        }
+        let zero = vec![0.0; ny];
+        let mut redo = [0, nx - 1, p0.wrapping_sub(1), p0, p1 - 1, p1];
+        redo.sort_unstable();
+        for (r, &i) in redo.iter().enumerate() {
+            if i >= nx || (r > 0 && redo[r - 1] == i) {
+                continue;
+            }
+            // the neighbour row `j` of row `i` in row i's coordinates
+            let neighbour = |j: Option<usize>| -> &[f64] {
+                match j {
+                    Some(j) if j < nx => match (self.is_exterior(i), self.is_exterior(j)) {
+                        (a, b) if a == b => &self.y[j * ny..(j + 1) * ny],
+                        (true, _) if j == p0 => &*yl_modal,
+                        (true, _) => &*yr_modal,
+                        (false, _) if j + 1 == p0 => &*yl_phys,
+                        (false, _) => &*yr_phys,
+                    },
+                    _ => &zero[..],
+                }
+            };
+            let (left, right) = (neighbour(i.checked_sub(1)), neighbour(Some(i + 1)));
+            let k = i * ny;
+            let (u, v, a, y, d) = (
+                &self.u[k..k + ny],
+                &self.v[k..k + ny],
+                &self.a[k..k + ny],
+                &self.y[k..k + ny],
+                &self.ydiag[k..k + ny],
+            );
+            for (m, o) in rhs[k..k + ny].iter_mut().enumerate() {
+                *o = mc0 * u[m] + mc1 * v[m] + mass * a[m] + d[m] * y[m]
+                    - bcx * (left[m] + right[m]);
+            }
+        }
+        // The exteriors' forward recurrences towards the patch, from either end.
+        for i in 1..p0 {
+            let (done, cur) = rhs.split_at_mut(i * ny);
+            let prev = &done[(i - 1) * ny..];
+            let ci = &self.cinv_e[(i - 1) * ny..i * ny];
+            for ((o, &p), &m) in cur[..ny].iter_mut().zip(prev).zip(ci) {
+                *o += m * p;
+            }
+        }
+        for i in (p1..nx.saturating_sub(1)).rev() {
+            let (cur, next) = rhs.split_at_mut((i + 1) * ny);
+            let ci = &self.cinv_e[(i + 1) * ny..(i + 2) * ny];
+            for ((o, &p), &m) in cur[i * ny..].iter_mut().zip(&next[..ny]).zip(ci) {
+                *o += m * p;
+            }
+        }
+        // The patch rows: the load and the coupling across, physical.
+        let mut g = std::mem::take(&mut self.g);
+        let bcy = self.bcy;
+        for r in 0..p1 - p0 {
+            let k = (p0 + r) * ny;
+            let y = &self.y[k..k + ny];
+            let (out, f, base) = (
+                &mut g[r * ny..(r + 1) * ny],
+                &f_p[r * ny..(r + 1) * ny],
+                &rhs[k..k + ny],
+            );
             for j in 0..ny {
                 let mut across = 0.0;
                 if j > 0 {
@@ -618,14 +678,7 @@ impl SplitBelt {
                 if j + 1 < ny {
                     across += y[j + 1];
                 }
-                out[j] = f[j]
-                    + mc0 * u[j]
-                    + mc1 * v[j]
-                    + self.mass * a[j]
-                    + damp * y[j]
-                    + self.bk_phys[j] * y[j]
-                    - self.bcx * (left[j] + right[j])
-                    - self.bcy * across;
+                out[j] = base[j] + f[j] - bcy * across;
             }
         }
         // The exteriors' swept loads onto the patch's end rows.
@@ -691,6 +744,7 @@ impl SplitBelt {
         }
         self.rows = rows;
         // Newmark's update, every node in its own coordinates.
+        let mut finite = true;
         for (((u, v), a), &un) in self
             .u
             .iter_mut()
@@ -703,9 +757,13 @@ impl SplitBelt {
             *v = c2 * du - *v;
             *a = an;
             *u = un;
+            finite &= un.is_finite();
         }
         self.rhs = rhs;
-        if let Some(k) = self.u.iter().position(|v| !v.is_finite()) {
+        if let Some(k) = (!finite)
+            .then(|| self.u.iter().position(|v| !v.is_finite()))
+            .flatten()
+        {
             return Err(FdError::NonFinite {
                 what: "belt displacement",
                 index: k,
@@ -714,118 +772,141 @@ impl SplitBelt {
         Ok(())
     }
 
-    /// The right-hand side of exterior row `i` (modal) with its neighbours' `y`.
-    #[inline(always)]
-    fn exterior_rhs(
-        &self,
-        i: usize,
-        left: &[f64],
-        right: &[f64],
-        out: &mut [f64],
-        mc0: f64,
-        mc1: f64,
-    ) {
-        let ny = self.grid.ny;
-        let r = i * ny..(i + 1) * ny;
-        let damp = self.damp[i];
-        let (u, v, a, y) = (
-            &self.u[r.clone()],
-            &self.v[r.clone()],
-            &self.a[r.clone()],
-            &self.y[r],
-        );
-        for m in 0..ny {
-            out[m] =
-                mc0 * u[m] + mc1 * v[m] + self.mass * a[m] + damp * y[m] + self.bk_modal[m] * y[m]
-                    - self.bcx * (left[m] + right[m]);
-        }
-    }
-
-    /// Solves the patch system `S x = g` by block Jacobi sweeps over the strips from the
-    /// start `x` (module docs); returns the sweeps taken.
+    /// Solves the patch system `S x = g` by red-black block Gauss-Seidel sweeps over the
+    /// strips from the start `x` (module docs); returns the sweeps taken.
     #[inline(always)]
     fn solve_patch(&mut self, g: &[f64], x: &mut [f64]) -> Result<usize, FdError> {
         let ny = self.grid.ny;
         let np = self.p1 - self.p0;
+        let (ne, no) = (ny.div_ceil(2), ny / 2);
         let theta = self.theta;
         let bound = if theta > 0.0 {
             theta / (1.0 - theta)
         } else {
             0.0
         };
-        let mut w = std::mem::take(&mut self.w);
-        let mut across = vec![0.0; ny];
-        for sweep in 1..=MAX_SWEEPS {
-            // Forward: w_r = g_r + Y x_r + c inv_{r-1} w_{r-1}.
-            for r in 0..np {
-                let k = r * ny;
-                let xr = &x[k..k + ny];
-                across.fill(0.0);
-                if ny > 1 {
-                    for j in 0..ny {
-                        let mut s = 0.0;
-                        if j > 0 {
-                            s += xr[j - 1];
-                        }
-                        if j + 1 < ny {
-                            s += xr[j + 1];
-                        }
-                        across[j] = self.cyk * s;
-                    }
-                    if r == 0 && !self.g_left.is_empty() {
-                        add_block_mul(&self.g_left, xr, &mut across);
-                    }
-                    if r + 1 == np && !self.g_right.is_empty() {
-                        add_block_mul(&self.g_right, xr, &mut across);
-                    }
-                }
-                let (done, cur) = w.split_at_mut(k);
-                let out = &mut cur[..ny];
-                if r > 0 {
-                    let prev = &done[k - ny..];
-                    let ci = &self.cinv_t[k - ny..k];
-                    for j in 0..ny {
-                        out[j] = g[k + j] + across[j] + ci[j] * prev[j];
-                    }
-                } else {
-                    for j in 0..ny {
-                        out[j] = g[k + j] + across[j];
-                    }
-                }
+        let (mut pg, mut px, mut w, mut across) = (
+            std::mem::take(&mut self.pg),
+            std::mem::take(&mut self.px),
+            std::mem::take(&mut self.w),
+            std::mem::take(&mut self.across),
+        );
+        for r in 0..np {
+            let k = r * ny;
+            for (j, &q) in self.perm.iter().enumerate() {
+                pg[k + q] = g[k + j];
+                px[k + q] = x[k + j];
             }
-            // Back: x_r = inv_r w_r + c inv_r x_{r+1}, and the size of the change.
+        }
+        let cyk = self.cyk;
+        let mut converged = None;
+        for sweep in 1..=MAX_SWEEPS {
             let (mut change, mut size) = (0.0f64, 0.0f64);
-            for r in (0..np).rev() {
-                let k = r * ny;
-                let (cur, next) = x.split_at_mut(k + ny);
-                let cur = &mut cur[k..];
-                let (inv, cinv, wr) = (
-                    &self.inv_t[k..k + ny],
-                    &self.cinv_t[k..k + ny],
-                    &w[k..k + ny],
-                );
-                for j in 0..ny {
-                    let mut xn = inv[j] * wr[j];
-                    if r + 1 < np {
-                        xn += cinv[j] * next[j];
+            for (lo, hi) in [(0, ne), (ne, ny)] {
+                // Forward: w_r = g_r + Y x_r + c inv_{r-1} w_{r-1} on this colour's strips.
+                for r in 0..np {
+                    let k = r * ny;
+                    let xr = &px[k..k + ny];
+                    let acr = &mut across[..hi - lo];
+                    // the neighbours across are the other colour's strips
+                    if lo == 0 {
+                        let xo = &xr[ne..];
+                        if no > 0 {
+                            acr[0] = cyk * xo[0];
+                        } else {
+                            acr[0] = 0.0;
+                        }
+                        for e in 1..no {
+                            acr[e] = cyk * (xo[e - 1] + xo[e]);
+                        }
+                        if ne > no && no > 0 {
+                            acr[ne - 1] = cyk * xo[no - 1];
+                        }
+                    } else {
+                        let xe = &xr[..ne];
+                        for o in 0..ne - 1 {
+                            acr[o] = cyk * (xe[o] + xe[o + 1]);
+                        }
+                        if no == ne {
+                            acr[no - 1] = cyk * xe[no - 1];
+                        }
                     }
-                    change = change.max((xn - cur[j]).abs());
-                    size = size.max(xn.abs());
-                    cur[j] = xn;
+                    for (corner, on) in [(&self.g_left, r == 0), (&self.g_right, r + 1 == np)] {
+                        if on && !corner.is_empty() {
+                            for (a, o) in acr.iter_mut().enumerate() {
+                                let row = &corner[(lo + a) * ny..(lo + a + 1) * ny];
+                                *o += row.iter().zip(xr).map(|(p, q)| p * q).sum::<f64>();
+                            }
+                        }
+                    }
+                    let (done, cur) = w.split_at_mut(k);
+                    let out = &mut cur[lo..hi];
+                    let gr = &pg[k + lo..k + hi];
+                    if r > 0 {
+                        let prev = &done[k - ny + lo..k - ny + hi];
+                        let ci = &self.cinv_t[k - ny + lo..k - ny + hi];
+                        for a in 0..hi - lo {
+                            out[a] = gr[a] + acr[a] + ci[a] * prev[a];
+                        }
+                    } else {
+                        for a in 0..hi - lo {
+                            out[a] = gr[a] + acr[a];
+                        }
+                    }
+                }
+                // Back: x_r = inv_r w_r + c inv_r x_{r+1}, and the size of the change.
+                for r in (0..np).rev() {
+                    let k = r * ny;
+                    let (cur, next) = px.split_at_mut(k + ny);
+                    let cur = &mut cur[k + lo..k + hi];
+                    let (inv, cinv, wr) = (
+                        &self.inv_t[k + lo..k + hi],
+                        &self.cinv_t[k + lo..k + hi],
+                        &w[k + lo..k + hi],
+                    );
+                    if r + 1 < np {
+                        let next = &next[lo..hi];
+                        for a in 0..hi - lo {
+                            let xn = inv[a] * wr[a] + cinv[a] * next[a];
+                            let d = (xn - cur[a]).abs();
+                            change = if d > change { d } else { change };
+                            size = if xn.abs() > size { xn.abs() } else { size };
+                            cur[a] = xn;
+                        }
+                    } else {
+                        for a in 0..hi - lo {
+                            let xn = inv[a] * wr[a];
+                            let d = (xn - cur[a]).abs();
+                            change = if d > change { d } else { change };
+                            size = if xn.abs() > size { xn.abs() } else { size };
+                            cur[a] = xn;
+                        }
+                    }
+                }
+                if hi == ny || no == 0 {
+                    break;
                 }
             }
             if bound * change <= TOLERANCE * size || change == 0.0 {
-                self.w = w;
-                return Ok(sweep);
+                converged = Some(sweep);
+                break;
             }
             if !change.is_finite() {
                 break;
             }
         }
-        self.w = w;
-        Err(FdError::Solver(format!(
-            "split belt: the patch solve did not converge in {MAX_SWEEPS} sweeps (contraction bound {theta:e}); use the block solver"
-        )))
+        for r in 0..np {
+            let k = r * ny;
+            for (j, &q) in self.perm.iter().enumerate() {
+                x[k + j] = px[k + q];
+            }
+        }
+        (self.pg, self.px, self.w, self.across) = (pg, px, w, across);
+        converged.ok_or_else(|| {
+            FdError::Solver(format!(
+                "split belt: the patch solve did not converge in {MAX_SWEEPS} sweeps (contraction bound {theta:e}); use the block solver"
+            ))
+        })
     }
 
     /// Physical displacement of row `i` into `out` (`ny` values).

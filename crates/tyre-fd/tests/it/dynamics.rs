@@ -1014,12 +1014,12 @@ fn split_belt_is_the_sparse_belt() {
             "ny = {ny}, margin = {margin}, patch {r0}..{r1}: split vs sparse {worst:e}"
         );
         assert_eq!(sparse.refactorizations(), split.refactorizations());
-        // one sweep is the direct solve in 1-D; in 2-D the bound 0.05 needs about a dozen
+        // one sweep is the direct solve in 1-D; in 2-D the bound 0.05 needs a few
         let per_step = split.sweeps() as f64 / steps as f64;
         if ny == 1 {
             assert_eq!(split.sweeps(), steps);
         } else {
-            assert!((3.0..=14.0).contains(&per_step), "{per_step} sweeps a step");
+            assert!((2.0..=8.0).contains(&per_step), "{per_step} sweeps a step");
         }
         // rows read back on their own are the same numbers
         let mut row = vec![0.0; ny];

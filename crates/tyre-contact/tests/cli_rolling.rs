@@ -148,7 +148,7 @@ fn captif_profile_dynamics() {
     assert!((dt / force_dt - 26.0).abs() < 1e-9, "dt {dt} vs {force_dt}");
     assert!((dt * 50.0 / 3.6 - 0.975e-3).abs() < 1e-6, "dt {dt}");
     assert_eq!(d["variant"], "2d");
-    assert_eq!(d["solver"], "block");
+    assert_eq!(d["solver"], "split");
     assert_eq!(d["y"].as_array().unwrap().len(), 14);
     let force: Vec<f64> = floats(&d["force"]);
     assert!(force.len() >= 68, "{} steps", force.len());

@@ -92,9 +92,8 @@ pub struct SplitBelt {
     c: f64,
     cyk: f64,
     /// Exterior rows: the inverted pivots of the elimination from the nearer belt end, per
-    /// node `i * ny + m` (zero on the patch rows), and `c` times them.
+    /// node `i * ny + m` (zero on the patch rows).
     inv_e: Vec<f64>,
-    cinv_e: Vec<f64>,
     /// Patch diagonal without the moving stiffness, `(i - p0) * ny + j`, with the diagonals
     /// of `G_L`, `G_R` taken off the end rows.
     base_p: Vec<f64>,
@@ -153,6 +152,23 @@ fn to_phys(phi: &[f64], w_hat: &[f64], out: &mut [f64]) {
             *o += c * pj;
         }
     }
+}
+
+/// Newmark's update of displacement `u`, velocity `v` and acceleration `a` to the new
+/// displacement `x` (`cs` = 4/dt^2, 4/dt, 2/dt); whether `x` is finite.
+#[inline(always)]
+fn newmark(u: &mut [f64], v: &mut [f64], a: &mut [f64], x: &[f64], cs: (f64, f64, f64)) -> bool {
+    let (c0, c1, c2) = cs;
+    let mut finite = true;
+    for (((u, v), a), &un) in u.iter_mut().zip(v.iter_mut()).zip(a.iter_mut()).zip(x) {
+        let du = un - *u;
+        let an = c0 * du - c1 * *v - *a;
+        *v = c2 * du - *v;
+        *a = an;
+        *u = un;
+        finite &= un.is_finite();
+    }
+    finite
 }
 
 /// One step of the split belt as a [`pulp::WithSimd`] operation, so that the whole step is
@@ -242,7 +258,6 @@ impl SplitBelt {
         for i in (p1..nx).rev() {
             pivot_row(i, (i + 1 < nx).then_some(i + 1), &mut inv_e)?;
         }
-        let cinv_e: Vec<f64> = inv_e.iter().map(|v| c * v).collect();
         // The corner corrections c^2 Phi^T diag(1/d) Phi, in physical coordinates.
         let corner = |row: usize| -> Vec<f64> {
             let mut g = vec![0.0; ny * ny];
@@ -355,7 +370,6 @@ impl SplitBelt {
             c,
             cyk: kscale * cy,
             inv_e,
-            cinv_e,
             base_p,
             g_left,
             g_right,
@@ -644,19 +658,20 @@ impl SplitBelt {
             }
         }
         // The exteriors' forward recurrences towards the patch, from either end.
+        let c = self.c;
         for i in 1..p0 {
             let (done, cur) = rhs.split_at_mut(i * ny);
             let prev = &done[(i - 1) * ny..];
-            let ci = &self.cinv_e[(i - 1) * ny..i * ny];
+            let ci = &self.inv_e[(i - 1) * ny..i * ny];
             for ((o, &p), &m) in cur[..ny].iter_mut().zip(prev).zip(ci) {
-                *o += m * p;
+                *o += c * (m * p);
             }
         }
         for i in (p1..nx.saturating_sub(1)).rev() {
             let (cur, next) = rhs.split_at_mut((i + 1) * ny);
-            let ci = &self.cinv_e[(i + 1) * ny..(i + 2) * ny];
+            let ci = &self.inv_e[(i + 1) * ny..(i + 2) * ny];
             for ((o, &p), &m) in cur[i * ny..].iter_mut().zip(&next[..ny]).zip(ci) {
-                *o += m * p;
+                *o += c * (m * p);
             }
         }
         // The patch rows: the load and the coupling across, physical.
@@ -685,7 +700,7 @@ impl SplitBelt {
         if p0 > 0 {
             let k = (p0 - 1) * ny;
             for m in 0..ny {
-                yl_modal[m] = rhs[k + m] * self.cinv_e[k + m];
+                yl_modal[m] = c * rhs[k + m] * self.inv_e[k + m];
             }
             to_phys(&self.phi, yl_modal, yl_phys);
             for (o, &s) in g[..ny].iter_mut().zip(&*yl_phys) {
@@ -695,7 +710,7 @@ impl SplitBelt {
         if p1 < nx {
             let k = p1 * ny;
             for m in 0..ny {
-                yr_modal[m] = rhs[k + m] * self.cinv_e[k + m];
+                yr_modal[m] = c * rhs[k + m] * self.inv_e[k + m];
             }
             to_phys(&self.phi, yr_modal, yr_phys);
             let last = (p1 - p0 - 1) * ny;
@@ -708,57 +723,55 @@ impl SplitBelt {
         let sweeps = self.solve_patch(&g, &mut rhs[p0 * ny..p1 * ny])?;
         self.sweeps += sweeps;
         self.g = g;
-        // The exterior's back recurrences outwards from the patch's end rows.
+        // Newmark's update of the patch rows, and the exterior's back recurrences outwards
+        // from the patch's end rows, each row updated as soon as it is solved.
+        let cs = (c0, c1, c2);
+        let mut finite = newmark(
+            &mut self.u[p0 * ny..p1 * ny],
+            &mut self.v[p0 * ny..p1 * ny],
+            &mut self.a[p0 * ny..p1 * ny],
+            &rhs[p0 * ny..p1 * ny],
+            cs,
+        );
         if p0 > 0 {
             to_modes(&self.phi, &rhs[p0 * ny..(p0 + 1) * ny], yl_modal);
-            let k = (p0 - 1) * ny;
-            for m in 0..ny {
-                rhs[k + m] = rhs[k + m] * self.inv_e[k + m] + self.cinv_e[k + m] * yl_modal[m];
-            }
-            for i in (0..p0 - 1).rev() {
-                let (cur, next) = rhs.split_at_mut((i + 1) * ny);
+            for i in (0..p0).rev() {
                 let k = i * ny;
-                let (inv, cinv) = (&self.inv_e[k..k + ny], &self.cinv_e[k..k + ny]);
-                for (((o, &x), &iv), &ci) in cur[k..].iter_mut().zip(&next[..ny]).zip(inv).zip(cinv)
-                {
-                    *o = *o * iv + ci * x;
+                let (cur, next) = rhs.split_at_mut(k + ny);
+                let cur = &mut cur[k..];
+                let next = if i + 1 == p0 { &*yl_modal } else { &next[..ny] };
+                for ((o, &x), &iv) in cur.iter_mut().zip(next).zip(&self.inv_e[k..k + ny]) {
+                    *o = (*o + c * x) * iv;
                 }
+                finite &= newmark(
+                    &mut self.u[k..k + ny],
+                    &mut self.v[k..k + ny],
+                    &mut self.a[k..k + ny],
+                    cur,
+                    cs,
+                );
             }
         }
         if p1 < nx {
             to_modes(&self.phi, &rhs[(p1 - 1) * ny..p1 * ny], yr_modal);
-            let k = p1 * ny;
-            for m in 0..ny {
-                rhs[k + m] = rhs[k + m] * self.inv_e[k + m] + self.cinv_e[k + m] * yr_modal[m];
-            }
-            for i in p1 + 1..nx {
-                let (prev, cur) = rhs.split_at_mut(i * ny);
+            for i in p1..nx {
                 let k = i * ny;
-                let (inv, cinv) = (&self.inv_e[k..k + ny], &self.cinv_e[k..k + ny]);
-                for (((o, &x), &iv), &ci) in
-                    cur[..ny].iter_mut().zip(&prev[k - ny..]).zip(inv).zip(cinv)
-                {
-                    *o = *o * iv + ci * x;
+                let (prev, cur) = rhs.split_at_mut(k);
+                let cur = &mut cur[..ny];
+                let prev = if i == p1 { &*yr_modal } else { &prev[k - ny..] };
+                for ((o, &x), &iv) in cur.iter_mut().zip(prev).zip(&self.inv_e[k..k + ny]) {
+                    *o = (*o + c * x) * iv;
                 }
+                finite &= newmark(
+                    &mut self.u[k..k + ny],
+                    &mut self.v[k..k + ny],
+                    &mut self.a[k..k + ny],
+                    cur,
+                    cs,
+                );
             }
         }
         self.rows = rows;
-        // Newmark's update, every node in its own coordinates.
-        let mut finite = true;
-        for (((u, v), a), &un) in self
-            .u
-            .iter_mut()
-            .zip(&mut self.v)
-            .zip(&mut self.a)
-            .zip(&rhs)
-        {
-            let du = un - *u;
-            let an = c0 * du - c1 * *v - *a;
-            *v = c2 * du - *v;
-            *a = an;
-            *u = un;
-            finite &= un.is_finite();
-        }
         self.rhs = rhs;
         if let Some(k) = (!finite)
             .then(|| self.u.iter().position(|v| !v.is_finite()))

@@ -445,8 +445,11 @@ fn two_d_with_identical_tracks_is_the_one_d_belt() {
     let p = small_params();
     let one = run_quiet(DynamicsVariant::OneD, &tyre, &p, &input).unwrap();
     let two = run_quiet(DynamicsVariant::TwoD, &tyre, &p, &input).unwrap();
-    // the default (block factor) against the sparse Cholesky, moving stiffness
+    // the default against the sparse Cholesky, moving stiffness: on this 2 mm grid (72 us
+    // steps doubled) the split belt's contraction bound exceeds 0.25 and Auto takes the
+    // block factor; the 1-D belt (nothing across, bound 0) runs split
     assert_eq!(two.solver, BeltSolver::Block);
+    assert_eq!(one.solver, BeltSolver::Split);
     let sparse = DynamicsParams {
         solver: BeltSolver::Sparse,
         ..p.clone()
@@ -1026,6 +1029,68 @@ fn split_belt_is_the_sparse_belt() {
         for i in [0, r0, r1 - 1, r1, grid.nx - 1] {
             split.displacement_row(i, &mut row);
             assert_eq!(row, split.displacement()[i * ny..(i + 1) * ny]);
+        }
+    }
+}
+
+/// `run_dynamics` on the 1 mm grid: `Auto` runs the split belt for the moving stiffness (2-D,
+/// with and without margin strips; 1-D) and for the linear variant with margin strips, and it
+/// gives the sparse Cholesky's force and probes, over 277 steps with the contact set
+/// changing every step, and the same count of factorizations.
+#[test]
+fn runs_on_the_split_belt_equal_the_sparse_runs() {
+    let dx = 1e-3;
+    let c = case(dx);
+    let tyre = TyreParams {
+        width: 0.05,
+        ..TyreParams::default()
+    };
+    let tracks: Vec<Track> = (0..5)
+        .map(|q| Track {
+            w_nl: &c.road,
+            start: 300 * q + 7,
+        })
+        .collect();
+    let input = DynamicsInput {
+        tracks,
+        road_dx: dx,
+        speed: 50.0 / 3.6,
+        static_x: &c.sx,
+        static_envelope: &c.ws,
+        k_dynamic: &c.kd,
+        static_pressure: &[],
+        approach: 0.0,
+        duration: 0.02,
+        probes: vec![0.0, 0.02, 0.15],
+        snapshots: vec![0.01],
+    };
+    for (variant, margin) in [
+        (DynamicsVariant::TwoD, 0),
+        (DynamicsVariant::TwoD, 2),
+        (DynamicsVariant::OneD, 0),
+        (DynamicsVariant::Linear, 1),
+    ] {
+        let run = |solver: BeltSolver| {
+            let p = DynamicsParams {
+                solver,
+                margin_strips: margin,
+                ..small_params()
+            };
+            run_quiet(variant, &tyre, &p, &input).unwrap()
+        };
+        let (fast, slow) = (run(BeltSolver::Auto), run(BeltSolver::Sparse));
+        assert_eq!(fast.solver, BeltSolver::Split, "{variant:?}, {margin}");
+        assert!(fast.steps >= 277);
+        let umax = same_series(&slow, &fast, 1e-12);
+        for (a, b) in fast.snapshots[0].w.iter().zip(&slow.snapshots[0].w) {
+            assert!((a - b).abs() <= 1e-12 * umax);
+        }
+        assert_eq!(fast.factorizations, slow.factorizations);
+        if variant != DynamicsVariant::Linear {
+            assert!(
+                fast.factorizations > 100,
+                "{variant:?}: the contact set changes"
+            );
         }
     }
 }

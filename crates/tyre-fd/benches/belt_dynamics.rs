@@ -5,7 +5,9 @@
 //! one pair of sparse triangular solves with the factor of that grid; the linear 2-D step by
 //! the modal fast path (cosine modes across, tridiagonal solves along); and 0.1 s of rolling
 //! end to end through `run_dynamics` with either solver; the moving-stiffness steps with the
-//! twisted block factorization. faer runs sequentially (one core).
+//! twisted block factorization and on the split belt (cosine modes outside the patch, strips
+//! inside it), and 1 s of the moving 2-D belt end to end on the split belt. faer runs
+//! sequentially (one core).
 //!
 //! Run: `cargo bench -p tyre-fd --bench belt_dynamics`. The figures measured are stated in
 //! the docs of `tyre_fd::dynamics`.
@@ -261,7 +263,7 @@ fn bench(c: &mut Criterion) {
 
     // End to end through the library entry point, penetration and outputs included: 1 s of
     // rolling (13,889 steps, 13.9 m of road) of the linear 2-D variant by the modal path,
-    // and 0.1 s (1,388 steps) by each solver.
+    // 0.1 s (1,388 steps) by each solver, and 1 s of the moving 2-D variant.
     let tyre = TyreParams::default();
     let roads: Vec<Vec<f64>> = (0..NQ).map(|q| road(20_000, q as u64)).collect();
     let sx: Vec<f64> = (-300..=300).map(|k| k as f64 * 2.5e-4).collect();
@@ -281,10 +283,32 @@ fn bench(c: &mut Criterion) {
         snapshots: vec![],
     };
     let stop = AtomicBool::new(false);
-    for (name, solver, duration) in [
-        ("linear_2d_run_1s", BeltSolver::Auto, 1.0),
-        ("linear_2d_run_0.1s", BeltSolver::Auto, 0.1),
-        ("linear_2d_run_0.1s_sparse", BeltSolver::Sparse, 0.1),
+    // The moving-stiffness 2-D belt, 1 s end to end on the split belt (Auto).
+    for (name, variant, solver, duration) in [
+        (
+            "linear_2d_run_1s",
+            DynamicsVariant::Linear,
+            BeltSolver::Auto,
+            1.0,
+        ),
+        (
+            "linear_2d_run_0.1s",
+            DynamicsVariant::Linear,
+            BeltSolver::Auto,
+            0.1,
+        ),
+        (
+            "linear_2d_run_0.1s_sparse",
+            DynamicsVariant::Linear,
+            BeltSolver::Sparse,
+            0.1,
+        ),
+        (
+            "moving_2d_run_1s",
+            DynamicsVariant::TwoD,
+            BeltSolver::Auto,
+            1.0,
+        ),
     ] {
         let p = DynamicsParams {
             solver,
@@ -295,17 +319,7 @@ fn bench(c: &mut Criterion) {
             ..input.clone()
         };
         c.bench_function(name, |b| {
-            b.iter(|| {
-                run_dynamics(
-                    DynamicsVariant::Linear,
-                    &tyre,
-                    &p,
-                    &input,
-                    &stop,
-                    &mut |_, _| {},
-                )
-                .unwrap()
-            })
+            b.iter(|| run_dynamics(variant, &tyre, &p, &input, &stop, &mut |_, _| {}).unwrap())
         });
     }
 }

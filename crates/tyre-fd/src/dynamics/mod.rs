@@ -120,18 +120,32 @@
 //!   (only the patch rows' load is transformed each step). It equals the sparse path to
 //!   round-off (2.7e-14 over 400 steps, `tests/it/dynamics.rs`) at a fifth of its cost.
 //! - Moving stiffness (1-D, 2-D): only the diagonal at the contact nodes changes, and only on
-//!   the rows under the patch. The default ([`BeltSolver::Auto`] = [`BeltSolver::Block`])
-//!   factors the block-tridiagonal matrix from both ends ([`block::BlockFactor`]): the pivots
-//!   of the free belt left and right of the patch are computed once, and a change of the
-//!   contact set recomputes only the patch rows' $n_y \times n_y$ pivots and the twist pivot
-//!   where the two sweeps meet; a step with an unchanged contact set skips it. Exact (a
-//!   direct solve, no iteration tolerance), equal to the sparse Cholesky to 4e-14 over 300
-//!   steps with a contact set changing every step (`tests/it/dynamics.rs`).
+//!   the rows under the patch. The default ([`BeltSolver::Auto`] = [`BeltSolver::Split`])
+//!   splits the belt at the patch ([`split::SplitBelt`]): outside the patch rows the belt is
+//!   the free belt, which separates in cosine modes across, so it is kept in modal
+//!   coordinates and eliminated exactly onto the patch's end rows (a constant correction of
+//!   their diagonal blocks and two recurrences a step, as on the modal path); the patch rows
+//!   are solved as strips along x, each strip's tridiagonal system refactored exactly when
+//!   the contact set changes, and the weak coupling across ($\kappa N_y/\Delta y^2$ against
+//!   the mass term $4M/\Delta t^2$) by red-black Gauss-Seidel sweeps over the strips, until a
+//!   rigorous bound on the remaining error (from the sweep's contraction bound $	heta$,
+//!   0.133 on the bench's grid) is below 1e-15 of the displacement: 7.7 sweeps a step on the
+//!   bench's case. It equals the sparse Cholesky to 1e-13 over 300 steps with a contact set
+//!   changing every step, and whole runs to 1e-12 (`tests/it/dynamics.rs`). The step runs
+//!   compiled for AVX2 where the CPU has it (pulp's runtime dispatch; the same operations in
+//!   the same order, so the same numbers). Where the sweeps would contract slowly
+//!   ($	heta$ > [`split::AUTO_MAX_CONTRACTION`] = 0.25, e.g. a 2 mm grid, whose longer step
+//!   weakens the mass term) `Auto` takes [`BeltSolver::Block`], which factors the
+//!   block-tridiagonal matrix from both ends ([`block::BlockFactor`]): the pivots of the free
+//!   belt left and right of the patch are computed once, and a change of the contact set
+//!   recomputes only the patch rows' $n_y \times n_y$ pivots and the twist pivot where the
+//!   two sweeps meet. Exact (a direct solve, no iteration tolerance), equal to the sparse
+//!   Cholesky to 4e-14 over 300 steps with a contact set changing every step.
 //!   [`BeltSolver::Sparse`] keeps faer's sparse Cholesky as the reference: a change rewrites
 //!   the diagonal values and redoes the numeric factorization on the stored symbolic
 //!   structure. A low-rank Woodbury update would need as many solves as there are changed
-//!   contact nodes (hundreds per step in 2-D), and a CG iteration several solves per step to
-//!   reach round-off, so the partial direct refactorization is the fast exact choice here.
+//!   contact nodes (hundreds per step in 2-D), so the split belt's exact strips and the
+//!   iteration across are the fast choice here.
 //!
 //! ## Domain ends: absorbing sponge
 //!
@@ -181,8 +195,8 @@
 //! - Mean response: over whole passes of a periodic road the linear belt's time-mean force
 //!   and displacement equal the static solution of the mean load $(E^\ast /D)\ g(w_s)$
 //!   ($g$ the road's mean penetration at depth $w_s$) to 1.3e-9 and 8e-12.
-//! - Solvers: the modal path and the block factor each equal the sparse Cholesky to
-//!   round-off (2.7e-14 and 4.2e-14 over hundreds of steps).
+//! - Solvers: the modal path, the block factor and the split belt each equal the sparse
+//!   Cholesky to round-off (2.7e-14, 4.2e-14 and 8e-14 over hundreds of steps).
 //! - Sponge: the energy a pulse from the patch centre sends back into the central 0.5 m
 //!   within 40 ms is 1.3e-5 of the pulse energy with the sponge, 0.24 with rigid ends.
 //!

@@ -30,27 +30,36 @@
 //! ## The patch by strips
 //!
 //! Along x a cell is coupled by $c = \kappa N_x/\Delta x^2$ (3.4e10 N/m^3 for the default
-//! tyre on a 1 mm grid), across by $\kappa N_y/\Delta y^2$ (3.4e6 N/m^3 on 10 mm strips):
-//! the strips are nearly independent. $S = T - Y$ with $T$ the strips' own tridiagonal
+//! tyre on a 1 mm grid), across by $\kappa N_y/\Delta y^2$ (3.4e8 N/m^3 on 10 mm strips),
+//! against a mass term $4M/\Delta t^2$ of 7.7e9 N/m^3 at the default step:
+//! the strips are loosely coupled. $S = T - Y$ with $T$ the strips' own tridiagonal
 //! systems along x (the diagonal of $S$, the contact stiffness included, and the $-c$
 //! couplings) and $Y$ the couplings across (the neighbouring strips and the off-diagonal
 //! part of $G_L$, $G_R$). $T$ is refactored exactly whenever the contact set changes
-//! ($n_p n_y$ scalar pivots), and the block Jacobi iteration
-//! $x^{k+1} = T^{-1}(g + Y x^k)$, started from the last step's displacement, contracts the
-//! error by at least
+//! ($n_p n_y$ scalar pivots). The sweeps solve the even strips, then the odd ones, each from
+//! its neighbours' latest values (red-black block Gauss-Seidel: a strip's neighbours across
+//! are of the other colour, so each half-sweep is $n_y/2$ independent tridiagonal solves, run
+//! side by side), started from the last step's displacement. With
 //!
 //! $$ \theta = \frac{\max_k \sum_l |Y_{kl}|}{\min_k \bigl(T_{kk} - \sum_{l \ne k} |T_{kl}|\bigr)} $$
 //!
-//! a sweep in the max norm (the row-sum bound of $\|T^{-1}\|_\infty \|Y\|_\infty$; $T$ is a
-//! diagonally dominant M-matrix whose margin is at least the mass and foundation terms),
-//! 9e-4 for the default tyre on the bench's grid. The sweeps stop when the bound on the
-//! remaining error, $\theta/(1-\theta)\ \|x^{k+1} - x^k\|_\infty$, is below [`TOLERANCE`]
-//! times $\|x^{k+1}\|_\infty$: the solve is then exact to round-off (equal to the sparse
-//! Cholesky to 1e-14 over hundreds of steps with a contact set changing every step,
-//! `tests/it/dynamics.rs`), in about five sweeps. With one cell across (the 1-D belt)
-//! $Y = 0$, $\theta = 0$ and one sweep is the direct solve. [`super::BeltSolver::Auto`]
-//! takes this path when $\theta \le$ [`AUTO_MAX_CONTRACTION`] and the block factor
-//! otherwise.
+//! ($\|T^{-1}\|_\infty \|Y\|_\infty$ bounded by rows; $T$ is a diagonally dominant M-matrix
+//! whose margin is at least the mass and foundation terms) a sweep contracts the error by at
+//! least $\theta$ in the max norm, Jacobi or Gauss-Seidel alike: 0.133 for the default tyre on
+//! the bench's grid (0.083 from the neighbouring strips, the rest from the corners). Gauss-
+//! Seidel over two colours contracts by about the square of the Jacobi rate in practice.
+//! The sweeps stop when the bound on the remaining error,
+//! $\theta/(1-\theta)\ \|x^{k+1} - x^k\|_\infty$, is below [`TOLERANCE`] times
+//! $\|x^{k+1}\|_\infty$: the solve is then exact to round-off (equal to the sparse
+//! Cholesky to 1e-13 over hundreds of steps with a contact set changing every step,
+//! `tests/it/dynamics.rs`), in 7.7 sweeps a step on the bench's case. With one cell across
+//! (the 1-D belt) $Y = 0$, $\theta = 0$ and one sweep is the direct solve.
+//! [`super::BeltSolver::Auto`] takes this path when $\theta \le$ [`AUTO_MAX_CONTRACTION`]
+//! and the block factor otherwise.
+//!
+//! The step runs inside `pulp`'s runtime dispatch, compiled for AVX2 where the CPU has it;
+//! Rust does not fuse or reorder floating-point operations, so the numbers are the same
+//! either way.
 
 use super::belt::{BeltGrid, BeltPhysics};
 use super::modal::{cosine_modes, mode_eigenvalues};

@@ -128,13 +128,13 @@
 //!   are solved as strips along x, each strip's tridiagonal system refactored exactly when
 //!   the contact set changes, and the weak coupling across ($\kappa N_y/\Delta y^2$ against
 //!   the mass term $4M/\Delta t^2$) by red-black Gauss-Seidel sweeps over the strips, until a
-//!   rigorous bound on the remaining error (from the sweep's contraction bound $	heta$,
+//!   rigorous bound on the remaining error (from the sweep's contraction bound $\theta$,
 //!   0.133 on the bench's grid) is below 1e-15 of the displacement: 7.7 sweeps a step on the
 //!   bench's case. It equals the sparse Cholesky to 1e-13 over 300 steps with a contact set
 //!   changing every step, and whole runs to 1e-12 (`tests/it/dynamics.rs`). The step runs
 //!   compiled for AVX2 where the CPU has it (pulp's runtime dispatch; the same operations in
 //!   the same order, so the same numbers). Where the sweeps would contract slowly
-//!   ($	heta$ > [`split::AUTO_MAX_CONTRACTION`] = 0.25, e.g. a 2 mm grid, whose longer step
+//!   ($\theta$ > [`split::AUTO_MAX_CONTRACTION`] = 0.25, e.g. a 2 mm grid, whose longer step
 //!   weakens the mass term) `Auto` takes [`BeltSolver::Block`], which factors the
 //!   block-tridiagonal matrix from both ends ([`block::BlockFactor`]): the pivots of the free
 //!   belt left and right of the patch are computed once, and a change of the contact set

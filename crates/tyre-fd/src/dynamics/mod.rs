@@ -216,28 +216,46 @@
 //!
 //! `cargo bench -p tyre-fd --bench belt_dynamics` (1 mm grid over 1 m, 14 strips: 14,014
 //! unknowns; 50 km/h, $\Delta t = 72\ \mu$s, 13,889 steps a simulated second; one core,
-//! faer sequential), measured on the 2-core build machine with nothing else running:
+//! faer sequential), all rows from one run on the 2-core build machine with nothing else
+//! running (load 1.0 to 1.1, the bench itself). The same benches ran about four times faster
+//! on this machine in an earlier session (linear sparse step 0.307 ms, modal step 0.060 ms,
+//! block step 0.455 ms), so compare rows within the table, not across sessions:
 //!
 //! | step | time per step | steps/s |
 //! |---|---|---|
-//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.217 ms | 4,610 |
-//! | linear 2-D step, sparse Cholesky (constant factor) | 0.307 ms | 3,250 |
-//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.060 ms | 16,570 |
-//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 1.73 ms | 577 |
-//! | moving-stiffness 2-D step, block factor (patch rows refactored; the default) | 0.455 ms | 2,200 |
-//! | one block solve (two block sweeps, the block path's floor) | 0.164 ms | 6,100 |
-//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.044 ms | 22,500 |
-//! | moving-stiffness 1-D step, block factor (the default) | 0.027 ms | 37,700 |
-//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 0.912 s | 15,230 |
-//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 0.461 s | 3,010 |
+//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.799 ms | 1,250 |
+//! | linear 2-D step, sparse Cholesky (constant factor) | 1.25 ms | 800 |
+//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.246 ms | 4,060 |
+//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 6.61 ms | 151 |
+//! | moving-stiffness 2-D step, block factor (patch rows refactored) | 2.05 ms | 488 |
+//! | one block solve (two block sweeps, the block path's floor) | 0.717 ms | 1,390 |
+//! | moving-stiffness 2-D step, split belt (the default; 7.7 sweeps a step) | 0.470 ms | 2,130 |
+//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.191 ms | 5,240 |
+//! | moving-stiffness 1-D step, block factor | 0.121 ms | 8,240 |
+//! | moving-stiffness 1-D step, split belt (the default; one sweep) | 0.075 ms | 13,320 |
+//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 3.05 s | 4,550 |
+//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 1.39 s | 1,000 |
+//! | moving 2-D, 1 s of rolling end to end, split belt (13,889 steps) | 7.23 s | 1,920 |
 //!
 //! The end-to-end figures include the penetration of 14 tracks, the force and probe outputs
-//! and the set-up (static start, factorization). The linear 2-D belt runs faster than real
-//! time on one core (at least 13,889 steps/s) on the modal path. The belts that do not
-//! separate (the moving stiffness, margin strips) run on the block factor, 3.8 times faster
-//! than the sparse Cholesky for the moving 2-D belt:
-//! `tyre-contact rolling --dynamics 2d --duration 1` (13,889 belt steps and the force pass
-//! on the embedded default) runs in 7.4 s.
+//! and the set-up (static start, factorization). The split belt's moving 2-D step is 4.4
+//! times faster than the block factor's and 14 times faster than the sparse Cholesky's, and
+//! costs 1.9 modal steps. Real time for the moving 2-D belt (13,889 steps/s) is not reached:
+//! on this run it is 2,130 steps/s (at the earlier session's speed of the machine, which
+//! gave the modal step 0.060 ms, the same ratio would be about 0.11 ms, 9,000 steps/s).
+//! Where the time goes (`perf record` on `split_moving_2d_step`): about 40 % in the patch
+//! sweeps (7.7 red-black sweeps over 99 rows of 14 strips, each a forward and a back
+//! recurrence along x per strip and the coupling across), about 45 % in the O(n) work over
+//! the whole belt that the linear modal step also does (the right-hand side, the two
+//! recurrences along x in the exterior's modes, Newmark's update), 3 % in refactoring the
+//! strips and the rest in the interface transforms and the contact-set comparison. The
+//! sweeps' count is set by the coupling across, $2\kappa N_y/\Delta y^2$ against the mass
+//! term $4M/\Delta t^2$ (contraction bound 0.133 a sweep, about 0.08 observed for Jacobi and
+//! its square for red-black); the O(n) part is memory traffic over the 14,014 nodes' state.
+//! `tyre-contact rolling --dynamics 2d --duration 1` (13,889 belt steps after 5 settling
+//! runs of one pass, and the force pass on the embedded default) runs in 9.7 s on the split
+//! belt against 34.1 s with `--dynamics-solver block`, measured one after the other right
+//! after the table.
 
 pub mod belt;
 pub mod block;

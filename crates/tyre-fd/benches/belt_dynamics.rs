@@ -5,7 +5,9 @@
 //! one pair of sparse triangular solves with the factor of that grid; the linear 2-D step by
 //! the modal fast path (cosine modes across, tridiagonal solves along); and 0.1 s of rolling
 //! end to end through `run_dynamics` with either solver; the moving-stiffness steps with the
-//! twisted block factorization. faer runs sequentially (one core).
+//! twisted block factorization and on the split belt (cosine modes outside the patch, strips
+//! inside it), and 1 s of the moving 2-D belt end to end on the split belt. faer runs
+//! sequentially (one core).
 //!
 //! Run: `cargo bench -p tyre-fd --bench belt_dynamics`. The figures measured are stated in
 //! the docs of `tyre_fd::dynamics`.
@@ -20,6 +22,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tyre_fd::dynamics::belt::{Belt, BeltGrid, BeltPhysics};
 use tyre_fd::dynamics::modal::ModalBelt;
+use tyre_fd::dynamics::split::SplitBelt;
 use tyre_fd::dynamics::{
     BeltSolver, DynamicsInput, DynamicsParams, DynamicsVariant, Track, run_dynamics,
 };
@@ -186,6 +189,31 @@ fn bench(c: &mut Criterion) {
             blk.step(black_box(&s.loads[k]), Some(&s.kcs[k])).unwrap();
         })
     });
+    // The same moving-stiffness step on the split belt: the free belt outside the patch in
+    // cosine modes, the patch rows by strips.
+    let (r0, r1) = s.patch;
+    let mut split = SplitBelt::new(s.grid, &s.phys, s.dt, &zero, s.patch).unwrap();
+    split
+        .set_state(&zero, &zero, &s.loads[0], Some(&s.kcs[0][r0 * NQ..r1 * NQ]))
+        .unwrap();
+    let mut k = 0;
+    c.bench_function("split_moving_2d_step", |b| {
+        b.iter(|| {
+            k = (k + 1) % 64;
+            split
+                .step(
+                    black_box(&s.loads[k][r0 * NQ..r1 * NQ]),
+                    Some(&s.kcs[k][r0 * NQ..r1 * NQ]),
+                )
+                .unwrap();
+        })
+    });
+    eprintln!(
+        "split belt: {} steps, {:.2} sweeps a step, contraction bound {:.3}",
+        split.refactorizations(),
+        split.sweeps() as f64 / split.refactorizations() as f64,
+        split.contraction()
+    );
     let mut rhs = s.loads[1].clone();
     c.bench_function("block_solve_2d", |b| {
         b.iter(|| {
@@ -205,6 +233,20 @@ fn bench(c: &mut Criterion) {
             one.step(black_box(&s1.loads[k]), Some(&s1.kcs[k])).unwrap();
         })
     });
+    let (q0, q1) = s1.patch;
+    let mut one_s = SplitBelt::new(s1.grid, &s1.phys, s1.dt, &zero1, s1.patch).unwrap();
+    one_s
+        .set_state(&zero1, &zero1, &s1.loads[0], Some(&s1.kcs[0][q0..q1]))
+        .unwrap();
+    let mut k = 0;
+    c.bench_function("split_moving_1d_step", |b| {
+        b.iter(|| {
+            k = (k + 1) % 64;
+            one_s
+                .step(black_box(&s1.loads[k][q0..q1]), Some(&s1.kcs[k][q0..q1]))
+                .unwrap();
+        })
+    });
     let mut one_b = Belt::new_block(s1.grid, s1.phys.clone(), s1.dt, None).unwrap();
     one_b
         .set_state(&zero1, &zero1, &s1.loads[0], Some(&s1.kcs[0]))
@@ -221,7 +263,7 @@ fn bench(c: &mut Criterion) {
 
     // End to end through the library entry point, penetration and outputs included: 1 s of
     // rolling (13,889 steps, 13.9 m of road) of the linear 2-D variant by the modal path,
-    // and 0.1 s (1,388 steps) by each solver.
+    // 0.1 s (1,388 steps) by each solver, and 1 s of the moving 2-D variant.
     let tyre = TyreParams::default();
     let roads: Vec<Vec<f64>> = (0..NQ).map(|q| road(20_000, q as u64)).collect();
     let sx: Vec<f64> = (-300..=300).map(|k| k as f64 * 2.5e-4).collect();
@@ -241,10 +283,32 @@ fn bench(c: &mut Criterion) {
         snapshots: vec![],
     };
     let stop = AtomicBool::new(false);
-    for (name, solver, duration) in [
-        ("linear_2d_run_1s", BeltSolver::Auto, 1.0),
-        ("linear_2d_run_0.1s", BeltSolver::Auto, 0.1),
-        ("linear_2d_run_0.1s_sparse", BeltSolver::Sparse, 0.1),
+    // The moving-stiffness 2-D belt, 1 s end to end on the split belt (Auto).
+    for (name, variant, solver, duration) in [
+        (
+            "linear_2d_run_1s",
+            DynamicsVariant::Linear,
+            BeltSolver::Auto,
+            1.0,
+        ),
+        (
+            "linear_2d_run_0.1s",
+            DynamicsVariant::Linear,
+            BeltSolver::Auto,
+            0.1,
+        ),
+        (
+            "linear_2d_run_0.1s_sparse",
+            DynamicsVariant::Linear,
+            BeltSolver::Sparse,
+            0.1,
+        ),
+        (
+            "moving_2d_run_1s",
+            DynamicsVariant::TwoD,
+            BeltSolver::Auto,
+            1.0,
+        ),
     ] {
         let p = DynamicsParams {
             solver,
@@ -255,17 +319,7 @@ fn bench(c: &mut Criterion) {
             ..input.clone()
         };
         c.bench_function(name, |b| {
-            b.iter(|| {
-                run_dynamics(
-                    DynamicsVariant::Linear,
-                    &tyre,
-                    &p,
-                    &input,
-                    &stop,
-                    &mut |_, _| {},
-                )
-                .unwrap()
-            })
+            b.iter(|| run_dynamics(variant, &tyre, &p, &input, &stop, &mut |_, _| {}).unwrap())
         });
     }
 }

@@ -120,18 +120,32 @@
 //!   (only the patch rows' load is transformed each step). It equals the sparse path to
 //!   round-off (2.7e-14 over 400 steps, `tests/it/dynamics.rs`) at a fifth of its cost.
 //! - Moving stiffness (1-D, 2-D): only the diagonal at the contact nodes changes, and only on
-//!   the rows under the patch. The default ([`BeltSolver::Auto`] = [`BeltSolver::Block`])
-//!   factors the block-tridiagonal matrix from both ends ([`block::BlockFactor`]): the pivots
-//!   of the free belt left and right of the patch are computed once, and a change of the
-//!   contact set recomputes only the patch rows' $n_y \times n_y$ pivots and the twist pivot
-//!   where the two sweeps meet; a step with an unchanged contact set skips it. Exact (a
-//!   direct solve, no iteration tolerance), equal to the sparse Cholesky to 4e-14 over 300
-//!   steps with a contact set changing every step (`tests/it/dynamics.rs`).
+//!   the rows under the patch. The default ([`BeltSolver::Auto`] = [`BeltSolver::Split`])
+//!   splits the belt at the patch ([`split::SplitBelt`]): outside the patch rows the belt is
+//!   the free belt, which separates in cosine modes across, so it is kept in modal
+//!   coordinates and eliminated exactly onto the patch's end rows (a constant correction of
+//!   their diagonal blocks and two recurrences a step, as on the modal path); the patch rows
+//!   are solved as strips along x, each strip's tridiagonal system refactored exactly when
+//!   the contact set changes, and the weak coupling across ($\kappa N_y/\Delta y^2$ against
+//!   the mass term $4M/\Delta t^2$) by red-black Gauss-Seidel sweeps over the strips, until a
+//!   rigorous bound on the remaining error (from the sweep's contraction bound $\theta$,
+//!   0.133 on the bench's grid) is below 1e-15 of the displacement: 7.7 sweeps a step on the
+//!   bench's case. It equals the sparse Cholesky to 1e-13 over 300 steps with a contact set
+//!   changing every step, and whole runs to 1e-12 (`tests/it/dynamics.rs`). The step runs
+//!   compiled for AVX2 where the CPU has it (pulp's runtime dispatch; the same operations in
+//!   the same order, so the same numbers). Where the sweeps would contract slowly
+//!   ($\theta$ > [`split::AUTO_MAX_CONTRACTION`] = 0.25, e.g. a 2 mm grid, whose longer step
+//!   weakens the mass term) `Auto` takes [`BeltSolver::Block`], which factors the
+//!   block-tridiagonal matrix from both ends ([`block::BlockFactor`]): the pivots of the free
+//!   belt left and right of the patch are computed once, and a change of the contact set
+//!   recomputes only the patch rows' $n_y \times n_y$ pivots and the twist pivot where the
+//!   two sweeps meet. Exact (a direct solve, no iteration tolerance), equal to the sparse
+//!   Cholesky to 4e-14 over 300 steps with a contact set changing every step.
 //!   [`BeltSolver::Sparse`] keeps faer's sparse Cholesky as the reference: a change rewrites
 //!   the diagonal values and redoes the numeric factorization on the stored symbolic
 //!   structure. A low-rank Woodbury update would need as many solves as there are changed
-//!   contact nodes (hundreds per step in 2-D), and a CG iteration several solves per step to
-//!   reach round-off, so the partial direct refactorization is the fast exact choice here.
+//!   contact nodes (hundreds per step in 2-D), so the split belt's exact strips and the
+//!   iteration across are the fast choice here.
 //!
 //! ## Domain ends: absorbing sponge
 //!
@@ -181,8 +195,8 @@
 //! - Mean response: over whole passes of a periodic road the linear belt's time-mean force
 //!   and displacement equal the static solution of the mean load $(E^\ast /D)\ g(w_s)$
 //!   ($g$ the road's mean penetration at depth $w_s$) to 1.3e-9 and 8e-12.
-//! - Solvers: the modal path and the block factor each equal the sparse Cholesky to
-//!   round-off (2.7e-14 and 4.2e-14 over hundreds of steps).
+//! - Solvers: the modal path, the block factor and the split belt each equal the sparse
+//!   Cholesky to round-off (2.7e-14, 4.2e-14 and 8e-14 over hundreds of steps).
 //! - Sponge: the energy a pulse from the patch centre sends back into the central 0.5 m
 //!   within 40 ms is 1.3e-5 of the pulse energy with the sponge, 0.24 with rigid ends.
 //!
@@ -202,32 +216,51 @@
 //!
 //! `cargo bench -p tyre-fd --bench belt_dynamics` (1 mm grid over 1 m, 14 strips: 14,014
 //! unknowns; 50 km/h, $\Delta t = 72\ \mu$s, 13,889 steps a simulated second; one core,
-//! faer sequential), measured on the 2-core build machine with nothing else running:
+//! faer sequential), all rows from one run on the 2-core build machine with nothing else
+//! running (load 1.0 to 1.1, the bench itself). The same benches ran about four times faster
+//! on this machine in an earlier session (linear sparse step 0.307 ms, modal step 0.060 ms,
+//! block step 0.455 ms), so compare rows within the table, not across sessions:
 //!
 //! | step | time per step | steps/s |
 //! |---|---|---|
-//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.217 ms | 4,610 |
-//! | linear 2-D step, sparse Cholesky (constant factor) | 0.307 ms | 3,250 |
-//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.060 ms | 16,570 |
-//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 1.73 ms | 577 |
-//! | moving-stiffness 2-D step, block factor (patch rows refactored; the default) | 0.455 ms | 2,200 |
-//! | one block solve (two block sweeps, the block path's floor) | 0.164 ms | 6,100 |
-//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.044 ms | 22,500 |
-//! | moving-stiffness 1-D step, block factor (the default) | 0.027 ms | 37,700 |
-//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 0.912 s | 15,230 |
-//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 0.461 s | 3,010 |
+//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.799 ms | 1,250 |
+//! | linear 2-D step, sparse Cholesky (constant factor) | 1.25 ms | 800 |
+//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.246 ms | 4,060 |
+//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 6.61 ms | 151 |
+//! | moving-stiffness 2-D step, block factor (patch rows refactored) | 2.05 ms | 488 |
+//! | one block solve (two block sweeps, the block path's floor) | 0.717 ms | 1,390 |
+//! | moving-stiffness 2-D step, split belt (the default; 7.7 sweeps a step) | 0.470 ms | 2,130 |
+//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.191 ms | 5,240 |
+//! | moving-stiffness 1-D step, block factor | 0.121 ms | 8,240 |
+//! | moving-stiffness 1-D step, split belt (the default; one sweep) | 0.075 ms | 13,320 |
+//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 3.05 s | 4,550 |
+//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 1.39 s | 1,000 |
+//! | moving 2-D, 1 s of rolling end to end, split belt (13,889 steps) | 7.23 s | 1,920 |
 //!
 //! The end-to-end figures include the penetration of 14 tracks, the force and probe outputs
-//! and the set-up (static start, factorization). The linear 2-D belt runs faster than real
-//! time on one core (at least 13,889 steps/s) on the modal path. The belts that do not
-//! separate (the moving stiffness, margin strips) run on the block factor, 3.8 times faster
-//! than the sparse Cholesky for the moving 2-D belt:
-//! `tyre-contact rolling --dynamics 2d --duration 1` (13,889 belt steps and the force pass
-//! on the embedded default) runs in 7.4 s.
+//! and the set-up (static start, factorization). The split belt's moving 2-D step is 4.4
+//! times faster than the block factor's and 14 times faster than the sparse Cholesky's, and
+//! costs 1.9 modal steps. Real time for the moving 2-D belt (13,889 steps/s) is not reached:
+//! on this run it is 2,130 steps/s (at the earlier session's speed of the machine, which
+//! gave the modal step 0.060 ms, the same ratio would be about 0.11 ms, 9,000 steps/s).
+//! Where the time goes (`perf record` on `split_moving_2d_step`): about 40 % in the patch
+//! sweeps (7.7 red-black sweeps over 99 rows of 14 strips, each a forward and a back
+//! recurrence along x per strip and the coupling across), about 45 % in the O(n) work over
+//! the whole belt that the linear modal step also does (the right-hand side, the two
+//! recurrences along x in the exterior's modes, Newmark's update), 3 % in refactoring the
+//! strips and the rest in the interface transforms and the contact-set comparison. The
+//! sweeps' count is set by the coupling across, $2\kappa N_y/\Delta y^2$ against the mass
+//! term $4M/\Delta t^2$ (contraction bound 0.133 a sweep, about 0.08 observed for Jacobi and
+//! its square for red-black); the O(n) part is memory traffic over the 14,014 nodes' state.
+//! `tyre-contact rolling --dynamics 2d --duration 1` (13,889 belt steps after 5 settling
+//! runs of one pass, and the force pass on the embedded default) runs in 9.7 s on the split
+//! belt against 34.1 s with `--dynamics-solver block`, measured one after the other right
+//! after the table.
 
 pub mod belt;
 pub mod block;
 pub mod modal;
+pub mod split;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -241,6 +274,7 @@ use crate::penetration::penetration;
 use crate::static_patch::interpolate_uniform;
 use belt::{Belt, BeltGrid, BeltPhysics};
 use modal::ModalBelt;
+use split::SplitBelt;
 
 /// Which belt equation to integrate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -271,6 +305,10 @@ pub enum BeltSolver {
     /// Cosine modes across and tridiagonal solves along ([`modal::ModalBelt`]): the linear
     /// variant with `margin_strips = 0` only (elsewhere a typed error).
     Modal,
+    /// The belt split at the patch ([`split::SplitBelt`]), every variant: the free belt
+    /// outside the patch rows in cosine modes, eliminated exactly, the patch rows by strips,
+    /// iterated across to round-off.
+    Split,
 }
 
 /// Where the axle stands during a run (module doc, "The axle settles under its load").
@@ -634,6 +672,48 @@ impl StepSolver for ModalBelt {
     }
 }
 
+impl StepSolver for SplitBelt {
+    fn step(&mut self, load: &[f64], c: &PatchCells<'_>) -> Result<(), FdError> {
+        let patch = c.i0 * c.ny..c.i1 * c.ny;
+        SplitBelt::step(
+            self,
+            &load[patch.clone()],
+            c.moving.then(|| &c.kc_var[patch]),
+        )
+    }
+
+    fn contact_force(&self, load: &[f64], c: &PatchCells<'_>) -> f64 {
+        // the split belt's patch rows are the run's patch rows
+        let u = self.patch_displacement();
+        let mut f = 0.0;
+        for i in c.i0..c.i1 {
+            for q in 0..c.nq {
+                let k = i * c.ny + q + c.margin;
+                let kc = c.kc_var[k] + c.kc_fixed.map_or(0.0, |f| f[k]);
+                f += load[k] - kc * u[k - c.i0 * c.ny];
+            }
+        }
+        f
+    }
+
+    fn probe(&self, i: usize, c: &PatchCells<'_>) -> f64 {
+        if c.margin == 0 {
+            return self.row_sum(i) / c.nq as f64;
+        }
+        let mut row = vec![0.0; c.ny];
+        self.displacement_row(i, &mut row);
+        row[c.margin..c.margin + c.nq].iter().sum::<f64>() / c.nq as f64
+    }
+
+    fn full(&self) -> Vec<f64> {
+        self.displacement()
+    }
+
+    fn factorizations(&self) -> usize {
+        self.refactorizations()
+    }
+}
+
 /// Road value at fractional sample position `s` (wrapping), linear interpolation.
 fn road_at(w_nl: &[f64], s: f64) -> f64 {
     let n = w_nl.len();
@@ -801,7 +881,7 @@ fn run_once(
         0.0
     };
     let kd_x: Vec<f64> = kc_total0.iter().step_by(belt.grid.ny).copied().collect();
-    let mut solver = start_solver(&belt, &loads, solver_used, &u0, &kd_x)?;
+    let (mut solver, solver_used) = start_solver(&belt, &loads, solver_used, &u0, &kd_x)?;
     let series = time_loop(
         &belt,
         &mut loads,
@@ -1183,8 +1263,9 @@ impl<'a> LoadField<'a> {
 }
 
 /// The solver that runs for `requested`: the modal path needs K_d(x) the same on every cell
-/// across (the linear variant with no free margin strips); `Auto` takes it there and the
-/// block factor everywhere else.
+/// across (the linear variant with no free margin strips), and `Auto` takes it there;
+/// elsewhere `Auto` is left for [`start_solver`], which takes the split belt where its patch
+/// iteration contracts fast enough and the block factor otherwise.
 fn choose_solver(
     requested: BeltSolver,
     variant: DynamicsVariant,
@@ -1193,11 +1274,10 @@ fn choose_solver(
     let separable = variant == DynamicsVariant::Linear && margin == 0;
     match requested {
         BeltSolver::Auto if separable => Ok(BeltSolver::Modal),
-        BeltSolver::Auto => Ok(BeltSolver::Block),
         BeltSolver::Modal if !separable => Err(FdError::SolverNotApplicable {
             solver: "modal",
             reason: format!(
-                "it needs the linear variant with no margin strips (here: {variant:?}, {margin} margin strips); use auto, block or sparse"
+                "it needs the linear variant with no margin strips (here: {variant:?}, {margin} margin strips); use auto, split, block or sparse"
             ),
         }),
         chosen => Ok(chosen),
@@ -1226,31 +1306,43 @@ fn approach_slope(
     Ok((0..n).map(|k| dload[k] - kc_total0[k] * du[k]).sum::<f64>() * belt.grid.cell_area())
 }
 
-/// The solver `solver_used` set at rest at the displacement `u0` under the loads at t = 0.
+/// The solver `requested` (after [`choose_solver`]) set at rest at the displacement `u0`
+/// under the loads at t = 0, and the solver that runs (`Auto` resolved).
 fn start_solver(
     belt: &BeltSetup,
     loads: &LoadField<'_>,
-    solver_used: BeltSolver,
+    requested: BeltSolver,
     u0: &[f64],
     kd_x: &[f64],
-) -> Result<Box<dyn StepSolver>, FdError> {
+) -> Result<(Box<dyn StepSolver>, BeltSolver), FdError> {
     let zero = vec![0.0; belt.grid.len()];
     let kc_fixed = belt.kc_fixed.as_deref();
-    Ok(match solver_used {
+    let kc_var = belt.moving().then_some(loads.kc_var.as_slice());
+    if matches!(requested, BeltSolver::Auto | BeltSolver::Split) {
+        let fixed = kc_fixed.map_or_else(|| zero.clone(), <[f64]>::to_vec);
+        let mut b = SplitBelt::new(belt.grid, &belt.phys, belt.dt, &fixed, (belt.i0, belt.i1))?;
+        if requested == BeltSolver::Split || b.contraction() <= split::AUTO_MAX_CONTRACTION {
+            let ny = belt.grid.ny;
+            let patch = belt.i0 * ny..belt.i1 * ny;
+            b.set_state(u0, &zero, &loads.load, kc_var.map(|k| &k[patch]))?;
+            return Ok((Box::new(b), BeltSolver::Split));
+        }
+    }
+    Ok(match requested {
         BeltSolver::Modal => {
             let mut b = ModalBelt::new(belt.grid, &belt.phys, belt.dt, kd_x)?;
             b.set_state(u0, &zero, &loads.load)?;
-            Box::new(b)
+            (Box::new(b), BeltSolver::Modal)
+        }
+        BeltSolver::Sparse => {
+            let mut b = Belt::new(belt.grid, belt.phys.clone(), belt.dt, kc_fixed)?;
+            b.set_state(u0, &zero, &loads.load, kc_var)?;
+            (Box::new(b), BeltSolver::Sparse)
         }
         _ => {
-            let mut b = if solver_used == BeltSolver::Sparse {
-                Belt::new(belt.grid, belt.phys.clone(), belt.dt, kc_fixed)?
-            } else {
-                Belt::new_block(belt.grid, belt.phys.clone(), belt.dt, kc_fixed)?
-            };
-            let kc_var = belt.moving().then_some(loads.kc_var.as_slice());
+            let mut b = Belt::new_block(belt.grid, belt.phys.clone(), belt.dt, kc_fixed)?;
             b.set_state(u0, &zero, &loads.load, kc_var)?;
-            Box::new(b)
+            (Box::new(b), BeltSolver::Block)
         }
     })
 }

@@ -861,7 +861,9 @@ mod tests {
     /// plain sum to rounding.
     #[test]
     fn lane_sum_is_the_same_in_any_pieces() {
-        let z: Vec<f64> = (0..1001).map(|r| (r as f64 * 0.37).sin() * 1e-3 + 2e-3).collect();
+        let z: Vec<f64> = (0..1001)
+            .map(|r| (r as f64 * 0.37).sin() * 1e-3 + 2e-3)
+            .collect();
         let mut whole = LaneSum::new();
         whole.add(&z);
         for cut in [1usize, 2, 3, 5, 8, 64, 333] {
@@ -869,7 +871,11 @@ mod tests {
             for piece in z.chunks(cut) {
                 pieces.add(piece);
             }
-            assert_eq!(pieces.total().to_bits(), whole.total().to_bits(), "pieces of {cut}");
+            assert_eq!(
+                pieces.total().to_bits(),
+                whole.total().to_bits(),
+                "pieces of {cut}"
+            );
         }
         let plain: f64 = z.iter().sum();
         assert!((whole.total() - plain).abs() <= 1e-15 * plain.abs() * 10.0);

@@ -86,26 +86,35 @@
 //! | 10^7 | level by level (4) | 447 to 545 ms | 381 to 477 ms | 102 to 109 ms | 12.6 to 13.7 ms | 36 to 40 | 30 to 35 |
 //! | 10^6 | blocked (3 to 6) | 24.4 to 25.0 ms | 21.2 to 22.9 ms | 2.3 to 3.0 ms | 0.68 to 0.85 ms | 29 to 37 | 27 to 31 |
 //! | 10^7 | blocked (3 to 7) | 297 to 335 ms | 201 to 232 ms | 95 to 103 ms | 12.6 to 12.9 ms | 24 to 26 | 16 to 18 |
+//! | 10^6 | two walks, lane sum (1.1 to 1.8) | 17.2 to 23.9 ms | 13.7 to 22.5 ms | 1.8 to 2.8 ms | 0.48 to 0.73 ms | 33 to 36 | 28 to 31 |
+//! | 10^7 | two walks, lane sum (1.0 to 1.6) | 247 to 327 ms | 157 to 222 ms | 94 to 108 ms | 12.4 to 14.1 ms | 20 to 25 | 13 to 17 |
 //!
-//! Criterion (wall time, medians, load average 5 to 6):
+//! "Two walks, lane sum" is the present build: a region's level selects its candidates into
+//! the merged list and then sums and marks the kept entries, and the profile's own sum runs
+//! in four lanes. The blocked build's binary, run in turns with it at the same load, took
+//! 239 to 295 ms (`decompose_owned`, 10^7) and 27.0 to 30.5 ms (10^6).
+//!
+//! Criterion (wall time, medians, load average 1.2 to 1.7):
 //! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3 'envelope_search/(decompose|decompose_owned|vector_max)/10000000$'`
-//! gave `decompose` 458 ms, `decompose_owned` 325 ms, `vector_max` 16.0 ms (29 and 20
-//! passes; wall time on the loaded machine runs above the CPU time).
+//! gave `decompose` 259 ms, `decompose_owned` 239 ms, `vector_max` 13.1 ms (20 and 18
+//! passes; the blocked build gave 458 and 325 ms against 16.0 ms at load 5 to 6).
 //!
 //! **The goal of 10 vectorised passes is not met**: `decompose_owned`, the case that can
-//! reach it, costs 16 to 18 of them in CPU time at 10^7 samples (30 to 35 before the blocked
-//! walk), `decompose` 24 to 26. The borrowing [`decompose`] cannot reach it: the copy that its
-//! result holds costs 8 passes alone (fresh memory is mapped a page at a time, and a page
-//! fault costs some 5 us on this virtual machine), so `decompose_owned` is the bench's
-//! headline case and both stay in the bench.
+//! reach it, costs 13 to 17 of them in CPU time at 10^7 samples (16 to 18 for the blocked
+//! walk, 30 to 35 before it), `decompose` 20 to 25. The borrowing [`decompose`] cannot reach
+//! it: the copy that its result holds costs 8 passes alone (fresh memory is mapped a page at
+//! a time, and a page fault costs some 5 us on this virtual machine), so `decompose_owned` is
+//! the bench's headline case and both stay in the bench.
 //!
 //! Where the time goes now (10^7 samples, 12 levels, `perf record` of the example, in
-//! vectorised passes): the registrations about 10 (the sum of each level is a chain of
-//! dependent additions, four a gap, that must keep the reference's order to stay bit for
-//! bit equal; the fine levels have a gap every six samples), the contact counter about 4
-//! (a rank through a bucket table and a pair histogram, scalar, a sample at a time), the
-//! first pass's pair maxima and profile sum about 2.5 (the profile's sum alone is `R`
-//! additions in a row), the page faults of `registered_at` about 1.
+//! vectorised passes): the registrations about 7 (the fine levels have a gap every six
+//! samples; about 30 instructions a sample over all levels, `valgrind --tool=callgrind`,
+//! and each kept entry's closed-form term joins its level's sum in the reference's order, a
+//! chain of dependent additions), the contact counter about 4 (a rank through a bucket table
+//! and a pair histogram, scalar, a sample at a time; it reads the profile from memory
+//! again, since its thresholds are the mean envelopes of the whole profile), the first
+//! pass's pair maxima, extremes and lane sum about 2.6, the page faults of `registered_at`
+//! about 1.
 
 mod decompose;
 mod long_wave;

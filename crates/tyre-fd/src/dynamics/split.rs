@@ -197,6 +197,140 @@ impl pulp::WithSimd for StepOp<'_> {
     }
 }
 
+/// The patch rows `patch` of a belt of `nx x ny` nodes, and the fixed contact stiffness on
+/// them only.
+fn check_patch(
+    kc_fixed: &[f64],
+    (nx, ny): (usize, usize),
+    patch: (usize, usize),
+) -> Result<(), FdError> {
+    let (p0, p1) = patch;
+    if p0 >= p1 || p1 > nx {
+        return Err(FdError::InvalidParameter {
+            name: "patch rows",
+            value: p1 as f64,
+            reason: "the patch needs at least one row, inside the belt",
+        });
+    }
+    if let Some(k) = kc_fixed
+        .iter()
+        .enumerate()
+        .position(|(k, &s)| s != 0.0 && !(p0..p1).contains(&(k / ny)))
+    {
+        return Err(FdError::InvalidParameter {
+            name: "k_dynamic",
+            value: kc_fixed[k],
+            reason: "the split belt needs the contact stiffness on the patch rows only",
+        });
+    }
+    Ok(())
+}
+
+/// The inverse pivots of the free belt's modal recurrences, from the belt's ends towards the
+/// patch (`i * ny + m`; zero on the patch rows): `diag(i, m)` the row's modal diagonal and
+/// `c` the coupling along x.
+fn exterior_pivots(
+    (nx, ny): (usize, usize),
+    (p0, p1): (usize, usize),
+    c: f64,
+    diag: impl Fn(usize, usize) -> f64,
+) -> Result<Vec<f64>, FdError> {
+    let mut inv_e = vec![0.0; nx * ny];
+    let mut pivot_row = |i: usize, prev: Option<usize>| {
+        for m in 0..ny {
+            let d = diag(i, m);
+            let p = match prev {
+                Some(r) => d - c * c * inv_e[r * ny + m],
+                None => d,
+            };
+            if !(p.is_finite() && p > 0.0) {
+                return Err(FdError::Solver(format!(
+                    "split belt: free belt not positive definite at x node {i}, mode {m}"
+                )));
+            }
+            inv_e[i * ny + m] = 1.0 / p;
+        }
+        Ok(())
+    };
+    for i in 0..p0 {
+        pivot_row(i, i.checked_sub(1))?;
+    }
+    for i in (p1..nx).rev() {
+        pivot_row(i, (i + 1 < nx).then_some(i + 1))?;
+    }
+    Ok(inv_e)
+}
+
+/// The correction `c^2 Phi^T diag(inv) Phi` of a patch end row's block, in physical
+/// coordinates (`j * ny + l`), from the inverse pivots `inv` of the exterior row beside it.
+fn corner_correction(phi: &[f64], inv: &[f64], c: f64) -> Vec<f64> {
+    let ny = inv.len();
+    let mut g = vec![0.0; ny * ny];
+    for j in 0..ny {
+        for l in 0..ny {
+            g[j * ny + l] = (0..ny)
+                .map(|m| c * c * phi[m * ny + j] * inv[m] * phi[m * ny + l])
+                .sum();
+        }
+    }
+    g
+}
+
+/// The contraction bound of a sweep across the strips: the largest coupling across a row
+/// (`across(j)` to the neighbouring strips, plus the corners' off-diagonal parts on the end
+/// rows) over the least diagonal margin of the strips' systems (`base_p` less the coupling
+/// `c` along x).
+fn contraction_bound(
+    base_p: &[f64],
+    (g_left, g_right): (&[f64], &[f64]),
+    (ny, c): (usize, f64),
+    across: impl Fn(usize) -> f64,
+) -> Result<f64, FdError> {
+    let np = base_p.len() / ny;
+    let mut worst_coupling = 0.0f64;
+    let mut least_margin = f64::INFINITY;
+    for r in 0..np {
+        let along = (r > 0) as usize + (r + 1 < np) as usize;
+        for j in 0..ny {
+            let mut coupling = across(j);
+            for (g, on) in [(g_left, r == 0), (g_right, r + 1 == np)] {
+                if on && !g.is_empty() {
+                    coupling += (0..ny)
+                        .filter(|&l| l != j)
+                        .map(|l| g[j * ny + l].abs())
+                        .sum::<f64>();
+                }
+            }
+            worst_coupling = worst_coupling.max(coupling);
+            least_margin = least_margin.min(base_p[r * ny + j] - along as f64 * c);
+        }
+    }
+    if !(least_margin.is_finite() && least_margin > 0.0) {
+        return Err(FdError::Solver(format!(
+            "split belt: the strips' systems are not diagonally dominant (margin {least_margin:e})"
+        )));
+    }
+    Ok(worst_coupling / least_margin)
+}
+
+/// A corner correction's off-diagonal part in the red-black order `perm` (diagonal zeroed;
+/// an absent corner stays empty).
+fn red_black_off_diagonal(g: &mut Vec<f64>, perm: &[usize]) {
+    if g.is_empty() {
+        return;
+    }
+    let ny = perm.len();
+    let mut p = vec![0.0; ny * ny];
+    for j in 0..ny {
+        for l in 0..ny {
+            if l != j {
+                p[perm[j] * ny + perm[l]] = g[j * ny + l];
+            }
+        }
+    }
+    *g = p;
+}
+
 impl SplitBelt {
     /// Builds the split belt of `grid` and `phys` at time step `dt` with the patch rows
     /// `patch.0 .. patch.1` and the fixed contact stiffness `kc_fixed` (per node, N/m^3,
@@ -211,25 +345,8 @@ impl SplitBelt {
         super::belt::check_belt(&grid, phys, dt)?;
         let (nx, ny) = (grid.nx, grid.ny);
         super::belt::check_stiffness(kc_fixed, nx * ny)?;
+        check_patch(kc_fixed, (nx, ny), patch)?;
         let (p0, p1) = patch;
-        if p0 >= p1 || p1 > nx {
-            return Err(FdError::InvalidParameter {
-                name: "patch rows",
-                value: p1 as f64,
-                reason: "the patch needs at least one row, inside the belt",
-            });
-        }
-        if let Some(k) = kc_fixed
-            .iter()
-            .enumerate()
-            .position(|(k, &s)| s != 0.0 && !(p0..p1).contains(&(k / ny)))
-        {
-            return Err(FdError::InvalidParameter {
-                name: "k_dynamic",
-                value: kc_fixed[k],
-                reason: "the split belt needs the contact stiffness on the patch rows only",
-            });
-        }
         let phi = cosine_modes(ny);
         let lambda = mode_eigenvalues(&grid, phys);
         let mass = phys.mass_per_area;
@@ -244,41 +361,9 @@ impl SplitBelt {
         let row_mass = |i: usize| mass * 4.0 / (dt * dt) + 2.0 * damp[i] / dt;
         let nbrs = |j: usize| ((j > 0) as usize + (j + 1 < ny) as usize) as f64;
         // The exterior pivots from either end.
-        let mut inv_e = vec![0.0; nx * ny];
-        let pivot_row = |i: usize, prev: Option<usize>, inv_e: &mut [f64]| {
-            for m in 0..ny {
-                let diag = kscale * (2.0 * cx + kw + lambda[m]) + row_mass(i);
-                let p = match prev {
-                    Some(r) => diag - c * c * inv_e[r * ny + m],
-                    None => diag,
-                };
-                if !(p.is_finite() && p > 0.0) {
-                    return Err(FdError::Solver(format!(
-                        "split belt: free belt not positive definite at x node {i}, mode {m}"
-                    )));
-                }
-                inv_e[i * ny + m] = 1.0 / p;
-            }
-            Ok(())
-        };
-        for i in 0..p0 {
-            pivot_row(i, i.checked_sub(1), &mut inv_e)?;
-        }
-        for i in (p1..nx).rev() {
-            pivot_row(i, (i + 1 < nx).then_some(i + 1), &mut inv_e)?;
-        }
-        // The corner corrections c^2 Phi^T diag(1/d) Phi, in physical coordinates.
-        let corner = |row: usize| -> Vec<f64> {
-            let mut g = vec![0.0; ny * ny];
-            for j in 0..ny {
-                for l in 0..ny {
-                    g[j * ny + l] = (0..ny)
-                        .map(|m| c * c * phi[m * ny + j] * inv_e[row * ny + m] * phi[m * ny + l])
-                        .sum();
-                }
-            }
-            g
-        };
+        let diag = |i: usize, m: usize| kscale * (2.0 * cx + kw + lambda[m]) + row_mass(i);
+        let inv_e = exterior_pivots((nx, ny), patch, c, diag)?;
+        let corner = |row: usize| corner_correction(&phi, &inv_e[row * ny..(row + 1) * ny], c);
         let mut g_left = if p0 > 0 { corner(p0 - 1) } else { Vec::new() };
         let mut g_right = if p1 < nx { corner(p1) } else { Vec::new() };
         let np = p1 - p0;
@@ -296,31 +381,13 @@ impl SplitBelt {
                 }
             }
         }
-        // The contraction bound: the rows' coupling across over the strips' margin.
-        let mut worst_coupling = 0.0f64;
-        let mut least_margin = f64::INFINITY;
-        for i in p0..p1 {
-            let along = (i > p0) as usize + (i + 1 < p1) as usize;
-            for j in 0..ny {
-                let mut across = kscale * cy * nbrs(j);
-                for (g, on) in [(&g_left, i == p0), (&g_right, i + 1 == p1)] {
-                    if on && !g.is_empty() {
-                        across += (0..ny)
-                            .filter(|&l| l != j)
-                            .map(|l| g[j * ny + l].abs())
-                            .sum::<f64>();
-                    }
-                }
-                worst_coupling = worst_coupling.max(across);
-                least_margin = least_margin.min(base_p[(i - p0) * ny + j] - along as f64 * c);
-            }
-        }
-        if !(least_margin.is_finite() && least_margin > 0.0) {
-            return Err(FdError::Solver(format!(
-                "split belt: the strips' systems are not diagonally dominant (margin {least_margin:e})"
-            )));
-        }
-        let theta = worst_coupling / least_margin;
+        let across = |j: usize| kscale * cy * nbrs(j);
+        let theta = contraction_bound(
+            &base_p,
+            (g_left.as_slice(), g_right.as_slice()),
+            (ny, c),
+            across,
+        )?;
         // The solve reads the corners' off-diagonal parts in red-black order.
         let perm: Vec<usize> = (0..ny)
             .map(|j| {
@@ -332,18 +399,7 @@ impl SplitBelt {
             })
             .collect();
         for g in [&mut g_left, &mut g_right] {
-            if g.is_empty() {
-                continue;
-            }
-            let mut p = vec![0.0; ny * ny];
-            for j in 0..ny {
-                for l in 0..ny {
-                    if l != j {
-                        p[perm[j] * ny + perm[l]] = g[j * ny + l];
-                    }
-                }
-            }
-            *g = p;
+            red_black_off_diagonal(g, &perm);
         }
         let n = grid.len();
         let bk_modal: Vec<f64> = lambda

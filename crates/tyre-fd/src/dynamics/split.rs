@@ -276,6 +276,28 @@ fn corner_correction(phi: &[f64], inv: &[f64], c: f64) -> Vec<f64> {
     g
 }
 
+/// The diagonal that multiplies `y` in the right-hand side, row by row: the mass-proportional
+/// damping `damp[i]` plus the stiffness-proportional part, `bk_modal[m]` on the exterior rows
+/// (modal coordinates) and `bk_phys[j]` on the patch rows (physical ones).
+fn damping_diagonal(
+    damp: &[f64],
+    (p0, p1): (usize, usize),
+    (bk_modal, bk_phys): (&[f64], &[f64]),
+) -> Vec<f64> {
+    let ny = bk_phys.len();
+    (0..damp.len() * ny)
+        .map(|k| {
+            let (i, j) = (k / ny, k % ny);
+            damp[i]
+                + if (p0..p1).contains(&i) {
+                    bk_phys[j]
+                } else {
+                    bk_modal[j]
+                }
+        })
+        .collect()
+}
+
 /// The contraction bound of a sweep across the strips: the largest coupling across a row
 /// (`across(j)` to the neighbouring strips, plus the corners' off-diagonal parts on the end
 /// rows) over the least diagonal margin of the strips' systems (`base_p` less the coupling
@@ -409,17 +431,7 @@ impl SplitBelt {
         let bk_phys: Vec<f64> = (0..ny)
             .map(|j| phys.beta * (kw + 2.0 * cx + cy * nbrs(j)))
             .collect();
-        let ydiag: Vec<f64> = (0..n)
-            .map(|k| {
-                let (i, j) = (k / ny, k % ny);
-                damp[i]
-                    + if (p0..p1).contains(&i) {
-                        bk_phys[j]
-                    } else {
-                        bk_modal[j]
-                    }
-            })
-            .collect();
+        let ydiag = damping_diagonal(&damp, patch, (&bk_modal, &bk_phys));
         let mut belt = Self {
             grid,
             p0,
@@ -722,8 +734,46 @@ impl SplitBelt {
                     - bcx * (left[m] + right[m]);
             }
         }
-        // The exteriors' forward recurrences towards the patch, from either end.
-        let c = self.c;
+        self.exterior_forward(&mut rhs);
+        let mut g = std::mem::take(&mut self.g);
+        self.patch_loads(&rhs, f_p, &mut g);
+        let scratch = [&mut *yl_modal, &mut *yl_phys, &mut *yr_modal, &mut *yr_phys];
+        self.swept_loads(&rhs, &mut g, scratch);
+        // The patch solve, from the last displacement; the new one into rhs.
+        rhs[p0 * ny..p1 * ny].copy_from_slice(&self.u[p0 * ny..p1 * ny]);
+        let sweeps = self.solve_patch(&g, &mut rhs[p0 * ny..p1 * ny])?;
+        self.sweeps += sweeps;
+        self.g = g;
+        // Newmark's update of the patch rows, and the exterior's back recurrences outwards
+        // from the patch's end rows, each row updated as soon as it is solved.
+        let cs = (c0, c1, c2);
+        let mut finite = newmark(
+            &mut self.u[p0 * ny..p1 * ny],
+            &mut self.v[p0 * ny..p1 * ny],
+            &mut self.a[p0 * ny..p1 * ny],
+            &rhs[p0 * ny..p1 * ny],
+            cs,
+        );
+        finite &= self.exterior_back(&mut rhs, (yl_modal, yr_modal), cs);
+        self.rows = rows;
+        self.rhs = rhs;
+        if let Some(k) = (!finite)
+            .then(|| self.u.iter().position(|v| !v.is_finite()))
+            .flatten()
+        {
+            return Err(FdError::NonFinite {
+                what: "belt displacement",
+                index: k,
+            });
+        }
+        Ok(())
+    }
+
+    /// The exteriors' forward recurrences towards the patch, from either end, on the
+    /// right-hand side `rhs` (modal rows).
+    #[inline(always)]
+    fn exterior_forward(&self, rhs: &mut [f64]) {
+        let (nx, ny, p0, p1, c) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.c);
         for i in 1..p0 {
             let (done, cur) = rhs.split_at_mut(i * ny);
             let prev = &done[(i - 1) * ny..];
@@ -739,9 +789,13 @@ impl SplitBelt {
                 *o += c * (m * p);
             }
         }
-        // The patch rows: the load and the coupling across, physical.
-        let mut g = std::mem::take(&mut self.g);
-        let bcy = self.bcy;
+    }
+
+    /// The patch rows' right-hand side `g`: the rows of `rhs`, the load `f_p` and the coupling
+    /// across, physical.
+    #[inline(always)]
+    fn patch_loads(&self, rhs: &[f64], f_p: &[f64], g: &mut [f64]) {
+        let (ny, p0, p1, bcy) = (self.grid.ny, self.p0, self.p1, self.bcy);
         for r in 0..p1 - p0 {
             let k = (p0 + r) * ny;
             let y = &self.y[k..k + ny];
@@ -761,7 +815,14 @@ impl SplitBelt {
                 out[j] = base[j] + f[j] - bcy * across;
             }
         }
-        // The exteriors' swept loads onto the patch's end rows.
+    }
+
+    /// The exteriors' swept loads onto the patch's end rows, added to `g` (through the scratch
+    /// rows: left modal, left physical, right modal, right physical).
+    #[inline(always)]
+    fn swept_loads(&self, rhs: &[f64], g: &mut [f64], scratch: [&mut [f64]; 4]) {
+        let (nx, ny, p0, p1, c) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.c);
+        let [yl_modal, yl_phys, yr_modal, yr_phys] = scratch;
         if p0 > 0 {
             let k = (p0 - 1) * ny;
             for m in 0..ny {
@@ -783,21 +844,20 @@ impl SplitBelt {
                 *o += s;
             }
         }
-        // The patch solve, from the last displacement; the new one into rhs.
-        rhs[p0 * ny..p1 * ny].copy_from_slice(&self.u[p0 * ny..p1 * ny]);
-        let sweeps = self.solve_patch(&g, &mut rhs[p0 * ny..p1 * ny])?;
-        self.sweeps += sweeps;
-        self.g = g;
-        // Newmark's update of the patch rows, and the exterior's back recurrences outwards
-        // from the patch's end rows, each row updated as soon as it is solved.
-        let cs = (c0, c1, c2);
-        let mut finite = newmark(
-            &mut self.u[p0 * ny..p1 * ny],
-            &mut self.v[p0 * ny..p1 * ny],
-            &mut self.a[p0 * ny..p1 * ny],
-            &rhs[p0 * ny..p1 * ny],
-            cs,
-        );
+    }
+
+    /// The exteriors' back recurrences outwards from the patch's solved end rows (taken into
+    /// modes in `yl_modal`, `yr_modal`), each row's Newmark update as soon as it is solved;
+    /// false when a displacement is not finite.
+    #[inline(always)]
+    fn exterior_back(
+        &mut self,
+        rhs: &mut [f64],
+        (yl_modal, yr_modal): (&mut [f64], &mut [f64]),
+        cs: (f64, f64, f64),
+    ) -> bool {
+        let (nx, ny, p0, p1, c) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.c);
+        let mut finite = true;
         if p0 > 0 {
             to_modes(&self.phi, &rhs[p0 * ny..(p0 + 1) * ny], yl_modal);
             for i in (0..p0).rev() {
@@ -836,18 +896,48 @@ impl SplitBelt {
                 );
             }
         }
-        self.rows = rows;
-        self.rhs = rhs;
-        if let Some(k) = (!finite)
-            .then(|| self.u.iter().position(|v| !v.is_finite()))
-            .flatten()
-        {
-            return Err(FdError::NonFinite {
-                what: "belt displacement",
-                index: k,
-            });
+        finite
+    }
+
+    /// The coupling across onto the strips of one colour (`lo == 0` the even strips, else the
+    /// odd ones) of patch row `r` of `np`, from that row's displacement `xr` in red-black order:
+    /// the neighbouring strips of the other colour, and on the patch's end rows the corners'
+    /// off-diagonal parts, into `acr`.
+    #[inline(always)]
+    fn coupling_across(&self, xr: &[f64], (r, np): (usize, usize), lo: usize, acr: &mut [f64]) {
+        let ny = self.grid.ny;
+        let (ne, no) = (ny.div_ceil(2), ny / 2);
+        let cyk = self.cyk;
+        if lo == 0 {
+            let xo = &xr[ne..];
+            if no > 0 {
+                acr[0] = cyk * xo[0];
+            } else {
+                acr[0] = 0.0;
+            }
+            for e in 1..no {
+                acr[e] = cyk * (xo[e - 1] + xo[e]);
+            }
+            if ne > no && no > 0 {
+                acr[ne - 1] = cyk * xo[no - 1];
+            }
+        } else {
+            let xe = &xr[..ne];
+            for o in 0..ne - 1 {
+                acr[o] = cyk * (xe[o] + xe[o + 1]);
+            }
+            if no == ne {
+                acr[no - 1] = cyk * xe[no - 1];
+            }
         }
-        Ok(())
+        for (corner, on) in [(&self.g_left, r == 0), (&self.g_right, r + 1 == np)] {
+            if on && !corner.is_empty() {
+                for (a, o) in acr.iter_mut().enumerate() {
+                    let row = &corner[(lo + a) * ny..(lo + a + 1) * ny];
+                    *o += row.iter().zip(xr).map(|(p, q)| p * q).sum::<f64>();
+                }
+            }
+        }
     }
 
     /// Solves the patch system `S x = g` by red-black block Gauss-Seidel sweeps over the
@@ -876,7 +966,6 @@ impl SplitBelt {
                 px[k + q] = x[k + j];
             }
         }
-        let cyk = self.cyk;
         let mut converged = None;
         for sweep in 1..=MAX_SWEEPS {
             let (mut change, mut size) = (0.0f64, 0.0f64);
@@ -884,39 +973,8 @@ impl SplitBelt {
                 // Forward: w_r = g_r + Y x_r + c inv_{r-1} w_{r-1} on this colour's strips.
                 for r in 0..np {
                     let k = r * ny;
-                    let xr = &px[k..k + ny];
                     let acr = &mut across[..hi - lo];
-                    // the neighbours across are the other colour's strips
-                    if lo == 0 {
-                        let xo = &xr[ne..];
-                        if no > 0 {
-                            acr[0] = cyk * xo[0];
-                        } else {
-                            acr[0] = 0.0;
-                        }
-                        for e in 1..no {
-                            acr[e] = cyk * (xo[e - 1] + xo[e]);
-                        }
-                        if ne > no && no > 0 {
-                            acr[ne - 1] = cyk * xo[no - 1];
-                        }
-                    } else {
-                        let xe = &xr[..ne];
-                        for o in 0..ne - 1 {
-                            acr[o] = cyk * (xe[o] + xe[o + 1]);
-                        }
-                        if no == ne {
-                            acr[no - 1] = cyk * xe[no - 1];
-                        }
-                    }
-                    for (corner, on) in [(&self.g_left, r == 0), (&self.g_right, r + 1 == np)] {
-                        if on && !corner.is_empty() {
-                            for (a, o) in acr.iter_mut().enumerate() {
-                                let row = &corner[(lo + a) * ny..(lo + a + 1) * ny];
-                                *o += row.iter().zip(xr).map(|(p, q)| p * q).sum::<f64>();
-                            }
-                        }
-                    }
+                    self.coupling_across(&px[k..k + ny], (r, np), lo, acr);
                     let (done, cur) = w.split_at_mut(k);
                     let out = &mut cur[lo..hi];
                     let gr = &pg[k + lo..k + hi];

@@ -302,15 +302,7 @@ impl Belt {
         kc: Option<&[f64]>,
     ) -> Result<(), FdError> {
         let n = self.grid.len();
-        for (what, s) in [("displacement", u), ("velocity", v), ("load", f)] {
-            if s.len() != n {
-                return Err(FdError::InvalidParameter {
-                    name: what,
-                    value: s.len() as f64,
-                    reason: "length does not match the belt grid",
-                });
-            }
-        }
+        check_state(n, [u, v, f])?;
         self.u.copy_from_slice(u);
         self.v.copy_from_slice(v);
         self.update_kc(kc)?;
@@ -333,39 +325,8 @@ impl Belt {
     }
 
     fn update_kc(&mut self, kc: Option<&[f64]>) -> Result<(), FdError> {
-        let n = self.grid.len();
-        let changed = match kc {
-            None => {
-                if self.kc_var.iter().any(|&k| k != 0.0) {
-                    self.kc_var.fill(0.0);
-                    true
-                } else {
-                    false
-                }
-            }
-            Some(k) => {
-                if k.len() != n {
-                    return Err(FdError::InvalidParameter {
-                        name: "moving contact stiffness",
-                        value: k.len() as f64,
-                        reason: "length does not match the belt grid",
-                    });
-                }
-                if k != self.kc_var.as_slice() {
-                    if let Some(&bad) = k.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
-                        return Err(FdError::InvalidParameter {
-                            name: "contact stiffness",
-                            value: bad,
-                            reason: "must be non-negative and finite",
-                        });
-                    }
-                    self.kc_var.copy_from_slice(k);
-                    true
-                } else {
-                    false
-                }
-            }
-        };
+        let changed =
+            take_moving_stiffness(&mut self.kc_var, kc, "length does not match the belt grid")?;
         if changed {
             match &mut self.factor {
                 Factor::Sparse(f) => f.refactor(&self.kc_var)?,
@@ -497,6 +458,54 @@ pub(crate) fn check_belt(grid: &BeltGrid, phys: &BeltPhysics, dt: f64) -> Result
 }
 
 /// Checks a fixed contact stiffness: `len` values, each non-negative and finite.
+/// The state vectors (displacement, velocity, load) of a belt of `n` nodes, each `n` long.
+pub(crate) fn check_state(n: usize, [u, v, f]: [&[f64]; 3]) -> Result<(), FdError> {
+    for (what, s) in [("displacement", u), ("velocity", v), ("load", f)] {
+        if s.len() != n {
+            return Err(FdError::InvalidParameter {
+                name: what,
+                value: s.len() as f64,
+                reason: "length does not match the belt grid",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Takes the moving contact stiffness `kc` (None = zero) into `stored`, checked (as long as
+/// `stored`, `length` the message otherwise; non-negative and finite) only when it differs;
+/// whether it changed.
+pub(crate) fn take_moving_stiffness(
+    stored: &mut [f64],
+    kc: Option<&[f64]>,
+    length: &'static str,
+) -> Result<bool, FdError> {
+    let Some(k) = kc else {
+        let any = stored.iter().any(|&s| s != 0.0);
+        stored.fill(0.0);
+        return Ok(any);
+    };
+    if k.len() != stored.len() {
+        return Err(FdError::InvalidParameter {
+            name: "moving contact stiffness",
+            value: k.len() as f64,
+            reason: length,
+        });
+    }
+    if k == &*stored {
+        return Ok(false);
+    }
+    if let Some(&bad) = k.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+        return Err(FdError::InvalidParameter {
+            name: "contact stiffness",
+            value: bad,
+            reason: "must be non-negative and finite",
+        });
+    }
+    stored.copy_from_slice(k);
+    Ok(true)
+}
+
 pub(crate) fn check_stiffness(k: &[f64], len: usize) -> Result<(), FdError> {
     if k.len() != len {
         return Err(FdError::InvalidParameter {

@@ -198,15 +198,7 @@ impl ModalBelt {
     /// contact stiffness.
     pub fn set_state(&mut self, u: &[f64], v: &[f64], f: &[f64]) -> Result<(), FdError> {
         let n = self.grid.len();
-        for (what, s) in [("displacement", u), ("velocity", v), ("load", f)] {
-            if s.len() != n {
-                return Err(FdError::InvalidParameter {
-                    name: what,
-                    value: s.len() as f64,
-                    reason: "length does not match the belt grid",
-                });
-            }
-        }
+        super::belt::check_state(n, [u, v, f])?;
         let ny = self.grid.ny;
         let mut fh = vec![0.0; n];
         let (mut uh, mut vh) = (vec![0.0; n], vec![0.0; n]);

@@ -534,35 +534,11 @@ impl SplitBelt {
     /// strips if it changed.
     #[inline(always)]
     fn update_kc(&mut self, kc: Option<&[f64]>) -> Result<(), FdError> {
-        let changed = match kc {
-            None => {
-                let any = self.kc_p.iter().any(|&k| k != 0.0);
-                self.kc_p.fill(0.0);
-                any
-            }
-            Some(k) => {
-                if k.len() != self.kc_p.len() {
-                    return Err(FdError::InvalidParameter {
-                        name: "moving contact stiffness",
-                        value: k.len() as f64,
-                        reason: "length does not match the patch rows",
-                    });
-                }
-                if k != self.kc_p.as_slice() {
-                    if let Some(&bad) = k.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
-                        return Err(FdError::InvalidParameter {
-                            name: "contact stiffness",
-                            value: bad,
-                            reason: "must be non-negative and finite",
-                        });
-                    }
-                    self.kc_p.copy_from_slice(k);
-                    true
-                } else {
-                    false
-                }
-            }
-        };
+        let changed = super::belt::take_moving_stiffness(
+            &mut self.kc_p,
+            kc,
+            "length does not match the patch rows",
+        )?;
         if changed {
             self.factor_strips()?;
         }
@@ -585,15 +561,7 @@ impl SplitBelt {
         kc: Option<&[f64]>,
     ) -> Result<(), FdError> {
         let n = self.grid.len();
-        for (what, s) in [("displacement", u), ("velocity", v), ("load", f)] {
-            if s.len() != n {
-                return Err(FdError::InvalidParameter {
-                    name: what,
-                    value: s.len() as f64,
-                    reason: "length does not match the belt grid",
-                });
-            }
-        }
+        super::belt::check_state(n, [u, v, f])?;
         if f.iter()
             .enumerate()
             .any(|(k, &s)| s != 0.0 && self.is_exterior(k / self.grid.ny))

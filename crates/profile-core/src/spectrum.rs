@@ -42,7 +42,10 @@
 //!
 //! Memory is linear in `N` (one complex buffer).
 
-use rustfft::{FftPlannerScalar, num_complex::Complex};
+use std::cell::RefCell;
+use std::sync::Arc;
+
+use rustfft::{Fft, FftPlannerScalar, num_complex::Complex};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{POSITIVE_FINITE, positive_finite};
@@ -171,24 +174,14 @@ pub fn periodogram(signal: &[f64], window: Window) -> Vec<f64> {
         return Vec::new();
     }
     let mean = signal.iter().sum::<f64>() / n as f64;
-    let w = |i: usize| -> f64 {
-        match window {
-            Window::Hann => {
-                let s = (std::f64::consts::PI * i as f64 / n as f64).sin();
-                s * s
-            }
-            Window::Rectangular => 1.0,
-        }
-    };
+    let plan = plan(n, window);
     let mut buf: Vec<Complex<f64>> = signal
         .iter()
-        .enumerate()
-        .map(|(i, &v)| Complex::new((v - mean) * w(i), 0.0))
+        .zip(plan.weights.iter())
+        .map(|(&v, &w)| Complex::new((v - mean) * w, 0.0))
         .collect();
-    let w2 = (0..n).map(|i| w(i) * w(i)).sum::<f64>() / n as f64;
-    FftPlannerScalar::new()
-        .plan_fft_forward(n)
-        .process(&mut buf);
+    let w2 = plan.w2;
+    plan.fft.process(&mut buf);
     let norm = 1.0 / ((n as f64) * (n as f64) * w2);
     let half = n / 2;
     (0..=half)
@@ -201,6 +194,68 @@ pub fn periodogram(signal: &[f64], window: Window) -> Vec<f64> {
             }
         })
         .collect()
+}
+
+/// The transform of one record length and its window: the FFT plan, the weights `w_n` and
+/// `mean(w^2)`.
+struct Plan {
+    n: usize,
+    window: Window,
+    fft: Arc<dyn Fft<f64>>,
+    weights: Vec<f64>,
+    w2: f64,
+}
+
+/// Longest record whose plan is kept for the next record of its length (samples).
+const CACHED_LENGTH: usize = 1 << 20;
+/// Plans kept per thread.
+const CACHED_PLANS: usize = 4;
+
+thread_local! {
+    /// The plans of the last few record lengths up to [`CACHED_LENGTH`] this thread
+    /// transformed: a survey analysed window by window transforms records of one length, and
+    /// building the plan (its twiddle factors, Rader's inner transforms for a length with a
+    /// large prime factor) and the window's sines costs as much as the transform.
+    static PLANS: RefCell<Vec<Arc<Plan>>> = const { RefCell::new(Vec::new()) };
+}
+
+/// The plan for `n` samples and `window`, from this thread's cache or built as before
+/// (a fresh scalar planner, so that a cached plan is the one a fresh call would build and the
+/// spectrum is the same either way).
+fn plan(n: usize, window: Window) -> Arc<Plan> {
+    let build = || {
+        let weights: Vec<f64> = (0..n)
+            .map(|i| match window {
+                Window::Hann => {
+                    let s = (std::f64::consts::PI * i as f64 / n as f64).sin();
+                    s * s
+                }
+                Window::Rectangular => 1.0,
+            })
+            .collect();
+        let w2 = weights.iter().map(|w| w * w).sum::<f64>() / n as f64;
+        Arc::new(Plan {
+            n,
+            window,
+            fft: FftPlannerScalar::new().plan_fft_forward(n),
+            weights,
+            w2,
+        })
+    };
+    if n > CACHED_LENGTH {
+        return build();
+    }
+    PLANS.with_borrow_mut(|plans| {
+        if let Some(p) = plans.iter().find(|p| p.n == n && p.window == window) {
+            return p.clone();
+        }
+        let p = build();
+        if plans.len() == CACHED_PLANS {
+            plans.remove(0);
+        }
+        plans.push(p.clone());
+        p
+    })
 }
 
 /// A spatial band expressed by its wavelength, as ISO 13473-4 reports texture spectra.

@@ -522,16 +522,19 @@ fn resample(xs: &[f64], zs: &[f64], params: &MpdParams) -> Result<(Vec<f64>, Vec
     let (rx, rz, spacing) = if data_spacing >= target * (1.0 - 1e-9) {
         (xs.to_vec(), zs.to_vec(), data_spacing)
     } else {
-        let mut rx = Vec::new();
-        let mut rz = Vec::new();
+        let groups = ceil_quotients(xs, target);
+        // The groups are distinct integers from the first to the last.
+        let count = (groups[n - 1] - groups[0]).min(n as f64) as usize + 1;
+        let mut rx = Vec::with_capacity(count.min(n));
+        let mut rz = Vec::with_capacity(count.min(n));
         let mut i = 0;
         while i < n {
-            let mut g = (xs[i] / target).ceil();
+            let mut g = groups[i];
             if i == 0 && g == 0.0 {
                 g = 1.0;
             }
             let mut j = i + 1;
-            while j < n && (xs[j] / target).ceil() == g {
+            while j < n && groups[j] == g {
                 j += 1;
             }
             let mean = zs[i..j].iter().sum::<f64>() / (j - i) as f64;
@@ -549,6 +552,26 @@ fn resample(xs: &[f64], zs: &[f64], params: &MpdParams) -> Result<(Vec<f64>, Vec
         });
     }
     Ok((rx, rz, spacing))
+}
+
+/// `ceil(x / d)` for each `x`, equal bit for bit to `f64::ceil`: a quotient `v` in
+/// `(0, 2^52)` is rounded to the nearest integer `r` by adding and subtracting `2^52` (exact
+/// there, where the doubles near `2^52` are the integers), and `ceil(v)` is `r + 1` when
+/// `r < v`, else `r`; other quotients (zero, negative, integral above `2^52`, non-finite) go
+/// through `f64::ceil`. No library call per sample on targets without a rounding instruction.
+fn ceil_quotients(xs: &[f64], d: f64) -> Vec<f64> {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    xs.iter()
+        .map(|&x| {
+            let v = x / d;
+            if v > 0.0 && v < TWO_52 {
+                let r = (v + TWO_52) - TWO_52;
+                if r < v { r + 1.0 } else { r }
+            } else {
+                v.ceil()
+            }
+        })
+        .collect()
 }
 
 /// Step 4: samples next to a jump of at least `spike_alpha` times the mean step replaced by
@@ -604,53 +627,31 @@ fn segment_msd(
     let seg = par_mm(params.segment_length);
     let xmax = xs[n - 1];
     let n_edges = ((xmax + seg) / seg).ceil().max(1.0) as usize;
-    let bin_of = |v: f64| -> Option<usize> {
-        // (k L, (k+1) L], the first closed at 0.
-        if v < 0.0 {
-            return None;
-        }
-        let k = if v <= seg {
-            0
-        } else {
-            ((v / seg).ceil() as usize).saturating_sub(1)
-        };
-        // Correct rounding at the edges: v must satisfy k L < v <= (k+1) L.
-        let mut k = k;
-        while k > 0 && v <= k as f64 * seg {
-            k -= 1;
-        }
-        while v > (k + 1) as f64 * seg {
-            k += 1;
-        }
-        (k + 1 < n_edges).then_some(k)
-    };
     let nbins = n_edges.saturating_sub(1);
-    let mut raw_count = vec![0usize; nbins];
-    let mut raw_drop = vec![0usize; nbins];
-    for i in 0..n {
-        if let Some(k) = bin_of(xs[i]) {
-            raw_count[k] += 1;
-            raw_drop[k] += dropout[i] as usize;
-        }
-    }
-    let mut members: Vec<Vec<usize>> = vec![Vec::new(); nbins];
-    for i in 0..m {
-        if let Some(k) = bin_of(rx[i]) {
-            members[k].push(i);
-        }
-    }
+    let raw = segment_runs(xs, seg, nbins);
+    let mut resampled = segment_runs(rx, seg, nbins).into_iter().peekable();
     let nominal = seg / spacing;
     let mut segments = Vec::new();
-    for k in 0..nbins {
-        let idx = &members[k];
-        if raw_count[k] == 0 || (idx.len() as f64 / nominal) < params.min_segment_fill {
+    for (k, raw_run) in raw {
+        while resampled.next_if(|(j, _)| *j < k).is_some() {}
+        let idx = match resampled.peek() {
+            Some((j, run)) if *j == k => run.clone(),
+            _ => 0..0,
+        };
+        if (idx.len() as f64 / nominal) < params.min_segment_fill {
             continue;
         }
-        let sx: Vec<f64> = idx.iter().map(|&i| rx[i]).collect();
-        let mut sz: Vec<f64> = idx.iter().map(|&i| rz[i]).collect();
-        if params.slope == SlopeSuppression::LineFit {
-            remove_line(&sx, &mut sz, round);
-        }
+        let raw_count = raw_run.len();
+        let raw_drop = dropout[raw_run].iter().filter(|&&d| d).count();
+        let line_fitted;
+        let sz: &[f64] = if params.slope == SlopeSuppression::LineFit {
+            let mut z = rz[idx.clone()].to_vec();
+            remove_line(&rx[idx.clone()], &mut z, round);
+            line_fitted = z;
+            &line_fitted
+        } else {
+            &rz[idx.clone()]
+        };
         let cnt = sz.len();
         let mean = sz.iter().sum::<f64>() / cnt as f64;
         let maxf = |s: &[f64]| s.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -658,10 +659,10 @@ fn segment_msd(
             let h = cnt / 2;
             (maxf(&sz[..h]) + maxf(&sz[h..])) / 2.0 - mean
         } else {
-            maxf(&sz) - mean
+            maxf(sz) - mean
         };
-        let drop_ratio = raw_drop[k] as f64 / raw_count[k] as f64;
-        let spike_ratio = idx.iter().filter(|&&i| spike[i]).count() as f64 / cnt as f64;
+        let drop_ratio = raw_drop as f64 / raw_count as f64;
+        let spike_ratio = spike[idx].iter().filter(|&&s| s).count() as f64 / cnt as f64;
         let mut reasons = Vec::new();
         if drop_ratio > params.dropout_limit {
             reasons.push(format!(
@@ -692,6 +693,43 @@ fn segment_msd(
         });
     }
     Ok(segments)
+}
+
+/// The samples of each segment `(k L, (k+1) L]` (the first closed at 0) among the
+/// non-decreasing positions `v` (mm): `(k, first..end)` for every segment `k < nbins` that
+/// holds samples, in order of `k`. A position's segment is the least `k` with
+/// `v <= (k+1) L`, the product `(k+1) L` rounded as computed, so that a position on an edge
+/// belongs to the segment that ends there; negative positions belong to none. One search per
+/// segment, since the samples of a segment are consecutive.
+fn segment_runs(v: &[f64], seg: f64, nbins: usize) -> Vec<(usize, std::ops::Range<usize>)> {
+    let segment_of = |v: f64| -> usize {
+        let mut k = if v <= seg {
+            0
+        } else {
+            ((v / seg).ceil() as usize).saturating_sub(1)
+        };
+        // Correct the quotient's rounding: k L < v <= (k+1) L.
+        while k > 0 && v <= k as f64 * seg {
+            k -= 1;
+        }
+        while v > (k + 1) as f64 * seg {
+            k += 1;
+        }
+        k
+    };
+    let mut runs = Vec::new();
+    let mut i = v.partition_point(|&x| x < 0.0);
+    while i < v.len() {
+        let k = segment_of(v[i]);
+        if k >= nbins {
+            break;
+        }
+        let end = (k + 1) as f64 * seg;
+        let j = i + v[i..].partition_point(|&x| x <= end);
+        runs.push((k, i..j));
+        i = j;
+    }
+    runs
 }
 
 /// MPD, ETD and the spread of the segments' MSD (step 8) from the segments of the chain, in
@@ -784,6 +822,61 @@ mod tests {
         assert_eq!(z, [1.0, 1.0, 2.0, 3.0, 4.0, 4.0]);
         let mut all = [f64::NAN; 3];
         assert!(fill_dropouts(&x[..3], &mut all).is_err());
+    }
+
+    #[test]
+    fn ceil_quotients_is_ceil_bit_for_bit() {
+        // Positions on 0.1 mm grids far along a survey, on and next to the 0.5 mm group
+        // edges, halves (ties of the rounding by 2^52), zero of both signs, negatives,
+        // quotients at and above 2^52 and non-finite ones.
+        let two52 = 4_503_599_627_370_496.0f64;
+        let mut xs: Vec<f64> = (0..20_000u64).map(|r| r as f64 * 0.1).collect();
+        xs.extend((0..20_000u64).map(|r| (99_000_000 + r) as f64 * 0.1));
+        for e in [0.5, 1.0, 1.25, 2.5, 1e6, 0.5 * two52, two52, 2.0 * two52] {
+            xs.extend([e, e.next_up(), e.next_down(), -e, -e.next_up()]);
+        }
+        xs.extend([0.0, -0.0, 1e-300, -1e-300, f64::INFINITY, f64::NEG_INFINITY]);
+        for d in [0.5, 0.1, 3.0] {
+            let got = ceil_quotients(&xs, d);
+            for (x, g) in xs.iter().zip(&got) {
+                let want = (x / d).ceil();
+                assert_eq!(g.to_bits(), want.to_bits(), "ceil({x} / {d})");
+            }
+        }
+        let nan = ceil_quotients(&[f64::NAN], 0.5);
+        assert!(nan[0].is_nan());
+    }
+
+    #[test]
+    fn segment_runs_are_the_segments_of_each_position() {
+        // Against the position-by-position rule: the least k with v <= (k+1) L, the product
+        // as computed; positions on the 100 mm edges and next to them, and negative ones.
+        let seg = 100.0;
+        let mut v: Vec<f64> = vec![-3.0, -0.0, 0.0];
+        for r in 0..60_000u64 {
+            let x = r as f64 * 0.1;
+            v.extend([x.next_down(), x, x.next_up()]);
+        }
+        v.sort_by(f64::total_cmp);
+        let nbins = 55;
+        let by_position = |x: f64| -> Option<usize> {
+            if x < 0.0 {
+                return None;
+            }
+            let k = (0..).find(|&k| x <= (k + 1) as f64 * seg).unwrap();
+            (k < nbins).then_some(k)
+        };
+        let want: Vec<Option<usize>> = v.iter().map(|&x| by_position(x)).collect();
+        let mut got = vec![None; v.len()];
+        let runs = segment_runs(&v, seg, nbins);
+        assert_eq!(runs.len(), nbins);
+        for (k, r) in runs {
+            got[r].iter_mut().for_each(|g| *g = Some(k));
+        }
+        assert_eq!(got, want);
+        // A sample exactly on an edge closes the segment that ends there.
+        let edge = segment_runs(&[50.0, 100.0, 100.0f64.next_up(), 200.0], seg, 5);
+        assert_eq!(edge, vec![(0, 0..2), (1, 2..4)]);
     }
 
     #[test]

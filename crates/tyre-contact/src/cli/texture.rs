@@ -24,7 +24,11 @@
 //! power average of the windows' spectra (weighted by their samples). A profile of at most
 //! 12 m is one window: the in-memory result exactly.
 
+use std::collections::BTreeMap;
 use std::io::Write;
+use std::panic::AssertUnwindSafe;
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, Sender, channel};
 
 use crate::input::{InputArgs, LoadedInput};
 use anyhow::Context;
@@ -36,7 +40,6 @@ use profile_core::texture::{
     MpdParams, MpdResult, PlateParams, SegmentMsd, SlopeSuppression, mean_profile_depth,
     mean_profile_depth_profile, mean_profile_depth_window, summarise_segments,
 };
-use rayon::prelude::*;
 
 /// MPD parameter presets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -89,6 +92,9 @@ const WINDOW_CORE: f64 = 10.0;
 /// Length on either side of the middle (m): the high-pass filter's start-up (cut-off
 /// 174.2 mm, decay rate `2 pi 0.707 / 174.2 mm`) falls below 1e-22 over it.
 const WINDOW_MARGIN: f64 = 2.0;
+/// Windows analysed or waiting for a thread at once, per rayon thread: enough that no thread
+/// waits for the next window while the reader is parsing.
+const IN_FLIGHT_PER_THREAD: usize = 4;
 
 /// One streamed window: its number, first sample and heights.
 struct Window {
@@ -96,6 +102,223 @@ struct Window {
     first: usize,
     z: Vec<f64>,
     last: bool,
+}
+
+/// A window's analysis, sent back from its thread.
+struct Analysed {
+    index: usize,
+    samples: usize,
+    last: bool,
+    /// `Err` when the analysis panicked.
+    result: std::thread::Result<profile_core::Result<MpdResult>>,
+}
+
+/// The windowed analysis of a streamed profile (module documentation). Heights are pushed in
+/// order; each window is analysed on the rayon pool as soon as its samples are in, with at
+/// most `in_flight` windows handed out and not yet folded, so that the memory held is
+/// `in_flight` windows of `core + 2 margin` heights (plus the pieces not yet cut into
+/// windows); the results are folded in window order, so the output does not depend on
+/// which thread finishes first.
+struct Windowed {
+    name: String,
+    dx: f64,
+    params: Arc<MpdParams>,
+    /// Segments per window middle.
+    per_core: usize,
+    /// Samples of a window's middle and of each margin.
+    core: usize,
+    margin: usize,
+    /// Heights from sample `buf_start` on.
+    buf: Vec<f64>,
+    buf_start: usize,
+    /// Next window to hand out.
+    next: usize,
+    in_flight: usize,
+    /// `None`: rayon's global pool.
+    pool: Option<Arc<rayon::ThreadPool>>,
+    tx: Sender<Analysed>,
+    rx: Receiver<Analysed>,
+    /// Results come back in any order: those waiting for an earlier window.
+    waiting: BTreeMap<usize, Analysed>,
+    /// Next window to fold.
+    folded: usize,
+    segments: Vec<SegmentMsd>,
+    /// Per band (by centre wavelength): the summed weighted mean square and the weight.
+    bands: Vec<(f64, f64, f64)>,
+    spacing: Option<f64>,
+}
+
+impl Windowed {
+    fn new(
+        name: String,
+        dx: f64,
+        params: &MpdParams,
+        in_flight: usize,
+        pool: Option<Arc<rayon::ThreadPool>>,
+    ) -> Self {
+        let per_core = (WINDOW_CORE / params.segment_length).round().max(1.0) as usize;
+        let core = ((per_core as f64 * params.segment_length / dx).round() as usize).max(1);
+        let margin = (WINDOW_MARGIN / dx).round() as usize;
+        let (tx, rx) = channel();
+        Self {
+            name,
+            dx,
+            params: Arc::new(params.clone()),
+            per_core,
+            core,
+            margin,
+            buf: Vec::new(),
+            buf_start: 0,
+            next: 0,
+            in_flight: in_flight.max(1),
+            pool,
+            tx,
+            rx,
+            waiting: BTreeMap::new(),
+            folded: 0,
+            segments: Vec::new(),
+            bands: Vec::new(),
+            spacing: None,
+        }
+    }
+
+    /// Window `j` of the heights `..end` held in `buf`.
+    fn window(&self, j: usize, end: usize, last: bool) -> Window {
+        let a = (j * self.core).saturating_sub(self.margin);
+        let b = ((j + 1) * self.core + self.margin).min(end);
+        Window {
+            index: j,
+            first: a,
+            z: self.buf[a - self.buf_start..b - self.buf_start].to_vec(),
+            last,
+        }
+    }
+
+    /// The next heights of the profile: the windows they complete are handed out.
+    fn push(&mut self, piece: &[f64]) -> anyhow::Result<()> {
+        self.buf.extend_from_slice(piece);
+        let have = self.buf_start + self.buf.len();
+        let start = self.next;
+        while (self.next + 1) * self.core + self.margin < have {
+            let w = self.window(self.next, have, false);
+            self.submit(w)?;
+            self.next += 1;
+        }
+        if self.next > start {
+            let keep_from = (self.next * self.core).saturating_sub(self.margin);
+            self.buf.drain(..keep_from - self.buf_start);
+            self.buf_start = keep_from;
+        }
+        Ok(())
+    }
+
+    /// Hands `w` to the pool, first waiting for results while `in_flight` are out.
+    fn submit(&mut self, w: Window) -> anyhow::Result<()> {
+        while self.next - self.folded >= self.in_flight {
+            self.receive()?;
+        }
+        let (dx, params, tx) = (self.dx, self.params.clone(), self.tx.clone());
+        let job = move || {
+            let result = std::panic::catch_unwind(AssertUnwindSafe(|| {
+                mean_profile_depth_window(&w.z, dx, w.first, &params)
+            }));
+            // The receiver is gone only when the run stopped on an error.
+            let _ = tx.send(Analysed {
+                index: w.index,
+                samples: w.z.len(),
+                last: w.last,
+                result,
+            });
+        };
+        match &self.pool {
+            Some(pool) => pool.spawn(job),
+            None => rayon::spawn(job),
+        }
+        Ok(())
+    }
+
+    /// Waits for one result and folds every result now in order.
+    fn receive(&mut self) -> anyhow::Result<()> {
+        let a = self
+            .rx
+            .recv()
+            .map_err(|_| anyhow::anyhow!("{}: MPD: a window's analysis was lost", self.name))?;
+        self.waiting.insert(a.index, a);
+        while let Some(a) = self.waiting.remove(&self.folded) {
+            self.fold(a)?;
+            self.folded += 1;
+        }
+        Ok(())
+    }
+
+    /// Adds a window's segments of its middle and its spectrum, weighted by its samples.
+    fn fold(&mut self, a: Analysed) -> anyhow::Result<()> {
+        let r = match a.result {
+            Ok(r) => r.with_context(|| format!("{}: MPD", self.name))?,
+            Err(_) => anyhow::bail!(
+                "{}: MPD: the analysis of window {} failed",
+                self.name,
+                a.index
+            ),
+        };
+        let lo = a.index * self.per_core;
+        let hi = (a.index + 1) * self.per_core;
+        self.segments.extend(
+            r.segments
+                .into_iter()
+                .filter(|s| s.index >= lo && (a.last || s.index < hi)),
+        );
+        let weight = a.samples as f64;
+        for b in r.third_octave {
+            let power = 10f64.powf(b.level_db / 10.0) * weight;
+            match self.bands.iter_mut().find(|e| e.0 == b.wavelength) {
+                Some(e) => {
+                    e.1 += power;
+                    e.2 += weight;
+                }
+                None => self.bands.push((b.wavelength, power, weight)),
+            }
+        }
+        self.spacing.get_or_insert(r.spacing);
+        Ok(())
+    }
+
+    /// The result of the profile of `total` samples: the last windows analysed, every result
+    /// folded, and the segments summarised with the power average of the spectra.
+    fn finish(mut self, total: usize) -> anyhow::Result<MpdResult> {
+        let name = self.name.clone();
+        if self.next == 0 && total <= self.core + self.margin {
+            // One window: the whole profile, as in memory.
+            return mean_profile_depth_window(&self.buf, self.dx, 0, &self.params)
+                .with_context(|| format!("{name}: MPD"));
+        }
+        while self.next * self.core < total {
+            let last = (self.next + 1) * self.core >= total;
+            let w = self.window(self.next, total, last);
+            self.submit(w)?;
+            self.next += 1;
+        }
+        self.buf = Vec::new();
+        while self.folded < self.next {
+            self.receive()?;
+        }
+        let mut third_octave: Vec<WavelengthBand> = self
+            .bands
+            .iter()
+            .map(|&(wavelength, power, weight)| WavelengthBand {
+                wavelength,
+                level_db: 10.0 * (power / weight).log10(),
+            })
+            .collect();
+        third_octave.sort_by(|a, b| b.wavelength.total_cmp(&a.wavelength));
+        summarise_segments(
+            self.segments,
+            third_octave,
+            (0.0, (total - 1) as f64 * self.dx),
+            self.spacing.unwrap_or(self.dx),
+        )
+        .with_context(|| format!("{name}: MPD"))
+    }
 }
 
 /// The streamed run (module documentation).
@@ -107,107 +330,14 @@ fn run_stream(args: &Args, params: &MpdParams, stream: ProfileStream) -> anyhow:
         );
     }
     let dx = stream.dx();
-    let per_core = (WINDOW_CORE / params.segment_length).round().max(1.0) as usize;
-    let core = ((per_core as f64 * params.segment_length / dx).round() as usize).max(1);
-    let margin = (WINDOW_MARGIN / dx).round() as usize;
-    let mut buf: Vec<f64> = Vec::new();
-    let mut buf_start = 0usize;
-    let mut next = 0usize;
-    let mut segments: Vec<SegmentMsd> = Vec::new();
-    // Per band (by centre wavelength): the summed weighted mean square and the weight.
-    let mut bands: Vec<(f64, f64, f64)> = Vec::new();
-    let mut spacing = None;
-    let analyse = |windows: Vec<Window>,
-                   segments: &mut Vec<SegmentMsd>,
-                   bands: &mut Vec<(f64, f64, f64)>,
-                   spacing: &mut Option<f64>|
-     -> anyhow::Result<()> {
-        let results: Vec<MpdResult> = windows
-            .par_iter()
-            .map(|w| mean_profile_depth_window(&w.z, dx, w.first, params))
-            .collect::<Result<_, _>>()
-            .with_context(|| format!("{name}: MPD"))?;
-        for (w, r) in windows.iter().zip(results) {
-            let lo = w.index * per_core;
-            let hi = (w.index + 1) * per_core;
-            segments.extend(
-                r.segments
-                    .into_iter()
-                    .filter(|s| s.index >= lo && (w.last || s.index < hi)),
-            );
-            let weight = w.z.len() as f64;
-            for b in r.third_octave {
-                let power = 10f64.powf(b.level_db / 10.0) * weight;
-                match bands.iter_mut().find(|e| e.0 == b.wavelength) {
-                    Some(e) => {
-                        e.1 += power;
-                        e.2 += weight;
-                    }
-                    None => bands.push((b.wavelength, power, weight)),
-                }
-            }
-            spacing.get_or_insert(r.spacing);
-        }
-        Ok(())
-    };
-    let window = |buf: &[f64], buf_start: usize, j: usize, end: usize, last: bool| {
-        let a = (j * core).saturating_sub(margin);
-        let b = ((j + 1) * core + margin).min(end);
-        Window {
-            index: j,
-            first: a,
-            z: buf[a - buf_start..b - buf_start].to_vec(),
-            last,
-        }
-    };
-    let read = super::survey::run(stream, "texture", |piece| {
-        buf.extend_from_slice(piece);
-        let have = buf_start + buf.len();
-        let mut ready = Vec::new();
-        while (next + 1) * core + margin < have {
-            ready.push(window(&buf, buf_start, next, have, false));
-            next += 1;
-        }
-        if !ready.is_empty() {
-            analyse(ready, &mut segments, &mut bands, &mut spacing)?;
-            let keep_from = (next * core).saturating_sub(margin);
-            buf.drain(..keep_from - buf_start);
-            buf_start = keep_from;
-        }
-        Ok(())
-    })?;
+    let in_flight = IN_FLIGHT_PER_THREAD * rayon::current_num_threads();
+    let mut windowed = Windowed::new(name.clone(), dx, params, in_flight, None);
+    let read = super::survey::run(stream, "texture", |piece| windowed.push(piece))?;
     let Some(report) = read.report else {
         anyhow::bail!("{name}: stopped by Ctrl-C; MPD needs the whole profile");
     };
     let total = report.samples;
-    let result = if next == 0 && total <= core + margin {
-        // One window: the whole profile, as in memory.
-        mean_profile_depth_window(&buf, dx, 0, params).with_context(|| format!("{name}: MPD"))?
-    } else {
-        let mut rest = Vec::new();
-        let mut j = next;
-        while j * core < total {
-            let last = (j + 1) * core >= total;
-            rest.push(window(&buf, buf_start, j, total, last));
-            j += 1;
-        }
-        analyse(rest, &mut segments, &mut bands, &mut spacing)?;
-        let mut third_octave: Vec<WavelengthBand> = bands
-            .iter()
-            .map(|&(wavelength, power, weight)| WavelengthBand {
-                wavelength,
-                level_db: 10.0 * (power / weight).log10(),
-            })
-            .collect();
-        third_octave.sort_by(|a, b| b.wavelength.total_cmp(&a.wavelength));
-        summarise_segments(
-            segments,
-            third_octave,
-            (0.0, (total - 1) as f64 * dx),
-            spacing.unwrap_or(dx),
-        )
-        .with_context(|| format!("{name}: MPD"))?
-    };
+    let result = windowed.finish(total)?;
     let what = format!(
         "streamed profile of {total} samples at dx = {:.4} mm ({:.1} mm long), dropouts {:.2} % filled, in windows of {WINDOW_CORE} m",
         dx * 1e3,
@@ -370,4 +500,78 @@ fn human(name: &str, what: &str, preset: Preset, r: &MpdResult) -> String {
         w!("{:>15.2} {:>9.2}", b.wavelength * 1e3, b.level_db);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use profile_core::Profile;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// A rough road at 0.1 mm (m): a random walk, roughness of 1 mm and a spike every
+    /// 7919 samples, so that segments are valid and invalid.
+    fn road(samples: usize) -> Vec<f64> {
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        let mut walk = 0.0f64;
+        (0..samples)
+            .map(|r| {
+                walk = 0.999 * walk + rng.random_range(-0.05..0.05);
+                let spike = if r % 7919 == 100 { 6.0 } else { 0.0 };
+                (walk + rng.random_range(-0.5..0.5) + spike) * 1e-3
+            })
+            .collect()
+    }
+
+    /// The streamed analysis of `z`, handed over in pieces of `piece` heights, with at most
+    /// `in_flight` windows out, on a pool of `threads`.
+    fn streamed(z: &[f64], piece: usize, in_flight: usize, threads: usize) -> MpdResult {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut w = Windowed::new(
+            "road".into(),
+            1e-4,
+            &MpdParams::iso(),
+            in_flight,
+            Some(Arc::new(pool)),
+        );
+        for p in z.chunks(piece) {
+            w.push(p).unwrap();
+        }
+        w.finish(z.len()).unwrap()
+    }
+
+    /// Windows analysed in parallel and folded as they come give, bit for bit, the result of
+    /// one window at a time on one thread, whatever the pieces; and the segments are those
+    /// of the whole profile analysed in memory (to rounding; the module documentation).
+    #[test]
+    fn windows_in_parallel_are_the_windows_one_at_a_time() {
+        // 43.7 m: four full windows and a short last one.
+        let z = road(437_000);
+        let one = streamed(&z, 1 << 18, 1, 1);
+        assert_eq!(one.total_segments, 437);
+        assert!(one.valid_segments > 100 && one.valid_segments < 437);
+        let text = serde_json::to_string(&one).unwrap();
+        for (piece, in_flight, threads) in [(1 << 18, 8, 2), (12_345, 3, 2), (2_000_000, 16, 2)] {
+            let r = streamed(&z, piece, in_flight, threads);
+            assert_eq!(r, one, "pieces {piece}, {in_flight} in flight");
+            assert_eq!(serde_json::to_string(&r).unwrap(), text);
+        }
+        let mem =
+            mean_profile_depth_profile(&Profile::new(1e-4, z).unwrap(), &MpdParams::iso()).unwrap();
+        assert_eq!(mem.segments.len(), one.segments.len());
+        for (a, b) in mem.segments.iter().zip(&one.segments) {
+            assert_eq!((a.index, a.valid), (b.index, b.valid));
+            assert!(
+                (a.msd - b.msd).abs() < 1e-15,
+                "{}: {} vs {}",
+                a.index,
+                a.msd,
+                b.msd
+            );
+        }
+        assert!((mem.mpd - one.mpd).abs() < 1e-15);
+    }
 }

@@ -18,11 +18,21 @@
 //! Long surveys are streamed (`--stream`, and by default for text profiles larger than
 //! 64 MiB; not with reference plates, which need the whole profile): the profile is read
 //! piece by piece and analysed in windows of 10 m with 2 m on either side
-//! ([`profile_core::texture::mean_profile_depth_window`]), in parallel; each window keeps
-//! the segments of its middle 10 m, where the filters have forgotten the window's ends, so
-//! that the segments are those of the whole profile up to rounding. The spectrum is then the
-//! power average of the windows' spectra (weighted by their samples). A profile of at most
-//! 12 m is one window: the in-memory result exactly.
+//! ([`profile_core::texture::mean_profile_depth_window`]); each window keeps the segments of
+//! its middle 10 m, where the filters have forgotten the window's ends, so that the segments
+//! are those of the whole profile up to rounding. The spectrum is then the power average of
+//! the windows' spectra (weighted by their samples). A profile of at most 12 m is one window:
+//! the in-memory result exactly.
+//!
+//! A window goes to the rayon pool as soon as its samples are in, while this thread takes
+//! the next pieces from the reader (whose parsing shares the pool), so that both run at
+//! once. At most four windows per thread are out (analysed, waiting for a thread, or done
+//! and waiting for an earlier one): the memory held is bounded by those windows (14 m of
+//! heights each, 1.1 MB at 0.1 mm, plus the working arrays of the ones being analysed, a few
+//! times that), the samples not yet cut into windows (at most a window and a piece) and the
+//! reader's blocks, whatever the survey's length. The results are folded in window order,
+//! so the output is the same bit for bit whatever the number of threads or the order in
+//! which they finish.
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -509,15 +519,20 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    /// A rough road at 0.1 mm (m): a random walk, roughness of 1 mm and a spike every
-    /// 7919 samples, so that segments are valid and invalid.
+    /// A rough road at 0.1 mm (m): a random walk, roughness of 1 mm, and in every 17th
+    /// stretch of 100 mm a square wave of 6 mm at 1 mm, whose jumps make spikes, so that
+    /// some segments are invalid.
     fn road(samples: usize) -> Vec<f64> {
         let mut rng = ChaCha8Rng::seed_from_u64(17);
         let mut walk = 0.0f64;
         (0..samples)
             .map(|r| {
                 walk = 0.999 * walk + rng.random_range(-0.05..0.05);
-                let spike = if r % 7919 == 100 { 6.0 } else { 0.0 };
+                let spike = if (r / 1000) % 17 == 3 {
+                    6.0 * ((r / 5) % 2) as f64
+                } else {
+                    0.0
+                };
                 (walk + rng.random_range(-0.5..0.5) + spike) * 1e-3
             })
             .collect()
@@ -552,7 +567,11 @@ mod tests {
         let z = road(437_000);
         let one = streamed(&z, 1 << 18, 1, 1);
         assert_eq!(one.total_segments, 437);
-        assert!(one.valid_segments > 100 && one.valid_segments < 437);
+        assert!(
+            one.valid_segments > 350 && one.valid_segments < 430,
+            "{} valid",
+            one.valid_segments
+        );
         let text = serde_json::to_string(&one).unwrap();
         for (piece, in_flight, threads) in [(1 << 18, 8, 2), (12_345, 3, 2), (2_000_000, 16, 2)] {
             let r = streamed(&z, piece, in_flight, threads);

@@ -65,11 +65,12 @@ impl Biquad {
         [z0, r1 - a2 * z0]
     }
 
-    /// Filters `x` in place (transposed direct form II) from state `z`.
-    fn run(&self, x: &mut [f64], mut z: [f64; 2]) {
+    /// Filters the samples of `x` in place, in the iterator's order (transposed direct form
+    /// II), from state `z`.
+    fn run<'a>(&self, x: impl Iterator<Item = &'a mut f64>, mut z: [f64; 2]) {
         let [b0, b1, b2] = self.b;
         let [a1, a2] = self.a;
-        for v in x.iter_mut() {
+        for v in x {
             let xi = *v;
             let y = b0 * xi + z[0];
             z[0] = b1 * xi - a1 * y + z[1];
@@ -96,12 +97,13 @@ impl Biquad {
         ext.extend((1..=pad).map(|i| 2.0 * x[n - 1] - x[n - 1 - i]));
         let zi = self.zi();
         let x0 = ext[0];
-        self.run(&mut ext, [zi[0] * x0, zi[1] * x0]);
-        ext.reverse();
-        let y0 = ext[0];
-        self.run(&mut ext, [zi[0] * y0, zi[1] * y0]);
-        ext.reverse();
-        Ok(ext[pad..pad + n].to_vec())
+        self.run(ext.iter_mut(), [zi[0] * x0, zi[1] * x0]);
+        // The backward pass runs over the samples from the last (the reversed sequence).
+        let y0 = ext[n + 2 * pad - 1];
+        self.run(ext.iter_mut().rev(), [zi[0] * y0, zi[1] * y0]);
+        ext.truncate(pad + n);
+        ext.drain(..pad);
+        Ok(ext)
     }
 }
 
@@ -138,6 +140,42 @@ mod tests {
         assert!((h(0.0) - 1.0).abs() < 1e-12);
         let hp = butter2(Kind::High, 174.2, 0.5).unwrap();
         assert!((hp.b.iter().sum::<f64>()).abs() < 1e-15); // zero gain at DC
+    }
+
+    #[test]
+    fn filtfilt_is_the_pass_over_the_reversed_signal() {
+        // scipy's steps written out: odd extension, forward pass, the sequence reversed, the
+        // same forward recurrence again, reversed back; filtfilt gives them bit for bit.
+        let recurrence = |f: &Biquad, x: &mut [f64], mut z: [f64; 2]| {
+            for v in x.iter_mut() {
+                let y = f.b[0] * *v + z[0];
+                z[0] = f.b[1] * *v - f.a[0] * y + z[1];
+                z[1] = f.b[2] * *v - f.a[1] * y;
+                *v = y;
+            }
+        };
+        let x: Vec<f64> = (0..3001)
+            .map(|i| ((i * 7919) % 1013) as f64 * 1e-3 + (i as f64 * 0.37).sin())
+            .collect();
+        for (kind, cut) in [(Kind::Low, 2.4), (Kind::High, 174.2)] {
+            let f = butter2(kind, cut, 0.5).unwrap();
+            let (n, pad) = (x.len(), 9);
+            let mut ext: Vec<f64> = (1..=pad).rev().map(|i| 2.0 * x[0] - x[i]).collect();
+            ext.extend_from_slice(&x);
+            ext.extend((1..=pad).map(|i| 2.0 * x[n - 1] - x[n - 1 - i]));
+            let zi = f.zi();
+            let x0 = ext[0];
+            recurrence(&f, &mut ext, [zi[0] * x0, zi[1] * x0]);
+            ext.reverse();
+            let y0 = ext[0];
+            recurrence(&f, &mut ext, [zi[0] * y0, zi[1] * y0]);
+            ext.reverse();
+            let got = f.filtfilt(&x, pad).unwrap();
+            assert_eq!(got.len(), n);
+            for (a, b) in got.iter().zip(&ext[pad..pad + n]) {
+                assert_eq!(a.to_bits(), b.to_bits());
+            }
+        }
     }
 
     #[test]

@@ -330,6 +330,10 @@ fn par_mm(v: f64) -> f64 {
 /// Fills `NaN` in `z` in place: end runs take the nearest valid value, interior runs are
 /// interpolated linearly in `x`. Needs one valid value.
 fn fill_dropouts(x: &[f64], z: &mut [f64]) -> Result<()> {
+    // Nothing to fill (the common case), found by a pass without branches.
+    if !z.is_empty() && !z.iter().fold(false, |any, v| any | v.is_nan()) {
+        return Ok(());
+    }
     let n = z.len();
     let Some(first) = z.iter().position(|v| !v.is_nan()) else {
         return Err(ProfileError::Invalid(
@@ -700,7 +704,8 @@ fn segment_msd(
 /// holds samples, in order of `k`. A position's segment is the least `k` with
 /// `v <= (k+1) L`, the product `(k+1) L` rounded as computed, so that a position on an edge
 /// belongs to the segment that ends there; negative positions belong to none. One search per
-/// segment, since the samples of a segment are consecutive.
+/// segment (galloping from its first sample), since the samples of a segment are
+/// consecutive.
 fn segment_runs(v: &[f64], seg: f64, nbins: usize) -> Vec<(usize, std::ops::Range<usize>)> {
     let segment_of = |v: f64| -> usize {
         let mut k = if v <= seg {
@@ -725,7 +730,21 @@ fn segment_runs(v: &[f64], seg: f64, nbins: usize) -> Vec<(usize, std::ops::Rang
             break;
         }
         let end = (k + 1) as f64 * seg;
-        let j = i + v[i..].partition_point(|&x| x <= end);
+        // Galloping from i (v[i] <= end): the run's end is found among the next samples, not
+        // by a search over the whole rest.
+        let (mut lo, mut step) = (i, 1);
+        let hi = loop {
+            let h = lo + step;
+            if h >= v.len() {
+                break v.len();
+            }
+            if v[h] > end {
+                break h;
+            }
+            lo = h;
+            step *= 2;
+        };
+        let j = lo + 1 + v[lo + 1..hi].partition_point(|&x| x <= end);
         runs.push((k, i..j));
         i = j;
     }

@@ -40,7 +40,11 @@
 //! one bin and no band is estimated from a fraction of a bin). For a profile of length `L`
 //! the longest wavelength returned is therefore about `L / 4.3`.
 //!
-//! Memory is linear in `N` (one complex buffer).
+//! Memory is linear in `N` (one complex buffer). The plan of a record length (the FFT's
+//! twiddle factors, Rader's inner transforms for a length with a large prime factor, and the
+//! window's weights) is kept per thread for the last four lengths up to `2^20` samples, so
+//! that a survey analysed window by window, all windows of one length, builds it once; a
+//! kept plan is the one a fresh planner builds, so the spectrum is the same either way.
 
 use std::cell::RefCell;
 use std::sync::Arc;

@@ -386,7 +386,7 @@ fn decompose_heights(
 const MAX_BLOCK_LOG2: usize = 20;
 
 /// The smallest `K` with `2^K >= r`.
-fn ceil_log2(r: usize) -> usize {
+pub(crate) fn ceil_log2(r: usize) -> usize {
     let mut k = 0;
     while (1usize << k) < r {
         k += 1;
@@ -404,6 +404,16 @@ struct Walk {
     max: f64,
 }
 
+/// Samples of a chunk of the walk: the profile is cut into chunks of `CHUNK_SAMPLES` (whole
+/// level-0 windows, at least one), walked in parallel, and the chunks' sums are added in
+/// chunk order, so the result does not depend on the number of threads.
+pub(crate) const CHUNK_SAMPLES: usize = 1 << 20;
+
+/// Level-0 windows of `2^height` samples in a chunk.
+pub(crate) fn chunk_windows(height: usize) -> usize {
+    (CHUNK_SAMPLES >> height).max(1)
+}
+
 /// Every level's registration in one pass over the profile, level-0 window after level-0
 /// window (windows of `2^height` samples, `height = min(N, ceil(log2 R))`: coarser windows
 /// all hold the whole profile and add nothing).
@@ -414,79 +424,74 @@ struct Walk {
 /// depends only on the samples between them. So once a window's maxima are built, the
 /// region from the previous window's level-0 peak to this one's passes through all the
 /// levels while its samples, its maxima and its lists are in cache, and nothing but the
-/// heights and `registered_at` is ever as long as the profile. Each level's envelope sum is
-/// carried from one region to the next, so its terms are added in the reference's order; the
-/// profile's own sum (the last level) is taken in the same pass, in four lanes ([`LaneSum`]).
+/// heights and `registered_at` is ever as long as the profile.
+///
+/// For the same reason the profile splits, at the level-0 peaks of every
+/// [`chunk_windows`]-th window, into chunks that are walked independently, in parallel
+/// ([`walk_chunk`]), each owning the marks from just after its first peak to its last. In a
+/// chunk each level's envelope sum is carried from one region to the next in the
+/// reference's order, and the chunks' sums are then added in chunk order, as
+/// [`crate::reference`] adds its gaps' terms; the profile's own sum (the last level) is taken
+/// in the same pass, in four lanes ([`LaneSum`]) a chunk.
 ///
 /// `Err(())` when a height is not finite.
 fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, ()> {
+    use rayon::prelude::*;
     let r_len = z.len();
-    let block = 1usize << height;
-    let windows = r_len.div_ceil(block);
-    let mut maxima = WindowMaxima::new(height);
-    let mut registered_at: Vec<u8> = Vec::with_capacity(r_len);
+    let windows = r_len.div_ceil(1usize << height);
+    let per_chunk = chunk_windows(height);
+    let chunks = windows.div_ceil(per_chunk);
+    // The level-0 peaks that end every chunk but the last (whole windows, found as
+    // `WindowMaxima` finds them: the first highest sample).
+    let bounds: Vec<usize> = (1..chunks)
+        .map(|k| window_top(z, k * per_chunk - 1, height))
+        .collect();
+    // Zeroed memory is mapped as it is first written, by the chunk that owns it.
+    let mut registered_at = vec![0u8; r_len];
+    let mut owned: Vec<(usize, &mut [u8])> = Vec::with_capacity(chunks);
+    let mut rest: &mut [u8] = &mut registered_at;
+    let mut offset = 0;
+    for &b in &bounds {
+        let (mine, after) = rest.split_at_mut(b + 1 - offset);
+        owned.push((offset, mine));
+        rest = after;
+        offset = b + 1;
+    }
+    owned.push((offset, rest));
+    let parts: Vec<ChunkWalk> = owned
+        .into_par_iter()
+        .enumerate()
+        .map(|(k, (offset, marks))| {
+            let first = k * per_chunk;
+            let last = ((k + 1) * per_chunk).min(windows);
+            walk_chunk(
+                z,
+                (big_n, height, rule),
+                first..last,
+                Marks { offset, marks },
+            )
+        })
+        .collect::<Result<_, ()>>()?;
+
     let mut level0: Vec<u32> = Vec::with_capacity(windows);
-    let mut stats = Stats::new();
-    // registration levels 1..N-1 (index n), each with its windows of 2^(N-n) samples
     let mut sums = vec![0.0f64; big_n.max(1)];
     let mut peaks = vec![0usize; big_n.max(1)];
-    let mut cur: Vec<u32> = vec![0; 2 * block + 2];
-    let mut next: Vec<u32> = vec![0; 2 * block + 2];
-    let mut region =
-        |maxima: &WindowMaxima, registered_at: &mut [u8], first: &[u32], head: bool, tail: bool| {
-            cur[..first.len()].copy_from_slice(first);
-            let mut len = first.len();
-            for n in 1..big_n {
-                let level = Registration {
-                    z,
-                    maxima: maxima.level(big_n - n),
-                    k: big_n - n,
-                    rule,
-                };
-                let done = level.region(
-                    &cur[..len],
-                    &mut next,
-                    &mut sums[n],
-                    registered_at,
-                    n as u8,
-                    head,
-                    tail,
-                );
-                // the region's last entry is the next region's first
-                peaks[n] += done - usize::from(!tail);
-                std::mem::swap(&mut cur, &mut next);
-                len = done;
-            }
-        };
-    for w in 0..windows {
-        let start = w * block;
-        let end = (start + block).min(r_len);
-        if !maxima.build(z, w, &mut stats) {
-            return Err(());
+    let (mut profile_sum, mut min, mut max) = (0.0, f64::INFINITY, f64::NEG_INFINITY);
+    for (k, part) in parts.iter().enumerate() {
+        level0.extend_from_slice(&part.level0);
+        for n in 1..big_n {
+            sums[n] = if k == 0 {
+                part.sums[n]
+            } else {
+                sums[n] + part.sums[n]
+            };
+            peaks[n] += part.peaks[n];
         }
-        registered_at.resize(end, big_n as u8);
-        let p = maxima.top(w);
-        registered_at[p as usize] = 0;
-        level0.push(p);
-        if w == 0 {
-            region(&maxima, &mut registered_at, &[p], true, false);
-        } else {
-            region(
-                &maxima,
-                &mut registered_at,
-                &[level0[w - 1], p],
-                false,
-                false,
-            );
-        }
+        let (s, lo, hi) = part.stats.finish();
+        profile_sum = if k == 0 { s } else { profile_sum + s };
+        min = min.min(lo);
+        max = max.max(hi);
     }
-    region(
-        &maxima,
-        &mut registered_at,
-        &[level0[windows - 1]],
-        false,
-        true,
-    );
     let mut means = Vec::with_capacity(big_n + 1);
     let mut counts = Vec::with_capacity(big_n + 1);
     if big_n > 0 {
@@ -497,7 +502,6 @@ fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, 
         means.push(sums[n] / r_len as f64);
         counts.push(peaks[n]);
     }
-    let (profile_sum, min, max) = stats.finish();
     means.push(profile_sum / r_len as f64);
     counts.push(r_len);
     Ok(Walk {
@@ -506,6 +510,113 @@ fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, 
         counts,
         min,
         max,
+    })
+}
+
+/// The first highest sample of the whole level-0 window `w` (windows of `2^height`).
+fn window_top(z: &[f64], w: usize, height: usize) -> usize {
+    let start = w << height;
+    let window = &z[start..start + (1usize << height)];
+    let highest = window.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    start + window.iter().position(|&v| v == highest).unwrap_or(0)
+}
+
+/// The registration marks a chunk owns: `marks[i]` is sample `offset + i`'s.
+pub(crate) struct Marks<'a> {
+    pub(crate) offset: usize,
+    pub(crate) marks: &'a mut [u8],
+}
+
+/// What a chunk of the walk gives: its level-0 peaks, every level's envelope sum over its
+/// regions and its peaks (each region's last entry left to the next region), and the
+/// statistics of its samples.
+struct ChunkWalk {
+    level0: Vec<u32>,
+    sums: Vec<f64>,
+    peaks: Vec<usize>,
+    stats: Stats,
+}
+
+/// The walk ([`walk`]) over the level-0 windows `windows` (a chunk): the regions that end at
+/// their peaks, from the peak of the window before (the profile's start for the first
+/// chunk), and after the last peak for the last chunk. `marks` holds the samples from just
+/// after that first peak to the chunk's last peak (to the profile's end for the last chunk).
+fn walk_chunk(
+    z: &[f64],
+    (big_n, height, rule): (usize, usize, PeakRule),
+    windows: std::ops::Range<usize>,
+    mut marks: Marks<'_>,
+) -> Result<ChunkWalk, ()> {
+    let r_len = z.len();
+    let block = 1usize << height;
+    let head = windows.start == 0;
+    let tail = windows.end == r_len.div_ceil(block);
+    marks.marks.fill(big_n as u8);
+    let mut maxima = WindowMaxima::new(height);
+    let mut level0: Vec<u32> = Vec::with_capacity(windows.len());
+    let mut stats = Stats::new();
+    let mut sums = vec![0.0f64; big_n.max(1)];
+    let mut peaks = vec![0usize; big_n.max(1)];
+    let mut cur: Vec<u32> = vec![0; 2 * block + 2];
+    let mut next: Vec<u32> = vec![0; 2 * block + 2];
+    let mut region = |maxima: &WindowMaxima, marks: &mut Marks<'_>, first: &[u32], edges| {
+        let (head, tail) = edges;
+        cur[..first.len()].copy_from_slice(first);
+        let mut len = first.len();
+        for n in 1..big_n {
+            let level = Registration {
+                z,
+                maxima: maxima.level(big_n - n),
+                k: big_n - n,
+                rule,
+            };
+            let done = level.region(
+                &cur[..len],
+                &mut next,
+                &mut sums[n],
+                marks,
+                n as u8,
+                head,
+                tail,
+            );
+            // the region's last entry is the next region's first
+            peaks[n] += done - usize::from(!tail);
+            std::mem::swap(&mut cur, &mut next);
+            len = done;
+        }
+    };
+    // The peak before the chunk, from its window's maxima (its samples counted by the chunk
+    // before).
+    let mut before = None;
+    if !head {
+        let w = windows.start - 1;
+        if !maxima.build(z, w, &mut Stats::new()) {
+            return Err(());
+        }
+        before = Some(maxima.top(w));
+    }
+    for w in windows {
+        if !maxima.build(z, w, &mut stats) {
+            return Err(());
+        }
+        let p = maxima.top(w);
+        marks.marks[p as usize - marks.offset] = 0;
+        level0.push(p);
+        match before {
+            None => region(&maxima, &mut marks, &[p], (true, false)),
+            Some(a) => region(&maxima, &mut marks, &[a, p], (false, false)),
+        }
+        before = Some(p);
+    }
+    if tail {
+        let last = level0[level0.len() - 1];
+        region(&maxima, &mut marks, &[last], (false, true));
+    }
+    Ok(ChunkWalk {
+        level0,
+        sums,
+        peaks,
+        stats,
     })
 }
 
@@ -738,12 +849,57 @@ impl ContactCounter {
     }
 
     /// `(runs, samples in runs)` of `z > threshold` for every threshold given to [`Self::new`].
+    /// The profile's chunks ([`CHUNK_SAMPLES`]) are counted in parallel, each from the rank
+    /// of the sample before it, and their histograms added (integers, so exactly).
     pub(crate) fn count(&self, z: &[f64]) -> Vec<(usize, usize)> {
+        use rayon::prelude::*;
+        let k = self.sorted.len() + 1;
+        let pairs = z
+            .par_chunks(CHUNK_SAMPLES)
+            .enumerate()
+            .map(|(i, piece)| {
+                let prev = match (i * CHUNK_SAMPLES).checked_sub(1) {
+                    Some(r) => self.rank_in(self.bucket(z[r]), z[r]),
+                    None => 0,
+                };
+                self.pairs(piece, prev)
+            })
+            .reduce(
+                || vec![0usize; k * k],
+                |mut a, b| {
+                    for (x, y) in a.iter_mut().zip(b) {
+                        *x += y;
+                    }
+                    a
+                },
+            );
+        // runs[j] = sum over a <= j < b, above[j] = sum over b > j
+        let distinct: Vec<(usize, usize)> = (0..k - 1)
+            .map(|j| {
+                let mut runs = 0;
+                let mut above = 0;
+                for a in 0..k {
+                    for b in j + 1..k {
+                        let h = pairs[a * k + b];
+                        above += h;
+                        if a <= j {
+                            runs += h;
+                        }
+                    }
+                }
+                (runs, above)
+            })
+            .collect();
+        self.index_of.iter().map(|&j| distinct[j]).collect()
+    }
+
+    /// The histogram of the rank pairs `(rank(r-1), rank(r))` of the samples of `z`, the
+    /// rank before the first being `prev`; pair `(a, b)` at `a k + b`, `k` ranks.
+    fn pairs(&self, z: &[f64], mut prev: usize) -> Vec<usize> {
         let k = self.sorted.len() + 1;
         // Four interleaved histograms, so that repeated pairs do not wait on each other.
         const WAYS: usize = 4;
         let mut hist = vec![0usize; WAYS * k * k];
-        let mut prev = 0usize;
         // The buckets of a chunk first (a loop without branches, which vectorises), then the
         // ranks and the histogram.
         const CHUNK: usize = 256;
@@ -773,24 +929,7 @@ impl ContactCounter {
                 *p += h;
             }
         }
-        // runs[j] = sum over a <= j < b, above[j] = sum over b > j
-        let distinct: Vec<(usize, usize)> = (0..k - 1)
-            .map(|j| {
-                let mut runs = 0;
-                let mut above = 0;
-                for a in 0..k {
-                    for b in j + 1..k {
-                        let h = pairs[a * k + b];
-                        above += h;
-                        if a <= j {
-                            runs += h;
-                        }
-                    }
-                }
-                (runs, above)
-            })
-            .collect();
-        self.index_of.iter().map(|&j| distinct[j]).collect()
+        pairs
     }
 }
 #[cfg(test)]

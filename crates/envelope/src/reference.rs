@@ -9,20 +9,30 @@
 
 use profile_core::Profile;
 
-use crate::decompose::{LaneSum, finest_level, interpolate_peaks};
+use crate::decompose::{LaneSum, ceil_log2, chunk_windows, finest_level, interpolate_peaks};
 use crate::{Decomposition, EnvelopeError, EnvelopeParams, Level, PeakRule};
 
-/// Sum over all samples of the envelope through `peaks`, in closed form per gap.
-fn envelope_sum(z: &[f64], peaks: &[usize]) -> f64 {
+/// Sum over all samples of the envelope through `peaks`, in closed form per gap, the gaps'
+/// terms added in order and a new partial sum started at each of `bounds` (peaks of every
+/// level, ascending), the partial sums then added in order: the decomposition's chunks.
+fn envelope_sum(z: &[f64], peaks: &[usize], bounds: &[usize]) -> f64 {
     let first = peaks[0];
     let last = peaks[peaks.len() - 1];
+    let mut total: Option<f64> = None;
     let mut s = z[first] * first as f64;
+    let mut bound = bounds.iter().peekable();
     for pair in peaks.windows(2) {
         let (a, b) = (pair[0], pair[1]);
+        if bound.peek() == Some(&&a) {
+            bound.next();
+            total = Some(total.map_or(s, |t| t + s));
+            s = 0.0;
+        }
         let g = (b - a) as f64;
         s += g * z[a] + (z[b] - z[a]) * (g - 1.0) / 2.0;
     }
-    s + z[last] * (z.len() - last) as f64
+    s += z[last] * (z.len() - last) as f64;
+    total.map_or(s, |t| t + s)
 }
 
 /// Decomposes one profile level by level (`docs/method.md`, section 2): the same result as
@@ -55,6 +65,12 @@ pub fn decompose(
     let mut envelopes = params.keep_envelopes.then(Vec::new);
     let mut wbar0 = 0.0;
     let mut wbar_prev = 0.0;
+    // The decomposition's chunks: whole level-0 windows, ending at the level-0 peaks in
+    // `bounds` (the last window of every chunk but the last), `chunk` samples each.
+    let height = big_n.min(ceil_log2(r_len));
+    let per_chunk = chunk_windows(height);
+    let chunk = per_chunk << height;
+    let mut bounds: Vec<usize> = Vec::new();
 
     for n in 0..=big_n {
         let q = 1usize << (big_n - n);
@@ -70,14 +86,32 @@ pub fn decompose(
         }
         merge_sorted(&peaks, &added, &mut merged);
         std::mem::swap(&mut peaks, &mut merged);
+        if n == 0 {
+            // one level-0 peak a window
+            bounds = peaks
+                .iter()
+                .skip(per_chunk - 1)
+                .step_by(per_chunk)
+                .copied()
+                .filter(|&p| p < peaks[peaks.len() - 1])
+                .collect();
+        }
 
-        // the last envelope is the profile: its sum in the decomposition's lanes
+        // the last envelope is the profile: its sum in the decomposition's lanes and chunks;
+        // level 0's in one piece
         let sum = if n == big_n {
-            let mut lanes = LaneSum::new();
-            lanes.add(&z);
-            lanes.total()
+            let mut total: Option<f64> = None;
+            for piece in z.chunks(chunk) {
+                let mut lanes = LaneSum::new();
+                lanes.add(piece);
+                let t = lanes.total();
+                total = Some(total.map_or(t, |s| s + t));
+            }
+            total.unwrap_or(0.0)
+        } else if n == 0 {
+            envelope_sum(&z, &peaks, &[])
         } else {
-            envelope_sum(&z, &peaks)
+            envelope_sum(&z, &peaks, &bounds)
         };
         let wbar = sum / r_len as f64;
         if n == 0 {

@@ -4,7 +4,7 @@
 //! of its new peaks in one walk over it.
 
 use crate::PeakRule;
-use crate::decompose::Stats;
+use crate::decompose::{Marks, Stats};
 
 /// Registration at the level `n` with windows of `2^k` samples (`k >= 1`) against the
 /// previous level's peaks `prev`. A candidate `c` in the gap `(a, b)` is registered when
@@ -29,23 +29,23 @@ impl Registration<'_> {
     /// entries). `sum` carries the level's envelope sum from the regions before, in the
     /// reference's order: the region that holds the profile's start (`head`) starts it with
     /// the flat part before the first peak, the one that holds its end (`tail`) closes it
-    /// with the flat part after the last. Returns the length of the merged list.
+    /// with the flat part after the last. The new peaks are marked in `marks`, which holds
+    /// the region's samples after its first entry (and that entry too in the `head` region,
+    /// where it may be new). Returns the length of the merged list.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn region(
         &self,
         prev: &[u32],
         out: &mut [u32],
         sum: &mut f64,
-        registered_at: &mut [u8],
+        marks: &mut Marks<'_>,
         n: u8,
         head: bool,
         tail: bool,
     ) -> usize {
         match self.rule {
-            PeakRule::MiddleThird => {
-                self.walk::<false>(prev, out, sum, registered_at, n, head, tail)
-            }
-            PeakRule::Ordered => self.walk::<true>(prev, out, sum, registered_at, n, head, tail),
+            PeakRule::MiddleThird => self.walk::<false>(prev, out, sum, marks, n, head, tail),
+            PeakRule::Ordered => self.walk::<true>(prev, out, sum, marks, n, head, tail),
         }
     }
 
@@ -60,7 +60,7 @@ impl Registration<'_> {
         prev: &[u32],
         out: &mut [u32],
         sum: &mut f64,
-        registered_at: &mut [u8],
+        marks: &mut Marks<'_>,
         n: u8,
         head: bool,
         tail: bool,
@@ -93,9 +93,14 @@ impl Registration<'_> {
             }
         }
 
-        // A previous level's peak keeps its (lower) level, a new one takes `n`.
+        // A previous level's peak keeps its (lower) level, a new one takes `n`; outside the
+        // head region the first entry is a level-0 peak.
         let e0 = out[0] as usize;
-        registered_at[e0] = registered_at[e0].min(n);
+        let offset = marks.offset;
+        let marks = &mut *marks.marks;
+        if head {
+            marks[e0 - offset] = marks[e0 - offset].min(n);
+        }
         let mut z_last = z[e0];
         let mut s = if head { z_last * e0 as f64 } else { *sum };
         let mut at = e0 as u32;
@@ -104,7 +109,7 @@ impl Registration<'_> {
             // a gap's length in 32 bits converts to a float in one instruction
             let g = f64::from(c - at);
             s += g * z_last + (zc - z_last) * (g - 1.0) / 2.0;
-            let slot = &mut registered_at[c as usize];
+            let slot = &mut marks[c as usize - offset];
             *slot = (*slot).min(n);
             at = c;
             z_last = zc;

@@ -123,3 +123,46 @@ fn captif_fixture() {
         }
     }
 }
+
+/// A profile of several of the walk's chunks (2^20 samples each, walked in parallel and
+/// their sums added in order): equal to the reference, which adds its terms in the same
+/// chunks, and the same whatever the number of threads. Rough heights, and integer heights
+/// with many ties (so that chunk ends fall on tied maxima).
+#[test]
+fn several_chunks_any_threads() {
+    let samples = (2 << 20) + 12_345;
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut walk = 0.0f64;
+    let rough: Vec<f64> = (0..samples)
+        .map(|_| {
+            walk = 0.995 * walk + rng.random_range(-1e-4..1e-4);
+            walk + rng.random_range(-5e-4..5e-4)
+        })
+        .collect();
+    let ties: Vec<f64> = (0..samples)
+        .map(|_| f64::from(rng.random_range(-2i32..3)) * 1e-3)
+        .collect();
+    for (z, levels) in [
+        (rough, LevelSpec::Coarsest(0.2)),
+        (ties, LevelSpec::Levels(9)),
+    ] {
+        let p = Profile::new(1e-4, z).unwrap();
+        for rule in [PeakRule::MiddleThird, PeakRule::Ordered] {
+            let params = EnvelopeParams {
+                levels,
+                rule,
+                detrend: true,
+                keep_envelopes: false,
+            };
+            assert_same(&p, &params);
+            let in_pool = |threads: usize| {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                text(&pool.install(|| decompose(&p, &params).unwrap()))
+            };
+            assert!(in_pool(1) == in_pool(3), "{levels:?} {rule:?}");
+        }
+    }
+}

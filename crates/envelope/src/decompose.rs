@@ -464,12 +464,12 @@ fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, 
         .map(|(k, (offset, marks))| {
             let first = k * per_chunk;
             let last = ((k + 1) * per_chunk).min(windows);
-            walk_chunk(
+            pulp::Arch::new().dispatch(ChunkOp {
                 z,
-                (big_n, height, rule),
-                first..last,
-                Marks { offset, marks },
-            )
+                shape: (big_n, height, rule),
+                windows: first..last,
+                marks: Marks { offset, marks },
+            })
         })
         .collect::<Result<_, ()>>()?;
 
@@ -537,10 +537,30 @@ struct ChunkWalk {
     stats: Stats,
 }
 
+/// [`walk_chunk`] as a [`pulp::WithSimd`] operation, so that the whole chunk's walk is
+/// inlined into, and compiled for, the vector extensions the CPU has (the same operations:
+/// the same numbers).
+struct ChunkOp<'a> {
+    z: &'a [f64],
+    shape: (usize, usize, PeakRule),
+    windows: std::ops::Range<usize>,
+    marks: Marks<'a>,
+}
+
+impl pulp::WithSimd for ChunkOp<'_> {
+    type Output = Result<ChunkWalk, ()>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        walk_chunk(self.z, self.shape, self.windows, self.marks)
+    }
+}
+
 /// The walk ([`walk`]) over the level-0 windows `windows` (a chunk): the regions that end at
 /// their peaks, from the peak of the window before (the profile's start for the first
 /// chunk), and after the last peak for the last chunk. `marks` holds the samples from just
 /// after that first peak to the chunk's last peak (to the profile's end for the last chunk).
+#[inline(always)]
 fn walk_chunk(
     z: &[f64],
     (big_n, height, rule): (usize, usize, PeakRule),
@@ -559,10 +579,37 @@ fn walk_chunk(
     let mut peaks = vec![0usize; big_n.max(1)];
     let mut cur: Vec<u32> = vec![0; 2 * block + 2];
     let mut next: Vec<u32> = vec![0; 2 * block + 2];
-    let mut region = |maxima: &WindowMaxima, marks: &mut Marks<'_>, first: &[u32], edges| {
-        let (head, tail) = edges;
-        cur[..first.len()].copy_from_slice(first);
-        let mut len = first.len();
+    // The peak before the chunk, from its window's maxima (its samples counted by the chunk
+    // before).
+    let mut before = None;
+    if !head {
+        let w = windows.start - 1;
+        if !maxima.build(z, w, &mut Stats::new()) {
+            return Err(());
+        }
+        before = Some(maxima.top(w));
+    }
+    // A region a window, from the peak before to the window's; then, in the last chunk, the
+    // region after the last peak. One call site, so that it is inlined.
+    for w in windows.start..windows.end + usize::from(tail) {
+        let (first, edges) = if w < windows.end {
+            if !maxima.build(z, w, &mut stats) {
+                return Err(());
+            }
+            let p = maxima.top(w);
+            marks.marks[p as usize - marks.offset] = 0;
+            level0.push(p);
+            let first = match before {
+                None => ([p, 0], 1, (true, false)),
+                Some(a) => ([a, p], 2, (false, false)),
+            };
+            before = Some(p);
+            (first.0, (first.1, first.2))
+        } else {
+            ([level0[level0.len() - 1], 0], (1, (false, true)))
+        };
+        let (mut len, (head, tail)) = edges;
+        cur[..len].copy_from_slice(&first[..len]);
         for n in 1..big_n {
             let level = Registration {
                 z,
@@ -574,7 +621,7 @@ fn walk_chunk(
                 &cur[..len],
                 &mut next,
                 &mut sums[n],
-                marks,
+                &mut marks,
                 n as u8,
                 head,
                 tail,
@@ -584,33 +631,6 @@ fn walk_chunk(
             std::mem::swap(&mut cur, &mut next);
             len = done;
         }
-    };
-    // The peak before the chunk, from its window's maxima (its samples counted by the chunk
-    // before).
-    let mut before = None;
-    if !head {
-        let w = windows.start - 1;
-        if !maxima.build(z, w, &mut Stats::new()) {
-            return Err(());
-        }
-        before = Some(maxima.top(w));
-    }
-    for w in windows {
-        if !maxima.build(z, w, &mut stats) {
-            return Err(());
-        }
-        let p = maxima.top(w);
-        marks.marks[p as usize - marks.offset] = 0;
-        level0.push(p);
-        match before {
-            None => region(&maxima, &mut marks, &[p], (true, false)),
-            Some(a) => region(&maxima, &mut marks, &[a, p], (false, false)),
-        }
-        before = Some(p);
-    }
-    if tail {
-        let last = level0[level0.len() - 1];
-        region(&maxima, &mut marks, &[last], (false, true));
     }
     Ok(ChunkWalk {
         level0,
@@ -640,6 +660,7 @@ impl LaneSum {
     }
 
     /// Adds the next samples.
+    #[inline(always)]
     pub(crate) fn add(&mut self, piece: &[f64]) {
         let mut piece = piece;
         while self.next % 4 != 0 {
@@ -687,6 +708,7 @@ impl Stats {
     }
 
     /// Adds the samples of `piece`; false when one of them is not finite.
+    #[inline(always)]
     pub(crate) fn add(&mut self, piece: &[f64]) -> bool {
         let mut nonfinite = 0.0f64;
         for &v in piece {
@@ -704,6 +726,7 @@ impl Stats {
     /// `val`, in one pass: two pairs a step, each of the four samples in its own lane of the
     /// sum, of the finiteness check and (with the one two on) of the extremes, so that nothing
     /// waits on the step before.
+    #[inline(always)]
     pub(crate) fn add_pairs(
         &mut self,
         piece: &[f64],
@@ -827,7 +850,7 @@ impl ContactCounter {
         c
     }
 
-    #[inline]
+    #[inline(always)]
     fn bucket(&self, v: f64) -> usize {
         // Clamped to [0, BUCKETS - 1] and rounded to the nearest integer by adding 2^52 (the
         // integer is then the low bits of the sum): monotone in v, and cheaper than a
@@ -837,7 +860,7 @@ impl ContactCounter {
     }
 
     /// The rank of `v`, whose bucket is `i`.
-    #[inline]
+    #[inline(always)]
     fn rank_in(&self, i: usize, v: f64) -> usize {
         let i = i & (BUCKETS - 1);
         let mut r = self.first[i] as usize;
@@ -862,7 +885,11 @@ impl ContactCounter {
                     Some(r) => self.rank_in(self.bucket(z[r]), z[r]),
                     None => 0,
                 };
-                self.pairs(piece, prev)
+                pulp::Arch::new().dispatch(PairsOp {
+                    counter: self,
+                    z: piece,
+                    prev,
+                })
             })
             .reduce(
                 || vec![0usize; k * k],
@@ -895,6 +922,7 @@ impl ContactCounter {
 
     /// The histogram of the rank pairs `(rank(r-1), rank(r))` of the samples of `z`, the
     /// rank before the first being `prev`; pair `(a, b)` at `a k + b`, `k` ranks.
+    #[inline(always)]
     fn pairs(&self, z: &[f64], mut prev: usize) -> Vec<usize> {
         let k = self.sorted.len() + 1;
         // Four interleaved histograms, so that repeated pairs do not wait on each other.
@@ -932,6 +960,23 @@ impl ContactCounter {
         pairs
     }
 }
+/// [`ContactCounter::pairs`] as a [`pulp::WithSimd`] operation, compiled for the vector
+/// extensions the CPU has.
+struct PairsOp<'a> {
+    counter: &'a ContactCounter,
+    z: &'a [f64],
+    prev: usize,
+}
+
+impl pulp::WithSimd for PairsOp<'_> {
+    type Output = Vec<usize>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        self.counter.pairs(self.z, self.prev)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

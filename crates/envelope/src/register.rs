@@ -33,6 +33,7 @@ impl Registration<'_> {
     /// the region's samples after its first entry (and that entry too in the `head` region,
     /// where it may be new). Returns the length of the merged list.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     pub(crate) fn region(
         &self,
         prev: &[u32],
@@ -124,6 +125,7 @@ impl Registration<'_> {
 
     /// The candidates registered in the gap before the first peak or after the last, where the
     /// previous envelope is flat at `w_prev`.
+    #[inline(always)]
     fn edge_gap<const ORDERED: bool>(
         &self,
         a: usize,
@@ -235,6 +237,7 @@ impl WindowMaxima {
     /// Builds the entries of level-0 window `w` (samples `w 2^H ..`) of `z`, and adds those
     /// samples to `stats` (in the same pass when the window is whole); false when one of them
     /// is not finite.
+    #[inline(always)]
     pub(crate) fn build(&mut self, z: &[f64], w: usize, stats: &mut Stats) -> bool {
         let h = self.height;
         let start = w << h;

@@ -244,7 +244,9 @@ pub(crate) fn interpolate_peaks(z: &[f64], peaks: &[usize]) -> Vec<f64> {
 /// - a second pass counts the contact runs and the samples above every level's mean
 ///   envelope at once (the contact counter).
 ///
-/// The crate docs' "Cost" section gives the measured figures.
+/// Both passes run in parallel (rayon) over chunks of 2^20 samples, with the same result
+/// whatever the number of threads: the chunks' sums are added in chunk order, as the
+/// reference adds them. The crate docs' "Cost" section gives the measured figures.
 ///
 /// ```
 /// use envelope::{decompose, EnvelopeParams, LevelSpec};
@@ -317,7 +319,7 @@ fn decompose_heights(
     }
     let first_non_finite = |z: &[f64]| z.iter().position(|v| !v.is_finite());
     let mut z = match heights {
-        Heights::Borrowed(src) => src.to_vec(),
+        Heights::Borrowed(src) => parallel_copy(src),
         Heights::Owned(z) => z,
     };
     if params.detrend {
@@ -379,6 +381,20 @@ fn decompose_heights(
         registered_at,
         envelopes,
     })
+}
+
+/// A copy of `src` made in chunks in parallel: fresh memory is mapped a page at a time as it
+/// is first written, which costs more than the copy itself, and the threads share that.
+fn parallel_copy(src: &[f64]) -> Vec<f64> {
+    use rayon::prelude::*;
+    if src.len() <= CHUNK_SAMPLES {
+        return src.to_vec();
+    }
+    let mut z = vec![0.0; src.len()];
+    z.par_chunks_mut(CHUNK_SAMPLES)
+        .zip(src.par_chunks(CHUNK_SAMPLES))
+        .for_each(|(to, from)| to.copy_from_slice(from));
+    z
 }
 
 /// The largest level-0 window (in powers of two) held in the window maxima; its two windows

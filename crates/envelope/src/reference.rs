@@ -6,6 +6,12 @@
 //! candidates one by one against the previous level's peaks, merges the two sorted lists, sums
 //! the mean envelope in closed form over the peak gaps and counts the contact runs in a pass
 //! over the samples: about a dozen passes over the samples a level.
+//!
+//! The sums are added in the decomposition's order: a profile of more than 2^20 samples is
+//! cut into chunks of 2^20 samples (whole level-0 windows, ending at a level-0 peak), each
+//! chunk's terms are summed in order and the chunks' sums then added in order; the profile's
+//! own sum (the last level) in four lanes a chunk. A profile of one chunk is summed in one
+//! piece, term after term.
 
 use profile_core::Profile;
 

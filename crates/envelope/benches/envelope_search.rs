@@ -11,7 +11,7 @@ use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, 
 use envelope::{decompose, decompose_owned, reference};
 
 mod common;
-use common::{params, profile, vector_max};
+use common::{params, profile, vector_max, vector_max_parallel};
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("envelope_search");
@@ -44,6 +44,12 @@ fn bench(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("vector_max", samples), &p, |b, p| {
             b.iter(|| vector_max(black_box(&p.z)))
         });
+        // the same on every core, the floor of the decomposition's parallel chunks
+        group.bench_with_input(
+            BenchmarkId::new("vector_max_parallel", samples),
+            &p,
+            |b, p| b.iter(|| vector_max_parallel(black_box(&p.z))),
+        );
         // the samples copied into freshly allocated memory (page faults included), as the
         // borrowing decomposition's result must hold them
         group.bench_with_input(BenchmarkId::new("copy", samples), &p, |b, p| {

@@ -13,7 +13,7 @@ use std::time::Instant;
 
 #[path = "../benches/common/mod.rs"]
 mod common;
-use common::{params, profile, vector_max};
+use common::{params, profile, vector_max, vector_max_parallel};
 
 /// User + system CPU seconds of this process.
 fn cpu() -> f64 {
@@ -32,10 +32,11 @@ fn main() {
     let (n, reps) = (arg(1, 10_000_000), arg(2, 10));
     let p = profile(n);
     let params = params();
-    // CPU and wall seconds of: decompose, a clone and decompose_owned, a clone, vector_max
-    let mut t = [[0.0f64; 2]; 4];
+    // CPU and wall seconds of: decompose, a clone and decompose_owned, a clone, vector_max,
+    // vector_max_parallel
+    let mut t = [[0.0f64; 2]; 5];
     let mut x = 0usize;
-    let mut time = |i: usize, t: &mut [[f64; 2]; 4], f: &mut dyn FnMut() -> usize| {
+    let mut time = |i: usize, t: &mut [[f64; 2]; 5], f: &mut dyn FnMut() -> usize| {
         let (c, w) = (cpu(), Instant::now());
         x += f();
         t[i][0] += cpu() - c;
@@ -56,9 +57,15 @@ fn main() {
                 .sum::<usize>()
                 / 10
         });
+        time(4, &mut t, &mut || {
+            (0..10)
+                .map(|_| vector_max_parallel(black_box(&p.z)) as usize)
+                .sum::<usize>()
+                / 10
+        });
     }
-    // vector_max ran ten times a call
-    for v in &mut t[3] {
+    // the maxima ran ten times a call
+    for v in t[3..].iter_mut().flatten() {
         *v /= 10.0;
     }
     let ms = |v: f64| v * 1e3 / reps as f64;
@@ -66,13 +73,15 @@ fn main() {
     for (what, j) in [("CPU", 0), ("wall", 1)] {
         let owned = t[1][j] - t[2][j];
         println!(
-            "{n} samples, {what} ms a call: decompose {:.1}, decompose_owned {:.1}, copy {:.1}, vector_max {:.2}; decompose / vector_max {:.1}, decompose_owned / vector_max {:.1}",
+            "{n} samples, {what} ms a call: decompose {:.1}, decompose_owned {:.1}, copy {:.1}, vector_max {:.2}, vector_max_parallel {:.2}; decompose / vector_max {:.1}, decompose_owned / vector_max {:.1}, decompose_owned / vector_max_parallel {:.1}",
             ms(t[0][j]),
             ms(owned),
             ms(t[2][j]),
             ms(t[3][j]),
+            ms(t[4][j]),
             t[0][j] / t[3][j],
-            owned / t[3][j]
+            owned / t[3][j],
+            owned / t[4][j]
         );
     }
     println!("(check {x})");

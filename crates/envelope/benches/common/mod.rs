@@ -45,3 +45,13 @@ pub fn vector_max(z: &[f64]) -> f64 {
     }
     acc.iter().copied().fold(f64::NEG_INFINITY, f64::max)
 }
+
+/// [`vector_max`] over chunks of 2^20 samples in parallel (rayon), the floor of a pass that
+/// uses every core, as the decomposition of a profile of several such chunks does.
+#[allow(dead_code)]
+pub fn vector_max_parallel(z: &[f64]) -> f64 {
+    use rayon::prelude::*;
+    z.par_chunks(1 << 20)
+        .map(vector_max)
+        .reduce(|| f64::NEG_INFINITY, f64::max)
+}

@@ -143,8 +143,10 @@ fn several_chunks_any_threads() {
         .map(|_| f64::from(rng.random_range(-2i32..3)) * 1e-3)
         .collect();
     for (z, levels) in [
-        (rough, LevelSpec::Coarsest(0.2)),
-        (ties, LevelSpec::Levels(9)),
+        (rough.clone(), LevelSpec::Coarsest(0.2)),
+        (rough, LevelSpec::Levels(1)),
+        (ties.clone(), LevelSpec::Levels(9)),
+        (ties, LevelSpec::Levels(0)),
     ] {
         let p = Profile::new(1e-4, z).unwrap();
         for rule in [PeakRule::MiddleThird, PeakRule::Ordered] {

@@ -826,9 +826,9 @@ pub(crate) struct ContactCounter {
     /// Bucket map: `bucket(z) = min(floor((z - origin) scale), buckets - 1)`.
     origin: f64,
     scale: f64,
-    /// For every bucket: the first threshold in it (the count below it) and one past the last.
-    first: Box<[u8; BUCKETS]>,
-    end: Box<[u8; BUCKETS]>,
+    /// For every bucket: the first threshold in it (the count below it) and one past the
+    /// last, side by side so that a sample takes one load.
+    span: Box<[[u8; 2]; BUCKETS]>,
 }
 
 const BUCKETS: usize = 4096;
@@ -855,13 +855,14 @@ impl ContactCounter {
             index_of,
             origin: min,
             scale,
-            first: Box::new([0; BUCKETS]),
-            end: Box::new([0; BUCKETS]),
+            span: Box::new([[0; 2]; BUCKETS]),
         };
         let buckets: Vec<usize> = c.sorted.iter().map(|&u| c.bucket(u)).collect();
         for i in 0..BUCKETS {
-            c.first[i] = buckets.partition_point(|&b| b < i) as u8;
-            c.end[i] = buckets.partition_point(|&b| b <= i) as u8;
+            c.span[i] = [
+                buckets.partition_point(|&b| b < i) as u8,
+                buckets.partition_point(|&b| b <= i) as u8,
+            ];
         }
         c
     }
@@ -879,8 +880,8 @@ impl ContactCounter {
     #[inline(always)]
     fn rank_in(&self, i: usize, v: f64) -> usize {
         let i = i & (BUCKETS - 1);
-        let mut r = self.first[i] as usize;
-        let e = self.end[i] as usize;
+        let [first, end] = self.span[i];
+        let (mut r, e) = (first as usize, end as usize);
         while r < e && v > self.sorted[r] {
             r += 1;
         }

@@ -52,6 +52,17 @@
 //! - a second pass counts the contact runs and bearing samples of every level at once. It
 //!   cannot join the first: its thresholds are the mean envelopes of the whole profile.
 //!
+//! Both passes run in parallel (rayon) on a profile of more than 2^20 samples. The first
+//! cuts it at the level-0 peaks of every 2^20-th sample's window, since what a level
+//! registers between two level-0 peaks depends only on the samples between them: each chunk
+//! is walked on its own, owning the registration marks between its first peak and its last,
+//! and the chunks' envelope sums are added in chunk order (the reference adds its terms in
+//! the same chunks, so the two stay equal bit for bit and the result does not depend on the
+//! number of threads; a profile of one chunk is summed term after term as before). The
+//! second counts chunks of samples from the rank of the sample before each, and adds their
+//! histograms (integers). Both are compiled for the CPU's vector extensions through `pulp`'s
+//! runtime dispatch (AVX2 where there is one: the same operations, the same numbers).
+//!
 //! A level-0 window longer than 2^20 samples (a profile of more than 2^20 samples searched
 //! from more than 2^20 spacings) would make those two windows' maxima larger than a cache,
 //! and such a search takes the level-by-level [`reference`](mod@reference), as a profile

@@ -226,7 +226,7 @@ fn variant_name(v: DynamicsVariant) -> &'static str {
     }
 }
 
-/// The JSON object of a run (see [`run`]) under the wheel load `load` (N).
+/// The JSON object of a belt-dynamics run under the wheel load `load` (N).
 pub fn to_json(r: &DynamicsResult, load: f64) -> serde_json::Value {
     let (mean, rms) = r.mean_rms();
     let variant = variant_name(r.variant);

@@ -244,7 +244,9 @@ pub(crate) fn interpolate_peaks(z: &[f64], peaks: &[usize]) -> Vec<f64> {
 /// - a second pass counts the contact runs and the samples above every level's mean
 ///   envelope at once (the contact counter).
 ///
-/// The crate docs' "Cost" section gives the measured figures.
+/// Both passes run in parallel (rayon) over chunks of 2^20 samples, with the same result
+/// whatever the number of threads: the chunks' sums are added in chunk order, as the
+/// reference adds them. The crate docs' "Cost" section gives the measured figures.
 ///
 /// ```
 /// use envelope::{decompose, EnvelopeParams, LevelSpec};
@@ -317,7 +319,7 @@ fn decompose_heights(
     }
     let first_non_finite = |z: &[f64]| z.iter().position(|v| !v.is_finite());
     let mut z = match heights {
-        Heights::Borrowed(src) => src.to_vec(),
+        Heights::Borrowed(src) => parallel_copy(src),
         Heights::Owned(z) => z,
     };
     if params.detrend {
@@ -381,12 +383,26 @@ fn decompose_heights(
     })
 }
 
+/// A copy of `src` made in chunks in parallel: fresh memory is mapped a page at a time as it
+/// is first written, which costs more than the copy itself, and the threads share that.
+fn parallel_copy(src: &[f64]) -> Vec<f64> {
+    use rayon::prelude::*;
+    if src.len() <= CHUNK_SAMPLES {
+        return src.to_vec();
+    }
+    let mut z = vec![0.0; src.len()];
+    z.par_chunks_mut(CHUNK_SAMPLES)
+        .zip(src.par_chunks(CHUNK_SAMPLES))
+        .for_each(|(to, from)| to.copy_from_slice(from));
+    z
+}
+
 /// The largest level-0 window (in powers of two) held in the window maxima; its two windows
 /// take `24 * 2^MAX_BLOCK_LOG2` bytes.
 const MAX_BLOCK_LOG2: usize = 20;
 
 /// The smallest `K` with `2^K >= r`.
-fn ceil_log2(r: usize) -> usize {
+pub(crate) fn ceil_log2(r: usize) -> usize {
     let mut k = 0;
     while (1usize << k) < r {
         k += 1;
@@ -404,6 +420,16 @@ struct Walk {
     max: f64,
 }
 
+/// Samples of a chunk of the walk: the profile is cut into chunks of `CHUNK_SAMPLES` (whole
+/// level-0 windows, at least one), walked in parallel, and the chunks' sums are added in
+/// chunk order, so the result does not depend on the number of threads.
+pub(crate) const CHUNK_SAMPLES: usize = 1 << 20;
+
+/// Level-0 windows of `2^height` samples in a chunk.
+pub(crate) fn chunk_windows(height: usize) -> usize {
+    (CHUNK_SAMPLES >> height).max(1)
+}
+
 /// Every level's registration in one pass over the profile, level-0 window after level-0
 /// window (windows of `2^height` samples, `height = min(N, ceil(log2 R))`: coarser windows
 /// all hold the whole profile and add nothing).
@@ -414,79 +440,74 @@ struct Walk {
 /// depends only on the samples between them. So once a window's maxima are built, the
 /// region from the previous window's level-0 peak to this one's passes through all the
 /// levels while its samples, its maxima and its lists are in cache, and nothing but the
-/// heights and `registered_at` is ever as long as the profile. Each level's envelope sum is
-/// carried from one region to the next, so its terms are added in the reference's order; the
-/// profile's own sum (the last level) is taken in the same pass, in four lanes ([`LaneSum`]).
+/// heights and `registered_at` is ever as long as the profile.
+///
+/// For the same reason the profile splits, at the level-0 peaks of every
+/// [`chunk_windows`]-th window, into chunks that are walked independently, in parallel
+/// ([`walk_chunk`]), each owning the marks from just after its first peak to its last. In a
+/// chunk each level's envelope sum is carried from one region to the next in the
+/// reference's order, and the chunks' sums are then added in chunk order, as
+/// [`crate::reference`] adds its gaps' terms; the profile's own sum (the last level) is taken
+/// in the same pass, in four lanes ([`LaneSum`]) a chunk.
 ///
 /// `Err(())` when a height is not finite.
 fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, ()> {
+    use rayon::prelude::*;
     let r_len = z.len();
-    let block = 1usize << height;
-    let windows = r_len.div_ceil(block);
-    let mut maxima = WindowMaxima::new(height);
-    let mut registered_at: Vec<u8> = Vec::with_capacity(r_len);
+    let windows = r_len.div_ceil(1usize << height);
+    let per_chunk = chunk_windows(height);
+    let chunks = windows.div_ceil(per_chunk);
+    // The level-0 peaks that end every chunk but the last (whole windows, found as
+    // `WindowMaxima` finds them: the first highest sample).
+    let bounds: Vec<usize> = (1..chunks)
+        .map(|k| window_top(z, k * per_chunk - 1, height))
+        .collect();
+    // Zeroed memory is mapped as it is first written, by the chunk that owns it.
+    let mut registered_at = vec![0u8; r_len];
+    let mut owned: Vec<(usize, &mut [u8])> = Vec::with_capacity(chunks);
+    let mut rest: &mut [u8] = &mut registered_at;
+    let mut offset = 0;
+    for &b in &bounds {
+        let (mine, after) = rest.split_at_mut(b + 1 - offset);
+        owned.push((offset, mine));
+        rest = after;
+        offset = b + 1;
+    }
+    owned.push((offset, rest));
+    let parts: Vec<ChunkWalk> = owned
+        .into_par_iter()
+        .enumerate()
+        .map(|(k, (offset, marks))| {
+            let first = k * per_chunk;
+            let last = ((k + 1) * per_chunk).min(windows);
+            pulp::Arch::new().dispatch(ChunkOp {
+                z,
+                shape: (big_n, height, rule),
+                windows: first..last,
+                marks: Marks { offset, marks },
+            })
+        })
+        .collect::<Result<_, ()>>()?;
+
     let mut level0: Vec<u32> = Vec::with_capacity(windows);
-    let mut stats = Stats::new();
-    // registration levels 1..N-1 (index n), each with its windows of 2^(N-n) samples
     let mut sums = vec![0.0f64; big_n.max(1)];
     let mut peaks = vec![0usize; big_n.max(1)];
-    let mut cur: Vec<u32> = vec![0; 2 * block + 2];
-    let mut next: Vec<u32> = vec![0; 2 * block + 2];
-    let mut region =
-        |maxima: &WindowMaxima, registered_at: &mut [u8], first: &[u32], head: bool, tail: bool| {
-            cur[..first.len()].copy_from_slice(first);
-            let mut len = first.len();
-            for n in 1..big_n {
-                let level = Registration {
-                    z,
-                    maxima: maxima.level(big_n - n),
-                    k: big_n - n,
-                    rule,
-                };
-                let done = level.region(
-                    &cur[..len],
-                    &mut next,
-                    &mut sums[n],
-                    registered_at,
-                    n as u8,
-                    head,
-                    tail,
-                );
-                // the region's last entry is the next region's first
-                peaks[n] += done - usize::from(!tail);
-                std::mem::swap(&mut cur, &mut next);
-                len = done;
-            }
-        };
-    for w in 0..windows {
-        let start = w * block;
-        let end = (start + block).min(r_len);
-        if !maxima.build(z, w, &mut stats) {
-            return Err(());
+    let (mut profile_sum, mut min, mut max) = (0.0, f64::INFINITY, f64::NEG_INFINITY);
+    for (k, part) in parts.iter().enumerate() {
+        level0.extend_from_slice(&part.level0);
+        for n in 1..big_n {
+            sums[n] = if k == 0 {
+                part.sums[n]
+            } else {
+                sums[n] + part.sums[n]
+            };
+            peaks[n] += part.peaks[n];
         }
-        registered_at.resize(end, big_n as u8);
-        let p = maxima.top(w);
-        registered_at[p as usize] = 0;
-        level0.push(p);
-        if w == 0 {
-            region(&maxima, &mut registered_at, &[p], true, false);
-        } else {
-            region(
-                &maxima,
-                &mut registered_at,
-                &[level0[w - 1], p],
-                false,
-                false,
-            );
-        }
+        let (s, lo, hi) = part.stats.finish();
+        profile_sum = if k == 0 { s } else { profile_sum + s };
+        min = min.min(lo);
+        max = max.max(hi);
     }
-    region(
-        &maxima,
-        &mut registered_at,
-        &[level0[windows - 1]],
-        false,
-        true,
-    );
     let mut means = Vec::with_capacity(big_n + 1);
     let mut counts = Vec::with_capacity(big_n + 1);
     if big_n > 0 {
@@ -497,7 +518,6 @@ fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, 
         means.push(sums[n] / r_len as f64);
         counts.push(peaks[n]);
     }
-    let (profile_sum, min, max) = stats.finish();
     means.push(profile_sum / r_len as f64);
     counts.push(r_len);
     Ok(Walk {
@@ -506,6 +526,133 @@ fn walk(z: &[f64], big_n: usize, height: usize, rule: PeakRule) -> Result<Walk, 
         counts,
         min,
         max,
+    })
+}
+
+/// The first highest sample of the whole level-0 window `w` (windows of `2^height`).
+fn window_top(z: &[f64], w: usize, height: usize) -> usize {
+    let start = w << height;
+    let window = &z[start..start + (1usize << height)];
+    let highest = window.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    start + window.iter().position(|&v| v == highest).unwrap_or(0)
+}
+
+/// The registration marks a chunk owns: `marks[i]` is sample `offset + i`'s.
+pub(crate) struct Marks<'a> {
+    pub(crate) offset: usize,
+    pub(crate) marks: &'a mut [u8],
+}
+
+/// What a chunk of the walk gives: its level-0 peaks, every level's envelope sum over its
+/// regions and its peaks (each region's last entry left to the next region), and the
+/// statistics of its samples.
+struct ChunkWalk {
+    level0: Vec<u32>,
+    sums: Vec<f64>,
+    peaks: Vec<usize>,
+    stats: Stats,
+}
+
+/// [`walk_chunk`] as a [`pulp::WithSimd`] operation, so that the whole chunk's walk is
+/// inlined into, and compiled for, the vector extensions the CPU has (the same operations:
+/// the same numbers).
+struct ChunkOp<'a> {
+    z: &'a [f64],
+    shape: (usize, usize, PeakRule),
+    windows: std::ops::Range<usize>,
+    marks: Marks<'a>,
+}
+
+impl pulp::WithSimd for ChunkOp<'_> {
+    type Output = Result<ChunkWalk, ()>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        walk_chunk(self.z, self.shape, self.windows, self.marks)
+    }
+}
+
+/// The walk ([`walk`]) over the level-0 windows `windows` (a chunk): the regions that end at
+/// their peaks, from the peak of the window before (the profile's start for the first
+/// chunk), and after the last peak for the last chunk. `marks` holds the samples from just
+/// after that first peak to the chunk's last peak (to the profile's end for the last chunk).
+#[inline(always)]
+fn walk_chunk(
+    z: &[f64],
+    (big_n, height, rule): (usize, usize, PeakRule),
+    windows: std::ops::Range<usize>,
+    mut marks: Marks<'_>,
+) -> Result<ChunkWalk, ()> {
+    let r_len = z.len();
+    let block = 1usize << height;
+    let head = windows.start == 0;
+    let tail = windows.end == r_len.div_ceil(block);
+    marks.marks.fill(big_n as u8);
+    let mut maxima = WindowMaxima::new(height);
+    let mut level0: Vec<u32> = Vec::with_capacity(windows.len());
+    let mut stats = Stats::new();
+    let mut sums = vec![0.0f64; big_n.max(1)];
+    let mut peaks = vec![0usize; big_n.max(1)];
+    let mut cur: Vec<u32> = vec![0; 2 * block + 2];
+    let mut next: Vec<u32> = vec![0; 2 * block + 2];
+    // The peak before the chunk, from its window's maxima (its samples counted by the chunk
+    // before).
+    let mut before = None;
+    if !head {
+        let w = windows.start - 1;
+        if !maxima.build(z, w, &mut Stats::new()) {
+            return Err(());
+        }
+        before = Some(maxima.top(w));
+    }
+    // A region a window, from the peak before to the window's; then, in the last chunk, the
+    // region after the last peak. One call site, so that it is inlined.
+    for w in windows.start..windows.end + usize::from(tail) {
+        let (first, edges) = if w < windows.end {
+            if !maxima.build(z, w, &mut stats) {
+                return Err(());
+            }
+            let p = maxima.top(w);
+            marks.marks[p as usize - marks.offset] = 0;
+            level0.push(p);
+            let first = match before {
+                None => ([p, 0], 1, (true, false)),
+                Some(a) => ([a, p], 2, (false, false)),
+            };
+            before = Some(p);
+            (first.0, (first.1, first.2))
+        } else {
+            ([level0[level0.len() - 1], 0], (1, (false, true)))
+        };
+        let (mut len, (head, tail)) = edges;
+        cur[..len].copy_from_slice(&first[..len]);
+        for n in 1..big_n {
+            let level = Registration {
+                z,
+                maxima: maxima.level(big_n - n),
+                k: big_n - n,
+                rule,
+            };
+            let done = level.region(
+                &cur[..len],
+                &mut next,
+                &mut sums[n],
+                &mut marks,
+                n as u8,
+                head,
+                tail,
+            );
+            // the region's last entry is the next region's first
+            peaks[n] += done - usize::from(!tail);
+            std::mem::swap(&mut cur, &mut next);
+            len = done;
+        }
+    }
+    Ok(ChunkWalk {
+        level0,
+        sums,
+        peaks,
+        stats,
     })
 }
 
@@ -529,6 +676,7 @@ impl LaneSum {
     }
 
     /// Adds the next samples.
+    #[inline(always)]
     pub(crate) fn add(&mut self, piece: &[f64]) {
         let mut piece = piece;
         while self.next % 4 != 0 {
@@ -576,6 +724,7 @@ impl Stats {
     }
 
     /// Adds the samples of `piece`; false when one of them is not finite.
+    #[inline(always)]
     pub(crate) fn add(&mut self, piece: &[f64]) -> bool {
         let mut nonfinite = 0.0f64;
         for &v in piece {
@@ -593,6 +742,7 @@ impl Stats {
     /// `val`, in one pass: two pairs a step, each of the four samples in its own lane of the
     /// sum, of the finiteness check and (with the one two on) of the extremes, so that nothing
     /// waits on the step before.
+    #[inline(always)]
     pub(crate) fn add_pairs(
         &mut self,
         piece: &[f64],
@@ -676,9 +826,9 @@ pub(crate) struct ContactCounter {
     /// Bucket map: `bucket(z) = min(floor((z - origin) scale), buckets - 1)`.
     origin: f64,
     scale: f64,
-    /// For every bucket: the first threshold in it (the count below it) and one past the last.
-    first: Box<[u8; BUCKETS]>,
-    end: Box<[u8; BUCKETS]>,
+    /// For every bucket: the first threshold in it (the count below it) and one past the
+    /// last, side by side so that a sample takes one load.
+    span: Box<[[u8; 2]; BUCKETS]>,
 }
 
 const BUCKETS: usize = 4096;
@@ -705,18 +855,19 @@ impl ContactCounter {
             index_of,
             origin: min,
             scale,
-            first: Box::new([0; BUCKETS]),
-            end: Box::new([0; BUCKETS]),
+            span: Box::new([[0; 2]; BUCKETS]),
         };
         let buckets: Vec<usize> = c.sorted.iter().map(|&u| c.bucket(u)).collect();
         for i in 0..BUCKETS {
-            c.first[i] = buckets.partition_point(|&b| b < i) as u8;
-            c.end[i] = buckets.partition_point(|&b| b <= i) as u8;
+            c.span[i] = [
+                buckets.partition_point(|&b| b < i) as u8,
+                buckets.partition_point(|&b| b <= i) as u8,
+            ];
         }
         c
     }
 
-    #[inline]
+    #[inline(always)]
     fn bucket(&self, v: f64) -> usize {
         // Clamped to [0, BUCKETS - 1] and rounded to the nearest integer by adding 2^52 (the
         // integer is then the low bits of the sum): monotone in v, and cheaper than a
@@ -726,11 +877,11 @@ impl ContactCounter {
     }
 
     /// The rank of `v`, whose bucket is `i`.
-    #[inline]
+    #[inline(always)]
     fn rank_in(&self, i: usize, v: f64) -> usize {
         let i = i & (BUCKETS - 1);
-        let mut r = self.first[i] as usize;
-        let e = self.end[i] as usize;
+        let [first, end] = self.span[i];
+        let (mut r, e) = (first as usize, end as usize);
         while r < e && v > self.sorted[r] {
             r += 1;
         }
@@ -738,12 +889,62 @@ impl ContactCounter {
     }
 
     /// `(runs, samples in runs)` of `z > threshold` for every threshold given to [`Self::new`].
+    /// The profile's chunks ([`CHUNK_SAMPLES`]) are counted in parallel, each from the rank
+    /// of the sample before it, and their histograms added (integers, so exactly).
     pub(crate) fn count(&self, z: &[f64]) -> Vec<(usize, usize)> {
+        use rayon::prelude::*;
+        let k = self.sorted.len() + 1;
+        let pairs = z
+            .par_chunks(CHUNK_SAMPLES)
+            .enumerate()
+            .map(|(i, piece)| {
+                let prev = match (i * CHUNK_SAMPLES).checked_sub(1) {
+                    Some(r) => self.rank_in(self.bucket(z[r]), z[r]),
+                    None => 0,
+                };
+                pulp::Arch::new().dispatch(PairsOp {
+                    counter: self,
+                    z: piece,
+                    prev,
+                })
+            })
+            .reduce(
+                || vec![0usize; k * k],
+                |mut a, b| {
+                    for (x, y) in a.iter_mut().zip(b) {
+                        *x += y;
+                    }
+                    a
+                },
+            );
+        // runs[j] = sum over a <= j < b, above[j] = sum over b > j
+        let distinct: Vec<(usize, usize)> = (0..k - 1)
+            .map(|j| {
+                let mut runs = 0;
+                let mut above = 0;
+                for a in 0..k {
+                    for b in j + 1..k {
+                        let h = pairs[a * k + b];
+                        above += h;
+                        if a <= j {
+                            runs += h;
+                        }
+                    }
+                }
+                (runs, above)
+            })
+            .collect();
+        self.index_of.iter().map(|&j| distinct[j]).collect()
+    }
+
+    /// The histogram of the rank pairs `(rank(r-1), rank(r))` of the samples of `z`, the
+    /// rank before the first being `prev`; pair `(a, b)` at `a k + b`, `k` ranks.
+    #[inline(always)]
+    fn pairs(&self, z: &[f64], mut prev: usize) -> Vec<usize> {
         let k = self.sorted.len() + 1;
         // Four interleaved histograms, so that repeated pairs do not wait on each other.
         const WAYS: usize = 4;
         let mut hist = vec![0usize; WAYS * k * k];
-        let mut prev = 0usize;
         // The buckets of a chunk first (a loop without branches, which vectorises), then the
         // ranks and the histogram.
         const CHUNK: usize = 256;
@@ -773,26 +974,26 @@ impl ContactCounter {
                 *p += h;
             }
         }
-        // runs[j] = sum over a <= j < b, above[j] = sum over b > j
-        let distinct: Vec<(usize, usize)> = (0..k - 1)
-            .map(|j| {
-                let mut runs = 0;
-                let mut above = 0;
-                for a in 0..k {
-                    for b in j + 1..k {
-                        let h = pairs[a * k + b];
-                        above += h;
-                        if a <= j {
-                            runs += h;
-                        }
-                    }
-                }
-                (runs, above)
-            })
-            .collect();
-        self.index_of.iter().map(|&j| distinct[j]).collect()
+        pairs
     }
 }
+/// [`ContactCounter::pairs`] as a [`pulp::WithSimd`] operation, compiled for the vector
+/// extensions the CPU has.
+struct PairsOp<'a> {
+    counter: &'a ContactCounter,
+    z: &'a [f64],
+    prev: usize,
+}
+
+impl pulp::WithSimd for PairsOp<'_> {
+    type Output = Vec<usize>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        self.counter.pairs(self.z, self.prev)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

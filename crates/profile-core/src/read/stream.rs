@@ -300,37 +300,89 @@ impl LineFormat {
     /// The rows of a piece of whole lines when every line is a plain row
     /// ([`Self::parse_plain_at`]) and, for `x,z` columns, the rows fill bins that follow one
     /// another (each row's bin `round((x - x0) / dx)` one more than the row's before, `x`
-    /// not decreasing); `None` for any other piece, which is then read as lines.
+    /// not decreasing); `None` for any other piece, which is then read as lines. A row of
+    /// short decimals between single separators is read by [`Self::exact_row`] and checked
+    /// against its bin as it is read; any other line goes through [`Self::parse_plain_at`].
     fn parse_rows(&self, bytes: &[u8]) -> Option<Rows> {
         let sep = self.plain_separator()?;
+        let blanks = self.separator == Separator::Whitespace;
+        let has_x = self.x_col.is_some();
+        // `x,z` rows are binned from the head's first row; without it the piece is lines
+        let (x0, dx) = match self.bins {
+            Some(bins) => bins,
+            None if has_x => return None,
+            None => (0.0, 1.0),
+        };
         let lines = newlines(bytes) + 1;
         let mut rows = Rows {
-            x: Vec::with_capacity(if self.x_col.is_some() { lines } else { 0 }),
+            x: Vec::with_capacity(if has_x { lines } else { 0 }),
             z: Vec::with_capacity(lines),
         };
+        let (mut last_x, mut last_bin) = (f64::NEG_INFINITY, None::<usize>);
         let mut i = 0;
         while i < bytes.len() {
-            let (Line::Row(x, z), next) = self.parse_plain_at(bytes, i, sep)? else {
-                return None;
+            let fast = if blanks {
+                None
+            } else {
+                self.exact_row(bytes, i, sep)
             };
-            if self.x_col.is_some() {
-                rows.x.push(x * self.x_scale);
-            }
-            rows.z.push(z * self.z_scale);
-            i = next;
-        }
-        if self.x_col.is_some() {
-            let (x0, dx) = self.bins?;
-            let (mut last_x, mut last_bin) = (f64::NEG_INFINITY, None::<usize>);
-            for &x in &rows.x {
+            let (x, z, next) = match fast {
+                Some(row) => row,
+                None => match self.parse_plain_at(bytes, i, sep)? {
+                    (Line::Row(x, z), next) => (x, z, next),
+                    _ => return None,
+                },
+            };
+            if has_x {
+                let x = x * self.x_scale;
                 let bin = bin_index((x - x0) / dx);
                 if x < last_x || last_bin.is_some_and(|b| bin != b.wrapping_add(1)) {
                     return None;
                 }
                 (last_x, last_bin) = (x, Some(bin));
+                rows.x.push(x);
             }
+            rows.z.push(z * self.z_scale);
+            i = next;
         }
         Some(rows)
+    }
+
+    /// The line at `bytes[i]` when it is `ncols` short decimals ([`exact_decimal`]) between
+    /// single `sep` bytes (not blanks) and a line end (`\n`, `\r\n`, or the piece's end, a
+    /// final `\r` there included): `x` (0 without an `x` column), `z` and the start of the
+    /// next line, as [`Self::parse_plain_at`] reads it. `None` for any other line, which
+    /// that then reads.
+    #[inline(always)]
+    fn exact_row(&self, bytes: &[u8], mut i: usize, sep: u8) -> Option<(f64, f64, usize)> {
+        let (mut x, mut z) = (0.0, f64::NAN);
+        for k in 0..self.ncols {
+            let (v, j) = exact_decimal(bytes, i)?;
+            if k == self.z_col {
+                z = v;
+            }
+            if Some(k) == self.x_col {
+                x = v;
+            }
+            if k + 1 < self.ncols {
+                if bytes.get(j) != Some(&sep) {
+                    return None;
+                }
+                i = j + 1;
+                continue;
+            }
+            return match bytes.get(j) {
+                None => Some((x, z, j)),
+                Some(b'\n') => Some((x, z, j + 1)),
+                Some(b'\r') => match bytes.get(j + 1) {
+                    None => Some((x, z, j + 1)),
+                    Some(b'\n') => Some((x, z, j + 2)),
+                    Some(_) => None,
+                },
+                Some(_) => None,
+            };
+        }
+        None
     }
 
     /// The pieces of a block of whole lines, in order; pieces of [`PIECE_BYTES`] cut at line
@@ -408,11 +460,82 @@ fn is_field_end(bytes: &[u8], i: usize, sep: u8, blanks: bool) -> bool {
     }
 }
 
-/// The finite number at `bytes[i]` and the index after it, by `lexical-core` (correctly
-/// rounded, as `str::parse`); `None` for anything else, which the caller then reads the
-/// general way (words such as `NaN`, overflow, text).
+/// The finite number at `bytes[i]` and the index after it, correctly rounded, as
+/// `str::parse` reads it: by [`exact_decimal`] when it is a short decimal, else by
+/// `lexical-core`; `None` for anything else, which the caller then reads the general way
+/// (words such as `NaN`, overflow, text).
 #[inline]
 fn field_number(bytes: &[u8], i: usize) -> Option<(f64, usize)> {
+    match exact_decimal(bytes, i) {
+        Some(parsed) => Some(parsed),
+        None => lexical_number(bytes, i),
+    }
+}
+
+/// Powers of ten that are exact in `f64` (`5^22 < 2^53`).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// The decimal at `bytes[i]` when it is short: an optional sign, digits with at most one
+/// point, at most 19 digits in all (a `u64` holds them) whose value `m` is at most `2^53`,
+/// and no exponent after them; the value and the index after it. Then `m` and `10^f` (`f`
+/// the digits after the point, at most 19) are exact in `f64` and one division rounds
+/// their quotient correctly (Clinger's fast path), so the value is `str::parse`'s, bit for
+/// bit. `None` for anything else (no digit, more digits, an exponent), which
+/// [`lexical_number`] reads.
+#[inline(always)]
+fn exact_decimal(bytes: &[u8], i: usize) -> Option<(f64, usize)> {
+    let mut j = i;
+    let neg = match bytes.get(j) {
+        Some(b'-') => {
+            j += 1;
+            true
+        }
+        Some(b'+') => {
+            j += 1;
+            false
+        }
+        _ => false,
+    };
+    let mut m = 0u64;
+    let start = j;
+    while let Some(&b) = bytes.get(j) {
+        let d = b.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+        j += 1;
+    }
+    let mut digits = j - start;
+    let mut frac = 0;
+    if bytes.get(j) == Some(&b'.') {
+        j += 1;
+        let start = j;
+        while let Some(&b) = bytes.get(j) {
+            let d = b.wrapping_sub(b'0');
+            if d > 9 {
+                break;
+            }
+            m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+            j += 1;
+        }
+        frac = j - start;
+        digits += frac;
+    }
+    if digits == 0 || digits > 19 || m > 1 << 53 || matches!(bytes.get(j), Some(b'e' | b'E')) {
+        return None;
+    }
+    let v = m as f64 / POW10[frac];
+    Some((if neg { -v } else { v }, j))
+}
+
+/// The finite number at `bytes[i]` and the index after it, by `lexical-core`'s partial
+/// parse (correctly rounded, as `str::parse`); `None` for anything else.
+#[inline(never)]
+fn lexical_number(bytes: &[u8], i: usize) -> Option<(f64, usize)> {
     let rest = bytes.get(i..)?;
     if !matches!(rest.first(), Some(b'0'..=b'9' | b'.' | b'-' | b'+')) {
         return None;
@@ -1014,6 +1137,207 @@ mod tests {
         assert!(read > 20_000, "{read} of {}", texts.len());
         for t in ["-", "", "+", "NaN", "inf", "-inf", "1e400", "x1"] {
             assert!(field_number(t.as_bytes(), 0).is_none(), "{t}");
+        }
+    }
+
+    /// A decimal of random sign, digits on either side of the point (leading and trailing
+    /// zeros among them), with or without the point, and an exponent now and then.
+    fn decimal() -> impl proptest::strategy::Strategy<Value = String> {
+        use proptest::prelude::*;
+        (
+            prop_oneof![Just(""), Just("-"), Just("+")],
+            "[0-9]{0,20}",
+            prop_oneof![Just(true), Just(false)],
+            "[0-9]{0,20}",
+            prop_oneof![
+                4 => Just(String::new()),
+                1 => "[eE][+-]?[0-9]{1,3}",
+                1 => Just("e".to_string()),
+            ],
+        )
+            .prop_map(|(sign, int, point, frac, exp)| {
+                let point = if point { "." } else { "" };
+                format!("{sign}{int}{point}{frac}{exp}")
+            })
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(20_000))]
+
+        /// Every field `str::parse` reads as a finite number is read to its end with the same
+        /// bits; what it does not read is not a number here either.
+        #[test]
+        fn field_number_is_str_parse(t in decimal()) {
+            let got = field_number(t.as_bytes(), 0);
+            match t.parse::<f64>() {
+                Ok(want) if want.is_finite() => {
+                    let (v, end) = got.unwrap_or_else(|| panic!("{t}"));
+                    proptest::prop_assert_eq!(end, t.len(), "{}", t);
+                    proptest::prop_assert_eq!(v.to_bits(), want.to_bits(), "{}", t);
+                }
+                // a prefix may be a number (`1e` reads as 1), never the whole field
+                _ => proptest::prop_assert!(got.is_none_or(|(_, end)| end < t.len()), "{}", t),
+            }
+        }
+
+        /// The fast path gives `lexical-core`'s number and end, also with more text after the
+        /// number (a second point, a sign, a separator, letters).
+        #[test]
+        fn exact_decimal_is_lexical(
+            t in decimal(),
+            tail in proptest::prop_oneof![
+                proptest::prelude::Just(String::new()),
+                "[.+\\-,; \t\r\na-z0-9]{1,4}",
+            ],
+        ) {
+            let text = format!(",{t}{tail}");
+            if let Some((v, end)) = exact_decimal(text.as_bytes(), 1) {
+                let (w, want_end) = lexical_number(text.as_bytes(), 1)
+                    .unwrap_or_else(|| panic!("{text:?}"));
+                proptest::prop_assert_eq!(end, want_end, "{:?}", text);
+                proptest::prop_assert_eq!(v.to_bits(), w.to_bits(), "{:?}", text);
+            }
+        }
+    }
+
+    /// [`LineFormat::parse_rows`] by the plain reader alone, as it was before the fast row
+    /// ([`LineFormat::exact_row`]): every line through [`LineFormat::parse_plain_at`], then
+    /// the bins checked in a second pass.
+    fn rows_line_by_line(format: &LineFormat, bytes: &[u8]) -> Option<Rows> {
+        let sep = format.plain_separator()?;
+        let mut rows = Rows::default();
+        let mut i = 0;
+        while i < bytes.len() {
+            let (Line::Row(x, z), next) = format.parse_plain_at(bytes, i, sep)? else {
+                return None;
+            };
+            if format.x_col.is_some() {
+                rows.x.push(x * format.x_scale);
+            }
+            rows.z.push(z * format.z_scale);
+            i = next;
+        }
+        if format.x_col.is_some() {
+            let (x0, dx) = format.bins?;
+            let (mut last_x, mut last_bin) = (f64::NEG_INFINITY, None::<usize>);
+            for &x in &rows.x {
+                let bin = bin_index((x - x0) / dx);
+                if x < last_x || last_bin.is_some_and(|b| bin != b.wrapping_add(1)) {
+                    return None;
+                }
+                (last_x, last_bin) = (x, Some(bin));
+            }
+        }
+        Some(rows)
+    }
+
+    /// One line of a piece: mostly survey rows (`x` on its bin, a short `z`), now and then
+    /// a long or exponent number, a skipped or repeated bin, a trailing separator, a third
+    /// field, a CR, blanks, text.
+    fn piece_line() -> impl proptest::strategy::Strategy<Value = (u8, String, u8, String)> {
+        use proptest::prelude::*;
+        (
+            prop_oneof![40 => Just(1u8), 1 => 0u8..3],
+            prop_oneof![8 => "-?[0-9]{1,3}\\.[0-9]{4}", 1 => decimal()],
+            prop_oneof![40 => Just(0u8), 1 => 1u8..9],
+            "[0-9]{1,6}",
+        )
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2_000))]
+
+        /// The rows of a piece, read by the fast row where it can, are those of the plain
+        /// reader line by line: the same bits, the same pieces refused.
+        #[test]
+        fn rows_are_those_read_line_by_line(
+            lines in proptest::collection::vec(piece_line(), 1..40),
+            sep in 0usize..4,
+            x_col in proptest::prop_oneof![
+                proptest::prelude::Just(None),
+                proptest::prelude::Just(Some(0usize)),
+            ],
+            final_end in 0u8..3,
+            clean in proptest::prelude::any::<bool>(),
+        ) {
+            let (separator, sb) = [
+                (Separator::Comma, ","),
+                (Separator::Semicolon, ";"),
+                (Separator::Tab, "\t"),
+                (Separator::Whitespace, " "),
+            ][sep];
+            let mut text = String::new();
+            for (r, (bin_step, z, kind, digits)) in lines.iter().enumerate() {
+                // a clean piece is rows on their bins (its `z` may still be any decimal)
+                let (bin_step, kind) = if clean { (&1, &0) } else { (bin_step, kind) };
+                // the row's position in tenths of a mm: one bin a row, or off by one
+                let bin = r as i64 + i64::from(*bin_step) - 1;
+                let x = format!("{}.{}", bin / 10, bin.rem_euclid(10));
+                let line = match kind {
+                    0 => format!("{x}{sb}{z}"),
+                    1 => format!("{x}{sb}{z}{sb}"),
+                    2 => format!("{x}{sb}{z}{sb}{digits}"),
+                    3 => format!("{x}{sb}{z}\r"),
+                    4 => format!(" {x}{sb}{z}"),
+                    5 => format!("{x}{sb}{sb}{z}"),
+                    6 => format!("{x}{sb}{digits}e-3"),
+                    7 => format!("{x}{sb}x{digits}"),
+                    _ => format!("{x}{sb}{digits}{digits}{digits}.{digits}"),
+                };
+                text.push_str(&line);
+                text.push('\n');
+            }
+            match final_end {
+                0 => {}
+                1 => { text.pop(); }
+                _ => { text.pop(); text.push('\r'); }
+            }
+            let format = LineFormat {
+                separator,
+                decimal_comma: false,
+                ncols: 2,
+                x_col,
+                z_col: 1,
+                x_scale: 1e-3,
+                z_scale: 1e-3,
+                bins: Some((0.0, 1e-4)),
+            };
+            let got = format.parse_rows(text.as_bytes());
+            let want = rows_line_by_line(&format, text.as_bytes());
+            let bits = |r: Option<Rows>| r.map(|r| {
+                let b = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+                (b(r.x), b(r.z))
+            });
+            proptest::prop_assert_eq!(bits(got), bits(want), "{:?}", text);
+        }
+    }
+
+    /// The fast path takes the survey's numbers and the edges of its range (`2^53`, 19
+    /// digits, a lone point's neighbours) and leaves the rest to `lexical-core`.
+    #[test]
+    fn exact_decimal_takes_short_decimals_only() {
+        for (t, want) in [
+            ("123456.7000", Some(123456.7)),
+            ("-0.0281", Some(-0.0281)),
+            ("-0.0", Some(-0.0)),
+            ("5.", Some(5.0)),
+            (".5", Some(0.5)),
+            ("+7", Some(7.0)),
+            ("9007199254740992", Some(9007199254740992.0)),
+            ("0.000000000000000001", Some(1e-18)),
+            ("9007199254740993", None),
+            ("00000000000000000001", None),
+            ("1e5", None),
+            (".", None),
+            ("-", None),
+            ("", None),
+            ("inf", None),
+        ] {
+            let got = exact_decimal(t.as_bytes(), 0);
+            assert_eq!(got.map(|g| g.0.to_bits()), want.map(f64::to_bits), "{t}");
+            if got.is_some() {
+                assert_eq!(got.map(|g| g.1), Some(t.len()), "{t}");
+            }
         }
     }
 

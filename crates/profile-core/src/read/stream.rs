@@ -435,6 +435,12 @@ fn bin_index(t: f64) -> usize {
     if t.is_nan() || t <= 0.0 {
         return 0;
     }
+    // below 2^52 the integer part converts through i64, in one instruction each way, and
+    // the fraction `t - i` is exact
+    if t < 4_503_599_627_370_496.0 {
+        let i = t as i64;
+        return (i + i64::from(t - i as f64 >= 0.5)) as usize;
+    }
     let i = t as usize;
     i.saturating_add(usize::from(t - i as f64 >= 0.5))
 }
@@ -484,52 +490,45 @@ const POW10: [f64; 23] = [
 /// the digits after the point, at most 19) are exact in `f64` and one division rounds
 /// their quotient correctly (Clinger's fast path), so the value is `str::parse`'s, bit for
 /// bit. `None` for anything else (no digit, more digits, an exponent), which
-/// [`lexical_number`] reads.
+/// [`lexical_number`] reads. The digits are read one byte at a time: eight at a time
+/// (SWAR) measured slower on the survey's short runs (one to eight digits a run).
 #[inline(always)]
 fn exact_decimal(bytes: &[u8], i: usize) -> Option<(f64, usize)> {
-    let mut j = i;
-    let neg = match bytes.get(j) {
-        Some(b'-') => {
-            j += 1;
-            true
-        }
-        Some(b'+') => {
-            j += 1;
-            false
-        }
-        _ => false,
-    };
+    let first = *bytes.get(i)?;
+    let neg = first == b'-';
+    let mut j = i + usize::from(neg || first == b'+');
     let mut m = 0u64;
-    let start = j;
-    while let Some(&b) = bytes.get(j) {
-        let d = b.wrapping_sub(b'0');
-        if d > 9 {
-            break;
-        }
-        m = m.wrapping_mul(10).wrapping_add(u64::from(d));
-        j += 1;
-    }
-    let mut digits = j - start;
+    let int = j;
+    j = digit_run(bytes, j, &mut m);
+    let mut digits = j - int;
     let mut frac = 0;
     if bytes.get(j) == Some(&b'.') {
-        j += 1;
-        let start = j;
-        while let Some(&b) = bytes.get(j) {
-            let d = b.wrapping_sub(b'0');
-            if d > 9 {
-                break;
-            }
-            m = m.wrapping_mul(10).wrapping_add(u64::from(d));
-            j += 1;
-        }
+        let start = j + 1;
+        j = digit_run(bytes, start, &mut m);
         frac = j - start;
         digits += frac;
     }
     if digits == 0 || digits > 19 || m > 1 << 53 || matches!(bytes.get(j), Some(b'e' | b'E')) {
         return None;
     }
-    let v = m as f64 / POW10[frac];
+    // exact: `m <= 2^53` (and `m as i64` converts in one instruction)
+    let v = (m as i64) as f64 / POW10[frac];
     Some((if neg { -v } else { v }, j))
+}
+
+/// The run of decimal digits at `bytes[j]` appended to `m` (`m = 10^n m + run`, wrapping:
+/// the caller refuses more than 19 digits); the index after the run.
+#[inline(always)]
+fn digit_run(bytes: &[u8], mut j: usize, m: &mut u64) -> usize {
+    while let Some(&b) = bytes.get(j) {
+        let d = b.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        *m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+        j += 1;
+    }
+    j
 }
 
 /// The finite number at `bytes[i]` and the index after it, by `lexical-core`'s partial
@@ -1189,8 +1188,9 @@ mod tests {
                 proptest::prelude::Just(String::new()),
                 "[.+\\-,; \t\r\na-z0-9]{1,4}",
             ],
+            pad in "[0-9.,\n]{0,12}",
         ) {
-            let text = format!(",{t}{tail}");
+            let text = format!(",{t}{tail}{pad}");
             if let Some((v, end)) = exact_decimal(text.as_bytes(), 1) {
                 let (w, want_end) = lexical_number(text.as_bytes(), 1)
                     .unwrap_or_else(|| panic!("{text:?}"));

@@ -513,7 +513,9 @@ fn exact_decimal(bytes: &[u8], i: usize) -> Option<(f64, usize)> {
     }
     // exact: `m <= 2^53` (and `m as i64` converts in one instruction)
     let v = (m as i64) as f64 / POW10[frac];
-    Some((if neg { -v } else { v }, j))
+    // the sign set without a branch (`v` is +0 or more): `-` leads about one height in five
+    // of a survey, a branch the processor mispredicts
+    Some((f64::from_bits(v.to_bits() | (u64::from(neg) << 63)), j))
 }
 
 /// The run of decimal digits at `bytes[j]` appended to `m` (`m = 10^n m + run`, wrapping:

@@ -7,16 +7,37 @@
 //! which finds the separator, decimal mark, header, units and columns; the rest is read in
 //! blocks of [`BLOCK`] bytes cut at a line end, by a thread of the stream that works one
 //! block ahead of the one handed out. The pieces of [`PIECE_BYTES`] of a block are parsed in
-//! parallel (rayon) with the head's settings, each field once, read in place by
-//! `lexical-core`'s partial parse. A piece whose lines are all plain rows (numbers between
-//! single separators) becomes its rows in metres, and for `x,z` columns one row a bin (each
-//! row's bin one more than the row's before, as the in-memory reader's binning computes it):
+//! parallel (rayon) with the head's settings, each field once, in place. A piece whose lines
+//! are all plain rows (numbers between single separators) becomes its rows in metres, and
+//! for `x,z` columns one row a bin (each row's bin one more than the row's before, as the
+//! in-memory reader's binning computes it, checked as the row is read):
 //! such rows are handed out by copying their heights, with only the first rows of the piece
 //! (and any row while a gap is open) through the binning and gap filling of every row. Any
 //! other piece (comments, blank lines, dropouts, text, two rows in a bin, skipped bins)
 //! becomes its lines, checked as UTF-8 and read one by one, with the same result. Dropout
 //! gaps are filled as they close, with the same interpolation; the limit on the dropout
 //! fraction, a property of the whole file, is checked by [`ProfileStream::finish`].
+//!
+//! # Numbers
+//!
+//! A field's number is the one `str::parse` gives, bit for bit. A survey's fields are short
+//! decimals (`123456.7000,-0.0281`), and those are read here by Clinger's fast path: the
+//! digits, at most 19 of them, into an integer `m`, the `f` digits after the point
+//! counted, and, when `m` is at most `2^53` and no exponent follows,
+//!
+//! $$ v = \pm \frac{m}{10^{f}} , $$
+//!
+//! one correctly rounded division of two numbers exact in `f64` (`m <= 2^53`, and `10^f`
+//! for `f <= 22`), hence the correctly rounded value of the decimal itself. Any other field
+//! (an exponent, more digits, `inf`, text) goes to `lexical-core`'s partial parse, which is
+//! also correctly rounded. The fast path is written here beside `lexical-core` because
+//! `lexical-core` was most of a survey's CPU: `perf record` of `tyre-contact envelope
+//! --jsonl` on 10^7 samples put 62 % of the CPU in the row parser, most of it
+//! `lexical_core::parse_partial`, about 79 ns a number; the fast path, with the row's
+//! separators, line end and bin checked in the same pass, halves the reader's time
+//! (`docs/limits.md`, "Long surveys"). Tests compare it with `str::parse` and with
+//! `lexical-core` on random decimals, and the rows it reads with those of the line-by-line
+//! reader.
 //!
 //! Not streamed ([`ProfileStream::open`] returns `None`, and the caller reads the file in
 //! memory): gzip and UTF-16 files, surfaces, `x,z` columns without [`ReadOptions::dx`] (their

@@ -264,20 +264,6 @@ impl LineFormat {
     #[inline]
     fn parse_plain_at(&self, bytes: &[u8], mut i: usize, sep: u8) -> Option<(Line, usize)> {
         let blanks = self.separator == Separator::Whitespace;
-        let len = bytes.len();
-        // the line ends at `j`: the index after its end, or None when it does not end there
-        let line_end = |j: usize| -> Option<usize> {
-            match bytes.get(j) {
-                None => Some(len),
-                Some(b'\n') => Some(j + 1),
-                Some(b'\r') => match bytes.get(j + 1) {
-                    None => Some(len),
-                    Some(b'\n') => Some(j + 2),
-                    Some(_) => None,
-                },
-                Some(_) => None,
-            }
-        };
         let (mut x, mut z) = (0.0, f64::NAN);
         let mut k = 0;
         loop {
@@ -285,7 +271,7 @@ impl LineFormat {
                 while matches!(bytes.get(i), Some(b' ' | b'\t')) {
                     i += 1;
                 }
-                if let Some(next) = line_end(i) {
+                if let Some(next) = line_end(bytes, i) {
                     return (k == self.ncols && k > 0).then_some((Line::Row(x, z), next));
                 }
             }
@@ -302,14 +288,14 @@ impl LineFormat {
                 x = v;
             }
             k += 1;
-            if let Some(next) = line_end(i) {
+            if let Some(next) = line_end(bytes, i) {
                 return (k == self.ncols).then_some((Line::Row(x, z), next));
             }
             match bytes[i] {
                 b' ' | b'\t' if blanks => {}
                 b if b == sep && !blanks => {
                     i += 1;
-                    if line_end(i).is_some() {
+                    if line_end(bytes, i).is_some() {
                         return None;
                     }
                 }
@@ -376,6 +362,22 @@ impl LineFormat {
     /// that then reads.
     #[inline(always)]
     fn exact_row(&self, bytes: &[u8], mut i: usize, sep: u8) -> Option<(f64, f64, usize)> {
+        if self.ncols == 2 {
+            // the two-column survey line, without the loop over the columns
+            let (a, j) = exact_decimal(bytes, i)?;
+            if bytes.get(j) != Some(&sep) {
+                return None;
+            }
+            let (b, j) = exact_decimal(bytes, j + 1)?;
+            let next = line_end(bytes, j)?;
+            let z = if self.z_col == 0 { a } else { b };
+            let x = match self.x_col {
+                Some(0) => a,
+                Some(_) => b,
+                None => 0.0,
+            };
+            return Some((x, z, next));
+        }
         let (mut x, mut z) = (0.0, f64::NAN);
         for k in 0..self.ncols {
             let (v, j) = exact_decimal(bytes, i)?;
@@ -392,16 +394,7 @@ impl LineFormat {
                 i = j + 1;
                 continue;
             }
-            return match bytes.get(j) {
-                None => Some((x, z, j)),
-                Some(b'\n') => Some((x, z, j + 1)),
-                Some(b'\r') => match bytes.get(j + 1) {
-                    None => Some((x, z, j + 1)),
-                    Some(b'\n') => Some((x, z, j + 2)),
-                    Some(_) => None,
-                },
-                Some(_) => None,
-            };
+            return line_end(bytes, j).map(|next| (x, z, next));
         }
         None
     }
@@ -444,6 +437,22 @@ impl LineFormat {
                 Piece::Lines(out)
             })
             .collect()
+    }
+}
+
+/// The start of the next line when a line ends at `bytes[j]` (`\n`, `\r\n`, or the end of
+/// the text, a final `\r` there included); `None` when it does not end there.
+#[inline(always)]
+fn line_end(bytes: &[u8], j: usize) -> Option<usize> {
+    match bytes.get(j) {
+        None => Some(j),
+        Some(b'\n') => Some(j + 1),
+        Some(b'\r') => match bytes.get(j + 1) {
+            None => Some(j + 1),
+            Some(b'\n') => Some(j + 2),
+            Some(_) => None,
+        },
+        Some(_) => None,
     }
 }
 
@@ -1282,6 +1291,7 @@ mod tests {
             ],
             final_end in 0u8..3,
             clean in proptest::prelude::any::<bool>(),
+            first_col in proptest::prelude::any::<bool>(),
         ) {
             let (separator, sb) = [
                 (Separator::Comma, ","),
@@ -1307,6 +1317,11 @@ mod tests {
                     7 => format!("{x}{sb}x{digits}"),
                     _ => format!("{x}{sb}{digits}{digits}{digits}.{digits}"),
                 };
+                // three columns: a first one before `x,z`
+                if first_col {
+                    text.push_str(digits);
+                    text.push_str(sb);
+                }
                 text.push_str(&line);
                 text.push('\n');
             }
@@ -1318,9 +1333,9 @@ mod tests {
             let format = LineFormat {
                 separator,
                 decimal_comma: false,
-                ncols: 2,
-                x_col,
-                z_col: 1,
+                ncols: 2 + usize::from(first_col),
+                x_col: x_col.map(|c| c + usize::from(first_col)),
+                z_col: 1 + usize::from(first_col),
                 x_scale: 1e-3,
                 z_scale: 1e-3,
                 bins: Some((0.0, 1e-4)),
@@ -1332,6 +1347,44 @@ mod tests {
                 (b(r.x), b(r.z))
             });
             proptest::prop_assert_eq!(bits(got), bits(want), "{:?}", text);
+        }
+    }
+
+    /// The fast row puts each column where the format says, two columns or more, and
+    /// agrees with the plain reader on where the line ends.
+    #[test]
+    fn exact_row_takes_the_columns_of_the_format() {
+        let format = |ncols, x_col, z_col| LineFormat {
+            separator: Separator::Semicolon,
+            decimal_comma: false,
+            ncols,
+            x_col,
+            z_col,
+            x_scale: 1.0,
+            z_scale: 1.0,
+            bins: None,
+        };
+        for (f, text, want) in [
+            (format(2, Some(1), 0), "1.5;-2.25\r\n", (-2.25, 1.5, 11)),
+            (format(2, Some(0), 1), "1.5;-2.25\n7", (1.5, -2.25, 10)),
+            (format(2, None, 0), "1.5;-2.25", (0.0, 1.5, 9)),
+            (format(3, Some(2), 0), "1;2;3\r", (3.0, 1.0, 6)),
+            (format(3, None, 1), "1;2;3\n", (0.0, 2.0, 6)),
+        ] {
+            let got = f.exact_row(text.as_bytes(), 0, b';');
+            assert_eq!(got, Some(want), "{text:?}");
+            let (Line::Row(x, z), next) = f.parse_plain_at(text.as_bytes(), 0, b';').unwrap()
+            else {
+                panic!("{text:?}")
+            };
+            assert_eq!((x, z, next), want, "{text:?}");
+        }
+        for text in ["1;2;", "1;;2", "1;2 ", "1;2;3", "1;2\r3", "1e2;3"] {
+            assert_eq!(
+                format(2, Some(0), 1).exact_row(text.as_bytes(), 0, b';'),
+                None,
+                "{text}"
+            );
         }
     }
 

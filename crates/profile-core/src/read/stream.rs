@@ -7,16 +7,37 @@
 //! which finds the separator, decimal mark, header, units and columns; the rest is read in
 //! blocks of [`BLOCK`] bytes cut at a line end, by a thread of the stream that works one
 //! block ahead of the one handed out. The pieces of [`PIECE_BYTES`] of a block are parsed in
-//! parallel (rayon) with the head's settings, each field once, read in place by
-//! `lexical-core`'s partial parse. A piece whose lines are all plain rows (numbers between
-//! single separators) becomes its rows in metres, and for `x,z` columns one row a bin (each
-//! row's bin one more than the row's before, as the in-memory reader's binning computes it):
+//! parallel (rayon) with the head's settings, each field once, in place. A piece whose lines
+//! are all plain rows (numbers between single separators) becomes its rows in metres, and
+//! for `x,z` columns one row a bin (each row's bin one more than the row's before, as the
+//! in-memory reader's binning computes it, checked as the row is read):
 //! such rows are handed out by copying their heights, with only the first rows of the piece
 //! (and any row while a gap is open) through the binning and gap filling of every row. Any
 //! other piece (comments, blank lines, dropouts, text, two rows in a bin, skipped bins)
 //! becomes its lines, checked as UTF-8 and read one by one, with the same result. Dropout
 //! gaps are filled as they close, with the same interpolation; the limit on the dropout
 //! fraction, a property of the whole file, is checked by [`ProfileStream::finish`].
+//!
+//! # Numbers
+//!
+//! A field's number is the one `str::parse` gives, bit for bit. A survey's fields are short
+//! decimals (`123456.7000,-0.0281`), and those are read here by Clinger's fast path: the
+//! digits, at most 19 of them, into an integer `m`, the `f` digits after the point
+//! counted, and, when `m` is at most `2^53` and no exponent follows,
+//!
+//! $$ v = \pm \frac{m}{10^{f}} , $$
+//!
+//! one correctly rounded division of two numbers exact in `f64` (`m <= 2^53`, and `10^f`
+//! for `f <= 22`), hence the correctly rounded value of the decimal itself. Any other field
+//! (an exponent, more digits, `inf`, text) goes to `lexical-core`'s partial parse, which is
+//! also correctly rounded. The fast path is written here beside `lexical-core` because
+//! `lexical-core` was most of a survey's CPU: `perf record` of `tyre-contact envelope
+//! --jsonl` on 10^7 samples put 62 % of the CPU in the row parser, most of it
+//! `lexical_core::parse_partial`, about 79 ns a number; the fast path, with the row's
+//! separators, line end and bin checked in the same pass, halves the reader's time
+//! (`docs/limits.md`, "Long surveys"). Tests compare it with `str::parse` and with
+//! `lexical-core` on random decimals, and the rows it reads with those of the line-by-line
+//! reader.
 //!
 //! Not streamed ([`ProfileStream::open`] returns `None`, and the caller reads the file in
 //! memory): gzip and UTF-16 files, surfaces, `x,z` columns without [`ReadOptions::dx`] (their
@@ -243,20 +264,6 @@ impl LineFormat {
     #[inline]
     fn parse_plain_at(&self, bytes: &[u8], mut i: usize, sep: u8) -> Option<(Line, usize)> {
         let blanks = self.separator == Separator::Whitespace;
-        let len = bytes.len();
-        // the line ends at `j`: the index after its end, or None when it does not end there
-        let line_end = |j: usize| -> Option<usize> {
-            match bytes.get(j) {
-                None => Some(len),
-                Some(b'\n') => Some(j + 1),
-                Some(b'\r') => match bytes.get(j + 1) {
-                    None => Some(len),
-                    Some(b'\n') => Some(j + 2),
-                    Some(_) => None,
-                },
-                Some(_) => None,
-            }
-        };
         let (mut x, mut z) = (0.0, f64::NAN);
         let mut k = 0;
         loop {
@@ -264,7 +271,7 @@ impl LineFormat {
                 while matches!(bytes.get(i), Some(b' ' | b'\t')) {
                     i += 1;
                 }
-                if let Some(next) = line_end(i) {
+                if let Some(next) = line_end(bytes, i) {
                     return (k == self.ncols && k > 0).then_some((Line::Row(x, z), next));
                 }
             }
@@ -281,14 +288,14 @@ impl LineFormat {
                 x = v;
             }
             k += 1;
-            if let Some(next) = line_end(i) {
+            if let Some(next) = line_end(bytes, i) {
                 return (k == self.ncols).then_some((Line::Row(x, z), next));
             }
             match bytes[i] {
                 b' ' | b'\t' if blanks => {}
                 b if b == sep && !blanks => {
                     i += 1;
-                    if line_end(i).is_some() {
+                    if line_end(bytes, i).is_some() {
                         return None;
                     }
                 }
@@ -300,37 +307,96 @@ impl LineFormat {
     /// The rows of a piece of whole lines when every line is a plain row
     /// ([`Self::parse_plain_at`]) and, for `x,z` columns, the rows fill bins that follow one
     /// another (each row's bin `round((x - x0) / dx)` one more than the row's before, `x`
-    /// not decreasing); `None` for any other piece, which is then read as lines.
+    /// not decreasing); `None` for any other piece, which is then read as lines. A row of
+    /// short decimals between single separators is read by [`Self::exact_row`] and checked
+    /// against its bin as it is read; any other line goes through [`Self::parse_plain_at`].
     fn parse_rows(&self, bytes: &[u8]) -> Option<Rows> {
         let sep = self.plain_separator()?;
+        let blanks = self.separator == Separator::Whitespace;
+        let has_x = self.x_col.is_some();
+        // `x,z` rows are binned from the head's first row; without it the piece is lines
+        let (x0, dx) = match self.bins {
+            Some(bins) => bins,
+            None if has_x => return None,
+            None => (0.0, 1.0),
+        };
         let lines = newlines(bytes) + 1;
         let mut rows = Rows {
-            x: Vec::with_capacity(if self.x_col.is_some() { lines } else { 0 }),
+            x: Vec::with_capacity(if has_x { lines } else { 0 }),
             z: Vec::with_capacity(lines),
         };
+        let (mut last_x, mut last_bin) = (f64::NEG_INFINITY, None::<usize>);
         let mut i = 0;
         while i < bytes.len() {
-            let (Line::Row(x, z), next) = self.parse_plain_at(bytes, i, sep)? else {
-                return None;
+            let fast = if blanks {
+                None
+            } else {
+                self.exact_row(bytes, i, sep)
             };
-            if self.x_col.is_some() {
-                rows.x.push(x * self.x_scale);
-            }
-            rows.z.push(z * self.z_scale);
-            i = next;
-        }
-        if self.x_col.is_some() {
-            let (x0, dx) = self.bins?;
-            let (mut last_x, mut last_bin) = (f64::NEG_INFINITY, None::<usize>);
-            for &x in &rows.x {
+            let (x, z, next) = match fast {
+                Some(row) => row,
+                None => match self.parse_plain_at(bytes, i, sep)? {
+                    (Line::Row(x, z), next) => (x, z, next),
+                    _ => return None,
+                },
+            };
+            if has_x {
+                let x = x * self.x_scale;
                 let bin = bin_index((x - x0) / dx);
                 if x < last_x || last_bin.is_some_and(|b| bin != b.wrapping_add(1)) {
                     return None;
                 }
                 (last_x, last_bin) = (x, Some(bin));
+                rows.x.push(x);
             }
+            rows.z.push(z * self.z_scale);
+            i = next;
         }
         Some(rows)
+    }
+
+    /// The line at `bytes[i]` when it is `ncols` short decimals ([`exact_decimal`]) between
+    /// single `sep` bytes (not blanks) and a line end (`\n`, `\r\n`, or the piece's end, a
+    /// final `\r` there included): `x` (0 without an `x` column), `z` and the start of the
+    /// next line, as [`Self::parse_plain_at`] reads it. `None` for any other line, which
+    /// that then reads.
+    #[inline(always)]
+    fn exact_row(&self, bytes: &[u8], mut i: usize, sep: u8) -> Option<(f64, f64, usize)> {
+        if self.ncols == 2 {
+            // the two-column survey line, without the loop over the columns
+            let (a, j) = exact_decimal(bytes, i)?;
+            if bytes.get(j) != Some(&sep) {
+                return None;
+            }
+            let (b, j) = exact_decimal(bytes, j + 1)?;
+            let next = line_end(bytes, j)?;
+            let z = if self.z_col == 0 { a } else { b };
+            let x = match self.x_col {
+                Some(0) => a,
+                Some(_) => b,
+                None => 0.0,
+            };
+            return Some((x, z, next));
+        }
+        let (mut x, mut z) = (0.0, f64::NAN);
+        for k in 0..self.ncols {
+            let (v, j) = exact_decimal(bytes, i)?;
+            if k == self.z_col {
+                z = v;
+            }
+            if Some(k) == self.x_col {
+                x = v;
+            }
+            if k + 1 < self.ncols {
+                if bytes.get(j) != Some(&sep) {
+                    return None;
+                }
+                i = j + 1;
+                continue;
+            }
+            return line_end(bytes, j).map(|next| (x, z, next));
+        }
+        None
     }
 
     /// The pieces of a block of whole lines, in order; pieces of [`PIECE_BYTES`] cut at line
@@ -374,6 +440,22 @@ impl LineFormat {
     }
 }
 
+/// The start of the next line when a line ends at `bytes[j]` (`\n`, `\r\n`, or the end of
+/// the text, a final `\r` there included); `None` when it does not end there.
+#[inline(always)]
+fn line_end(bytes: &[u8], j: usize) -> Option<usize> {
+    match bytes.get(j) {
+        None => Some(j),
+        Some(b'\n') => Some(j + 1),
+        Some(b'\r') => match bytes.get(j + 1) {
+            None => Some(j + 1),
+            Some(b'\n') => Some(j + 2),
+            Some(_) => None,
+        },
+        Some(_) => None,
+    }
+}
+
 /// `t.round() as usize` (rounding half away from zero, saturating, 0 for a negative `t` or
 /// NaN), without the call to `round`: the integer part and whether the fraction, exact, is a
 /// half or more.
@@ -382,6 +464,12 @@ fn bin_index(t: f64) -> usize {
     // negative, zero or NaN
     if t.is_nan() || t <= 0.0 {
         return 0;
+    }
+    // below 2^52 the integer part converts through i64, in one instruction each way, and
+    // the fraction `t - i` is exact
+    if t < 4_503_599_627_370_496.0 {
+        let i = t as i64;
+        return (i + i64::from(t - i as f64 >= 0.5)) as usize;
     }
     let i = t as usize;
     i.saturating_add(usize::from(t - i as f64 >= 0.5))
@@ -408,11 +496,77 @@ fn is_field_end(bytes: &[u8], i: usize, sep: u8, blanks: bool) -> bool {
     }
 }
 
-/// The finite number at `bytes[i]` and the index after it, by `lexical-core` (correctly
-/// rounded, as `str::parse`); `None` for anything else, which the caller then reads the
-/// general way (words such as `NaN`, overflow, text).
+/// The finite number at `bytes[i]` and the index after it, correctly rounded, as
+/// `str::parse` reads it: by [`exact_decimal`] when it is a short decimal, else by
+/// `lexical-core`; `None` for anything else, which the caller then reads the general way
+/// (words such as `NaN`, overflow, text).
 #[inline]
 fn field_number(bytes: &[u8], i: usize) -> Option<(f64, usize)> {
+    match exact_decimal(bytes, i) {
+        Some(parsed) => Some(parsed),
+        None => lexical_number(bytes, i),
+    }
+}
+
+/// Powers of ten that are exact in `f64` (`5^22 < 2^53`).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// The decimal at `bytes[i]` when it is short: an optional sign, digits with at most one
+/// point, at most 19 digits in all (a `u64` holds them) whose value `m` is at most `2^53`,
+/// and no exponent after them; the value and the index after it. Then `m` and `10^f` (`f`
+/// the digits after the point, at most 19) are exact in `f64` and one division rounds
+/// their quotient correctly (Clinger's fast path), so the value is `str::parse`'s, bit for
+/// bit. `None` for anything else (no digit, more digits, an exponent), which
+/// [`lexical_number`] reads. The digits are read one byte at a time: eight at a time
+/// (SWAR) measured slower on the survey's short runs (one to eight digits a run).
+#[inline(always)]
+fn exact_decimal(bytes: &[u8], i: usize) -> Option<(f64, usize)> {
+    let first = *bytes.get(i)?;
+    let neg = first == b'-';
+    let mut j = i + usize::from(neg || first == b'+');
+    let mut m = 0u64;
+    let int = j;
+    j = digit_run(bytes, j, &mut m);
+    let mut digits = j - int;
+    let mut frac = 0;
+    if bytes.get(j) == Some(&b'.') {
+        let start = j + 1;
+        j = digit_run(bytes, start, &mut m);
+        frac = j - start;
+        digits += frac;
+    }
+    if digits == 0 || digits > 19 || m > 1 << 53 || matches!(bytes.get(j), Some(b'e' | b'E')) {
+        return None;
+    }
+    // exact: `m <= 2^53` (and `m as i64` converts in one instruction)
+    let v = (m as i64) as f64 / POW10[frac];
+    // the sign set without a branch (`v` is +0 or more): `-` leads about one height in five
+    // of a survey, a branch the processor mispredicts
+    Some((f64::from_bits(v.to_bits() | (u64::from(neg) << 63)), j))
+}
+
+/// The run of decimal digits at `bytes[j]` appended to `m` (`m = 10^n m + run`, wrapping:
+/// the caller refuses more than 19 digits); the index after the run.
+#[inline(always)]
+fn digit_run(bytes: &[u8], mut j: usize, m: &mut u64) -> usize {
+    while let Some(&b) = bytes.get(j) {
+        let d = b.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        *m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+        j += 1;
+    }
+    j
+}
+
+/// The finite number at `bytes[i]` and the index after it, by `lexical-core`'s partial
+/// parse (correctly rounded, as `str::parse`); `None` for anything else.
+#[inline(never)]
+fn lexical_number(bytes: &[u8], i: usize) -> Option<(f64, usize)> {
     let rest = bytes.get(i..)?;
     if !matches!(rest.first(), Some(b'0'..=b'9' | b'.' | b'-' | b'+')) {
         return None;
@@ -1014,6 +1168,252 @@ mod tests {
         assert!(read > 20_000, "{read} of {}", texts.len());
         for t in ["-", "", "+", "NaN", "inf", "-inf", "1e400", "x1"] {
             assert!(field_number(t.as_bytes(), 0).is_none(), "{t}");
+        }
+    }
+
+    /// A decimal of random sign, digits on either side of the point (leading and trailing
+    /// zeros among them), with or without the point, and an exponent now and then.
+    fn decimal() -> impl proptest::strategy::Strategy<Value = String> {
+        use proptest::prelude::*;
+        (
+            prop_oneof![Just(""), Just("-"), Just("+")],
+            "[0-9]{0,20}",
+            prop_oneof![Just(true), Just(false)],
+            "[0-9]{0,20}",
+            prop_oneof![
+                4 => Just(String::new()),
+                1 => "[eE][+-]?[0-9]{1,3}",
+                1 => Just("e".to_string()),
+            ],
+        )
+            .prop_map(|(sign, int, point, frac, exp)| {
+                let point = if point { "." } else { "" };
+                format!("{sign}{int}{point}{frac}{exp}")
+            })
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(20_000))]
+
+        /// Every field `str::parse` reads as a finite number is read to its end with the same
+        /// bits; what it does not read is not a number here either.
+        #[test]
+        fn field_number_is_str_parse(t in decimal()) {
+            let got = field_number(t.as_bytes(), 0);
+            match t.parse::<f64>() {
+                Ok(want) if want.is_finite() => {
+                    let (v, end) = got.unwrap_or_else(|| panic!("{t}"));
+                    proptest::prop_assert_eq!(end, t.len(), "{}", t);
+                    proptest::prop_assert_eq!(v.to_bits(), want.to_bits(), "{}", t);
+                }
+                // a prefix may be a number (`1e` reads as 1), never the whole field
+                _ => proptest::prop_assert!(got.is_none_or(|(_, end)| end < t.len()), "{}", t),
+            }
+        }
+
+        /// The fast path gives `lexical-core`'s number and end, also with more text after the
+        /// number (a second point, a sign, a separator, letters).
+        #[test]
+        fn exact_decimal_is_lexical(
+            t in decimal(),
+            tail in proptest::prop_oneof![
+                proptest::prelude::Just(String::new()),
+                "[.+\\-,; \t\r\na-z0-9]{1,4}",
+            ],
+            pad in "[0-9.,\n]{0,12}",
+        ) {
+            let text = format!(",{t}{tail}{pad}");
+            if let Some((v, end)) = exact_decimal(text.as_bytes(), 1) {
+                let (w, want_end) = lexical_number(text.as_bytes(), 1)
+                    .unwrap_or_else(|| panic!("{text:?}"));
+                proptest::prop_assert_eq!(end, want_end, "{:?}", text);
+                proptest::prop_assert_eq!(v.to_bits(), w.to_bits(), "{:?}", text);
+            }
+        }
+    }
+
+    /// [`LineFormat::parse_rows`] by the plain reader alone, as it was before the fast row
+    /// ([`LineFormat::exact_row`]): every line through [`LineFormat::parse_plain_at`], then
+    /// the bins checked in a second pass.
+    fn rows_line_by_line(format: &LineFormat, bytes: &[u8]) -> Option<Rows> {
+        let sep = format.plain_separator()?;
+        let mut rows = Rows::default();
+        let mut i = 0;
+        while i < bytes.len() {
+            let (Line::Row(x, z), next) = format.parse_plain_at(bytes, i, sep)? else {
+                return None;
+            };
+            if format.x_col.is_some() {
+                rows.x.push(x * format.x_scale);
+            }
+            rows.z.push(z * format.z_scale);
+            i = next;
+        }
+        if format.x_col.is_some() {
+            let (x0, dx) = format.bins?;
+            let (mut last_x, mut last_bin) = (f64::NEG_INFINITY, None::<usize>);
+            for &x in &rows.x {
+                let bin = bin_index((x - x0) / dx);
+                if x < last_x || last_bin.is_some_and(|b| bin != b.wrapping_add(1)) {
+                    return None;
+                }
+                (last_x, last_bin) = (x, Some(bin));
+            }
+        }
+        Some(rows)
+    }
+
+    /// One line of a piece: mostly survey rows (`x` on its bin, a short `z`), now and then
+    /// a long or exponent number, a skipped or repeated bin, a trailing separator, a third
+    /// field, a CR, blanks, text.
+    fn piece_line() -> impl proptest::strategy::Strategy<Value = (u8, String, u8, String)> {
+        use proptest::prelude::*;
+        (
+            prop_oneof![40 => Just(1u8), 1 => 0u8..3],
+            prop_oneof![8 => "-?[0-9]{1,3}\\.[0-9]{4}", 1 => decimal()],
+            prop_oneof![40 => Just(0u8), 1 => 1u8..9],
+            "[0-9]{1,6}",
+        )
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2_000))]
+
+        /// The rows of a piece, read by the fast row where it can, are those of the plain
+        /// reader line by line: the same bits, the same pieces refused.
+        #[test]
+        fn rows_are_those_read_line_by_line(
+            lines in proptest::collection::vec(piece_line(), 1..40),
+            sep in 0usize..4,
+            x_col in proptest::prop_oneof![
+                proptest::prelude::Just(None),
+                proptest::prelude::Just(Some(0usize)),
+            ],
+            final_end in 0u8..3,
+            clean in proptest::prelude::any::<bool>(),
+            first_col in proptest::prelude::any::<bool>(),
+        ) {
+            let (separator, sb) = [
+                (Separator::Comma, ","),
+                (Separator::Semicolon, ";"),
+                (Separator::Tab, "\t"),
+                (Separator::Whitespace, " "),
+            ][sep];
+            let mut text = String::new();
+            for (r, (bin_step, z, kind, digits)) in lines.iter().enumerate() {
+                // a clean piece is rows on their bins (its `z` may still be any decimal)
+                let (bin_step, kind) = if clean { (&1, &0) } else { (bin_step, kind) };
+                // the row's position in tenths of a mm: one bin a row, or off by one
+                let bin = r as i64 + i64::from(*bin_step) - 1;
+                let x = format!("{}.{}", bin / 10, bin.rem_euclid(10));
+                let line = match kind {
+                    0 => format!("{x}{sb}{z}"),
+                    1 => format!("{x}{sb}{z}{sb}"),
+                    2 => format!("{x}{sb}{z}{sb}{digits}"),
+                    3 => format!("{x}{sb}{z}\r"),
+                    4 => format!(" {x}{sb}{z}"),
+                    5 => format!("{x}{sb}{sb}{z}"),
+                    6 => format!("{x}{sb}{digits}e-3"),
+                    7 => format!("{x}{sb}x{digits}"),
+                    _ => format!("{x}{sb}{digits}{digits}{digits}.{digits}"),
+                };
+                // three columns: a first one before `x,z`
+                if first_col {
+                    text.push_str(digits);
+                    text.push_str(sb);
+                }
+                text.push_str(&line);
+                text.push('\n');
+            }
+            match final_end {
+                0 => {}
+                1 => { text.pop(); }
+                _ => { text.pop(); text.push('\r'); }
+            }
+            let format = LineFormat {
+                separator,
+                decimal_comma: false,
+                ncols: 2 + usize::from(first_col),
+                x_col: x_col.map(|c| c + usize::from(first_col)),
+                z_col: 1 + usize::from(first_col),
+                x_scale: 1e-3,
+                z_scale: 1e-3,
+                bins: Some((0.0, 1e-4)),
+            };
+            let got = format.parse_rows(text.as_bytes());
+            let want = rows_line_by_line(&format, text.as_bytes());
+            let bits = |r: Option<Rows>| r.map(|r| {
+                let b = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+                (b(r.x), b(r.z))
+            });
+            proptest::prop_assert_eq!(bits(got), bits(want), "{:?}", text);
+        }
+    }
+
+    /// The fast row puts each column where the format says, two columns or more, and
+    /// agrees with the plain reader on where the line ends.
+    #[test]
+    fn exact_row_takes_the_columns_of_the_format() {
+        let format = |ncols, x_col, z_col| LineFormat {
+            separator: Separator::Semicolon,
+            decimal_comma: false,
+            ncols,
+            x_col,
+            z_col,
+            x_scale: 1.0,
+            z_scale: 1.0,
+            bins: None,
+        };
+        for (f, text, want) in [
+            (format(2, Some(1), 0), "1.5;-2.25\r\n", (-2.25, 1.5, 11)),
+            (format(2, Some(0), 1), "1.5;-2.25\n7", (1.5, -2.25, 10)),
+            (format(2, None, 0), "1.5;-2.25", (0.0, 1.5, 9)),
+            (format(3, Some(2), 0), "1;2;3\r", (3.0, 1.0, 6)),
+            (format(3, None, 1), "1;2;3\n", (0.0, 2.0, 6)),
+        ] {
+            let got = f.exact_row(text.as_bytes(), 0, b';');
+            assert_eq!(got, Some(want), "{text:?}");
+            let (Line::Row(x, z), next) = f.parse_plain_at(text.as_bytes(), 0, b';').unwrap()
+            else {
+                panic!("{text:?}")
+            };
+            assert_eq!((x, z, next), want, "{text:?}");
+        }
+        for text in ["1;2;", "1;;2", "1;2 ", "1;2;3", "1;2\r3", "1e2;3"] {
+            assert_eq!(
+                format(2, Some(0), 1).exact_row(text.as_bytes(), 0, b';'),
+                None,
+                "{text}"
+            );
+        }
+    }
+
+    /// The fast path takes the survey's numbers and the edges of its range (`2^53`, 19
+    /// digits, a lone point's neighbours) and leaves the rest to `lexical-core`.
+    #[test]
+    fn exact_decimal_takes_short_decimals_only() {
+        for (t, want) in [
+            ("123456.7000", Some(123456.7)),
+            ("-0.0281", Some(-0.0281)),
+            ("-0.0", Some(-0.0)),
+            ("5.", Some(5.0)),
+            (".5", Some(0.5)),
+            ("+7", Some(7.0)),
+            ("9007199254740992", Some(9007199254740992.0)),
+            ("0.000000000000000001", Some(1e-18)),
+            ("9007199254740993", None),
+            ("00000000000000000001", None),
+            ("1e5", None),
+            (".", None),
+            ("-", None),
+            ("", None),
+            ("inf", None),
+        ] {
+            let got = exact_decimal(t.as_bytes(), 0);
+            assert_eq!(got.map(|g| g.0.to_bits()), want.map(f64::to_bits), "{t}");
+            if got.is_some() {
+                assert_eq!(got.map(|g| g.1), Some(t.len()), "{t}");
+            }
         }
     }
 

@@ -83,13 +83,14 @@
 //! | 10^5 | 15.9 ms | 0.18 ms | 86 |
 //! | 10^7 | 1.12 s | 17.5 ms | 64 |
 //!
-//! The builds since, in CPU time (the thread's user + system time, page faults included) from
+//! The builds since, in CPU time (the thread's user + system time, page faults included; the
+//! present build's table follows) from
 //! `cargo run --profile bench -p envelope --example cpu_time -- 10000000 10` (and
 //! `1000000 100`), two runs each on the 2-core machine with other builds running (load
 //! average in brackets, `uptime`); `vector_max` is the bench's maximum with eight
 //! accumulators, the floor of any pass over the samples. "Level by level" is the build that
 //! walked each level over the whole profile with a profile-long pyramid of block maxima;
-//! "blocked" is the present one:
+//! "blocked" walked the level-0 windows in one thread:
 //!
 //! | samples | build | `decompose` | `decompose_owned` | copy into fresh memory | `vector_max` | `decompose` / `vector_max` | `decompose_owned` / `vector_max` |
 //! |---|---|---|---|---|---|---|---|
@@ -100,32 +101,48 @@
 //! | 10^6 | two walks, lane sum (1.1 to 1.8) | 17.2 to 23.9 ms | 13.7 to 22.5 ms | 1.8 to 2.8 ms | 0.48 to 0.73 ms | 33 to 36 | 28 to 31 |
 //! | 10^7 | two walks, lane sum (1.0 to 1.6) | 247 to 327 ms | 157 to 222 ms | 94 to 108 ms | 12.4 to 14.1 ms | 20 to 25 | 13 to 17 |
 //!
-//! "Two walks, lane sum" is the present build: a region's level selects its candidates into
-//! the merged list and then sums and marks the kept entries, and the profile's own sum runs
-//! in four lanes. The blocked build's binary, run in turns with it at the same load, took
-//! 239 to 295 ms (`decompose_owned`, 10^7) and 27.0 to 30.5 ms (10^6).
+//! "Two walks, lane sum": a region's level selects its candidates into the merged list and
+//! then sums and marks the kept entries, and the profile's own sum runs in four lanes. The
+//! blocked build's binary, run in turns with it at the same load, took 239 to 295 ms
+//! (`decompose_owned`, 10^7) and 27.0 to 30.5 ms (10^6). Criterion (wall time, medians, load
+//! average 1.2 to 1.7) gave that build `decompose` 259 ms, `decompose_owned` 239 ms,
+//! `vector_max` 13.1 ms (20 and 18 passes).
 //!
-//! Criterion (wall time, medians, load average 1.2 to 1.7):
-//! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3 'envelope_search/(decompose|decompose_owned|vector_max)/10000000$'`
-//! gave `decompose` 259 ms, `decompose_owned` 239 ms, `vector_max` 13.1 ms (20 and 18
-//! passes; the blocked build gave 458 and 325 ms against 16.0 ms at load 5 to 6).
+//! The present build walks a profile of more than 2^20 samples in parallel chunks, with
+//! the chunk walk and the contact counter compiled for AVX2 (the same numbers). The example
+//! now takes the process's CPU time (every thread's, rayon's waiting included) and the wall
+//! time; `vector_max_parallel` is the same maximum over chunks of 2^20 samples on every core,
+//! the floor of a pass that uses both. On the quiet machine (load average 1.1 to 1.2):
 //!
-//! **The goal of 10 vectorised passes is not met**: `decompose_owned`, the case that can
-//! reach it, costs 13 to 17 of them in CPU time at 10^7 samples (16 to 18 for the blocked
-//! walk, 30 to 35 before it), `decompose` 20 to 25. The borrowing [`decompose`] cannot reach
-//! it: the copy that its result holds costs 8 passes alone (fresh memory is mapped a page at
-//! a time, and a page fault costs some 5 us on this virtual machine), so `decompose_owned` is
-//! the bench's headline case and both stay in the bench.
+//! | samples | time | `decompose` | `decompose_owned` | copy into fresh memory | `vector_max` | `vector_max_parallel` | `decompose_owned` / `vector_max` | `decompose_owned` / `vector_max_parallel` |
+//! |---|---|---|---|---|---|---|---|---|
+//! | 10^6 (one chunk) | CPU | 25.4 ms | 23.5 ms | 2.3 ms | 0.91 ms | 0.72 ms | 26 | 33 |
+//! | 10^7 | CPU | 288 to 342 ms | 197 to 217 ms | 104 to 107 ms | 13.5 to 14.0 ms | 13.8 to 14.8 ms | 15 to 16 | 14 to 15 |
+//! | 10^7 | wall | 158 to 188 ms | 103 to 116 ms | 105 to 110 ms | 13.6 to 14.0 ms | 7.4 to 7.8 ms | 7.6 to 8.3 | 14 to 15 |
 //!
-//! Where the time goes now (10^7 samples, 12 levels, `perf record` of the example, in
-//! vectorised passes): the registrations about 7 (the fine levels have a gap every six
-//! samples; about 30 instructions a sample over all levels, `valgrind --tool=callgrind`,
-//! and each kept entry's closed-form term joins its level's sum in the reference's order, a
-//! chain of dependent additions), the contact counter about 4 (a rank through a bucket table
-//! and a pair histogram, scalar, a sample at a time; it reads the profile from memory
-//! again, since its thresholds are the mean envelopes of the whole profile), the first
-//! pass's pair maxima, extremes and lane sum about 2.6, the page faults of `registered_at`
-//! about 1.
+//! Criterion, the same quiet machine (load average 1.1 to 1.2):
+//! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3 'envelope_search/(decompose|decompose_owned|vector_max|vector_max_parallel|copy)/10000000$'`
+//! gave `decompose_owned` 121 ms (half the build before's 239 ms), `decompose` 202 ms,
+//! `vector_max` 12.9 ms, `vector_max_parallel` 7.8 ms, `copy` 98 ms: the decomposition of
+//! 10^7 samples takes 9.4 one-core vectorised passes of wall time, and 15 two-core ones.
+//!
+//! **In work, the goal of 10 vectorised passes is not met**: on two cores the decomposition
+//! is within 10 passes of a maximum that runs on one core, but a maximum over both cores is
+//! itself 1.7 times faster (one core does not saturate the memory), and against it the
+//! decomposition costs 14 to 15 passes; its CPU time is 15 to 16 one-core passes. The
+//! borrowing [`decompose`] costs more: the copy that its result holds is 8 passes alone
+//! (fresh memory is mapped a page at a time, and a page fault costs some 5 us on this
+//! virtual machine; the copy is made in parallel chunks too), so `decompose_owned` is the
+//! bench's headline case and both stay in the bench.
+//!
+//! Where the time goes (10^7 samples, 12 levels; `perf record` and `valgrind
+//! --tool=callgrind` of the example, about 78 instructions a sample): the registrations
+//! about 58 instructions a sample and 7 passes (the fine levels have a gap every six
+//! samples; each kept entry's closed-form term joins its level's sum in the reference's
+//! order), the contact counter about 18 instructions and 4 passes (a rank through a bucket
+//! table and a pair histogram, a sample at a time; it reads the profile from memory again,
+//! since its thresholds are the mean envelopes of the whole profile), the first pass's pair
+//! maxima, extremes and lane sum about 2.6 passes, the page faults of `registered_at` about 1.
 
 mod decompose;
 mod long_wave;

@@ -168,3 +168,36 @@ fn several_chunks_any_threads() {
         }
     }
 }
+
+/// A non-finite height in a profile of several chunks, in a chunk's first window, in the
+/// window that ends the chunk before (which both chunks read) or deep in the last chunk:
+/// refused with the index of the first one, as the reference does, never a panic.
+#[test]
+fn non_finite_in_several_chunks() {
+    let samples = (2 << 20) + 777;
+    let base: Vec<f64> = (0..samples)
+        .map(|r| ((r * 7919) % 1009) as f64 * 1e-6)
+        .collect();
+    let params = EnvelopeParams {
+        levels: LevelSpec::Coarsest(0.2),
+        detrend: false,
+        keep_envelopes: false,
+        rule: PeakRule::MiddleThird,
+    };
+    for (bad, at) in [
+        (f64::NAN, 1 << 20),
+        (f64::INFINITY, (1 << 20) - 5),
+        (f64::NEG_INFINITY, samples - 3),
+    ] {
+        let mut z = base.clone();
+        z[at] = bad;
+        z[samples - 1] = f64::NAN;
+        let p = Profile { dx: 1e-4, z };
+        for result in [decompose(&p, &params), reference::decompose(&p, &params)] {
+            match result {
+                Err(envelope::EnvelopeError::NonFinite { index }) => assert_eq!(index, at),
+                other => panic!("{bad} at {at}: {:?}", other.map(|d| d.levels.len())),
+            }
+        }
+    }
+}

@@ -824,7 +824,7 @@ impl SplitBelt {
         (yl_modal, yr_modal): (&mut [f64], &mut [f64]),
         cs: (f64, f64, f64),
     ) -> bool {
-        let (nx, ny, p0, p1, c) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.c);
+        let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
         let mut finite = true;
         if p0 > 0 {
             to_modes(&self.phi, &rhs[p0 * ny..(p0 + 1) * ny], yl_modal);
@@ -833,16 +833,7 @@ impl SplitBelt {
                 let (cur, next) = rhs.split_at_mut(k + ny);
                 let cur = &mut cur[k..];
                 let next = if i + 1 == p0 { &*yl_modal } else { &next[..ny] };
-                for ((o, &x), &iv) in cur.iter_mut().zip(next).zip(&self.inv_e[k..k + ny]) {
-                    *o = (*o + c * x) * iv;
-                }
-                finite &= newmark(
-                    &mut self.u[k..k + ny],
-                    &mut self.v[k..k + ny],
-                    &mut self.a[k..k + ny],
-                    cur,
-                    cs,
-                );
+                finite &= self.back_row(k, cur, next, cs);
             }
         }
         if p1 < nx {
@@ -852,19 +843,34 @@ impl SplitBelt {
                 let (prev, cur) = rhs.split_at_mut(k);
                 let cur = &mut cur[..ny];
                 let prev = if i == p1 { &*yr_modal } else { &prev[k - ny..] };
-                for ((o, &x), &iv) in cur.iter_mut().zip(prev).zip(&self.inv_e[k..k + ny]) {
-                    *o = (*o + c * x) * iv;
-                }
-                finite &= newmark(
-                    &mut self.u[k..k + ny],
-                    &mut self.v[k..k + ny],
-                    &mut self.a[k..k + ny],
-                    cur,
-                    cs,
-                );
+                finite &= self.back_row(k, cur, prev, cs);
             }
         }
         finite
+    }
+
+    /// One exterior row of the back recurrences, the one from sample `k` on: its solution
+    /// `cur = (cur + c neighbour) / e` from the neighbour towards the patch already solved,
+    /// then its Newmark update; false when a displacement is not finite.
+    #[inline(always)]
+    fn back_row(
+        &mut self,
+        k: usize,
+        cur: &mut [f64],
+        neighbour: &[f64],
+        cs: (f64, f64, f64),
+    ) -> bool {
+        let (ny, c) = (self.grid.ny, self.c);
+        for ((o, &x), &iv) in cur.iter_mut().zip(neighbour).zip(&self.inv_e[k..k + ny]) {
+            *o = (*o + c * x) * iv;
+        }
+        newmark(
+            &mut self.u[k..k + ny],
+            &mut self.v[k..k + ny],
+            &mut self.a[k..k + ny],
+            cur,
+            cs,
+        )
     }
 
     /// The coupling across onto the strips of one colour (`lo == 0` the even strips, else the

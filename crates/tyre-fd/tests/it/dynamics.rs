@@ -337,6 +337,33 @@ fn case(dx: f64) -> Case {
     }
 }
 
+impl Case {
+    /// The run of `tracks` (road at `dx`) at 50 km/h over this case's static solution, for
+    /// `duration` seconds with `probes` and `snapshots`.
+    fn input<'a>(
+        &'a self,
+        tracks: Vec<Track<'a>>,
+        dx: f64,
+        duration: f64,
+        probes: Vec<f64>,
+        snapshots: Vec<f64>,
+    ) -> DynamicsInput<'a> {
+        DynamicsInput {
+            tracks,
+            road_dx: dx,
+            speed: 50.0 / 3.6,
+            static_x: &self.sx,
+            static_envelope: &self.ws,
+            k_dynamic: &self.kd,
+            static_pressure: &[],
+            approach: 0.0,
+            duration,
+            probes,
+            snapshots,
+        }
+    }
+}
+
 /// Asserts that two runs have the same steps, force and probe series to `rel` of their
 /// largest values (the force must load the belt); returns the largest probe displacement.
 fn same_series(
@@ -429,19 +456,7 @@ fn two_d_with_identical_tracks_is_the_one_d_belt() {
         };
         nq
     ];
-    let input = DynamicsInput {
-        tracks,
-        road_dx: dx,
-        speed: 50.0 / 3.6,
-        static_x: &c.sx,
-        static_envelope: &c.ws,
-        k_dynamic: &c.kd,
-        static_pressure: &[],
-        approach: 0.0,
-        duration: 0.02,
-        probes: vec![0.0, 0.03],
-        snapshots: vec![0.01],
-    };
+    let input = c.input(tracks, dx, 0.02, vec![0.0, 0.03], vec![0.01]);
     let p = small_params();
     let one = run_quiet(DynamicsVariant::OneD, &tyre, &p, &input).unwrap();
     let two = run_quiet(DynamicsVariant::TwoD, &tyre, &p, &input).unwrap();
@@ -483,19 +498,7 @@ fn linear_variant_factors_once_and_different_tracks_differ() {
             start: 500 * q,
         })
         .collect();
-    let input = DynamicsInput {
-        tracks,
-        road_dx: dx,
-        speed: 50.0 / 3.6,
-        static_x: &c.sx,
-        static_envelope: &c.ws,
-        k_dynamic: &c.kd,
-        static_pressure: &[],
-        approach: 0.0,
-        duration: 0.01,
-        probes: vec![0.0],
-        snapshots: vec![],
-    };
+    let input = c.input(tracks, dx, 0.01, vec![0.0], vec![]);
     let p = small_params();
     let lin = run_quiet(DynamicsVariant::Linear, &tyre, &p, &input).unwrap();
     assert_eq!(lin.factorizations, 1);
@@ -691,25 +694,19 @@ fn other_time_steps_resample_the_road() {
         width: 0.02,
         ..TyreParams::default()
     };
-    let input = DynamicsInput {
-        tracks: vec![
+    let input = c.input(
+        vec![
             Track {
                 w_nl: &road,
                 start: 0,
             };
             2
         ],
-        road_dx: dx,
-        speed: 50.0 / 3.6,
-        static_x: &c.sx,
-        static_envelope: &c.ws,
-        k_dynamic: &c.kd,
-        static_pressure: &[],
-        approach: 0.0,
-        duration: 0.02,
-        probes: vec![0.0, 0.04],
-        snapshots: vec![],
-    };
+        dx,
+        0.02,
+        vec![0.0, 0.04],
+        vec![],
+    );
     let p = small_params();
     let dt = dx / input.speed;
     let runs: Vec<Vec<f64>> = [1usize, 2, 4, 8]
@@ -821,19 +818,7 @@ fn linear_run_modal_equals_sparse() {
             start: 300 * q + 7,
         })
         .collect();
-    let input = DynamicsInput {
-        tracks,
-        road_dx: dx,
-        speed: 50.0 / 3.6,
-        static_x: &c.sx,
-        static_envelope: &c.ws,
-        k_dynamic: &c.kd,
-        static_pressure: &[],
-        approach: 0.0,
-        duration: 0.03,
-        probes: vec![0.0, 0.02],
-        snapshots: vec![0.015],
-    };
+    let input = c.input(tracks, dx, 0.03, vec![0.0, 0.02], vec![0.015]);
     let run = |solver: BeltSolver, margin: usize| {
         let p = DynamicsParams {
             solver,
@@ -1051,19 +1036,7 @@ fn runs_on_the_split_belt_equal_the_sparse_runs() {
             start: 300 * q + 7,
         })
         .collect();
-    let input = DynamicsInput {
-        tracks,
-        road_dx: dx,
-        speed: 50.0 / 3.6,
-        static_x: &c.sx,
-        static_envelope: &c.ws,
-        k_dynamic: &c.kd,
-        static_pressure: &[],
-        approach: 0.0,
-        duration: 0.02,
-        probes: vec![0.0, 0.02, 0.15],
-        snapshots: vec![0.01],
-    };
+    let input = c.input(tracks, dx, 0.02, vec![0.0, 0.02, 0.15], vec![0.01]);
     for (variant, margin) in [
         (DynamicsVariant::TwoD, 0),
         (DynamicsVariant::TwoD, 2),
@@ -1156,19 +1129,13 @@ fn mean_of_the_linear_belt_is_the_static_solution_of_the_mean_load() {
     let speed = 50.0 / 3.6;
     let dt = dx / speed;
     let (skip, window) = (40 * period, 40 * period);
-    let input = DynamicsInput {
+    let input = c.input(
         tracks,
-        road_dx: dx,
-        speed,
-        static_x: &c.sx,
-        static_envelope: &c.ws,
-        k_dynamic: &c.kd,
-        static_pressure: &[],
-        approach: 0.0,
-        duration: (skip + window) as f64 * dt + 0.5 * dt,
-        probes: vec![0.0],
-        snapshots: vec![],
-    };
+        dx,
+        (skip + window) as f64 * dt + 0.5 * dt,
+        vec![0.0],
+        vec![],
+    );
     let p = small_params();
     let r = run_quiet(DynamicsVariant::Linear, &tyre, &p, &input).unwrap();
     assert_eq!(r.steps, skip + window);

@@ -184,9 +184,8 @@ pub fn periodogram(signal: &[f64], window: Window) -> Vec<f64> {
         .zip(plan.weights.iter())
         .map(|(&v, &w)| Complex::new((v - mean) * w, 0.0))
         .collect();
-    let w2 = plan.w2;
     plan.fft.process(&mut buf);
-    let norm = 1.0 / ((n as f64) * (n as f64) * w2);
+    let norm = 1.0 / ((n as f64) * (n as f64) * plan.w2);
     let half = n / 2;
     (0..=half)
         .map(|m| {
@@ -200,10 +199,9 @@ pub fn periodogram(signal: &[f64], window: Window) -> Vec<f64> {
         .collect()
 }
 
-/// The transform of one record length and its window: the FFT plan, the weights `w_n` and
-/// `mean(w^2)`.
+/// The transform of one record length (the weights' length) and its window: the FFT plan,
+/// the weights `w_n` and `mean(w^2)`.
 struct Plan {
-    n: usize,
     window: Window,
     fft: Arc<dyn Fft<f64>>,
     weights: Vec<f64>,
@@ -219,7 +217,8 @@ thread_local! {
     /// The plans of the last few record lengths up to [`CACHED_LENGTH`] this thread
     /// transformed: a survey analysed window by window transforms records of one length, and
     /// building the plan (its twiddle factors, Rader's inner transforms for a length with a
-    /// large prime factor) and the window's sines costs as much as the transform.
+    /// large prime factor) and the window's sines every window was about 8 % of a streamed
+    /// `texture` run's CPU (`docs/limits.md`, "Long surveys").
     static PLANS: RefCell<Vec<Arc<Plan>>> = const { RefCell::new(Vec::new()) };
 }
 
@@ -239,7 +238,6 @@ fn plan(n: usize, window: Window) -> Arc<Plan> {
             .collect();
         let w2 = weights.iter().map(|w| w * w).sum::<f64>() / n as f64;
         Arc::new(Plan {
-            n,
             window,
             fft: FftPlannerScalar::new().plan_fft_forward(n),
             weights,
@@ -250,7 +248,7 @@ fn plan(n: usize, window: Window) -> Arc<Plan> {
         return build();
     }
     PLANS.with_borrow_mut(|plans| {
-        if let Some(p) = plans.iter().find(|p| p.n == n && p.window == window) {
+        if let Some(p) = plans.iter().find(|p| p.weights.len() == n && p.window == window) {
             return p.clone();
         }
         let p = build();

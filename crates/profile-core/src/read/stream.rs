@@ -913,10 +913,11 @@ impl ProfileStream {
         }
         let k = budget.clamp(1, n - i);
         // the heights handed out: a bin of one row, summed from 0 (`x,z`); one value a bin,
-        // summed from 0 (`z`, as the in-memory reader bins `r dx`)
+        // summed from 0 (`z`, as the in-memory reader bins `r dx`). The sum from 0 turns -0
+        // into +0; the mean of one value (a division by one) is exact, so it is left out.
         let done = if has_x { i - 1..i - 1 + k } else { i..i + k };
         let z = &self.rows.z[done];
-        out.extend(z.iter().map(|&z| (0.0 + z) / 1.0));
+        out.extend(z.iter().map(|&z| 0.0 + z));
         self.last_valid = out.last().copied();
         self.samples += k;
         if has_x {

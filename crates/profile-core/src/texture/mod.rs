@@ -526,19 +526,25 @@ fn resample(xs: &[f64], zs: &[f64], params: &MpdParams) -> Result<(Vec<f64>, Vec
     let (rx, rz, spacing) = if data_spacing >= target * (1.0 - 1e-9) {
         (xs.to_vec(), zs.to_vec(), data_spacing)
     } else {
-        let groups = ceil_quotients(xs, target);
+        let group = |x: f64| ceil_quotient(x, target);
         // The groups are distinct integers from the first to the last.
-        let count = (groups[n - 1] - groups[0]).min(n as f64) as usize + 1;
-        let mut rx = Vec::with_capacity(count.min(n));
-        let mut rz = Vec::with_capacity(count.min(n));
+        let count = ((group(xs[n - 1]) - group(xs[0])).min(n as f64) as usize + 1).min(n);
+        let mut rx = Vec::with_capacity(count);
+        let mut rz = Vec::with_capacity(count);
         let mut i = 0;
+        // the group of sample `i`, each sample's found once
+        let mut next = group(xs[0]);
         while i < n {
-            let mut g = groups[i];
+            let mut g = next;
             if i == 0 && g == 0.0 {
                 g = 1.0;
             }
             let mut j = i + 1;
-            while j < n && groups[j] == g {
+            while j < n {
+                next = group(xs[j]);
+                if next != g {
+                    break;
+                }
                 j += 1;
             }
             let mean = zs[i..j].iter().sum::<f64>() / (j - i) as f64;
@@ -558,24 +564,21 @@ fn resample(xs: &[f64], zs: &[f64], params: &MpdParams) -> Result<(Vec<f64>, Vec
     Ok((rx, rz, spacing))
 }
 
-/// `ceil(x / d)` for each `x`, equal bit for bit to `f64::ceil`: a quotient `v` in
+/// `ceil(x / d)`, equal bit for bit to `f64::ceil`: a quotient `v` in
 /// `(0, 2^52)` is rounded to the nearest integer `r` by adding and subtracting `2^52` (exact
 /// there, where the doubles near `2^52` are the integers), and `ceil(v)` is `r + 1` when
 /// `r < v`, else `r`; other quotients (zero, negative, integral above `2^52`, non-finite) go
 /// through `f64::ceil`. No library call per sample on targets without a rounding instruction.
-fn ceil_quotients(xs: &[f64], d: f64) -> Vec<f64> {
+#[inline]
+fn ceil_quotient(x: f64, d: f64) -> f64 {
     const TWO_52: f64 = 4_503_599_627_370_496.0;
-    xs.iter()
-        .map(|&x| {
-            let v = x / d;
-            if v > 0.0 && v < TWO_52 {
-                let r = (v + TWO_52) - TWO_52;
-                if r < v { r + 1.0 } else { r }
-            } else {
-                v.ceil()
-            }
-        })
-        .collect()
+    let v = x / d;
+    if v > 0.0 && v < TWO_52 {
+        let r = (v + TWO_52) - TWO_52;
+        if r < v { r + 1.0 } else { r }
+    } else {
+        v.ceil()
+    }
 }
 
 /// Step 4: samples next to a jump of at least `spike_alpha` times the mean step replaced by
@@ -844,7 +847,7 @@ mod tests {
     }
 
     #[test]
-    fn ceil_quotients_is_ceil_bit_for_bit() {
+    fn ceil_quotient_is_ceil_bit_for_bit() {
         // Positions on 0.1 mm grids far along a survey, on and next to the 0.5 mm group
         // edges, halves (ties of the rounding by 2^52), zero of both signs, negatives,
         // quotients at and above 2^52 and non-finite ones.
@@ -856,14 +859,13 @@ mod tests {
         }
         xs.extend([0.0, -0.0, 1e-300, -1e-300, f64::INFINITY, f64::NEG_INFINITY]);
         for d in [0.5, 0.1, 3.0] {
-            let got = ceil_quotients(&xs, d);
-            for (x, g) in xs.iter().zip(&got) {
+            for x in &xs {
+                let g = ceil_quotient(*x, d);
                 let want = (x / d).ceil();
                 assert_eq!(g.to_bits(), want.to_bits(), "ceil({x} / {d})");
             }
         }
-        let nan = ceil_quotients(&[f64::NAN], 0.5);
-        assert!(nan[0].is_nan());
+        assert!(ceil_quotient(f64::NAN, 0.5).is_nan());
     }
 
     #[test]

@@ -608,23 +608,24 @@ fn walk_chunk(
     // A region a window, from the peak before to the window's; then, in the last chunk, the
     // region after the last peak. One call site, so that it is inlined.
     for w in windows.start..windows.end + usize::from(tail) {
-        let (first, edges) = if w < windows.end {
+        // the region's first entries, how many, and whether it holds the profile's start
+        // or its end
+        let (first, mut len, head, tail) = if w < windows.end {
             if !maxima.build(z, w, &mut stats) {
                 return Err(());
             }
             let p = maxima.top(w);
             marks.marks[p as usize - marks.offset] = 0;
             level0.push(p);
-            let first = match before {
-                None => ([p, 0], 1, (true, false)),
-                Some(a) => ([a, p], 2, (false, false)),
+            let region = match before {
+                None => ([p, 0], 1, true, false),
+                Some(a) => ([a, p], 2, false, false),
             };
             before = Some(p);
-            (first.0, (first.1, first.2))
+            region
         } else {
-            ([level0[level0.len() - 1], 0], (1, (false, true)))
+            ([level0[level0.len() - 1], 0], 1, false, true)
         };
-        let (mut len, (head, tail)) = edges;
         cur[..len].copy_from_slice(&first[..len]);
         for n in 1..big_n {
             let level = Registration {

@@ -248,7 +248,10 @@ fn plan(n: usize, window: Window) -> Arc<Plan> {
         return build();
     }
     PLANS.with_borrow_mut(|plans| {
-        if let Some(p) = plans.iter().find(|p| p.weights.len() == n && p.window == window) {
+        if let Some(p) = plans
+            .iter()
+            .find(|p| p.weights.len() == n && p.window == window)
+        {
             return p.clone();
         }
         let p = build();

@@ -598,6 +598,22 @@ struct PatchCells<'a> {
     moving: bool,
 }
 
+impl PatchCells<'_> {
+    /// The contact force over the patch per cell area, node by node: the load less the
+    /// contact stiffness times the displacement `u`, which starts at node `u_first`.
+    fn force(&self, load: &[f64], u: &[f64], u_first: usize) -> f64 {
+        let mut f = 0.0;
+        for i in self.i0..self.i1 {
+            for q in 0..self.nq {
+                let k = i * self.ny + q + self.margin;
+                let kc = self.kc_var[k] + self.kc_fixed.map_or(0.0, |f| f[k]);
+                f += load[k] - kc * u[k - u_first];
+            }
+        }
+        f
+    }
+}
+
 /// The belt a run steps: the general one (sparse or block factor) or the modal fast path.
 trait StepSolver {
     /// One time step under the loads `load` (per area, every node).
@@ -619,16 +635,7 @@ impl StepSolver for Belt {
     }
 
     fn contact_force(&self, load: &[f64], c: &PatchCells<'_>) -> f64 {
-        let u = self.displacement();
-        let mut f = 0.0;
-        for i in c.i0..c.i1 {
-            for q in 0..c.nq {
-                let k = i * c.ny + q + c.margin;
-                let kc = c.kc_var[k] + c.kc_fixed.map_or(0.0, |f| f[k]);
-                f += load[k] - kc * u[k];
-            }
-        }
-        f
+        c.force(load, self.displacement(), 0)
     }
 
     fn probe(&self, i: usize, c: &PatchCells<'_>) -> f64 {
@@ -684,16 +691,7 @@ impl StepSolver for SplitBelt {
 
     fn contact_force(&self, load: &[f64], c: &PatchCells<'_>) -> f64 {
         // the split belt's patch rows are the run's patch rows
-        let u = self.patch_displacement();
-        let mut f = 0.0;
-        for i in c.i0..c.i1 {
-            for q in 0..c.nq {
-                let k = i * c.ny + q + c.margin;
-                let kc = c.kc_var[k] + c.kc_fixed.map_or(0.0, |f| f[k]);
-                f += load[k] - kc * u[k - c.i0 * c.ny];
-            }
-        }
-        f
+        c.force(load, self.patch_displacement(), c.i0 * c.ny)
     }
 
     fn probe(&self, i: usize, c: &PatchCells<'_>) -> f64 {

@@ -225,3 +225,27 @@ fn export_bad_arguments_are_one_line_errors() {
         "row 1",
     );
 }
+
+/// A file that cannot be opened is named once, with the system's reason said once (the typed
+/// error's message already holds its cause, which the one-line chain must not repeat).
+#[test]
+fn a_missing_file_is_one_line_that_says_its_cause_once() {
+    let missing = tmp("no-such-profile.csv");
+    let _ = std::fs::remove_file(&missing);
+    let path = missing.to_str().unwrap();
+    for command in ["envelope", "texture", "info"] {
+        let out = bin(&[command, "--input", path]);
+        assert_eq!(out.status.code(), Some(2), "{command}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(&format!("{path}: cannot read")), "{err}");
+        // no part of the chain said twice
+        let parts: Vec<&str> = err.trim_end().split(": ").collect();
+        for (i, p) in parts.iter().enumerate() {
+            assert!(
+                !parts[i + 1..].contains(p),
+                "{command}: {p:?} twice in {err}"
+            );
+        }
+    }
+}

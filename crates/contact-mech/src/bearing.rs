@@ -71,7 +71,7 @@
 //! [`Reference::Clearance`], puts first contact a clearance above the profile's highest
 //! sample that scales with what the profile is blind to:
 //!
-//! $$ \Delta = c_\Delta \, \sigma \left( \frac{W(d)}{d} \right)^{-2/3} , $$
+//! $$ \Delta = c_\Delta\ \sigma \left( \frac{W(d)}{d} \right)^{-2/3} , $$
 //!
 //! with `sigma` the standard deviation of the profile's heights (the gap between the highest
 //! points of two samples of one surface scales with its height spread) and `W(d)/d` the

@@ -238,8 +238,8 @@ fn consistent(p: &Prepared) -> &ConsistentRoadLaw {
 }
 
 /// The paper's construction (the envelope law of eq. 14, `table`) on the same surface: the
-/// force pass then carries more than twice the load (measured 2.56 on the default surface
-/// before this law existed; the run prints it), the whole-pass identity still holds.
+/// force pass then carries more than twice the load (measured 2.56 on the default surface's
+/// strips; the run prints it), the whole-pass identity still holds.
 #[test]
 fn papers_law_carries_a_multiple_of_the_load() {
     let strips = strips_of(1);

@@ -58,7 +58,7 @@
 //! is walked on its own, owning the registration marks between its first peak and its last,
 //! and the chunks' envelope sums are added in chunk order (the reference adds its terms in
 //! the same chunks, so the two stay equal bit for bit and the result does not depend on the
-//! number of threads; a profile of one chunk is summed term after term as before). The
+//! number of threads; a profile of one chunk is summed term after term). The
 //! second counts chunks of samples from the rank of the sample before each, and adds their
 //! histograms (integers). Both are compiled for the CPU's vector extensions through `pulp`'s
 //! runtime dispatch (AVX2 where there is one: the same operations, the same numbers).
@@ -73,46 +73,21 @@
 //! [`reference`](mod@reference) takes about a dozen passes a level. All three give the same
 //! numbers bit for bit (`tests/it/same_as_reference.rs`).
 //!
-//! Measured on the quiet 2-core machine before the shared-work implementation, with
-//! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3`
-//! (12 levels: 0.2 m coarsest search at 0.1 mm; the streaming max is
-//! `fold(f64::MIN, f64::max)`, which does not vectorise):
+//! Measured with criterion on the quiet 2-core machine (load average 1.1 to 1.2; 12 levels:
+//! 0.2 m coarsest search at 0.1 mm):
+//! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3 'envelope_search/(decompose|decompose_owned|vector_max|vector_max_parallel|copy)/10000000$'`
+//! gives, on 10^7 samples, `decompose_owned` 121 ms, `decompose` 202 ms, `vector_max` (the
+//! maximum with eight accumulators on one core, the floor of any pass over the samples)
+//! 12.9 ms, `vector_max_parallel` (the same maximum over chunks of 2^20 samples on every
+//! core) 7.8 ms and `copy` (the samples into fresh memory) 98 ms: the decomposition of 10^7
+//! samples takes the wall time of 9.4 one-core vectorised passes, and of 15 two-core ones
+//! (one core does not saturate the memory, so the two-core maximum is 1.7 times faster).
+//! The level-by-level [`reference`](mod@reference) (the bench's `reference`) took 1.12 s on
+//! 10^7 samples and 15.9 ms on 10^5.
 //!
-//! | samples | reference (quiet) | streaming max (quiet) | ratio |
-//! |---|---|---|---|
-//! | 10^5 | 15.9 ms | 0.18 ms | 86 |
-//! | 10^7 | 1.12 s | 17.5 ms | 64 |
-//!
-//! The builds since, in CPU time (the thread's user + system time, page faults included; the
-//! present build's table follows) from
+//! In CPU time (every thread's, rayon's waiting included) and wall time,
 //! `cargo run --profile bench -p envelope --example cpu_time -- 10000000 10` (and
-//! `1000000 100`), two runs each on the 2-core machine with other builds running (load
-//! average in brackets, `uptime`); `vector_max` is the bench's maximum with eight
-//! accumulators, the floor of any pass over the samples. "Level by level" is the build that
-//! walked each level over the whole profile with a profile-long pyramid of block maxima;
-//! "blocked" walked the level-0 windows in one thread:
-//!
-//! | samples | build | `decompose` | `decompose_owned` | copy into fresh memory | `vector_max` | `decompose` / `vector_max` | `decompose_owned` / `vector_max` |
-//! |---|---|---|---|---|---|---|---|
-//! | 10^6 | level by level (5 to 9) | 33 to 52 ms | 32 to 49 ms | 1.6 to 3.0 ms | 0.87 to 1.6 ms | 33 to 38 | 30 to 37 |
-//! | 10^7 | level by level (4) | 447 to 545 ms | 381 to 477 ms | 102 to 109 ms | 12.6 to 13.7 ms | 36 to 40 | 30 to 35 |
-//! | 10^6 | blocked (3 to 6) | 24.4 to 25.0 ms | 21.2 to 22.9 ms | 2.3 to 3.0 ms | 0.68 to 0.85 ms | 29 to 37 | 27 to 31 |
-//! | 10^7 | blocked (3 to 7) | 297 to 335 ms | 201 to 232 ms | 95 to 103 ms | 12.6 to 12.9 ms | 24 to 26 | 16 to 18 |
-//! | 10^6 | two walks, lane sum (1.1 to 1.8) | 17.2 to 23.9 ms | 13.7 to 22.5 ms | 1.8 to 2.8 ms | 0.48 to 0.73 ms | 33 to 36 | 28 to 31 |
-//! | 10^7 | two walks, lane sum (1.0 to 1.6) | 247 to 327 ms | 157 to 222 ms | 94 to 108 ms | 12.4 to 14.1 ms | 20 to 25 | 13 to 17 |
-//!
-//! "Two walks, lane sum": a region's level selects its candidates into the merged list and
-//! then sums and marks the kept entries, and the profile's own sum runs in four lanes. The
-//! blocked build's binary, run in turns with it at the same load, took 239 to 295 ms
-//! (`decompose_owned`, 10^7) and 27.0 to 30.5 ms (10^6). Criterion (wall time, medians, load
-//! average 1.2 to 1.7) gave that build `decompose` 259 ms, `decompose_owned` 239 ms,
-//! `vector_max` 13.1 ms (20 and 18 passes).
-//!
-//! The present build walks a profile of more than 2^20 samples in parallel chunks, with
-//! the chunk walk and the contact counter compiled for AVX2 (the same numbers). The example
-//! now takes the process's CPU time (every thread's, rayon's waiting included) and the wall
-//! time; `vector_max_parallel` is the same maximum over chunks of 2^20 samples on every core,
-//! the floor of a pass that uses both. On the quiet machine (load average 1.1 to 1.2):
+//! `1000000 100`), two runs each on the same quiet machine:
 //!
 //! | samples | time | `decompose` | `decompose_owned` | copy into fresh memory | `vector_max` | `vector_max_parallel` | `decompose_owned` / `vector_max` | `decompose_owned` / `vector_max_parallel` |
 //! |---|---|---|---|---|---|---|---|---|
@@ -120,20 +95,10 @@
 //! | 10^7 | CPU | 288 to 342 ms | 197 to 217 ms | 104 to 107 ms | 13.5 to 14.0 ms | 13.8 to 14.8 ms | 15 to 16 | 14 to 15 |
 //! | 10^7 | wall | 158 to 188 ms | 103 to 116 ms | 105 to 110 ms | 13.6 to 14.0 ms | 7.4 to 7.8 ms | 7.6 to 8.3 | 14 to 15 |
 //!
-//! Criterion, the same quiet machine (load average 1.1 to 1.2):
-//! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3 'envelope_search/(decompose|decompose_owned|vector_max|vector_max_parallel|copy)/10000000$'`
-//! gave `decompose_owned` 121 ms (half the build before's 239 ms), `decompose` 202 ms,
-//! `vector_max` 12.9 ms, `vector_max_parallel` 7.8 ms, `copy` 98 ms: the decomposition of
-//! 10^7 samples takes 9.4 one-core vectorised passes of wall time, and 15 two-core ones.
-//!
-//! **In work, the goal of 10 vectorised passes is not met**: on two cores the decomposition
-//! is within 10 passes of a maximum that runs on one core, but a maximum over both cores is
-//! itself 1.7 times faster (one core does not saturate the memory), and against it the
-//! decomposition costs 14 to 15 passes; its CPU time is 15 to 16 one-core passes. The
-//! borrowing [`decompose`] costs more: the copy that its result holds is 8 passes alone
-//! (fresh memory is mapped a page at a time, and a page fault costs some 5 us on this
-//! virtual machine; the copy is made in parallel chunks too), so `decompose_owned` is the
-//! bench's headline case and both stay in the bench.
+//! The borrowing [`decompose`] costs more than `decompose_owned`: the copy that its result
+//! holds is 8 passes alone (fresh memory is mapped a page at a time, and a page fault costs
+//! some 5 us on this virtual machine; the copy is made in parallel chunks too), so
+//! `decompose_owned` is the bench's headline case and both stay in the bench.
 //!
 //! Where the time goes (10^7 samples, 12 levels; `perf record` and `valgrind
 //! --tool=callgrind` of the example, about 78 instructions a sample): the registrations

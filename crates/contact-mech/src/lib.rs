@@ -63,6 +63,19 @@
 //! `w_hat = w / w_sat`, `p_hat = p / p_sat`, the saturation values by default those of the
 //! last level. The residual reported is the RMS of the log10 residuals.
 //!
+//! ## The default pressure law and the yardstick
+//! The law above (eq. 9-14, [`contact_curve`]) is the paper's. The default pressure law of
+//! `tyre-contact pressure` is the bearing law ([`bearing_curve`], [`PressureModel::Bearing`];
+//! `docs/method.md`, section 12): the same mechanics (each contact an indenter of stiffness
+//! `E*` times its diameter, eq. 1a; the belt in series, eq. 9, 10b, 10c) with the contact
+//! geometry read from the bearing fraction and chords of the strips at every depth of a fine
+//! grid, and integrated as `p(w) = int K dw`. Both are measured against [`exact`], the exact
+//! elastic contact of the tread on the surface grid (FFT boundary elements);
+//! `tests/fidelity.rs` holds the bearing law within 10 % of it on particulate surfaces
+//! (surface input and one full strip; 15 % for one line), where the paper's law is 20-70 %
+//! off. The level table of eq. 14 stays in every output and is the curve the rolling
+//! model's `table` and `fit` road laws read.
+//!
 //! ## Roughness scaling
 //! Multiplying the heights by `s > 0` leaves the peak registration and the contact runs
 //! unchanged, so `d_n`, `L_n` and `K_n` are the same while `W_n`, `wbar_n` and `p_n` scale

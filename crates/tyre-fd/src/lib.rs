@@ -21,6 +21,9 @@
 //!   of eq. 15 and eq. 13 (the paper's construction).
 //! - `dynamics`: belt dynamics (eq. 23-24); `penetration`: eq. 22, shared.
 //! - [`paper`]: the paper's reference values (`K_s0 = 4.25e8`, `K_d0`, load, ...).
+//! - [`limits`]: the run budgets (speed, grid spacing, belt nodes, tracks, time steps x
+//!   tracks, node updates), checked before a run allocates (`docs/limits.md`); errors are
+//!   [`FdError`].
 //!
 //! With the defaults (paper's tyre, the estimates of `docs/method.md`, `K_s0 = 4.25e8`), 2500 N
 //! at 50 km/h gives a contact length of 0.1038 m, a peak pressure of 2.17e5 Pa and a mean

@@ -115,7 +115,8 @@ pub struct DynamicsArgs {
     /// step (the road resampled) resolves the contact resonance (2-3 kHz) better.
     #[arg(long = "dynamics-dt", value_name = "DT", allow_hyphen_values = true)]
     pub dynamics_dt: Option<f64>,
-    /// Linear solver of a step: auto (modal for linear, else block), sparse, block or modal.
+    /// Linear solver of a step: auto (modal for linear, else the split belt, or block where the
+    /// split belt would contract slowly), sparse, block, modal or split.
     #[arg(long = "dynamics-solver", value_enum, default_value_t = SolverArg::Auto)]
     pub dynamics_solver: SolverArg,
     /// Axle of the dynamics: settled (a uniform approach carries the wheel load, the mean

@@ -259,6 +259,7 @@
 
 pub mod belt;
 pub mod block;
+mod lanes;
 pub mod modal;
 pub mod split;
 

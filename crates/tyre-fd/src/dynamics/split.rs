@@ -62,6 +62,7 @@
 //! either way.
 
 use super::belt::{BeltGrid, BeltPhysics};
+use super::lanes;
 use super::modal::{cosine_modes, mode_eigenvalues};
 use crate::error::FdError;
 
@@ -103,6 +104,8 @@ pub struct SplitBelt {
     /// Exterior rows: the inverted pivots of the elimination from the nearer belt end, per
     /// node `i * ny + m` (zero on the patch rows).
     inv_e: Vec<f64>,
+    /// `c` times `inv_e`, the forward recurrences' multipliers.
+    cinv_e: Vec<f64>,
     /// Patch diagonal without the moving stiffness, `(i - p0) * ny + j`, with the diagonals
     /// of `G_L`, `G_R` taken off the end rows.
     base_p: Vec<f64>,
@@ -446,6 +449,7 @@ impl SplitBelt {
             bcy: phys.beta * cy,
             c,
             cyk: kscale * cy,
+            cinv_e: inv_e.iter().map(|&e| c * e).collect(),
             inv_e,
             base_p,
             g_left,
@@ -741,21 +745,17 @@ impl SplitBelt {
     /// right-hand side `rhs` (modal rows).
     #[inline(always)]
     fn exterior_forward(&self, rhs: &mut [f64]) {
-        let (nx, ny, p0, p1, c) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.c);
+        let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
         for i in 1..p0 {
             let (done, cur) = rhs.split_at_mut(i * ny);
             let prev = &done[(i - 1) * ny..];
-            let ci = &self.inv_e[(i - 1) * ny..i * ny];
-            for ((o, &p), &m) in cur[..ny].iter_mut().zip(prev).zip(ci) {
-                *o += c * (m * p);
-            }
+            let ci = &self.cinv_e[(i - 1) * ny..i * ny];
+            lanes::zip2(&mut cur[..ny], prev, ci, |o, p, m| *o += m * p);
         }
         for i in (p1..nx.saturating_sub(1)).rev() {
             let (cur, next) = rhs.split_at_mut((i + 1) * ny);
-            let ci = &self.inv_e[(i + 1) * ny..(i + 2) * ny];
-            for ((o, &p), &m) in cur[i * ny..].iter_mut().zip(&next[..ny]).zip(ci) {
-                *o += c * (m * p);
-            }
+            let ci = &self.cinv_e[(i + 1) * ny..(i + 2) * ny];
+            lanes::zip2(&mut cur[i * ny..], &next[..ny], ci, |o, p, m| *o += m * p);
         }
     }
 
@@ -825,7 +825,7 @@ impl SplitBelt {
         cs: (f64, f64, f64),
     ) -> bool {
         let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
-        let mut finite = true;
+        let mut nan = [0.0; 4];
         if p0 > 0 {
             to_modes(&self.phi, &rhs[p0 * ny..(p0 + 1) * ny], yl_modal);
             for i in (0..p0).rev() {
@@ -833,7 +833,7 @@ impl SplitBelt {
                 let (cur, next) = rhs.split_at_mut(k + ny);
                 let cur = &mut cur[k..];
                 let next = if i + 1 == p0 { &*yl_modal } else { &next[..ny] };
-                finite &= self.back_row(k, cur, next, cs);
+                self.back_row(k, cur, next, cs, &mut nan);
             }
         }
         if p1 < nx {
@@ -843,10 +843,10 @@ impl SplitBelt {
                 let (prev, cur) = rhs.split_at_mut(k);
                 let cur = &mut cur[..ny];
                 let prev = if i == p1 { &*yr_modal } else { &prev[k - ny..] };
-                finite &= self.back_row(k, cur, prev, cs);
+                self.back_row(k, cur, prev, cs, &mut nan);
             }
         }
-        finite
+        nan.iter().all(|s| s.is_finite())
     }
 
     /// One exterior row of the back recurrences, the one from sample `k` on: its solution
@@ -859,18 +859,21 @@ impl SplitBelt {
         cur: &mut [f64],
         neighbour: &[f64],
         cs: (f64, f64, f64),
-    ) -> bool {
+        nan: &mut [f64; 4],
+    ) {
         let (ny, c) = (self.grid.ny, self.c);
-        for ((o, &x), &iv) in cur.iter_mut().zip(neighbour).zip(&self.inv_e[k..k + ny]) {
-            *o = (*o + c * x) * iv;
-        }
-        newmark(
-            &mut self.u[k..k + ny],
-            &mut self.v[k..k + ny],
-            &mut self.a[k..k + ny],
+        lanes::solve_newmark(
             cur,
+            (neighbour, &self.inv_e[k..k + ny]),
+            (
+                &mut self.u[k..k + ny],
+                &mut self.v[k..k + ny],
+                &mut self.a[k..k + ny],
+            ),
             cs,
-        )
+            nan,
+            |o, x, iv| (o + c * x) * iv,
+        );
     }
 
     /// The coupling across onto the strips of one colour (`lo == 0` the even strips, else the

@@ -1,93 +1,78 @@
-//! Element-wise row kernels in groups of four lanes.
+//! Element-wise row kernels in the CPU's vector registers.
 //!
-//! The belt's rows are short (one value per strip or mode, 14 on the default grid), too
-//! short for the compiler's loop vectoriser, whose unrolled body covers 16 values. These
-//! helpers split each row into arrays of four (one AVX2 register of `f64`) and a scalar
-//! tail and apply the same per-element operation to both, so the array part is vectorised
-//! by the compiler's straight-line (SLP) vectoriser inside `pulp`'s runtime dispatch. The
-//! operations and their order per element are those of the scalar loop: the results do not
-//! depend on the vector width.
+//! The belt's rows are short (one value per strip or mode, 14 on the default grid): too
+//! short for the compiler's loop vectoriser, which either leaves them scalar or vectorises
+//! across rows with shuffles. [`map`] runs one [`Kernel`] over rows explicitly in `pulp`'s
+//! registers (four `f64` with AVX2), the tail by a partial load and store. Kernels are
+//! trait methods, not closures, so that they are always inlined into the code compiled for
+//! the vector extensions. Every operation is a plain IEEE add, multiply or max per lane in
+//! the order written, so the results do not depend on the vector width.
 
-use pulp::{as_arrays, as_arrays_mut};
+use pulp::Simd;
 
-/// `f(o[k], a[k], b[k])` for every `k` (the slices of one length).
+/// A per-register operation of [`map`]: the new outputs from `I` inputs and the `O`
+/// outputs' old values.
+pub(crate) trait Kernel<S: Simd, const I: usize, const O: usize> {
+    fn apply(&mut self, simd: S, ins: [S::f64s; I], outs: [S::f64s; O]) -> [S::f64s; O];
+}
+
+/// `outs = kernel(ins, outs)` register by register over slices of one length (the tail's
+/// missing lanes read as zero and are not stored).
 #[inline(always)]
-pub(crate) fn zip2(o: &mut [f64], a: &[f64], b: &[f64], mut f: impl FnMut(&mut f64, f64, f64)) {
-    let (o4, o1) = as_arrays_mut::<4, f64>(o);
-    let (a4, a1) = as_arrays::<4, f64>(a);
-    let (b4, b1) = as_arrays::<4, f64>(b);
-    for ((o, a), b) in o4.iter_mut().zip(a4).zip(b4) {
-        for t in 0..4 {
-            f(&mut o[t], a[t], b[t]);
-        }
+pub(crate) fn map<S: Simd, const I: usize, const O: usize>(
+    simd: S,
+    outs: [&mut [f64]; O],
+    ins: [&[f64]; I],
+    kernel: &mut impl Kernel<S, I, O>,
+) {
+    let n = outs[0].len();
+    let mut heads: [&[S::f64s]; I] = [&[]; I];
+    let mut tails: [&[f64]; I] = [&[]; I];
+    for i in 0..I {
+        (heads[i], tails[i]) = S::as_simd_f64s(&ins[i][..n]);
     }
-    for ((o, &a), &b) in o1.iter_mut().zip(a1).zip(b1) {
-        f(o, a, b);
+    let zero = simd.splat_f64s(0.0);
+    let mut outs_split = outs;
+    let mut m = usize::MAX;
+    let mut tail = false;
+    // each output split into registers and a tail, in place
+    let mut oh: [&mut [S::f64s]; O] = [(); O].map(|_| <&mut [S::f64s]>::default());
+    let mut ot: [&mut [f64]; O] = [(); O].map(|_| <&mut [f64]>::default());
+    for (o, s) in outs_split.iter_mut().enumerate() {
+        let s = std::mem::take(s);
+        let (h, t) = S::as_mut_simd_f64s(&mut s[..n]);
+        m = h.len();
+        tail = !t.is_empty();
+        (oh[o], ot[o]) = (h, t);
+    }
+    // one call of the kernel per register, the tail as the last one
+    for q in 0..m + tail as usize {
+        let mut x = [zero; I];
+        for i in 0..I {
+            x[i] = match heads[i].get(q) {
+                Some(&v) => v,
+                None => simd.partial_load_f64s(tails[i]),
+            };
+        }
+        let mut y = [zero; O];
+        for o in 0..O {
+            y[o] = match oh[o].get(q) {
+                Some(&v) => v,
+                None => simd.partial_load_f64s(ot[o]),
+            };
+        }
+        let r = kernel.apply(simd, x, y);
+        for o in 0..O {
+            match oh[o].get_mut(q) {
+                Some(v) => *v = r[o],
+                None => simd.partial_store_f64s(ot[o], r[o]),
+            }
+        }
     }
 }
 
-/// Newmark's update of one row fused with the solve that gives its new displacement:
-/// `x = solve(o[k], a_k, b_k)` from the row's right-hand side `o` and two inputs, stored in
-/// `o`, then the update of displacement `u`, velocity `v` and acceleration `acc` to it
-/// (`cs` = 4/dt^2, 4/dt, 2/dt), and `x - x` added to `nan` (NaN from then on when a new
-/// displacement is not finite).
-#[allow(clippy::too_many_arguments)]
+/// The largest lane of `a`.
 #[inline(always)]
-pub(crate) fn solve_newmark(
-    o: &mut [f64],
-    (a, b): (&[f64], &[f64]),
-    (u, v, acc): (&mut [f64], &mut [f64], &mut [f64]),
-    cs: (f64, f64, f64),
-    nan: &mut [f64; 4],
-    solve: impl Fn(f64, f64, f64) -> f64,
-) {
-    let (c0, c1, c2) = cs;
-    let one =
-        |o: &mut f64, a: f64, b: f64, u: &mut f64, v: &mut f64, acc: &mut f64, s: &mut f64| {
-            let x = solve(*o, a, b);
-            *o = x;
-            let du = x - *u;
-            let an = c0 * du - c1 * *v - *acc;
-            *v = c2 * du - *v;
-            *acc = an;
-            *u = x;
-            *s += x - x;
-        };
-    let (o4, o1) = as_arrays_mut::<4, f64>(o);
-    let (a4, a1) = as_arrays::<4, f64>(a);
-    let (b4, b1) = as_arrays::<4, f64>(b);
-    let (u4, u1) = as_arrays_mut::<4, f64>(u);
-    let (v4, v1) = as_arrays_mut::<4, f64>(v);
-    let (w4, w1) = as_arrays_mut::<4, f64>(acc);
-    for (((((o, a), b), u), v), w) in o4
-        .iter_mut()
-        .zip(a4)
-        .zip(b4)
-        .zip(u4.iter_mut())
-        .zip(v4.iter_mut())
-        .zip(w4.iter_mut())
-    {
-        for t in 0..4 {
-            one(
-                &mut o[t],
-                a[t],
-                b[t],
-                &mut u[t],
-                &mut v[t],
-                &mut w[t],
-                &mut nan[t],
-            );
-        }
-    }
-    for (t, (((((o, &a), &b), u), v), w)) in o1
-        .iter_mut()
-        .zip(a1)
-        .zip(b1)
-        .zip(u1.iter_mut())
-        .zip(v1.iter_mut())
-        .zip(w1.iter_mut())
-        .enumerate()
-    {
-        one(o, a, b, u, v, w, &mut nan[t]);
-    }
+pub(crate) fn max_lane<S: Simd>(simd: S, a: S::f64s) -> f64 {
+    simd.reduce_max_f64s(a)
 }

@@ -128,16 +128,17 @@ pub struct SplitBelt {
     a: Vec<f64>,
     y: Vec<f64>,
     rhs: Vec<f64>,
-    /// Position of strip `j` in a row of the patch solve: the even strips first, then the
-    /// odd ones (red-black order).
+    /// Position of strip `j` in a row of the patch solve, of `2 * lanes` slots: the even
+    /// strips from slot 0, the odd ones from slot `lanes`, each colour followed by zero
+    /// slots up to a multiple of four (red-black order, padded).
     perm: Vec<usize>,
-    /// Scratch: the patch's right-hand side, the patch solve's right-hand side, iterate and
-    /// forward sweep in red-black order, one row's coupling across, and four rows across.
+    lanes: usize,
+    /// Scratch: the patch's right-hand side; the patch solve's right-hand side, iterate and
+    /// forward sweep in the padded red-black order; and four rows across.
     g: Vec<f64>,
     pg: Vec<f64>,
     px: Vec<f64>,
     w: Vec<f64>,
-    across: Vec<f64>,
     rows: Vec<f64>,
     refactorizations: usize,
     sweeps: usize,
@@ -183,6 +184,39 @@ fn newmark(u: &mut [f64], v: &mut [f64], a: &mut [f64], x: &[f64], cs: (f64, f64
     finite
 }
 
+/// `o + m p`: a row of the exteriors' forward recurrences (`p` the previous row, `m` its
+/// multiplier `c / d`).
+struct Recur;
+
+impl<S: pulp::Simd> lanes::Kernel<S, 2, 1> for Recur {
+    #[inline(always)]
+    fn apply(&mut self, s: S, [p, m]: [S::f64s; 2], [o]: [S::f64s; 1]) -> [S::f64s; 1] {
+        [s.add_f64s(o, s.mul_f64s(m, p))]
+    }
+}
+
+/// A row of the exteriors' back recurrences, `x = (o + c x_next) / d`, and Newmark's update
+/// of its displacement, velocity and acceleration (`cs` = 4/dt^2, 4/dt, 2/dt); `x - x`
+/// summed into `nan` (NaN from then on when a displacement is not finite).
+struct BackNewmark<S: pulp::Simd> {
+    c: S::f64s,
+    cs: [S::f64s; 3],
+    nan: S::f64s,
+}
+
+impl<S: pulp::Simd> lanes::Kernel<S, 2, 4> for BackNewmark<S> {
+    #[inline(always)]
+    fn apply(&mut self, s: S, [x, iv]: [S::f64s; 2], [o, u, v, a]: [S::f64s; 4]) -> [S::f64s; 4] {
+        let [c0, c1, c2] = self.cs;
+        let x = s.mul_f64s(s.add_f64s(o, s.mul_f64s(self.c, x)), iv);
+        let du = s.sub_f64s(x, u);
+        let an = s.sub_f64s(s.sub_f64s(s.mul_f64s(c0, du), s.mul_f64s(c1, v)), a);
+        let vn = s.sub_f64s(s.mul_f64s(c2, du), v);
+        self.nan = s.add_f64s(self.nan, s.sub_f64s(x, x));
+        [x, x, vn, an]
+    }
+}
+
 /// One step of the split belt as a [`pulp::WithSimd`] operation, so that the whole step is
 /// inlined into, and compiled for, the vector extensions the CPU has.
 struct StepOp<'a> {
@@ -195,8 +229,8 @@ impl pulp::WithSimd for StepOp<'_> {
     type Output = Result<(), FdError>;
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        self.belt.step_inner(self.f_p, self.kc)
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
+        self.belt.step_inner(simd, self.f_p, self.kc)
     }
 }
 
@@ -338,18 +372,18 @@ fn contraction_bound(
     Ok(worst_coupling / least_margin)
 }
 
-/// A corner correction's off-diagonal part in the red-black order `perm` (diagonal zeroed;
-/// an absent corner stays empty).
-fn red_black_off_diagonal(g: &mut Vec<f64>, perm: &[usize]) {
+/// A corner correction's off-diagonal part in the padded red-black order `perm` of rows of
+/// `width` slots (diagonal zeroed, zero on the padding; an absent corner stays empty).
+fn red_black_off_diagonal(g: &mut Vec<f64>, perm: &[usize], width: usize) {
     if g.is_empty() {
         return;
     }
     let ny = perm.len();
-    let mut p = vec![0.0; ny * ny];
+    let mut p = vec![0.0; width * width];
     for j in 0..ny {
         for l in 0..ny {
             if l != j {
-                p[perm[j] * ny + perm[l]] = g[j * ny + l];
+                p[perm[j] * width + perm[l]] = g[j * ny + l];
             }
         }
     }
@@ -413,18 +447,15 @@ impl SplitBelt {
             (ny, c),
             across,
         )?;
-        // The solve reads the corners' off-diagonal parts in red-black order.
+        // The solve works in the padded red-black order (each colour in `lanes` slots, at
+        // least one of them zero) and reads the corners' off-diagonal parts in it.
+        let lanes = (ny.div_ceil(2) + 1).next_multiple_of(4);
+        let width = 2 * lanes;
         let perm: Vec<usize> = (0..ny)
-            .map(|j| {
-                if j % 2 == 0 {
-                    j / 2
-                } else {
-                    ny.div_ceil(2) + j / 2
-                }
-            })
+            .map(|j| if j % 2 == 0 { j / 2 } else { lanes + j / 2 })
             .collect();
         for g in [&mut g_left, &mut g_right] {
-            red_black_off_diagonal(g, &perm);
+            red_black_off_diagonal(g, &perm, width);
         }
         let n = grid.len();
         let bk_modal: Vec<f64> = lambda
@@ -457,8 +488,8 @@ impl SplitBelt {
             kc_fixed_p: kc_fixed[p0 * ny..p1 * ny].to_vec(),
             kc_p: vec![0.0; np * ny],
             phys: phys.clone(),
-            inv_t: vec![0.0; np * ny],
-            cinv_t: vec![0.0; np * ny],
+            inv_t: vec![0.0; np * width],
+            cinv_t: vec![0.0; np * width],
             theta,
             u: vec![0.0; n],
             v: vec![0.0; n],
@@ -466,11 +497,11 @@ impl SplitBelt {
             y: vec![0.0; n],
             rhs: vec![0.0; n],
             perm,
+            lanes,
             g: vec![0.0; np * ny],
-            pg: vec![0.0; np * ny],
-            px: vec![0.0; np * ny],
-            w: vec![0.0; np * ny],
-            across: vec![0.0; ny],
+            pg: vec![0.0; np * width],
+            px: vec![0.0; np * width],
+            w: vec![0.0; np * width],
             rows: vec![0.0; 4 * ny],
             refactorizations: 0,
             sweeps: 0,
@@ -509,22 +540,22 @@ impl SplitBelt {
     /// The strips' tridiagonal LDL^T under the current moving stiffness.
     #[inline(always)]
     fn factor_strips(&mut self) -> Result<(), FdError> {
-        let ny = self.grid.ny;
+        let (ny, width) = (self.grid.ny, 2 * self.lanes);
         let c2 = self.c * self.c;
         for r in 0..self.p1 - self.p0 {
-            let k = r * ny;
+            let (k, kt) = (r * ny, r * width);
             for j in 0..ny {
                 let q = self.perm[j];
                 let mut p = self.base_p[k + j] + self.kc_p[k + j];
                 if r > 0 {
-                    p -= c2 * self.inv_t[k - ny + q];
+                    p -= c2 * self.inv_t[kt - width + q];
                 }
                 if !(p.is_finite() && p > 0.0) {
                     return Err(FdError::Solver(format!(
                         "split belt: strip {j} not positive definite at patch row {r}"
                     )));
                 }
-                self.inv_t[k + q] = 1.0 / p;
+                self.inv_t[kt + q] = 1.0 / p;
             }
         }
         for (ci, &i) in self.cinv_t.iter_mut().zip(&self.inv_t) {
@@ -623,7 +654,12 @@ impl SplitBelt {
     }
 
     #[inline(always)]
-    fn step_inner(&mut self, f_p: &[f64], kc: Option<&[f64]>) -> Result<(), FdError> {
+    fn step_inner<S: pulp::Simd>(
+        &mut self,
+        simd: S,
+        f_p: &[f64],
+        kc: Option<&[f64]>,
+    ) -> Result<(), FdError> {
         let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
         if f_p.len() != (p1 - p0) * ny {
             return Err(FdError::InvalidParameter {
@@ -706,14 +742,14 @@ impl SplitBelt {
                     - bcx * (left[m] + right[m]);
             }
         }
-        self.exterior_forward(&mut rhs);
+        self.exterior_forward(simd, &mut rhs);
         let mut g = std::mem::take(&mut self.g);
         self.patch_loads(&rhs, f_p, &mut g);
         let scratch = [&mut *yl_modal, &mut *yl_phys, &mut *yr_modal, &mut *yr_phys];
         self.swept_loads(&rhs, &mut g, scratch);
         // The patch solve, from the last displacement; the new one into rhs.
         rhs[p0 * ny..p1 * ny].copy_from_slice(&self.u[p0 * ny..p1 * ny]);
-        let sweeps = self.solve_patch(&g, &mut rhs[p0 * ny..p1 * ny])?;
+        let sweeps = self.solve_patch(simd, &g, &mut rhs[p0 * ny..p1 * ny])?;
         self.sweeps += sweeps;
         self.g = g;
         // Newmark's update of the patch rows, and the exterior's back recurrences outwards
@@ -726,7 +762,7 @@ impl SplitBelt {
             &rhs[p0 * ny..p1 * ny],
             cs,
         );
-        finite &= self.exterior_back(&mut rhs, (yl_modal, yr_modal), cs);
+        finite &= self.exterior_back(simd, &mut rhs, (yl_modal, yr_modal), cs);
         self.rows = rows;
         self.rhs = rhs;
         if let Some(k) = (!finite)
@@ -744,18 +780,18 @@ impl SplitBelt {
     /// The exteriors' forward recurrences towards the patch, from either end, on the
     /// right-hand side `rhs` (modal rows).
     #[inline(always)]
-    fn exterior_forward(&self, rhs: &mut [f64]) {
+    fn exterior_forward<S: pulp::Simd>(&self, simd: S, rhs: &mut [f64]) {
         let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
         for i in 1..p0 {
             let (done, cur) = rhs.split_at_mut(i * ny);
             let prev = &done[(i - 1) * ny..];
             let ci = &self.cinv_e[(i - 1) * ny..i * ny];
-            lanes::zip2(&mut cur[..ny], prev, ci, |o, p, m| *o += m * p);
+            lanes::map(simd, [&mut cur[..ny]], [prev, ci], &mut Recur);
         }
         for i in (p1..nx.saturating_sub(1)).rev() {
             let (cur, next) = rhs.split_at_mut((i + 1) * ny);
             let ci = &self.cinv_e[(i + 1) * ny..(i + 2) * ny];
-            lanes::zip2(&mut cur[i * ny..], &next[..ny], ci, |o, p, m| *o += m * p);
+            lanes::map(simd, [&mut cur[i * ny..]], [&next[..ny], ci], &mut Recur);
         }
     }
 
@@ -818,14 +854,20 @@ impl SplitBelt {
     /// modes in `yl_modal`, `yr_modal`), each row's Newmark update as soon as it is solved;
     /// false when a displacement is not finite.
     #[inline(always)]
-    fn exterior_back(
+    fn exterior_back<S: pulp::Simd>(
         &mut self,
+        simd: S,
         rhs: &mut [f64],
         (yl_modal, yr_modal): (&mut [f64], &mut [f64]),
         cs: (f64, f64, f64),
     ) -> bool {
         let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
-        let mut nan = [0.0; 4];
+        let (c0, c1, c2) = cs;
+        let mut kernel = BackNewmark::<S> {
+            c: simd.splat_f64s(self.c),
+            cs: [c0, c1, c2].map(|c| simd.splat_f64s(c)),
+            nan: simd.splat_f64s(0.0),
+        };
         if p0 > 0 {
             to_modes(&self.phi, &rhs[p0 * ny..(p0 + 1) * ny], yl_modal);
             for i in (0..p0).rev() {
@@ -833,7 +875,7 @@ impl SplitBelt {
                 let (cur, next) = rhs.split_at_mut(k + ny);
                 let cur = &mut cur[k..];
                 let next = if i + 1 == p0 { &*yl_modal } else { &next[..ny] };
-                self.back_row(k, cur, next, cs, &mut nan);
+                self.back_row(simd, k, cur, next, &mut kernel);
             }
         }
         if p1 < nx {
@@ -843,163 +885,151 @@ impl SplitBelt {
                 let (prev, cur) = rhs.split_at_mut(k);
                 let cur = &mut cur[..ny];
                 let prev = if i == p1 { &*yr_modal } else { &prev[k - ny..] };
-                self.back_row(k, cur, prev, cs, &mut nan);
+                self.back_row(simd, k, cur, prev, &mut kernel);
             }
         }
-        nan.iter().all(|s| s.is_finite())
+        // NaN anywhere in `nan` makes the sum NaN
+        simd.reduce_sum_f64s(kernel.nan).is_finite()
     }
 
     /// One exterior row of the back recurrences, the one from sample `k` on: its solution
     /// `cur = (cur + c neighbour) / e` from the neighbour towards the patch already solved,
     /// then its Newmark update; false when a displacement is not finite.
     #[inline(always)]
-    fn back_row(
+    fn back_row<S: pulp::Simd>(
         &mut self,
+        simd: S,
         k: usize,
         cur: &mut [f64],
         neighbour: &[f64],
-        cs: (f64, f64, f64),
-        nan: &mut [f64; 4],
+        kernel: &mut BackNewmark<S>,
     ) {
-        let (ny, c) = (self.grid.ny, self.c);
-        lanes::solve_newmark(
-            cur,
-            (neighbour, &self.inv_e[k..k + ny]),
-            (
+        let ny = self.grid.ny;
+        lanes::map(
+            simd,
+            [
+                cur,
                 &mut self.u[k..k + ny],
                 &mut self.v[k..k + ny],
                 &mut self.a[k..k + ny],
-            ),
-            cs,
-            nan,
-            |o, x, iv| (o + c * x) * iv,
+            ],
+            [neighbour, &self.inv_e[k..k + ny]],
+            kernel,
         );
     }
 
-    /// The coupling across onto the strips of one colour (`lo == 0` the even strips, else the
-    /// odd ones) of patch row `r` of `np`, from that row's displacement `xr` in red-black order:
-    /// the neighbouring strips of the other colour, and on the patch's end rows the corners'
-    /// off-diagonal parts, into `acr`.
+    /// Adds a corner's off-diagonal part times row `xr` (padded red-black order) onto the
+    /// `lanes` slots from `lo` of `out`.
     #[inline(always)]
-    fn coupling_across(&self, xr: &[f64], (r, np): (usize, usize), lo: usize, acr: &mut [f64]) {
-        let ny = self.grid.ny;
-        let (ne, no) = (ny.div_ceil(2), ny / 2);
-        let cyk = self.cyk;
-        if lo == 0 {
-            let xo = &xr[ne..];
-            if no > 0 {
-                acr[0] = cyk * xo[0];
-            } else {
-                acr[0] = 0.0;
-            }
-            for e in 1..no {
-                acr[e] = cyk * (xo[e - 1] + xo[e]);
-            }
-            if ne > no && no > 0 {
-                acr[ne - 1] = cyk * xo[no - 1];
-            }
-        } else {
-            let xe = &xr[..ne];
-            for o in 0..ne - 1 {
-                acr[o] = cyk * (xe[o] + xe[o + 1]);
-            }
-            if no == ne {
-                acr[no - 1] = cyk * xe[no - 1];
-            }
-        }
-        for (corner, on) in [(&self.g_left, r == 0), (&self.g_right, r + 1 == np)] {
-            if on && !corner.is_empty() {
-                for (a, o) in acr.iter_mut().enumerate() {
-                    let row = &corner[(lo + a) * ny..(lo + a + 1) * ny];
-                    *o += row.iter().zip(xr).map(|(p, q)| p * q).sum::<f64>();
-                }
-            }
+    fn corner_coupling(&self, corner: &[f64], xr: &[f64], lo: usize, out: &mut [f64]) {
+        let width = 2 * self.lanes;
+        for (a, o) in out.iter_mut().enumerate() {
+            let row = &corner[(lo + a) * width..(lo + a + 1) * width];
+            *o += row.iter().zip(xr).map(|(p, q)| p * q).sum::<f64>();
         }
     }
 
     /// Solves the patch system `S x = g` by red-black block Gauss-Seidel sweeps over the
     /// strips from the start `x` (module docs); returns the sweeps taken.
+    ///
+    /// The rows are held in the padded red-black order (`perm`): in it a strip's two
+    /// neighbours across are the slots `lanes - 1 + a`, `lanes + a` of the odd colour for
+    /// the even strip in slot `a`, and `a`, `a + 1` of the even colour for the odd strip in
+    /// slot `lanes + a`, a padding slot (zero) where a neighbour is missing, so the coupling
+    /// across is two shifted rows without branches, four lanes at a time. The padding slots
+    /// have zero pivots and stay zero.
     #[inline(always)]
-    fn solve_patch(&mut self, g: &[f64], x: &mut [f64]) -> Result<usize, FdError> {
+    fn solve_patch<S: pulp::Simd>(
+        &mut self,
+        simd: S,
+        g: &[f64],
+        x: &mut [f64],
+    ) -> Result<usize, FdError> {
         let ny = self.grid.ny;
         let np = self.p1 - self.p0;
-        let (ne, no) = (ny.div_ceil(2), ny / 2);
+        let lanes = self.lanes;
+        let width = 2 * lanes;
         let theta = self.theta;
         let bound = if theta > 0.0 {
             theta / (1.0 - theta)
         } else {
             0.0
         };
-        let (mut pg, mut px, mut w, mut across) = (
+        let cyk = simd.splat_f64s(self.cyk);
+        // f64 per register; `lanes` and `width` are multiples of four, so every colour's
+        // slots of a row are whole registers
+        let reg = std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>();
+        let wr = width / reg;
+        let (mut pg, mut px, mut w) = (
             std::mem::take(&mut self.pg),
             std::mem::take(&mut self.px),
             std::mem::take(&mut self.w),
-            std::mem::take(&mut self.across),
         );
         for r in 0..np {
-            let k = r * ny;
+            let (k, kt) = (r * ny, r * width);
             for (j, &q) in self.perm.iter().enumerate() {
-                pg[k + q] = g[k + j];
-                px[k + q] = x[k + j];
+                pg[kt + q] = g[k + j];
+                px[kt + q] = x[k + j];
             }
         }
+        let colours: &[(usize, usize)] = if ny > 1 {
+            &[(0, lanes - 1), (lanes, 0)]
+        } else {
+            &[(0, lanes - 1)]
+        };
         let mut converged = None;
         for sweep in 1..=MAX_SWEEPS {
-            let (mut change, mut size) = (0.0f64, 0.0f64);
-            for (lo, hi) in [(0, ne), (ne, ny)] {
-                // Forward: w_r = g_r + Y x_r + c inv_{r-1} w_{r-1} on this colour's strips.
+            let mut change = simd.splat_f64s(0.0);
+            let mut size = simd.splat_f64s(0.0);
+            for &(lo, shift) in colours {
+                let (lo_r, nb) = (lo / reg, lanes / reg);
+                // Forward: w_r = g_r + Y x_r + c inv_{r-1} w_{r-1} on this colour's strips,
+                // the neighbours across read from px shifted by `shift` and `shift + 1`.
+                let g4 = S::as_simd_f64s(&pg).0;
+                let ci4 = S::as_simd_f64s(&self.cinv_t).0;
+                let l4 = S::as_simd_f64s(&px[shift..]).0;
+                let q4 = S::as_simd_f64s(&px[shift + 1..]).0;
                 for r in 0..np {
-                    let k = r * ny;
-                    let acr = &mut across[..hi - lo];
-                    self.coupling_across(&px[k..k + ny], (r, np), lo, acr);
-                    let (done, cur) = w.split_at_mut(k);
-                    let out = &mut cur[lo..hi];
-                    let gr = &pg[k + lo..k + hi];
-                    if r > 0 {
-                        let prev = &done[k - ny + lo..k - ny + hi];
-                        let ci = &self.cinv_t[k - ny + lo..k - ny + hi];
-                        for a in 0..hi - lo {
-                            out[a] = gr[a] + acr[a] + ci[a] * prev[a];
+                    let base = r * wr;
+                    {
+                        let w4 = S::as_mut_simd_f64s(&mut w).0;
+                        for b in 0..nb {
+                            let k = base + lo_r + b;
+                            let across = simd.add_f64s(l4[base + b], q4[base + b]);
+                            let mut o = simd.add_f64s(g4[k], simd.mul_f64s(cyk, across));
+                            if r > 0 {
+                                o = simd.add_f64s(o, simd.mul_f64s(ci4[k - wr], w4[k - wr]));
+                            }
+                            w4[k] = o;
                         }
-                    } else {
-                        for a in 0..hi - lo {
-                            out[a] = gr[a] + acr[a];
+                    }
+                    for (corner, on) in [(&self.g_left, r == 0), (&self.g_right, r + 1 == np)] {
+                        if on && !corner.is_empty() {
+                            let kt = r * width;
+                            let out = &mut w[kt + lo..kt + lo + lanes];
+                            self.corner_coupling(corner, &px[kt..kt + width], lo, out);
                         }
                     }
                 }
                 // Back: x_r = inv_r w_r + c inv_r x_{r+1}, and the size of the change.
+                let inv4 = S::as_simd_f64s(&self.inv_t).0;
+                let w4 = S::as_simd_f64s(&w).0;
+                let x4 = S::as_mut_simd_f64s(&mut px).0;
                 for r in (0..np).rev() {
-                    let k = r * ny;
-                    let (cur, next) = px.split_at_mut(k + ny);
-                    let cur = &mut cur[k + lo..k + hi];
-                    let (inv, cinv, wr) = (
-                        &self.inv_t[k + lo..k + hi],
-                        &self.cinv_t[k + lo..k + hi],
-                        &w[k + lo..k + hi],
-                    );
-                    if r + 1 < np {
-                        let next = &next[lo..hi];
-                        for a in 0..hi - lo {
-                            let xn = inv[a] * wr[a] + cinv[a] * next[a];
-                            let d = (xn - cur[a]).abs();
-                            change = if d > change { d } else { change };
-                            size = if xn.abs() > size { xn.abs() } else { size };
-                            cur[a] = xn;
+                    let base = r * wr;
+                    for b in 0..nb {
+                        let k = base + lo_r + b;
+                        let mut xn = simd.mul_f64s(inv4[k], w4[k]);
+                        if r + 1 < np {
+                            xn = simd.add_f64s(xn, simd.mul_f64s(ci4[k], x4[k + wr]));
                         }
-                    } else {
-                        for a in 0..hi - lo {
-                            let xn = inv[a] * wr[a];
-                            let d = (xn - cur[a]).abs();
-                            change = if d > change { d } else { change };
-                            size = if xn.abs() > size { xn.abs() } else { size };
-                            cur[a] = xn;
-                        }
+                        change = simd.max_f64s(simd.abs_f64s(simd.sub_f64s(xn, x4[k])), change);
+                        size = simd.max_f64s(simd.abs_f64s(xn), size);
+                        x4[k] = xn;
                     }
                 }
-                if hi == ny || no == 0 {
-                    break;
-                }
             }
+            let (change, size) = (lanes::max_lane(simd, change), lanes::max_lane(simd, size));
             if bound * change <= TOLERANCE * size || change == 0.0 {
                 converged = Some(sweep);
                 break;
@@ -1009,12 +1039,12 @@ impl SplitBelt {
             }
         }
         for r in 0..np {
-            let k = r * ny;
+            let (k, kt) = (r * ny, r * width);
             for (j, &q) in self.perm.iter().enumerate() {
-                x[k + j] = px[k + q];
+                x[k + j] = px[kt + q];
             }
         }
-        (self.pg, self.px, self.w, self.across) = (pg, px, w, across);
+        (self.pg, self.px, self.w) = (pg, px, w);
         converged.ok_or_else(|| {
             FdError::Solver(format!(
                 "split belt: the patch solve did not converge in {MAX_SWEEPS} sweeps (contraction bound {theta:e}); use the block solver"

@@ -926,13 +926,15 @@ fn block_factor_is_the_sparse_factor() {
 /// moving contact stiffness changing every step on the patch rows, a fixed K_d there too,
 /// damping and a sponge, 300 steps from a random state; 2-D with the contacts on every cell
 /// across and with free margin cells either side, 1-D, and a patch that starts at the belt's
-/// first row (no left exterior). The belt here couples its strips more strongly (N_y = 2e4
+/// first row (no left exterior); an odd number of strips too (the red-black colours of
+/// unequal size). The belt here couples its strips more strongly (N_y = 2e4
 /// N/m on a 2 mm grid: contraction bound 0.05 a sweep) than the default tyre does.
 #[test]
 fn split_belt_is_the_sparse_belt() {
     for (ny, margin, (r0, r1)) in [
         (6usize, 0usize, (80usize, 121usize)),
         (8, 2, (80, 121)),
+        (7, 1, (80, 121)),
         (1, 0, (80, 121)),
         (6, 0, (0, 41)),
     ] {

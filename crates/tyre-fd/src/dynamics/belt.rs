@@ -495,7 +495,14 @@ pub(crate) fn take_moving_stiffness(
     if k == &*stored {
         return Ok(false);
     }
-    if let Some(&bad) = k.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+    // the check without an early exit (it vectorises), the culprit looked up only on failure
+    let valid = k
+        .iter()
+        .fold(true, |ok, s| ok & (0.0..f64::INFINITY).contains(s));
+    if let Some(&bad) = (!valid)
+        .then(|| k.iter().find(|s| !(s.is_finite() && **s >= 0.0)))
+        .flatten()
+    {
         return Err(FdError::InvalidParameter {
             name: "contact stiffness",
             value: bad,

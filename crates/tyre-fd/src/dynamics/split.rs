@@ -62,7 +62,7 @@
 //! either way.
 
 use super::belt::{BeltGrid, BeltPhysics};
-use super::lanes;
+use super::lanes::{self, Kernel};
 use super::modal::{cosine_modes, mode_eigenvalues};
 use crate::error::FdError;
 
@@ -91,9 +91,11 @@ pub struct SplitBelt {
     dt: f64,
     /// Mass-proportional damping per x node, (alpha + sigma_i) M.
     damp: Vec<f64>,
-    /// The coefficient of `y = 2 u / dt + v` on the diagonal of the right-hand side per
-    /// node, `(alpha + sigma_i) M` plus the diagonal of `beta K_0` (modal or physical).
-    ydiag: Vec<f64>,
+    /// The diagonal of `beta K_0` that multiplies `y = 2 u / dt + v` in the right-hand
+    /// side, per mode on the exterior rows (`sy` slots) and per strip on the patch rows; the
+    /// mass-proportional `damp` is added row by row.
+    bk_modal: Vec<f64>,
+    bk_phys: Vec<f64>,
     /// `beta c_x`, `beta c_y`.
     bcx: f64,
     bcy: f64,
@@ -102,10 +104,8 @@ pub struct SplitBelt {
     c: f64,
     cyk: f64,
     /// Exterior rows: the inverted pivots of the elimination from the nearer belt end, per
-    /// node `i * ny + m` (zero on the patch rows).
+    /// node `i * sy + m` (zero on the patch rows).
     inv_e: Vec<f64>,
-    /// `c` times `inv_e`, the forward recurrences' multipliers.
-    cinv_e: Vec<f64>,
     /// Patch diagonal without the moving stiffness, `(i - p0) * ny + j`, with the diagonals
     /// of `G_L`, `G_R` taken off the end rows.
     base_p: Vec<f64>,
@@ -121,13 +121,23 @@ pub struct SplitBelt {
     /// The strips' tridiagonal LDL^T: inverted pivots and `c` times them, patch layout.
     inv_t: Vec<f64>,
     cinv_t: Vec<f64>,
+    /// The strips' diagonal in the padded red-black order (one on the padding slots), and
+    /// one row of one on the real slots and zero on the padding.
+    diag_t: Vec<f64>,
+    real: Vec<f64>,
     /// Contraction bound per sweep.
     theta: f64,
+    /// The state, the right-hand side and the per-node coefficients are held in rows of
+    /// `sy` slots, `ny` rounded up to a multiple of four (whole vector registers), the
+    /// slots past `ny` zero: node `(i, j)` at `i * sy + j`.
+    sy: usize,
     u: Vec<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
     y: Vec<f64>,
     rhs: Vec<f64>,
+    /// The patch rows' displacement, `(i - p0) * ny + j`.
+    up: Vec<f64>,
     /// Position of strip `j` in a row of the patch solve, of `2 * lanes` slots: the even
     /// strips from slot 0, the odd ones from slot `lanes`, each colour followed by zero
     /// slots up to a multiple of four (red-black order, padded).
@@ -182,17 +192,6 @@ fn newmark(u: &mut [f64], v: &mut [f64], a: &mut [f64], x: &[f64], cs: (f64, f64
         finite &= un.is_finite();
     }
     finite
-}
-
-/// `o + m p`: a row of the exteriors' forward recurrences (`p` the previous row, `m` its
-/// multiplier `c / d`).
-struct Recur;
-
-impl<S: pulp::Simd> lanes::Kernel<S, 2, 1> for Recur {
-    #[inline(always)]
-    fn apply(&mut self, s: S, [p, m]: [S::f64s; 2], [o]: [S::f64s; 1]) -> [S::f64s; 1] {
-        [s.add_f64s(o, s.mul_f64s(m, p))]
-    }
 }
 
 /// A row of the exteriors' back recurrences, `x = (o + c x_next) / d`, and Newmark's update
@@ -298,6 +297,15 @@ fn exterior_pivots(
     Ok(inv_e)
 }
 
+/// `v` (rows of `ny`) in rows of `sy >= ny` slots, the slots past `ny` zero.
+fn strided(v: &[f64], ny: usize, sy: usize) -> Vec<f64> {
+    let mut out = vec![0.0; v.len() / ny * sy];
+    for (o, r) in out.chunks_exact_mut(sy).zip(v.chunks_exact(ny)) {
+        o[..ny].copy_from_slice(r);
+    }
+    out
+}
+
 /// The correction `c^2 Phi^T diag(inv) Phi` of a patch end row's block, in physical
 /// coordinates (`j * ny + l`), from the inverse pivots `inv` of the exterior row beside it.
 fn corner_correction(phi: &[f64], inv: &[f64], c: f64) -> Vec<f64> {
@@ -311,28 +319,6 @@ fn corner_correction(phi: &[f64], inv: &[f64], c: f64) -> Vec<f64> {
         }
     }
     g
-}
-
-/// The diagonal that multiplies `y` in the right-hand side, row by row: the mass-proportional
-/// damping `damp[i]` plus the stiffness-proportional part, `bk_modal[m]` on the exterior rows
-/// (modal coordinates) and `bk_phys[j]` on the patch rows (physical ones).
-fn damping_diagonal(
-    damp: &[f64],
-    (p0, p1): (usize, usize),
-    (bk_modal, bk_phys): (&[f64], &[f64]),
-) -> Vec<f64> {
-    let ny = bk_phys.len();
-    (0..damp.len() * ny)
-        .map(|k| {
-            let (i, j) = (k / ny, k % ny);
-            damp[i]
-                + if (p0..p1).contains(&i) {
-                    bk_phys[j]
-                } else {
-                    bk_modal[j]
-                }
-        })
-        .collect()
 }
 
 /// The contraction bound of a sweep across the strips: the largest coupling across a row
@@ -457,7 +443,8 @@ impl SplitBelt {
         for g in [&mut g_left, &mut g_right] {
             red_black_off_diagonal(g, &perm, width);
         }
-        let n = grid.len();
+        let sy = ny.next_multiple_of(4);
+        let n = nx * sy;
         let bk_modal: Vec<f64> = lambda
             .iter()
             .map(|l| phys.beta * (kw + l + 2.0 * cx))
@@ -465,7 +452,8 @@ impl SplitBelt {
         let bk_phys: Vec<f64> = (0..ny)
             .map(|j| phys.beta * (kw + 2.0 * cx + cy * nbrs(j)))
             .collect();
-        let ydiag = damping_diagonal(&damp, patch, (&bk_modal, &bk_phys));
+        let inv_e = strided(&inv_e, ny, sy);
+        let bk_modal = strided(&bk_modal, ny, sy);
         let mut belt = Self {
             grid,
             p0,
@@ -474,13 +462,13 @@ impl SplitBelt {
             mass,
             beta: phys.beta,
             dt,
-            ydiag,
+            bk_modal,
+            bk_phys,
             damp,
             bcx: phys.beta * cx,
             bcy: phys.beta * cy,
             c,
             cyk: kscale * cy,
-            cinv_e: inv_e.iter().map(|&e| c * e).collect(),
             inv_e,
             base_p,
             g_left,
@@ -490,24 +478,30 @@ impl SplitBelt {
             phys: phys.clone(),
             inv_t: vec![0.0; np * width],
             cinv_t: vec![0.0; np * width],
+            diag_t: vec![1.0; np * width],
+            real: (0..width)
+                .map(|q| if perm.contains(&q) { 1.0 } else { 0.0 })
+                .collect(),
             theta,
+            sy,
             u: vec![0.0; n],
             v: vec![0.0; n],
             a: vec![0.0; n],
             y: vec![0.0; n],
             rhs: vec![0.0; n],
+            up: vec![0.0; np * ny],
             perm,
             lanes,
             g: vec![0.0; np * ny],
             pg: vec![0.0; np * width],
             px: vec![0.0; np * width],
             w: vec![0.0; np * width],
-            rows: vec![0.0; 4 * ny],
+            rows: vec![0.0; 4 * sy],
             refactorizations: 0,
             sweeps: 0,
             arch: pulp::Arch::new(),
         };
-        belt.factor_strips()?;
+        belt.factor_strips(pulp::Scalar::new())?;
         Ok(belt)
     }
 
@@ -537,9 +531,50 @@ impl SplitBelt {
         self.sweeps
     }
 
-    /// The strips' tridiagonal LDL^T under the current moving stiffness.
+    /// The strips' tridiagonal LDL^T under the current moving stiffness, whole registers
+    /// at a time (the padding slots with the pivot one, their inverse then zeroed by
+    /// `real`); the scalar pass below names the strip when a pivot is not positive.
     #[inline(always)]
-    fn factor_strips(&mut self) -> Result<(), FdError> {
+    fn factor_strips<S: pulp::Simd>(&mut self, simd: S) -> Result<(), FdError> {
+        let (ny, width) = (self.grid.ny, 2 * self.lanes);
+        let np = self.p1 - self.p0;
+        for r in 0..np {
+            let (k, kt) = (r * ny, r * width);
+            for (j, &q) in self.perm.iter().enumerate() {
+                self.diag_t[kt + q] = self.base_p[k + j] + self.kc_p[k + j];
+            }
+        }
+        let s = simd;
+        let reg = std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>();
+        let wr = width / reg;
+        let (c, c2) = (s.splat_f64s(self.c), s.splat_f64s(self.c * self.c));
+        let (zero, inf) = (s.splat_f64s(0.0), s.splat_f64s(f64::INFINITY));
+        let d4 = S::as_simd_f64s(&self.diag_t).0;
+        let real4 = S::as_simd_f64s(&self.real).0;
+        let inv4 = S::as_mut_simd_f64s(&mut self.inv_t).0;
+        let cinv4 = S::as_mut_simd_f64s(&mut self.cinv_t).0;
+        let mut bad = zero;
+        for k in 0..np * wr {
+            let mut p = d4[k];
+            if k >= wr {
+                p = s.sub_f64s(p, s.mul_f64s(c2, inv4[k - wr]));
+            }
+            let ok = s.and_m64s(s.greater_than_f64s(p, zero), s.less_than_f64s(p, inf));
+            bad = s.add_f64s(bad, s.select_f64s(ok, zero, inf));
+            let inv = s.mul_f64s(s.div_f64s(s.splat_f64s(1.0), p), real4[k % wr]);
+            inv4[k] = inv;
+            cinv4[k] = s.mul_f64s(c, inv);
+        }
+        if s.reduce_sum_f64s(bad) != 0.0 {
+            return self.factor_strips_scalar();
+        }
+        self.refactorizations += 1;
+        Ok(())
+    }
+
+    /// [`Self::factor_strips`] one strip at a time, the first pivot that is not positive
+    /// reported.
+    fn factor_strips_scalar(&mut self) -> Result<(), FdError> {
         let (ny, width) = (self.grid.ny, 2 * self.lanes);
         let c2 = self.c * self.c;
         for r in 0..self.p1 - self.p0 {
@@ -568,14 +603,14 @@ impl SplitBelt {
     /// Takes the moving stiffness `kc` of the patch rows (None = zero) and refactors the
     /// strips if it changed.
     #[inline(always)]
-    fn update_kc(&mut self, kc: Option<&[f64]>) -> Result<(), FdError> {
+    fn update_kc<S: pulp::Simd>(&mut self, simd: S, kc: Option<&[f64]>) -> Result<(), FdError> {
         let changed = super::belt::take_moving_stiffness(
             &mut self.kc_p,
             kc,
             "length does not match the patch rows",
         )?;
         if changed {
-            self.factor_strips()?;
+            self.factor_strips(simd)?;
         }
         Ok(())
     }
@@ -607,7 +642,7 @@ impl SplitBelt {
                 reason: "the split belt carries loads on the patch rows only",
             });
         }
-        self.update_kc(kc)?;
+        self.update_kc(pulp::Scalar::new(), kc)?;
         let (nx, ny, p0) = (self.grid.nx, self.grid.ny, self.p0);
         let mut k0u = vec![0.0; n];
         let mut k0v = vec![0.0; n];
@@ -624,18 +659,21 @@ impl SplitBelt {
             acc[k] =
                 (f[k] - self.damp[i] * v[k] - self.beta * k0v[k] - k0u[k] - kc * u[k]) / self.mass;
         }
+        let sy = self.sy;
         for i in 0..nx {
             let r = i * ny..(i + 1) * ny;
+            let rs = i * sy..i * sy + ny;
             if self.is_exterior(i) {
-                to_modes(&self.phi, &u[r.clone()], &mut self.u[r.clone()]);
-                to_modes(&self.phi, &v[r.clone()], &mut self.v[r.clone()]);
-                to_modes(&self.phi, &acc[r.clone()], &mut self.a[r]);
+                to_modes(&self.phi, &u[r.clone()], &mut self.u[rs.clone()]);
+                to_modes(&self.phi, &v[r.clone()], &mut self.v[rs.clone()]);
+                to_modes(&self.phi, &acc[r], &mut self.a[rs]);
             } else {
-                self.u[r.clone()].copy_from_slice(&u[r.clone()]);
-                self.v[r.clone()].copy_from_slice(&v[r.clone()]);
-                self.a[r.clone()].copy_from_slice(&acc[r]);
+                self.u[rs.clone()].copy_from_slice(&u[r.clone()]);
+                self.v[rs.clone()].copy_from_slice(&v[r.clone()]);
+                self.a[rs].copy_from_slice(&acc[r]);
             }
         }
+        self.up.copy_from_slice(&u[p0 * ny..self.p1 * ny]);
         Ok(())
     }
 
@@ -660,7 +698,7 @@ impl SplitBelt {
         f_p: &[f64],
         kc: Option<&[f64]>,
     ) -> Result<(), FdError> {
-        let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
+        let (nx, ny, p0, p1, sy) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.sy);
         if f_p.len() != (p1 - p0) * ny {
             return Err(FdError::InvalidParameter {
                 name: "load",
@@ -668,100 +706,107 @@ impl SplitBelt {
                 reason: "length does not match the patch rows",
             });
         }
-        self.update_kc(kc)?;
+        self.update_kc(simd, kc)?;
         let dt = self.dt;
         let (c0, c1, c2) = (4.0 / (dt * dt), 4.0 / dt, 2.0 / dt);
-        for ((y, &u), &v) in self.y.iter_mut().zip(&self.u).zip(&self.v) {
+        // y = 2 u / dt + v on the patch rows and their neighbours (the exterior's is formed
+        // as it is read)
+        let ys = p0.saturating_sub(1) * sy..(p1 + 1).min(nx) * sy;
+        for ((y, &u), &v) in self.y[ys.clone()]
+            .iter_mut()
+            .zip(&self.u[ys.clone()])
+            .zip(&self.v[ys])
+        {
             *y = c2 * u + v;
         }
         // The rows next to the interfaces in the other side's coordinates: the exterior's
         // neighbours of the patch in physical ones, the patch's end rows in modal ones.
         let mut rows = std::mem::take(&mut self.rows);
-        let (yl_phys, rest) = rows.split_at_mut(ny);
-        let (yr_phys, rest) = rest.split_at_mut(ny);
-        let (yl_modal, yr_modal) = rest.split_at_mut(ny);
+        let (yl_phys, rest) = rows.split_at_mut(sy);
+        let (yr_phys, rest) = rest.split_at_mut(sy);
+        let (yl_modal, yr_modal) = rest.split_at_mut(sy);
+        let row = |i: usize| i * sy..i * sy + ny;
         if p0 > 0 {
-            to_phys(&self.phi, &self.y[(p0 - 1) * ny..p0 * ny], yl_phys);
-            to_modes(&self.phi, &self.y[p0 * ny..(p0 + 1) * ny], yl_modal);
+            to_phys(&self.phi, &self.y[row(p0 - 1)], &mut yl_phys[..ny]);
+            to_modes(&self.phi, &self.y[row(p0)], &mut yl_modal[..ny]);
         }
         if p1 < nx {
-            to_phys(&self.phi, &self.y[p1 * ny..(p1 + 1) * ny], yr_phys);
-            to_modes(&self.phi, &self.y[(p1 - 1) * ny..p1 * ny], yr_modal);
+            to_phys(&self.phi, &self.y[row(p1)], &mut yr_phys[..ny]);
+            to_modes(&self.phi, &self.y[row(p1 - 1)], &mut yr_modal[..ny]);
         }
         let mut rhs = std::mem::take(&mut self.rhs);
         let (mc0, mc1, mass, bcx) = (self.mass * c0, self.mass * c1, self.mass, self.bcx);
-        // Every row as if both its neighbours were in its own coordinates,
+        // The patch rows' right-hand side,
         //   M (c0 u + c1 v + a) + ((alpha + sigma_i) M + beta K_0 diag) y - beta c_x (y_{i-1} + y_{i+1}),
-        // in one pass; the rows at the belt's ends and at the interfaces are redone below.
-        let n = nx * ny;
-        if nx >= 3 {
-            let inner = ny..n - ny;
-            let (u, v, a, y, d) = (
-                &self.u[inner.clone()],
-                &self.v[inner.clone()],
-                &self.a[inner.clone()],
-                &self.y[inner.clone()],
-                &self.ydiag[inner.clone()],
-            );
-            let (yl, yr) = (&self.y[..n - 2 * ny], &self.y[2 * ny..]);
-            for (k, o) in rhs[inner].iter_mut().enumerate() {
-                *o = mc0 * u[k] + mc1 * v[k] + mass * a[k] + d[k] * y[k] - bcx * (yl[k] + yr[k]);
-            }
-        }
-        let zero = vec![0.0; ny];
-        let mut redo = [0, nx - 1, p0.wrapping_sub(1), p0, p1 - 1, p1];
-        redo.sort_unstable();
-        for (r, &i) in redo.iter().enumerate() {
-            if i >= nx || (r > 0 && redo[r - 1] == i) {
-                continue;
-            }
-            // the neighbour row `j` of row `i` in row i's coordinates
-            let neighbour = |j: Option<usize>| -> &[f64] {
-                match j {
-                    Some(j) if j < nx => match (self.is_exterior(i), self.is_exterior(j)) {
-                        (a, b) if a == b => &self.y[j * ny..(j + 1) * ny],
-                        (true, _) if j == p0 => &*yl_modal,
-                        (true, _) => &*yr_modal,
-                        (false, _) if j + 1 == p0 => &*yl_phys,
-                        (false, _) => &*yr_phys,
-                    },
-                    _ => &zero[..],
-                }
+        // the exterior's neighbours in physical coordinates.
+        // an absent neighbour (at the belt's ends) reads as zero
+        let zero_row: &[f64] = &[];
+        for i in p0..p1 {
+            let k = i * sy;
+            let left: &[f64] = if i > p0 {
+                &self.y[k - sy..k - sy + ny]
+            } else if p0 > 0 {
+                &yl_phys[..ny]
+            } else {
+                zero_row
             };
-            let (left, right) = (neighbour(i.checked_sub(1)), neighbour(Some(i + 1)));
-            let k = i * ny;
-            let (u, v, a, y, d) = (
+            let right: &[f64] = if i + 1 < p1 {
+                &self.y[k + sy..k + sy + ny]
+            } else if p1 < nx {
+                &yr_phys[..ny]
+            } else {
+                zero_row
+            };
+            let damp = self.damp[i];
+            let (u, v, a, y) = (
                 &self.u[k..k + ny],
                 &self.v[k..k + ny],
                 &self.a[k..k + ny],
                 &self.y[k..k + ny],
-                &self.ydiag[k..k + ny],
             );
             for (m, o) in rhs[k..k + ny].iter_mut().enumerate() {
-                *o = mc0 * u[m] + mc1 * v[m] + mass * a[m] + d[m] * y[m]
-                    - bcx * (left[m] + right[m]);
+                let l = left.get(m).copied().unwrap_or(0.0);
+                let r = right.get(m).copied().unwrap_or(0.0);
+                let d = damp + self.bk_phys[m];
+                *o = mc0 * u[m] + mc1 * v[m] + mass * a[m] + d * y[m] - bcx * (l + r);
             }
         }
-        self.exterior_forward(simd, &mut rhs);
+        self.exterior_rhs(simd, &mut rhs, (yl_modal, yr_modal), (c0, c1, c2));
         let mut g = std::mem::take(&mut self.g);
         self.patch_loads(&rhs, f_p, &mut g);
         let scratch = [&mut *yl_modal, &mut *yl_phys, &mut *yr_modal, &mut *yr_phys];
         self.swept_loads(&rhs, &mut g, scratch);
         // The patch solve, from the last displacement; the new one into rhs.
-        rhs[p0 * ny..p1 * ny].copy_from_slice(&self.u[p0 * ny..p1 * ny]);
-        let sweeps = self.solve_patch(simd, &g, &mut rhs[p0 * ny..p1 * ny])?;
+        let patch_rows = p0 * sy..p1 * sy;
+        let (h, h2) = (dt, 0.25 * dt * dt);
+        for (((x, &u), &v), &a) in rhs[patch_rows.clone()]
+            .iter_mut()
+            .zip(&self.u[patch_rows.clone()])
+            .zip(&self.v[patch_rows.clone()])
+            .zip(&self.a[patch_rows.clone()])
+        {
+            *x = u + h * v + h2 * a;
+        }
+        let sweeps = self.solve_patch(simd, &g, &mut rhs[patch_rows.clone()])?;
         self.sweeps += sweeps;
         self.g = g;
         // Newmark's update of the patch rows, and the exterior's back recurrences outwards
         // from the patch's end rows, each row updated as soon as it is solved.
         let cs = (c0, c1, c2);
         let mut finite = newmark(
-            &mut self.u[p0 * ny..p1 * ny],
-            &mut self.v[p0 * ny..p1 * ny],
-            &mut self.a[p0 * ny..p1 * ny],
-            &rhs[p0 * ny..p1 * ny],
+            &mut self.u[patch_rows.clone()],
+            &mut self.v[patch_rows.clone()],
+            &mut self.a[patch_rows.clone()],
+            &rhs[patch_rows.clone()],
             cs,
         );
+        for (o, x) in self
+            .up
+            .chunks_exact_mut(ny)
+            .zip(rhs[patch_rows].chunks_exact(sy))
+        {
+            o.copy_from_slice(&x[..ny]);
+        }
         finite &= self.exterior_back(simd, &mut rhs, (yl_modal, yr_modal), cs);
         self.rows = rows;
         self.rhs = rhs;
@@ -771,27 +816,83 @@ impl SplitBelt {
         {
             return Err(FdError::NonFinite {
                 what: "belt displacement",
-                index: k,
+                index: k / sy * ny + k % sy,
             });
         }
         Ok(())
     }
 
-    /// The exteriors' forward recurrences towards the patch, from either end, on the
-    /// right-hand side `rhs` (modal rows).
+    /// The exterior rows' right-hand side (as the patch rows', in modes; `yl`, `yr` the
+    /// patch's end rows' `y` in modes) and at once the forward recurrences towards the
+    /// patch from either belt end, `rhs_i += (c / d_{i-1}) rhs_{i-1}`, register by register.
     #[inline(always)]
-    fn exterior_forward<S: pulp::Simd>(&self, simd: S, rhs: &mut [f64]) {
-        let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
-        for i in 1..p0 {
-            let (done, cur) = rhs.split_at_mut(i * ny);
-            let prev = &done[(i - 1) * ny..];
-            let ci = &self.cinv_e[(i - 1) * ny..i * ny];
-            lanes::map(simd, [&mut cur[..ny]], [prev, ci], &mut Recur);
-        }
-        for i in (p1..nx.saturating_sub(1)).rev() {
-            let (cur, next) = rhs.split_at_mut((i + 1) * ny);
-            let ci = &self.cinv_e[(i + 1) * ny..(i + 2) * ny];
-            lanes::map(simd, [&mut cur[i * ny..]], [&next[..ny], ci], &mut Recur);
+    fn exterior_rhs<S: pulp::Simd>(
+        &self,
+        simd: S,
+        rhs: &mut [f64],
+        (yl, yr): (&[f64], &[f64]),
+        (c0, c1, c2): (f64, f64, f64),
+    ) {
+        let (nx, p0, p1, s) = (self.grid.nx, self.p0, self.p1, simd);
+        let sr = self.sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let (mc0, mc1, mass, bcx, c2, c, zero) = (
+            s.splat_f64s(self.mass * c0),
+            s.splat_f64s(self.mass * c1),
+            s.splat_f64s(self.mass),
+            s.splat_f64s(self.bcx),
+            s.splat_f64s(c2),
+            s.splat_f64s(self.c),
+            s.splat_f64s(0.0),
+        );
+        let r4 = S::as_mut_simd_f64s(rhs).0;
+        let (u4, v4, a4, e4) = (
+            S::as_simd_f64s(&self.u).0,
+            S::as_simd_f64s(&self.v).0,
+            S::as_simd_f64s(&self.a).0,
+            S::as_simd_f64s(&self.inv_e).0,
+        );
+        let bk4 = S::as_simd_f64s(&self.bk_modal).0;
+        let (yl4, yr4) = (S::as_simd_f64s(yl).0, S::as_simd_f64s(yr).0);
+        // (row, the previous row of its recurrence, usize::MAX at the belt's ends)
+        let order = (0..p0).map(|i| (i, i.wrapping_sub(1))).chain(
+            (p1..nx)
+                .rev()
+                .map(|i| (i, if i + 1 < nx { i + 1 } else { usize::MAX })),
+        );
+        for (i, prev) in order {
+            let damp = s.splat_f64s(self.damp[i]);
+            for b in 0..sr {
+                let k = i * sr + b;
+                let y = s.add_f64s(s.mul_f64s(c2, u4[k]), v4[k]);
+                let left = if i == 0 {
+                    zero
+                } else if i == p1 {
+                    yr4[b]
+                } else {
+                    s.add_f64s(s.mul_f64s(c2, u4[k - sr]), v4[k - sr])
+                };
+                let right = if i + 1 == nx {
+                    zero
+                } else if i + 1 == p0 {
+                    yl4[b]
+                } else {
+                    s.add_f64s(s.mul_f64s(c2, u4[k + sr]), v4[k + sr])
+                };
+                let d = s.add_f64s(damp, bk4[b]);
+                let mut o = s.add_f64s(
+                    s.add_f64s(s.mul_f64s(mc0, u4[k]), s.mul_f64s(mc1, v4[k])),
+                    s.mul_f64s(mass, a4[k]),
+                );
+                o = s.sub_f64s(
+                    s.add_f64s(o, s.mul_f64s(d, y)),
+                    s.mul_f64s(bcx, s.add_f64s(left, right)),
+                );
+                if prev != usize::MAX {
+                    let kp = prev * sr + b;
+                    o = s.add_f64s(o, s.mul_f64s(s.mul_f64s(c, e4[kp]), r4[kp]));
+                }
+                r4[k] = o;
+            }
         }
     }
 
@@ -801,7 +902,7 @@ impl SplitBelt {
     fn patch_loads(&self, rhs: &[f64], f_p: &[f64], g: &mut [f64]) {
         let (ny, p0, p1, bcy) = (self.grid.ny, self.p0, self.p1, self.bcy);
         for r in 0..p1 - p0 {
-            let k = (p0 + r) * ny;
+            let k = (p0 + r) * self.sy;
             let y = &self.y[k..k + ny];
             let (out, f, base) = (
                 &mut g[r * ny..(r + 1) * ny],
@@ -828,21 +929,21 @@ impl SplitBelt {
         let (nx, ny, p0, p1, c) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.c);
         let [yl_modal, yl_phys, yr_modal, yr_phys] = scratch;
         if p0 > 0 {
-            let k = (p0 - 1) * ny;
+            let k = (p0 - 1) * self.sy;
             for m in 0..ny {
                 yl_modal[m] = c * rhs[k + m] * self.inv_e[k + m];
             }
-            to_phys(&self.phi, yl_modal, yl_phys);
+            to_phys(&self.phi, &yl_modal[..ny], &mut yl_phys[..ny]);
             for (o, &s) in g[..ny].iter_mut().zip(&*yl_phys) {
                 *o += s;
             }
         }
         if p1 < nx {
-            let k = p1 * ny;
+            let k = p1 * self.sy;
             for m in 0..ny {
                 yr_modal[m] = c * rhs[k + m] * self.inv_e[k + m];
             }
-            to_phys(&self.phi, yr_modal, yr_phys);
+            to_phys(&self.phi, &yr_modal[..ny], &mut yr_phys[..ny]);
             let last = (p1 - p0 - 1) * ny;
             for (o, &s) in g[last..last + ny].iter_mut().zip(&*yr_phys) {
                 *o += s;
@@ -861,7 +962,7 @@ impl SplitBelt {
         (yl_modal, yr_modal): (&mut [f64], &mut [f64]),
         cs: (f64, f64, f64),
     ) -> bool {
-        let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
+        let (nx, ny, p0, p1, sy) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.sy);
         let (c0, c1, c2) = cs;
         let mut kernel = BackNewmark::<S> {
             c: simd.splat_f64s(self.c),
@@ -869,63 +970,73 @@ impl SplitBelt {
             nan: simd.splat_f64s(0.0),
         };
         if p0 > 0 {
-            to_modes(&self.phi, &rhs[p0 * ny..(p0 + 1) * ny], yl_modal);
-            for i in (0..p0).rev() {
-                let k = i * ny;
-                let (cur, next) = rhs.split_at_mut(k + ny);
-                let cur = &mut cur[k..];
-                let next = if i + 1 == p0 { &*yl_modal } else { &next[..ny] };
-                self.back_row(simd, k, cur, next, &mut kernel);
-            }
+            to_modes(&self.phi, &rhs[p0 * sy..p0 * sy + ny], &mut yl_modal[..ny]);
         }
         if p1 < nx {
-            to_modes(&self.phi, &rhs[(p1 - 1) * ny..p1 * ny], yr_modal);
-            for i in p1..nx {
-                let k = i * ny;
-                let (prev, cur) = rhs.split_at_mut(k);
-                let cur = &mut cur[..ny];
-                let prev = if i == p1 { &*yr_modal } else { &prev[k - ny..] };
-                self.back_row(simd, k, cur, prev, &mut kernel);
+            to_modes(
+                &self.phi,
+                &rhs[(p1 - 1) * sy..(p1 - 1) * sy + ny],
+                &mut yr_modal[..ny],
+            );
+        }
+        let sr = sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let x4 = S::as_mut_simd_f64s(rhs).0;
+        let (u4, v4, a4) = (
+            S::as_mut_simd_f64s(&mut self.u).0,
+            S::as_mut_simd_f64s(&mut self.v).0,
+            S::as_mut_simd_f64s(&mut self.a).0,
+        );
+        let iv4 = S::as_simd_f64s(&self.inv_e).0;
+        let (yl4, yr4) = (S::as_simd_f64s(yl_modal).0, S::as_simd_f64s(yr_modal).0);
+        // each row from its neighbour towards the patch (the patch's end row in modes)
+        let order = (0..p0)
+            .rev()
+            .map(|i| (i, i + 1))
+            .chain((p1..nx).map(|i| (i, i - 1)));
+        for (i, towards) in order {
+            let edge = if towards == p0 {
+                Some(yl4)
+            } else if i == p1 {
+                Some(yr4)
+            } else {
+                None
+            };
+            for b in 0..sr {
+                let k = i * sr + b;
+                let next = match edge {
+                    Some(e) => e[b],
+                    None => x4[towards * sr + b],
+                };
+                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
+                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
             }
         }
         // NaN anywhere in `nan` makes the sum NaN
         simd.reduce_sum_f64s(kernel.nan).is_finite()
     }
 
-    /// One exterior row of the back recurrences, the one from sample `k` on: its solution
-    /// `cur = (cur + c neighbour) / e` from the neighbour towards the patch already solved,
-    /// then its Newmark update; false when a displacement is not finite.
-    #[inline(always)]
-    fn back_row<S: pulp::Simd>(
-        &mut self,
-        simd: S,
-        k: usize,
-        cur: &mut [f64],
-        neighbour: &[f64],
-        kernel: &mut BackNewmark<S>,
-    ) {
-        let ny = self.grid.ny;
-        lanes::map(
-            simd,
-            [
-                cur,
-                &mut self.u[k..k + ny],
-                &mut self.v[k..k + ny],
-                &mut self.a[k..k + ny],
-            ],
-            [neighbour, &self.inv_e[k..k + ny]],
-            kernel,
-        );
-    }
-
     /// Adds a corner's off-diagonal part times row `xr` (padded red-black order) onto the
-    /// `lanes` slots from `lo` of `out`.
+    /// registers `out` of the colour from slot `lo`: the corner is symmetric, so its column
+    /// `b` on this colour's slots is row `b`'s, and the product is a sum of those columns
+    /// times the row's values, whole registers at a time.
     #[inline(always)]
-    fn corner_coupling(&self, corner: &[f64], xr: &[f64], lo: usize, out: &mut [f64]) {
+    fn corner_coupling<S: pulp::Simd>(
+        &self,
+        simd: S,
+        corner: &[f64],
+        xr: &[f64],
+        lo: usize,
+        out: &mut [S::f64s],
+    ) {
         let width = 2 * self.lanes;
-        for (a, o) in out.iter_mut().enumerate() {
-            let row = &corner[(lo + a) * width..(lo + a + 1) * width];
-            *o += row.iter().zip(xr).map(|(p, q)| p * q).sum::<f64>();
+        for (b, &x) in xr.iter().enumerate() {
+            if x != 0.0 {
+                let col = S::as_simd_f64s(&corner[b * width + lo..b * width + lo + self.lanes]).0;
+                let x = simd.splat_f64s(x);
+                for (o, &g) in out.iter_mut().zip(col) {
+                    *o = simd.add_f64s(*o, simd.mul_f64s(g, x));
+                }
+            }
         }
     }
 
@@ -965,11 +1076,12 @@ impl SplitBelt {
             std::mem::take(&mut self.px),
             std::mem::take(&mut self.w),
         );
+        let sy = self.sy;
         for r in 0..np {
-            let (k, kt) = (r * ny, r * width);
+            let (k, ks, kt) = (r * ny, r * sy, r * width);
             for (j, &q) in self.perm.iter().enumerate() {
                 pg[kt + q] = g[k + j];
-                px[kt + q] = x[k + j];
+                px[kt + q] = x[ks + j];
             }
         }
         let colours: &[(usize, usize)] = if ny > 1 {
@@ -1006,8 +1118,8 @@ impl SplitBelt {
                     for (corner, on) in [(&self.g_left, r == 0), (&self.g_right, r + 1 == np)] {
                         if on && !corner.is_empty() {
                             let kt = r * width;
-                            let out = &mut w[kt + lo..kt + lo + lanes];
-                            self.corner_coupling(corner, &px[kt..kt + width], lo, out);
+                            let w4 = S::as_mut_simd_f64s(&mut w[kt + lo..kt + lo + lanes]).0;
+                            self.corner_coupling(simd, corner, &px[kt..kt + width], lo, w4);
                         }
                     }
                 }
@@ -1039,9 +1151,9 @@ impl SplitBelt {
             }
         }
         for r in 0..np {
-            let (k, kt) = (r * ny, r * width);
+            let (ks, kt) = (r * sy, r * width);
             for (j, &q) in self.perm.iter().enumerate() {
-                x[k + j] = px[kt + q];
+                x[ks + j] = px[kt + q];
             }
         }
         (self.pg, self.px, self.w) = (pg, px, w);
@@ -1054,8 +1166,8 @@ impl SplitBelt {
 
     /// Physical displacement of row `i` into `out` (`ny` values).
     pub fn displacement_row(&self, i: usize, out: &mut [f64]) {
-        let ny = self.grid.ny;
-        let r = i * ny..(i + 1) * ny;
+        let (ny, sy) = (self.grid.ny, self.sy);
+        let r = i * sy..i * sy + ny;
         if self.is_exterior(i) {
             to_phys(&self.phi, &self.u[r], out);
         } else {
@@ -1065,8 +1177,7 @@ impl SplitBelt {
 
     /// Physical displacement of the patch rows, `(i - p0) * ny + j`.
     pub fn patch_displacement(&self) -> &[f64] {
-        let ny = self.grid.ny;
-        &self.u[self.p0 * ny..self.p1 * ny]
+        &self.up
     }
 
     /// Sum of the physical displacement across row `i`.
@@ -1074,9 +1185,9 @@ impl SplitBelt {
         let ny = self.grid.ny;
         if self.is_exterior(i) {
             // only the uniform mode has a non-zero sum
-            self.u[i * ny] * (ny as f64).sqrt()
+            self.u[i * self.sy] * (ny as f64).sqrt()
         } else {
-            self.u[i * ny..(i + 1) * ny].iter().sum()
+            self.u[i * self.sy..i * self.sy + ny].iter().sum()
         }
     }
 

@@ -138,6 +138,9 @@ pub struct SplitBelt {
     rhs: Vec<f64>,
     /// The patch rows' displacement, `(i - p0) * ny + j`.
     up: Vec<f64>,
+    /// Zeros, as long as the longer of a row and a padded patch row (the missing neighbour
+    /// of an end row).
+    zeros: Vec<f64>,
     /// Position of strip `j` in a row of the patch solve, of `2 * lanes` slots: the even
     /// strips from slot 0, the odd ones from slot `lanes`, each colour followed by zero
     /// slots up to a multiple of four (red-black order, padded).
@@ -490,6 +493,7 @@ impl SplitBelt {
             y: vec![0.0; n],
             rhs: vec![0.0; n],
             up: vec![0.0; np * ny],
+            zeros: vec![0.0; sy.max(width)],
             perm,
             lanes,
             g: vec![0.0; np * ny],
@@ -835,14 +839,13 @@ impl SplitBelt {
     ) {
         let (nx, p0, p1, s) = (self.grid.nx, self.p0, self.p1, simd);
         let sr = self.sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
-        let (mc0, mc1, mass, bcx, c2, c, zero) = (
+        let (mc0, mc1, mass, bcx, c2, c) = (
             s.splat_f64s(self.mass * c0),
             s.splat_f64s(self.mass * c1),
             s.splat_f64s(self.mass),
             s.splat_f64s(self.bcx),
             s.splat_f64s(c2),
             s.splat_f64s(self.c),
-            s.splat_f64s(0.0),
         );
         let r4 = S::as_mut_simd_f64s(rhs).0;
         let (u4, v4, a4, e4) = (
@@ -851,8 +854,10 @@ impl SplitBelt {
             S::as_simd_f64s(&self.a).0,
             S::as_simd_f64s(&self.inv_e).0,
         );
-        let bk4 = S::as_simd_f64s(&self.bk_modal).0;
-        let (yl4, yr4) = (S::as_simd_f64s(yl).0, S::as_simd_f64s(yr).0);
+        let bk4 = &S::as_simd_f64s(&self.bk_modal).0[..sr];
+        let (yl4, yr4) = (&S::as_simd_f64s(yl).0[..sr], &S::as_simd_f64s(yr).0[..sr]);
+        let zeros = &S::as_simd_f64s(&self.zeros).0[..sr];
+        let row = |i: usize| i * sr..(i + 1) * sr;
         // (row, the previous row of its recurrence, usize::MAX at the belt's ends)
         let order = (0..p0).map(|i| (i, i.wrapping_sub(1))).chain(
             (p1..nx)
@@ -860,38 +865,58 @@ impl SplitBelt {
                 .map(|i| (i, if i + 1 < nx { i + 1 } else { usize::MAX })),
         );
         for (i, prev) in order {
+            // a neighbour's y = c2 u + v, read from (u, v) = (0, y) at the patch's end rows
+            // and (0, 0) past the belt's ends
+            let (lu, lv) = if i == 0 {
+                (zeros, zeros)
+            } else if i == p1 {
+                (zeros, yr4)
+            } else {
+                (&u4[row(i - 1)], &v4[row(i - 1)])
+            };
+            let (ru, rv) = if i + 1 == nx {
+                (zeros, zeros)
+            } else if i + 1 == p0 {
+                (zeros, yl4)
+            } else {
+                (&u4[row(i + 1)], &v4[row(i + 1)])
+            };
+            let (cur, pr): (&mut [S::f64s], &[S::f64s]) = if prev == usize::MAX {
+                (&mut r4[row(i)], zeros)
+            } else if prev < i {
+                let (done, cur) = r4.split_at_mut(i * sr);
+                (&mut cur[..sr], &done[row(prev)])
+            } else {
+                let (cur, rest) = r4.split_at_mut(prev * sr);
+                (&mut cur[row(i)], &rest[..sr])
+            };
+            // without a previous row its multiplier is zero
+            let pe = if prev == usize::MAX {
+                zeros
+            } else {
+                &e4[row(prev)]
+            };
             let damp = s.splat_f64s(self.damp[i]);
-            for b in 0..sr {
-                let k = i * sr + b;
-                let y = s.add_f64s(s.mul_f64s(c2, u4[k]), v4[k]);
-                let left = if i == 0 {
-                    zero
-                } else if i == p1 {
-                    yr4[b]
-                } else {
-                    s.add_f64s(s.mul_f64s(c2, u4[k - sr]), v4[k - sr])
-                };
-                let right = if i + 1 == nx {
-                    zero
-                } else if i + 1 == p0 {
-                    yl4[b]
-                } else {
-                    s.add_f64s(s.mul_f64s(c2, u4[k + sr]), v4[k + sr])
-                };
-                let d = s.add_f64s(damp, bk4[b]);
-                let mut o = s.add_f64s(
-                    s.add_f64s(s.mul_f64s(mc0, u4[k]), s.mul_f64s(mc1, v4[k])),
-                    s.mul_f64s(mass, a4[k]),
+            let (u, v, a) = (&u4[row(i)], &v4[row(i)], &a4[row(i)]);
+            let neighbours = lu.iter().zip(lv).zip(ru).zip(rv);
+            let own = u.iter().zip(v).zip(a).zip(bk4);
+            let recur = pe.iter().zip(pr);
+            for (((o, (((&lu, &lv), &ru), &rv)), (((&u, &v), &a), &bk)), (&pe, &pr)) in
+                cur.iter_mut().zip(neighbours).zip(own).zip(recur)
+            {
+                let y = s.add_f64s(s.mul_f64s(c2, u), v);
+                let left = s.add_f64s(s.mul_f64s(c2, lu), lv);
+                let right = s.add_f64s(s.mul_f64s(c2, ru), rv);
+                let d = s.add_f64s(damp, bk);
+                let mut x = s.add_f64s(
+                    s.add_f64s(s.mul_f64s(mc0, u), s.mul_f64s(mc1, v)),
+                    s.mul_f64s(mass, a),
                 );
-                o = s.sub_f64s(
-                    s.add_f64s(o, s.mul_f64s(d, y)),
+                x = s.sub_f64s(
+                    s.add_f64s(x, s.mul_f64s(d, y)),
                     s.mul_f64s(bcx, s.add_f64s(left, right)),
                 );
-                if prev != usize::MAX {
-                    let kp = prev * sr + b;
-                    o = s.add_f64s(o, s.mul_f64s(s.mul_f64s(c, e4[kp]), r4[kp]));
-                }
-                r4[k] = o;
+                *o = s.add_f64s(x, s.mul_f64s(s.mul_f64s(c, pe), pr));
             }
         }
     }
@@ -994,21 +1019,29 @@ impl SplitBelt {
             .map(|i| (i, i + 1))
             .chain((p1..nx).map(|i| (i, i - 1)));
         for (i, towards) in order {
-            let edge = if towards == p0 {
-                Some(yl4)
+            let (cur, next): (&mut [S::f64s], &[S::f64s]) = if i < p0 && towards == p0 {
+                (&mut x4[i * sr..(i + 1) * sr], &yl4[..sr])
             } else if i == p1 {
-                Some(yr4)
+                (&mut x4[i * sr..(i + 1) * sr], &yr4[..sr])
+            } else if towards > i {
+                let (cur, rest) = x4.split_at_mut(towards * sr);
+                (&mut cur[i * sr..], &rest[..sr])
             } else {
-                None
+                let (done, cur) = x4.split_at_mut(i * sr);
+                (&mut cur[..sr], &done[towards * sr..])
             };
-            for b in 0..sr {
-                let k = i * sr + b;
-                let next = match edge {
-                    Some(e) => e[b],
-                    None => x4[towards * sr + b],
-                };
-                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
-                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
+            let row = i * sr..(i + 1) * sr;
+            let state = u4[row.clone()]
+                .iter_mut()
+                .zip(&mut v4[row.clone()])
+                .zip(&mut a4[row.clone()]);
+            for ((o, (&next, &iv)), ((u, v), a)) in cur
+                .iter_mut()
+                .zip(next.iter().zip(&iv4[row.clone()]))
+                .zip(state)
+            {
+                let [x, un, vn, an] = kernel.apply(simd, [next, iv], [*o, *u, *v, *a]);
+                (*o, *u, *v, *a) = (x, un, vn, an);
             }
         }
         // NaN anywhere in `nan` makes the sum NaN
@@ -1101,18 +1134,30 @@ impl SplitBelt {
                 let ci4 = S::as_simd_f64s(&self.cinv_t).0;
                 let l4 = S::as_simd_f64s(&px[shift..]).0;
                 let q4 = S::as_simd_f64s(&px[shift + 1..]).0;
+                let zeros = S::as_simd_f64s(&self.zeros).0;
                 for r in 0..np {
                     let base = r * wr;
                     {
                         let w4 = S::as_mut_simd_f64s(&mut w).0;
-                        for b in 0..nb {
-                            let k = base + lo_r + b;
-                            let across = simd.add_f64s(l4[base + b], q4[base + b]);
-                            let mut o = simd.add_f64s(g4[k], simd.mul_f64s(cyk, across));
-                            if r > 0 {
-                                o = simd.add_f64s(o, simd.mul_f64s(ci4[k - wr], w4[k - wr]));
-                            }
-                            w4[k] = o;
+                        let (done, cur) = w4.split_at_mut(base);
+                        let out = &mut cur[lo_r..lo_r + nb];
+                        // the first row has no previous one: its term is zero
+                        let (prev, ci) = if r > 0 {
+                            let k = base - wr + lo_r;
+                            (&done[k..k + nb], &ci4[k..k + nb])
+                        } else {
+                            (&zeros[..nb], &zeros[..nb])
+                        };
+                        let k = base + lo_r;
+                        let ins = g4[k..k + nb]
+                            .iter()
+                            .zip(&l4[base..base + nb])
+                            .zip(&q4[base..base + nb])
+                            .zip(prev.iter().zip(ci));
+                        for (o, (((&g, &l), &q), (&p, &m))) in out.iter_mut().zip(ins) {
+                            let across = simd.add_f64s(l, q);
+                            let x = simd.add_f64s(g, simd.mul_f64s(cyk, across));
+                            *o = simd.add_f64s(x, simd.mul_f64s(m, p));
                         }
                     }
                     for (corner, on) in [(&self.g_left, r == 0), (&self.g_right, r + 1 == np)] {
@@ -1128,16 +1173,24 @@ impl SplitBelt {
                 let w4 = S::as_simd_f64s(&w).0;
                 let x4 = S::as_mut_simd_f64s(&mut px).0;
                 for r in (0..np).rev() {
-                    let base = r * wr;
-                    for b in 0..nb {
-                        let k = base + lo_r + b;
-                        let mut xn = simd.mul_f64s(inv4[k], w4[k]);
-                        if r + 1 < np {
-                            xn = simd.add_f64s(xn, simd.mul_f64s(ci4[k], x4[k + wr]));
-                        }
-                        change = simd.max_f64s(simd.abs_f64s(simd.sub_f64s(xn, x4[k])), change);
+                    let k = r * wr + lo_r;
+                    let (cur, rest) = x4.split_at_mut(k + nb);
+                    let cur = &mut cur[k..];
+                    // the last row has no next one: its term is zero
+                    let next = if r + 1 < np {
+                        &rest[wr - nb..wr]
+                    } else {
+                        &zeros[..nb]
+                    };
+                    let ins = inv4[k..k + nb]
+                        .iter()
+                        .zip(&w4[k..k + nb])
+                        .zip(ci4[k..k + nb].iter().zip(next));
+                    for (o, ((&i, &wv), (&m, &n))) in cur.iter_mut().zip(ins) {
+                        let xn = simd.add_f64s(simd.mul_f64s(i, wv), simd.mul_f64s(m, n));
+                        change = simd.max_f64s(simd.abs_f64s(simd.sub_f64s(xn, *o)), change);
                         size = simd.max_f64s(simd.abs_f64s(xn), size);
-                        x4[k] = xn;
+                        *o = xn;
                     }
                 }
             }

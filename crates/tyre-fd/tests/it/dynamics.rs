@@ -926,8 +926,8 @@ fn block_factor_is_the_sparse_factor() {
 /// moving contact stiffness changing every step on the patch rows, a fixed K_d there too,
 /// damping and a sponge, 300 steps from a random state; 2-D with the contacts on every cell
 /// across and with free margin cells either side, 1-D, and a patch that starts at the belt's
-/// first row (no left exterior); an odd number of strips too (the red-black colours of
-/// unequal size). The belt here couples its strips more strongly (N_y = 2e4
+/// first row (no left exterior), one that ends at the last (no right exterior) and a patch
+/// of one row; an odd number of strips too (the red-black colours of unequal size). The belt here couples its strips more strongly (N_y = 2e4
 /// N/m on a 2 mm grid: contraction bound 0.05 a sweep) than the default tyre does.
 #[test]
 fn split_belt_is_the_sparse_belt() {
@@ -937,6 +937,8 @@ fn split_belt_is_the_sparse_belt() {
         (7, 1, (80, 121)),
         (1, 0, (80, 121)),
         (6, 0, (0, 41)),
+        (6, 0, (160, 201)),
+        (6, 0, (100, 101)),
     ] {
         let grid = BeltGrid {
             nx: 201,
@@ -1013,7 +1015,7 @@ fn split_belt_is_the_sparse_belt() {
         }
         // rows read back on their own are the same numbers
         let mut row = vec![0.0; ny];
-        for i in [0, r0, r1 - 1, r1, grid.nx - 1] {
+        for i in [0, r0, r1 - 1, r1.min(grid.nx - 1), grid.nx - 1] {
             split.displacement_row(i, &mut row);
             assert_eq!(row, split.displacement()[i * ny..(i + 1) * ny]);
         }

@@ -96,6 +96,8 @@ pub struct SplitBelt {
     /// mass-proportional `damp` is added row by row.
     bk_modal: Vec<f64>,
     bk_phys: Vec<f64>,
+    /// Their sums with `damp` on the exterior rows, per node (`sy` slots a row).
+    ydiag: Vec<f64>,
     /// `beta c_x`, `beta c_y`.
     bcx: f64,
     bcy: f64,
@@ -456,6 +458,12 @@ impl SplitBelt {
             .map(|j| phys.beta * (kw + 2.0 * cx + cy * nbrs(j)))
             .collect();
         let inv_e = strided(&inv_e, ny, sy);
+        let ydiag: Vec<f64> = (0..nx * sy)
+            .map(|k| {
+                let (i, m) = (k / sy, k % sy);
+                if m < ny { damp[i] + bk_modal[m] } else { 0.0 }
+            })
+            .collect();
         let bk_modal = strided(&bk_modal, ny, sy);
         let mut belt = Self {
             grid,
@@ -467,6 +475,7 @@ impl SplitBelt {
             dt,
             bk_modal,
             bk_phys,
+            ydiag,
             damp,
             bcx: phys.beta * cx,
             bcy: phys.beta * cy,
@@ -855,16 +864,46 @@ impl SplitBelt {
             S::as_simd_f64s(&self.inv_e).0,
         );
         let bk4 = &S::as_simd_f64s(&self.bk_modal).0[..sr];
+        let d4 = S::as_simd_f64s(&self.ydiag).0;
         let (yl4, yr4) = (&S::as_simd_f64s(yl).0[..sr], &S::as_simd_f64s(yr).0[..sr]);
         let zeros = &S::as_simd_f64s(&self.zeros).0[..sr];
         let row = |i: usize| i * sr..(i + 1) * sr;
-        // (row, the previous row of its recurrence, usize::MAX at the belt's ends)
-        let order = (0..p0).map(|i| (i, i.wrapping_sub(1))).chain(
-            (p1..nx)
-                .rev()
-                .map(|i| (i, if i + 1 < nx { i + 1 } else { usize::MAX })),
-        );
-        for (i, prev) in order {
+        // The rows between two exterior rows in one pass over their registers.
+        let flats = [(1, p0.saturating_sub(1)), (p1 + 1, nx - 1)];
+        for &(lo, hi) in &flats {
+            if lo >= hi {
+                continue;
+            }
+            let (a, b) = (lo * sr, hi * sr);
+            let own = u4[a..b].iter().zip(&v4[a..b]).zip(&a4[a..b]).zip(&d4[a..b]);
+            let sides = u4[a - sr..b - sr]
+                .iter()
+                .zip(&v4[a - sr..b - sr])
+                .zip(u4[a + sr..b + sr].iter().zip(&v4[a + sr..b + sr]));
+            for (o, ((((&u, &v), &a), &d), ((&lu, &lv), (&ru, &rv)))) in
+                r4[a..b].iter_mut().zip(own.zip(sides))
+            {
+                let y = s.add_f64s(s.mul_f64s(c2, u), v);
+                let left = s.add_f64s(s.mul_f64s(c2, lu), lv);
+                let right = s.add_f64s(s.mul_f64s(c2, ru), rv);
+                let x = s.add_f64s(
+                    s.add_f64s(s.mul_f64s(mc0, u), s.mul_f64s(mc1, v)),
+                    s.mul_f64s(mass, a),
+                );
+                *o = s.sub_f64s(
+                    s.add_f64s(x, s.mul_f64s(d, y)),
+                    s.mul_f64s(bcx, s.add_f64s(left, right)),
+                );
+            }
+        }
+        // The rows at the belt's ends and beside the patch one by one.
+        let ends = [0, p0.wrapping_sub(1), p1, nx - 1];
+        for (e, &i) in ends.iter().enumerate() {
+            let exterior = if e < 2 { i < p0 } else { i >= p1 && i < nx };
+            if !exterior || ends[..e].contains(&i) {
+                continue;
+            }
+            let prev = usize::MAX;
             // a neighbour's y = c2 u + v, read from (u, v) = (0, y) at the patch's end rows
             // and (0, 0) past the belt's ends
             let (lu, lv) = if i == 0 {
@@ -918,6 +957,15 @@ impl SplitBelt {
                 );
                 *o = s.add_f64s(x, s.mul_f64s(s.mul_f64s(c, pe), pr));
             }
+        }
+        // The forward recurrences from either belt end towards the patch.
+        for k in sr..p0 * sr {
+            let (p, m) = (r4[k - sr], s.mul_f64s(c, e4[k - sr]));
+            r4[k] = s.add_f64s(r4[k], s.mul_f64s(m, p));
+        }
+        for k in (p1 * sr..(nx - 1) * sr).rev() {
+            let (p, m) = (r4[k + sr], s.mul_f64s(c, e4[k + sr]));
+            r4[k] = s.add_f64s(r4[k], s.mul_f64s(m, p));
         }
     }
 

@@ -1061,35 +1061,32 @@ impl SplitBelt {
         );
         let iv4 = S::as_simd_f64s(&self.inv_e).0;
         let (yl4, yr4) = (S::as_simd_f64s(yl_modal).0, S::as_simd_f64s(yr_modal).0);
-        // each row from its neighbour towards the patch (the patch's end row in modes)
-        let order = (0..p0)
-            .rev()
-            .map(|i| (i, i + 1))
-            .chain((p1..nx).map(|i| (i, i - 1)));
-        for (i, towards) in order {
-            let (cur, next): (&mut [S::f64s], &[S::f64s]) = if i < p0 && towards == p0 {
-                (&mut x4[i * sr..(i + 1) * sr], &yl4[..sr])
-            } else if i == p1 {
-                (&mut x4[i * sr..(i + 1) * sr], &yr4[..sr])
-            } else if towards > i {
-                let (cur, rest) = x4.split_at_mut(towards * sr);
-                (&mut cur[i * sr..], &rest[..sr])
-            } else {
-                let (done, cur) = x4.split_at_mut(i * sr);
-                (&mut cur[..sr], &done[towards * sr..])
-            };
-            let row = i * sr..(i + 1) * sr;
-            let state = u4[row.clone()]
-                .iter_mut()
-                .zip(&mut v4[row.clone()])
-                .zip(&mut a4[row.clone()]);
-            for ((o, (&next, &iv)), ((u, v), a)) in cur
-                .iter_mut()
-                .zip(next.iter().zip(&iv4[row.clone()]))
-                .zip(state)
-            {
-                let [x, un, vn, an] = kernel.apply(simd, [next, iv], [*o, *u, *v, *a]);
-                (*o, *u, *v, *a) = (x, un, vn, an);
+        // Each register from its neighbour towards the patch, `sr` registers on; the rows
+        // beside the patch from the patch's end rows in modes.
+        if p0 > 0 {
+            let edge = (p0 - 1) * sr;
+            for (b, &next) in yl4[..sr].iter().enumerate() {
+                let k = edge + b;
+                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
+                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
+            }
+            for k in (0..edge).rev() {
+                let next = x4[k + sr];
+                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
+                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
+            }
+        }
+        if p1 < nx {
+            let edge = p1 * sr;
+            for (b, &next) in yr4[..sr].iter().enumerate() {
+                let k = edge + b;
+                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
+                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
+            }
+            for k in edge + sr..nx * sr {
+                let next = x4[k - sr];
+                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
+                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
             }
         }
         // NaN anywhere in `nan` makes the sum NaN

@@ -120,11 +120,12 @@ pub struct SplitBelt {
     kc_p: Vec<f64>,
     /// The physics (for the consistent acceleration of a new state).
     phys: BeltPhysics,
-    /// The strips' tridiagonal LDL^T: inverted pivots and `c` times them, patch layout.
+    /// The strips' tridiagonal LDL^T: inverted pivots and `c` times them (`slots` layout).
     inv_t: Vec<f64>,
     cinv_t: Vec<f64>,
-    /// The strips' diagonal in the padded red-black order (one on the padding slots), and
-    /// one row of one on the real slots and zero on the padding.
+    /// The strips' diagonal (`slots` layout, one on the padding slots), and one padded
+    /// red-black row (even then odd colour) of one on the real slots and zero on the
+    /// padding.
     diag_t: Vec<f64>,
     real: Vec<f64>,
     /// Contraction bound per sweep.
@@ -143,13 +144,17 @@ pub struct SplitBelt {
     /// Zeros, as long as the longer of a row and a padded patch row (the missing neighbour
     /// of an end row).
     zeros: Vec<f64>,
-    /// Position of strip `j` in a row of the patch solve, of `2 * lanes` slots: the even
-    /// strips from slot 0, the odd ones from slot `lanes`, each colour followed by zero
-    /// slots up to a multiple of four (red-black order, padded).
-    perm: Vec<usize>,
+    /// Slots of one colour's row in the patch solve: `ny / 2 + 1` (at least one zero
+    /// padding slot) rounded up to a multiple of four.
     lanes: usize,
+    /// Where node `(p0 + r, j)` sits in the patch solve's arrays: colour by colour (the
+    /// even strips' rows, then the odd strips'), each row of a colour in `lanes` slots,
+    /// `r * ny + j`.
+    slots: Vec<usize>,
+    /// One padded red-black row of the iterate (the corners' input).
+    xrow: Vec<f64>,
     /// Scratch: the patch's right-hand side; the patch solve's right-hand side, iterate and
-    /// forward sweep in the padded red-black order; and four rows across.
+    /// forward sweep (`slots` layout); and four rows across.
     g: Vec<f64>,
     pg: Vec<f64>,
     px: Vec<f64>,
@@ -494,6 +499,13 @@ impl SplitBelt {
             real: (0..width)
                 .map(|q| if perm.contains(&q) { 1.0 } else { 0.0 })
                 .collect(),
+            slots: (0..np * ny)
+                .map(|k| {
+                    let (r, q) = (k / ny, perm[k % ny]);
+                    (q / lanes) * np * lanes + r * lanes + q % lanes
+                })
+                .collect(),
+            xrow: vec![0.0; width],
             theta,
             sy,
             u: vec![0.0; n],
@@ -503,7 +515,6 @@ impl SplitBelt {
             rhs: vec![0.0; n],
             up: vec![0.0; np * ny],
             zeros: vec![0.0; sy.max(width)],
-            perm,
             lanes,
             g: vec![0.0; np * ny],
             pg: vec![0.0; np * width],
@@ -549,17 +560,13 @@ impl SplitBelt {
     /// `real`); the scalar pass below names the strip when a pivot is not positive.
     #[inline(always)]
     fn factor_strips<S: pulp::Simd>(&mut self, simd: S) -> Result<(), FdError> {
-        let (ny, width) = (self.grid.ny, 2 * self.lanes);
         let np = self.p1 - self.p0;
-        for r in 0..np {
-            let (k, kt) = (r * ny, r * width);
-            for (j, &q) in self.perm.iter().enumerate() {
-                self.diag_t[kt + q] = self.base_p[k + j] + self.kc_p[k + j];
-            }
+        for ((&q, &b), &k) in self.slots.iter().zip(&self.base_p).zip(&self.kc_p) {
+            self.diag_t[q] = b + k;
         }
         let s = simd;
         let reg = std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>();
-        let wr = width / reg;
+        let nb = self.lanes / reg;
         let (c, c2) = (s.splat_f64s(self.c), s.splat_f64s(self.c * self.c));
         let (zero, inf) = (s.splat_f64s(0.0), s.splat_f64s(f64::INFINITY));
         let d4 = S::as_simd_f64s(&self.diag_t).0;
@@ -567,14 +574,16 @@ impl SplitBelt {
         let inv4 = S::as_mut_simd_f64s(&mut self.inv_t).0;
         let cinv4 = S::as_mut_simd_f64s(&mut self.cinv_t).0;
         let mut bad = zero;
-        for k in 0..np * wr {
+        for k in 0..2 * np * nb {
+            // colour block, and register within the colour's row
+            let (col, b) = (k / (np * nb), k % nb);
             let mut p = d4[k];
-            if k >= wr {
-                p = s.sub_f64s(p, s.mul_f64s(c2, inv4[k - wr]));
+            if k % (np * nb) >= nb {
+                p = s.sub_f64s(p, s.mul_f64s(c2, inv4[k - nb]));
             }
             let ok = s.and_m64s(s.greater_than_f64s(p, zero), s.less_than_f64s(p, inf));
             bad = s.add_f64s(bad, s.select_f64s(ok, zero, inf));
-            let inv = s.mul_f64s(s.div_f64s(s.splat_f64s(1.0), p), real4[k % wr]);
+            let inv = s.mul_f64s(s.div_f64s(s.splat_f64s(1.0), p), real4[col * nb + b]);
             inv4[k] = inv;
             cinv4[k] = s.mul_f64s(c, inv);
         }
@@ -588,22 +597,22 @@ impl SplitBelt {
     /// [`Self::factor_strips`] one strip at a time, the first pivot that is not positive
     /// reported.
     fn factor_strips_scalar(&mut self) -> Result<(), FdError> {
-        let (ny, width) = (self.grid.ny, 2 * self.lanes);
+        let (ny, lanes) = (self.grid.ny, self.lanes);
         let c2 = self.c * self.c;
         for r in 0..self.p1 - self.p0 {
-            let (k, kt) = (r * ny, r * width);
+            let k = r * ny;
             for j in 0..ny {
-                let q = self.perm[j];
+                let q = self.slots[k + j];
                 let mut p = self.base_p[k + j] + self.kc_p[k + j];
                 if r > 0 {
-                    p -= c2 * self.inv_t[kt - width + q];
+                    p -= c2 * self.inv_t[q - lanes];
                 }
                 if !(p.is_finite() && p > 0.0) {
                     return Err(FdError::Solver(format!(
                         "split belt: strip {j} not positive definite at patch row {r}"
                     )));
                 }
-                self.inv_t[kt + q] = 1.0 / p;
+                self.inv_t[q] = 1.0 / p;
             }
         }
         for (ci, &i) in self.cinv_t.iter_mut().zip(&self.inv_t) {
@@ -1093,6 +1102,16 @@ impl SplitBelt {
         simd.reduce_sum_f64s(kernel.nan).is_finite()
     }
 
+    /// Row `r` of the patch iterate `px` (colour by colour) in the padded red-black order of
+    /// one row, into `out`.
+    #[inline(always)]
+    fn gather_row(&self, px: &[f64], r: usize, out: &mut [f64]) {
+        let (lanes, np) = (self.lanes, self.p1 - self.p0);
+        let (even, odd) = out.split_at_mut(lanes);
+        even.copy_from_slice(&px[r * lanes..(r + 1) * lanes]);
+        odd.copy_from_slice(&px[(np + r) * lanes..(np + r + 1) * lanes]);
+    }
+
     /// Adds a corner's off-diagonal part times row `xr` (padded red-black order) onto the
     /// registers `out` of the colour from slot `lo`: the corner is symmetric, so its column
     /// `b` on this colour's slots is row `b`'s, and the product is a sum of those columns
@@ -1121,12 +1140,14 @@ impl SplitBelt {
     /// Solves the patch system `S x = g` by red-black block Gauss-Seidel sweeps over the
     /// strips from the start `x` (module docs); returns the sweeps taken.
     ///
-    /// The rows are held in the padded red-black order (`perm`): in it a strip's two
-    /// neighbours across are the slots `lanes - 1 + a`, `lanes + a` of the odd colour for
-    /// the even strip in slot `a`, and `a`, `a + 1` of the even colour for the odd strip in
-    /// slot `lanes + a`, a padding slot (zero) where a neighbour is missing, so the coupling
-    /// across is two shifted rows without branches, four lanes at a time. The padding slots
-    /// have zero pivots and stay zero.
+    /// The arrays are held colour by colour (`slots`): all rows of the even strips, then
+    /// all rows of the odd ones, each row in `lanes` slots (a multiple of four) with at
+    /// least one zero padding slot at its end. A strip's two neighbours across are then the
+    /// other colour's slots `a - 1`, `a` of the same row for the even strip in slot `a`, and
+    /// `a`, `a + 1` for the odd one, a padding slot (zero) where a neighbour is missing: the
+    /// coupling across is the other colour's block read at two shifts, and each colour's
+    /// recurrences along x are one pass over its block's registers, without branches. The
+    /// padding slots have zero pivots and stay zero.
     #[inline(always)]
     fn solve_patch<S: pulp::Simd>(
         &mut self,
@@ -1137,7 +1158,6 @@ impl SplitBelt {
         let ny = self.grid.ny;
         let np = self.p1 - self.p0;
         let lanes = self.lanes;
-        let width = 2 * lanes;
         let theta = self.theta;
         let bound = if theta > 0.0 {
             theta / (1.0 - theta)
@@ -1145,10 +1165,9 @@ impl SplitBelt {
             0.0
         };
         let cyk = simd.splat_f64s(self.cyk);
-        // f64 per register; `lanes` and `width` are multiples of four, so every colour's
-        // slots of a row are whole registers
+        // f64 per register; `lanes` is a multiple of four, so every colour's slots of a
+        // row are whole registers
         let reg = std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>();
-        let wr = width / reg;
         let (mut pg, mut px, mut w) = (
             std::mem::take(&mut self.pg),
             std::mem::take(&mut self.px),
@@ -1156,12 +1175,13 @@ impl SplitBelt {
         );
         let sy = self.sy;
         for r in 0..np {
-            let (k, ks, kt) = (r * ny, r * sy, r * width);
-            for (j, &q) in self.perm.iter().enumerate() {
-                pg[kt + q] = g[k + j];
-                px[kt + q] = x[ks + j];
+            let (k, ks) = (r * ny, r * sy);
+            for (j, &q) in self.slots[k..k + ny].iter().enumerate() {
+                pg[q] = g[k + j];
+                px[q] = x[ks + j];
             }
         }
+        let mut xrow = std::mem::take(&mut self.xrow);
         let colours: &[(usize, usize)] = if ny > 1 {
             &[(0, lanes - 1), (lanes, 0)]
         } else {
@@ -1172,71 +1192,55 @@ impl SplitBelt {
             let mut change = simd.splat_f64s(0.0);
             let mut size = simd.splat_f64s(0.0);
             for &(lo, shift) in colours {
-                let (lo_r, nb) = (lo / reg, lanes / reg);
+                let col = lo / lanes;
+                let nb = lanes / reg;
+                // this colour's block (elements, registers) and the other colour's
+                let (cb, cr) = (col * np * lanes, col * np * nb);
+                let ob = (1 - col) * np * lanes;
+                let m = np * nb;
                 // Forward: w_r = g_r + Y x_r + c inv_{r-1} w_{r-1} on this colour's strips,
-                // the neighbours across read from px shifted by `shift` and `shift + 1`.
-                let g4 = S::as_simd_f64s(&pg).0;
-                let ci4 = S::as_simd_f64s(&self.cinv_t).0;
-                let l4 = S::as_simd_f64s(&px[shift..]).0;
-                let q4 = S::as_simd_f64s(&px[shift + 1..]).0;
-                let zeros = S::as_simd_f64s(&self.zeros).0;
-                for r in 0..np {
-                    let base = r * wr;
-                    {
-                        let w4 = S::as_mut_simd_f64s(&mut w).0;
-                        let (done, cur) = w4.split_at_mut(base);
-                        let out = &mut cur[lo_r..lo_r + nb];
-                        // the first row has no previous one: its term is zero
-                        let (prev, ci) = if r > 0 {
-                            let k = base - wr + lo_r;
-                            (&done[k..k + nb], &ci4[k..k + nb])
+                // the neighbours across read from the other colour shifted by `shift - lanes`
+                // (-1 for the even strips) and one more; the corners added to the end rows as
+                // soon as they are formed.
+                let g4 = &S::as_simd_f64s(&pg).0[cr..cr + m];
+                let ci4 = &S::as_simd_f64s(&self.cinv_t).0[cr..cr + m];
+                let off = ob + shift + lo - lanes;
+                let l4 = &S::as_simd_f64s(&px[off..]).0[..m];
+                let q4 = &S::as_simd_f64s(&px[off + 1..]).0[..m];
+                {
+                    let w4 = &mut S::as_mut_simd_f64s(&mut w).0[cr..cr + m];
+                    for k in 0..m {
+                        let x =
+                            simd.add_f64s(g4[k], simd.mul_f64s(cyk, simd.add_f64s(l4[k], q4[k])));
+                        w4[k] = if k >= nb {
+                            simd.add_f64s(x, simd.mul_f64s(ci4[k - nb], w4[k - nb]))
                         } else {
-                            (&zeros[..nb], &zeros[..nb])
+                            x
                         };
-                        let k = base + lo_r;
-                        let ins = g4[k..k + nb]
-                            .iter()
-                            .zip(&l4[base..base + nb])
-                            .zip(&q4[base..base + nb])
-                            .zip(prev.iter().zip(ci));
-                        for (o, (((&g, &l), &q), (&p, &m))) in out.iter_mut().zip(ins) {
-                            let across = simd.add_f64s(l, q);
-                            let x = simd.add_f64s(g, simd.mul_f64s(cyk, across));
-                            *o = simd.add_f64s(x, simd.mul_f64s(m, p));
-                        }
-                    }
-                    for (corner, on) in [(&self.g_left, r == 0), (&self.g_right, r + 1 == np)] {
-                        if on && !corner.is_empty() {
-                            let kt = r * width;
-                            let w4 = S::as_mut_simd_f64s(&mut w[kt + lo..kt + lo + lanes]).0;
-                            self.corner_coupling(simd, corner, &px[kt..kt + width], lo, w4);
+                        if k + 1 == nb && !self.g_left.is_empty() {
+                            self.gather_row(&px, 0, &mut xrow);
+                            self.corner_coupling(simd, &self.g_left, &xrow, lo, &mut w4[..nb]);
                         }
                     }
                 }
+                if !self.g_right.is_empty() {
+                    self.gather_row(&px, np - 1, &mut xrow);
+                    let k = cb + (np - 1) * lanes;
+                    let w4 = S::as_mut_simd_f64s(&mut w[k..k + lanes]).0;
+                    self.corner_coupling(simd, &self.g_right, &xrow, lo, w4);
+                }
                 // Back: x_r = inv_r w_r + c inv_r x_{r+1}, and the size of the change.
-                let inv4 = S::as_simd_f64s(&self.inv_t).0;
-                let w4 = S::as_simd_f64s(&w).0;
-                let x4 = S::as_mut_simd_f64s(&mut px).0;
-                for r in (0..np).rev() {
-                    let k = r * wr + lo_r;
-                    let (cur, rest) = x4.split_at_mut(k + nb);
-                    let cur = &mut cur[k..];
-                    // the last row has no next one: its term is zero
-                    let next = if r + 1 < np {
-                        &rest[wr - nb..wr]
-                    } else {
-                        &zeros[..nb]
-                    };
-                    let ins = inv4[k..k + nb]
-                        .iter()
-                        .zip(&w4[k..k + nb])
-                        .zip(ci4[k..k + nb].iter().zip(next));
-                    for (o, ((&i, &wv), (&m, &n))) in cur.iter_mut().zip(ins) {
-                        let xn = simd.add_f64s(simd.mul_f64s(i, wv), simd.mul_f64s(m, n));
-                        change = simd.max_f64s(simd.abs_f64s(simd.sub_f64s(xn, *o)), change);
-                        size = simd.max_f64s(simd.abs_f64s(xn), size);
-                        *o = xn;
+                let inv4 = &S::as_simd_f64s(&self.inv_t).0[cr..cr + m];
+                let w4 = &S::as_simd_f64s(&w).0[cr..cr + m];
+                let x4 = &mut S::as_mut_simd_f64s(&mut px).0[cr..cr + m];
+                for k in (0..m).rev() {
+                    let mut xn = simd.mul_f64s(inv4[k], w4[k]);
+                    if k + nb < m {
+                        xn = simd.add_f64s(xn, simd.mul_f64s(ci4[k], x4[k + nb]));
                     }
+                    change = simd.max_f64s(simd.abs_f64s(simd.sub_f64s(xn, x4[k])), change);
+                    size = simd.max_f64s(simd.abs_f64s(xn), size);
+                    x4[k] = xn;
                 }
             }
             let (change, size) = (lanes::max_lane(simd, change), lanes::max_lane(simd, size));
@@ -1249,12 +1253,12 @@ impl SplitBelt {
             }
         }
         for r in 0..np {
-            let (ks, kt) = (r * sy, r * width);
-            for (j, &q) in self.perm.iter().enumerate() {
-                x[ks + j] = px[kt + q];
+            let (k, ks) = (r * ny, r * sy);
+            for (j, &q) in self.slots[k..k + ny].iter().enumerate() {
+                x[ks + j] = px[q];
             }
         }
-        (self.pg, self.px, self.w) = (pg, px, w);
+        (self.pg, self.px, self.w, self.xrow) = (pg, px, w, xrow);
         converged.ok_or_else(|| {
             FdError::Solver(format!(
                 "split belt: the patch solve did not converge in {MAX_SWEEPS} sweeps (contraction bound {theta:e}); use the block solver"

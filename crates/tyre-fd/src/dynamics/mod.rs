@@ -127,13 +127,14 @@
 //!   their diagonal blocks and two recurrences a step, as on the modal path); the patch rows
 //!   are solved as strips along x, each strip's tridiagonal system refactored exactly when
 //!   the contact set changes, and the weak coupling across ($\kappa N_y/\Delta y^2$ against
-//!   the mass term $4M/\Delta t^2$) by red-black Gauss-Seidel sweeps over the strips, until a
-//!   rigorous bound on the remaining error (from the sweep's contraction bound $\theta$,
-//!   0.133 on the bench's grid) is below 1e-15 of the displacement: 7.7 sweeps a step on the
-//!   bench's case. It equals the sparse Cholesky to 1e-13 over 300 steps with a contact set
+//!   the mass term $4M/\Delta t^2$) by red-black Gauss-Seidel sweeps over the strips, started
+//!   from Newmark's predictor of the new displacement, until a rigorous bound on the
+//!   remaining error (from the sweep's contraction bound $\theta$, 0.133 on the bench's
+//!   grid) is below 1e-15 of the displacement: 7 sweeps a step on the bench's case. It equals the sparse Cholesky to 1e-13 over 300 steps with a contact set
 //!   changing every step, and whole runs to 1e-12 (`tests/it/dynamics.rs`). The step runs
 //!   compiled for AVX2 where the CPU has it (pulp's runtime dispatch; the same operations in
-//!   the same order, so the same numbers). Where the sweeps would contract slowly
+//!   the same order, so the same numbers), every pass over whole vector registers (the rows
+//!   padded to a multiple of four slots). Where the sweeps would contract slowly
 //!   ($\theta$ > [`split::AUTO_MAX_CONTRACTION`] = 0.25, e.g. a 2 mm grid, whose longer step
 //!   weakens the mass term) `Auto` takes [`BeltSolver::Block`], which factors the
 //!   block-tridiagonal matrix from both ends ([`block::BlockFactor`]): the pivots of the free
@@ -217,45 +218,56 @@
 //! `cargo bench -p tyre-fd --bench belt_dynamics` (1 mm grid over 1 m, 14 strips: 14,014
 //! unknowns; 50 km/h, $\Delta t = 72\ \mu$s, 13,889 steps a simulated second; one core,
 //! faer sequential), all rows from one run on the 2-core build machine with nothing else
-//! running (load 1.0 to 1.1, the bench itself). The same benches ran about four times faster
-//! on this machine in an earlier session (linear sparse step 0.307 ms, modal step 0.060 ms,
-//! block step 0.455 ms), so compare rows within the table, not across sessions:
+//! running (load 0.9 before, 1.0 after: the bench itself). Wall times on this virtual
+//! machine vary by up to two times from one session to the next (an earlier session
+//! measured the modal step at 0.060 ms, a later one at 0.246 ms), so compare rows within
+//! the table, not across sessions:
 //!
 //! | step | time per step | steps/s |
 //! |---|---|---|
-//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.799 ms | 1,250 |
-//! | linear 2-D step, sparse Cholesky (constant factor) | 1.25 ms | 800 |
-//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.246 ms | 4,060 |
-//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 6.61 ms | 151 |
-//! | moving-stiffness 2-D step, block factor (patch rows refactored) | 2.05 ms | 488 |
-//! | one block solve (two block sweeps, the block path's floor) | 0.717 ms | 1,390 |
-//! | moving-stiffness 2-D step, split belt (the default; 7.7 sweeps a step) | 0.470 ms | 2,130 |
-//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.191 ms | 5,240 |
-//! | moving-stiffness 1-D step, block factor | 0.121 ms | 8,240 |
-//! | moving-stiffness 1-D step, split belt (the default; one sweep) | 0.075 ms | 13,320 |
-//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 3.05 s | 4,550 |
-//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 1.39 s | 1,000 |
-//! | moving 2-D, 1 s of rolling end to end, split belt (13,889 steps) | 7.23 s | 1,920 |
+//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.549 ms | 1,820 |
+//! | linear 2-D step, sparse Cholesky (constant factor) | 0.798 ms | 1,250 |
+//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.189 ms | 5,280 |
+//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 4.20 ms | 238 |
+//! | moving-stiffness 2-D step, block factor (patch rows refactored) | 1.67 ms | 599 |
+//! | one block solve (two block sweeps, the block path's floor) | 0.650 ms | 1,540 |
+//! | moving-stiffness 2-D step, split belt (the default; 7 sweeps a step) | 0.196 ms | 5,100 |
+//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.205 ms | 4,870 |
+//! | moving-stiffness 1-D step, block factor | 0.133 ms | 7,510 |
+//! | moving-stiffness 1-D step, split belt (the default; one sweep) | 0.051 ms | 19,400 |
+//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 3.61 s | 3,850 |
+//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 2.14 s | 650 |
+//! | moving 2-D, 1 s of rolling end to end, split belt (13,889 steps) | 3.14 s | 4,420 |
 //!
 //! The end-to-end figures include the penetration of 14 tracks, the force and probe outputs
-//! and the set-up (static start, factorization). The split belt's moving 2-D step is 4.4
-//! times faster than the block factor's and 14 times faster than the sparse Cholesky's, and
-//! costs 1.9 modal steps. Real time for the moving 2-D belt (13,889 steps/s) is not reached:
-//! on this run it is 2,130 steps/s (at the earlier session's speed of the machine, which
-//! gave the modal step 0.060 ms, the same ratio would be about 0.11 ms, 9,000 steps/s).
-//! Where the time goes (`perf record` on `split_moving_2d_step`): about 40 % in the patch
-//! sweeps (7.7 red-black sweeps over 99 rows of 14 strips, each a forward and a back
-//! recurrence along x per strip and the coupling across), about 45 % in the O(n) work over
-//! the whole belt that the linear modal step also does (the right-hand side, the two
-//! recurrences along x in the exterior's modes, Newmark's update), 3 % in refactoring the
-//! strips and the rest in the interface transforms and the contact-set comparison. The
-//! sweeps' count is set by the coupling across, $2\kappa N_y/\Delta y^2$ against the mass
-//! term $4M/\Delta t^2$ (contraction bound 0.133 a sweep, about 0.08 observed for Jacobi and
-//! its square for red-black); the O(n) part is memory traffic over the 14,014 nodes' state.
+//! and the set-up (static start, factorization). The split belt's moving 2-D step is 8.5
+//! times faster than the block factor's and 21 times faster than the sparse Cholesky's, and
+//! costs 1.04 modal steps (the modal path is not yet written over whole registers; the
+//! moving belt's 1 s run is now the faster of the two). Against the split belt before its
+//! passes were written over vector registers (`split.rs`, "In vector registers"), the step
+//! takes 2.7 times fewer instructions (`valgrind --tool=callgrind` on a driver of 200 bench
+//! steps: 1.58 million a step before, 0.594 million now) and ran 2.1 to 3.0 times faster
+//! in turns at the same moments (0.40 to 0.53 ms before, 0.18 to 0.21 ms now, CPU time of
+//! the stepping thread).
+//!
+//! Real time for the moving 2-D belt (13,889 steps/s, 72 $\mu$s a step) is not reached: the
+//! best is 5,100 steps/s on this run, 2.7 times short. Where the time goes now (callgrind
+//! instruction counts of the step, 0.594 million): 53 % in the patch sweeps (7 red-black
+//! sweeps, 45,000 instructions each: per colour one pass of the forward and one of the back
+//! recurrence along x over 99 rows of two registers, the coupling across and the corners),
+//! 40 % in the O(n) passes over the exterior's 902 rows of four registers (the right-hand
+//! side fused with the forward recurrence, 23 %; the back recurrence fused with Newmark's
+//! update, 17 %), 7 % in refactoring the strips' 1,386 pivots (the contact set changes
+//! every step) and little else. The sweeps' count is set by the coupling across,
+//! $2\kappa N_y/\Delta y^2$ against the mass term $4M/\Delta t^2$ (contraction bound 0.133
+//! a sweep, the stopping test's rigorous bound; observed about 0.08 for Jacobi and its
+//! square for red-black); each recurrence along x is a chain of dependent multiply-adds, so
+//! the sweeps are bounded by latency as much as by instructions.
 //! `tyre-contact rolling --dynamics 2d --duration 1` (13,889 belt steps after 5 settling
-//! runs of one pass, and the force pass on the embedded default) runs in 9.7 s on the split
-//! belt against 34.1 s with `--dynamics-solver block`, measured one after the other right
-//! after the table.
+//! runs of one pass, and the force pass on the embedded default; release binary,
+//! `/usr/bin/time`) runs in 4.99 s on the split belt (5.76 s on a second run), against 8.40 s
+//! for main's release binary from before this change and 36.2 s with
+//! `--dynamics-solver block` (the same output), measured one after the other at load 1.
 
 pub mod belt;
 pub mod block;

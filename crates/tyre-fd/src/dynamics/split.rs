@@ -39,7 +39,9 @@
 //! ($n_p n_y$ scalar pivots). The sweeps solve the even strips, then the odd ones, each from
 //! its neighbours' latest values (red-black block Gauss-Seidel: a strip's neighbours across
 //! are of the other colour, so each half-sweep is $n_y/2$ independent tridiagonal solves, run
-//! side by side), started from the last step's displacement. With
+//! side by side), started from Newmark's predictor of the new displacement,
+//! $u + \Delta t\ v + (\Delta t^2/2)\ a$ (7 sweeps a step on the bench's case, against 7.7
+//! from the last displacement). With
 //!
 //! $$ \theta = \frac{\max_k \sum_l |Y_{kl}|}{\min_k \bigl(T_{kk} - \sum_{l \ne k} |T_{kl}|\bigr)} $$
 //!
@@ -52,14 +54,23 @@
 //! $\theta/(1-\theta)\ \|x^{k+1} - x^k\|_\infty$, is below [`TOLERANCE`] times
 //! $\|x^{k+1}\|_\infty$: the solve is then exact to round-off (equal to the sparse
 //! Cholesky to 1e-13 over hundreds of steps with a contact set changing every step,
-//! `tests/it/dynamics.rs`), in 7.7 sweeps a step on the bench's case. With one cell across
-//! (the 1-D belt) $Y = 0$, $\theta = 0$ and one sweep is the direct solve.
-//! [`super::BeltSolver::Auto`] takes this path when $\theta \le$ [`AUTO_MAX_CONTRACTION`]
-//! and the block factor otherwise.
+//! `tests/it/dynamics.rs`). With one cell across (the 1-D belt) $Y = 0$, $\theta = 0$ and
+//! one sweep is the direct solve. [`super::BeltSolver::Auto`] takes this path when
+//! $\theta \le$ [`AUTO_MAX_CONTRACTION`] and the block factor otherwise.
 //!
-//! The step runs inside `pulp`'s runtime dispatch, compiled for AVX2 where the CPU has it;
-//! Rust does not fuse or reorder floating-point operations, so the numbers are the same
-//! either way.
+//! ## In vector registers
+//!
+//! The step runs inside `pulp`'s runtime dispatch, compiled for AVX2 where the CPU has it,
+//! and every pass runs over whole registers (`dynamics::lanes`): the belt's rows are held in
+//! `n_y` rounded up to a multiple of four slots (the padding zero), so the exterior's
+//! right-hand side is one pass over the registers of its rows, its forward and back
+//! recurrences along x (with Newmark's update fused into the back one) one pass each, four
+//! modes at a time; the patch solve holds its arrays colour by colour, each row of a colour
+//! padded to a multiple of four with at least one zero slot, so that a strip's neighbours
+//! across are the other colour's block read at two shifts (the padding standing in for a
+//! missing neighbour) and each colour's two recurrences along x are one pass over its block.
+//! Rust does not fuse or reorder floating-point operations, so the numbers are the same with
+//! or without the vector extensions.
 
 use super::belt::{BeltGrid, BeltPhysics};
 use super::lanes::{self, Kernel};

@@ -979,13 +979,20 @@ impl SplitBelt {
             }
         }
         // The forward recurrences from either belt end towards the patch.
-        for k in sr..p0 * sr {
-            let (p, m) = (r4[k - sr], s.mul_f64s(c, e4[k - sr]));
-            r4[k] = s.add_f64s(r4[k], s.mul_f64s(m, p));
+        // (slices cut to the loops' lengths, so that no index is checked in them)
+        if p0 > 1 {
+            let (r, e) = (&mut r4[..p0 * sr], &e4[..(p0 - 1) * sr]);
+            for k in 0..e.len() {
+                let (p, m) = (r[k], s.mul_f64s(c, e[k]));
+                r[k + sr] = s.add_f64s(r[k + sr], s.mul_f64s(m, p));
+            }
         }
-        for k in (p1 * sr..(nx - 1) * sr).rev() {
-            let (p, m) = (r4[k + sr], s.mul_f64s(c, e4[k + sr]));
-            r4[k] = s.add_f64s(r4[k], s.mul_f64s(m, p));
+        if p1 + 1 < nx {
+            let (r, e) = (&mut r4[p1 * sr..nx * sr], &e4[(p1 + 1) * sr..nx * sr]);
+            for k in (0..e.len()).rev() {
+                let (p, m) = (r[k + sr], s.mul_f64s(c, e[k]));
+                r[k] = s.add_f64s(r[k], s.mul_f64s(m, p));
+            }
         }
     }
 
@@ -1090,7 +1097,10 @@ impl SplitBelt {
                 let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
                 (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
             }
-            for k in (0..edge).rev() {
+            // (slices cut to the loop's length, so that no index is checked in it)
+            let (x4, iv4) = (&mut x4[..edge + sr], &iv4[..edge]);
+            let (u4, v4, a4) = (&mut u4[..edge], &mut v4[..edge], &mut a4[..edge]);
+            for k in (0..iv4.len()).rev() {
                 let next = x4[k + sr];
                 let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
                 (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
@@ -1103,10 +1113,19 @@ impl SplitBelt {
                 let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
                 (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
             }
-            for k in edge + sr..nx * sr {
-                let next = x4[k - sr];
-                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
-                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
+            // register `k` here is `edge + sr + k` of the belt, its neighbour `edge + k`
+            let x4 = &mut x4[edge..nx * sr];
+            let iv4 = &iv4[edge + sr..nx * sr];
+            let (u4, v4, a4) = (
+                &mut u4[edge + sr..nx * sr],
+                &mut v4[edge + sr..nx * sr],
+                &mut a4[edge + sr..nx * sr],
+            );
+            for k in 0..iv4.len() {
+                let next = x4[k];
+                let [x, u, v, a] =
+                    kernel.apply(simd, [next, iv4[k]], [x4[k + sr], u4[k], v4[k], a4[k]]);
+                (x4[k + sr], u4[k], v4[k], a4[k]) = (x, u, v, a);
             }
         }
         // NaN anywhere in `nan` makes the sum NaN
@@ -1220,18 +1239,21 @@ impl SplitBelt {
                 let q4 = &S::as_simd_f64s(&px[off + 1..]).0[..m];
                 {
                     let w4 = &mut S::as_mut_simd_f64s(&mut w).0[cr..cr + m];
-                    for k in 0..m {
-                        let x =
-                            simd.add_f64s(g4[k], simd.mul_f64s(cyk, simd.add_f64s(l4[k], q4[k])));
-                        w4[k] = if k >= nb {
-                            simd.add_f64s(x, simd.mul_f64s(ci4[k - nb], w4[k - nb]))
-                        } else {
-                            x
-                        };
-                        if k + 1 == nb && !self.g_left.is_empty() {
-                            self.gather_row(&px, 0, &mut xrow);
-                            self.corner_coupling(simd, &self.g_left, &xrow, lo, &mut w4[..nb]);
-                        }
+                    // the first row, then its corner; the rows after it from their previous
+                    let first = w4[..nb]
+                        .iter_mut()
+                        .zip(g4[..nb].iter().zip(l4[..nb].iter().zip(&q4[..nb])));
+                    for (o, (&g, (&l, &q))) in first {
+                        *o = simd.add_f64s(g, simd.mul_f64s(cyk, simd.add_f64s(l, q)));
+                    }
+                    if !self.g_left.is_empty() {
+                        self.gather_row(&px, 0, &mut xrow);
+                        self.corner_coupling(simd, &self.g_left, &xrow, lo, &mut w4[..nb]);
+                    }
+                    let (g, l, q, ci) = (&g4[nb..m], &l4[nb..m], &q4[nb..m], &ci4[..m - nb]);
+                    for k in 0..m - nb {
+                        let x = simd.add_f64s(g[k], simd.mul_f64s(cyk, simd.add_f64s(l[k], q[k])));
+                        w4[k + nb] = simd.add_f64s(x, simd.mul_f64s(ci[k], w4[k]));
                     }
                 }
                 if !self.g_right.is_empty() {
@@ -1240,15 +1262,23 @@ impl SplitBelt {
                     let w4 = S::as_mut_simd_f64s(&mut w[k..k + lanes]).0;
                     self.corner_coupling(simd, &self.g_right, &xrow, lo, w4);
                 }
-                // Back: x_r = inv_r w_r + c inv_r x_{r+1}, and the size of the change.
+                // Back: x_r = inv_r w_r + c inv_r x_{r+1}, and the size of the change; the
+                // last row first.
                 let inv4 = &S::as_simd_f64s(&self.inv_t).0[cr..cr + m];
                 let w4 = &S::as_simd_f64s(&w).0[cr..cr + m];
                 let x4 = &mut S::as_mut_simd_f64s(&mut px).0[cr..cr + m];
-                for k in (0..m).rev() {
-                    let mut xn = simd.mul_f64s(inv4[k], w4[k]);
-                    if k + nb < m {
-                        xn = simd.add_f64s(xn, simd.mul_f64s(ci4[k], x4[k + nb]));
-                    }
+                for k in (m - nb..m).rev() {
+                    let xn = simd.mul_f64s(inv4[k], w4[k]);
+                    change = simd.max_f64s(simd.abs_f64s(simd.sub_f64s(xn, x4[k])), change);
+                    size = simd.max_f64s(simd.abs_f64s(xn), size);
+                    x4[k] = xn;
+                }
+                let (inv, wr, ci) = (&inv4[..m - nb], &w4[..m - nb], &ci4[..m - nb]);
+                for k in (0..m - nb).rev() {
+                    let xn = simd.add_f64s(
+                        simd.mul_f64s(inv[k], wr[k]),
+                        simd.mul_f64s(ci[k], x4[k + nb]),
+                    );
                     change = simd.max_f64s(simd.abs_f64s(simd.sub_f64s(xn, x4[k])), change);
                     size = simd.max_f64s(simd.abs_f64s(xn), size);
                     x4[k] = xn;

@@ -218,56 +218,56 @@
 //! `cargo bench -p tyre-fd --bench belt_dynamics` (1 mm grid over 1 m, 14 strips: 14,014
 //! unknowns; 50 km/h, $\Delta t = 72\ \mu$s, 13,889 steps a simulated second; one core,
 //! faer sequential), all rows from one run on the 2-core build machine with nothing else
-//! running (load 0.9 before, 1.0 after: the bench itself). Wall times on this virtual
-//! machine vary by up to two times from one session to the next (an earlier session
-//! measured the modal step at 0.060 ms, a later one at 0.246 ms), so compare rows within
-//! the table, not across sessions:
+//! running (load 1.0 before and after: the bench itself). Wall times on this virtual
+//! machine vary by up to two times from one run to the next (the rows' own confidence
+//! intervals reach 20 %; an earlier session measured the modal step at 0.060 ms, a later one
+//! at 0.246 ms), so compare rows within the table, not across sessions:
 //!
 //! | step | time per step | steps/s |
 //! |---|---|---|
-//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.549 ms | 1,820 |
-//! | linear 2-D step, sparse Cholesky (constant factor) | 0.798 ms | 1,250 |
-//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.189 ms | 5,280 |
-//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 4.20 ms | 238 |
-//! | moving-stiffness 2-D step, block factor (patch rows refactored) | 1.67 ms | 599 |
-//! | one block solve (two block sweeps, the block path's floor) | 0.650 ms | 1,540 |
-//! | moving-stiffness 2-D step, split belt (the default; 7 sweeps a step) | 0.196 ms | 5,100 |
-//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.205 ms | 4,870 |
-//! | moving-stiffness 1-D step, block factor | 0.133 ms | 7,510 |
-//! | moving-stiffness 1-D step, split belt (the default; one sweep) | 0.051 ms | 19,400 |
-//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 3.61 s | 3,850 |
-//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 2.14 s | 650 |
-//! | moving 2-D, 1 s of rolling end to end, split belt (13,889 steps) | 3.14 s | 4,420 |
+//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.543 ms | 1,840 |
+//! | linear 2-D step, sparse Cholesky (constant factor) | 1.02 ms | 980 |
+//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.162 ms | 6,180 |
+//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 5.18 ms | 193 |
+//! | moving-stiffness 2-D step, block factor (patch rows refactored) | 1.13 ms | 885 |
+//! | one block solve (two block sweeps, the block path's floor) | 0.577 ms | 1,730 |
+//! | moving-stiffness 2-D step, split belt (the default; 7 sweeps a step) | 0.166 ms | 6,030 |
+//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.168 ms | 5,950 |
+//! | moving-stiffness 1-D step, block factor | 0.127 ms | 7,900 |
+//! | moving-stiffness 1-D step, split belt (the default; one sweep) | 0.037 ms | 27,200 |
+//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 3.84 s | 3,610 |
+//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 1.35 s | 1,030 |
+//! | moving 2-D, 1 s of rolling end to end, split belt (13,889 steps) | 1.99 s | 6,990 |
 //!
 //! The end-to-end figures include the penetration of 14 tracks, the force and probe outputs
-//! and the set-up (static start, factorization). The split belt's moving 2-D step is 8.5
-//! times faster than the block factor's and 21 times faster than the sparse Cholesky's, and
-//! costs 1.04 modal steps (the modal path is not yet written over whole registers; the
-//! moving belt's 1 s run is now the faster of the two). Against the split belt before its
-//! passes were written over vector registers (`split.rs`, "In vector registers"), the step
-//! takes 2.7 times fewer instructions (`valgrind --tool=callgrind` on a driver of 200 bench
-//! steps: 1.58 million a step before, 0.594 million now) and ran 2.1 to 3.0 times faster
-//! in turns at the same moments (0.40 to 0.53 ms before, 0.18 to 0.21 ms now, CPU time of
-//! the stepping thread).
+//! and the set-up (static start, factorization). The split belt's moving 2-D step is 6.8
+//! times faster than the block factor's and 31 times faster than the sparse Cholesky's, and
+//! costs about one modal step (1.02; the modal path's rows are not yet padded to whole
+//! registers, and the moving belt's 1 s run is now the faster of the two). Against the split
+//! belt before its passes were written over vector registers (`split.rs`, "In vector
+//! registers"), the step takes 2.8 times fewer instructions (`valgrind --tool=callgrind` on
+//! a driver of 200 of the bench's steps: 1.58 million a step before, 0.556 million now).
 //!
 //! Real time for the moving 2-D belt (13,889 steps/s, 72 $\mu$s a step) is not reached: the
-//! best is 5,100 steps/s on this run, 2.7 times short. Where the time goes now (callgrind
-//! instruction counts of the step, 0.594 million): 53 % in the patch sweeps (7 red-black
-//! sweeps, 45,000 instructions each: per colour one pass of the forward and one of the back
-//! recurrence along x over 99 rows of two registers, the coupling across and the corners),
-//! 40 % in the O(n) passes over the exterior's 902 rows of four registers (the right-hand
-//! side fused with the forward recurrence, 23 %; the back recurrence fused with Newmark's
-//! update, 17 %), 7 % in refactoring the strips' 1,386 pivots (the contact set changes
-//! every step) and little else. The sweeps' count is set by the coupling across,
-//! $2\kappa N_y/\Delta y^2$ against the mass term $4M/\Delta t^2$ (contraction bound 0.133
-//! a sweep, the stopping test's rigorous bound; observed about 0.08 for Jacobi and its
-//! square for red-black); each recurrence along x is a chain of dependent multiply-adds, so
-//! the sweeps are bounded by latency as much as by instructions.
+//! best is 6,030 steps/s for the step on this run (6,990 in the 1 s run), 2.3 times short.
+//! Where the time goes now (callgrind instruction counts of the step, 0.556 million, each
+//! part measured by taking it out): 51 % in the patch sweeps (7 red-black sweeps of 40,600
+//! instructions: per colour one pass of the forward and one of the back recurrence along x
+//! over 99 rows of two registers, the coupling across and the corners), 42 % in the O(n)
+//! passes over the exterior's 902 rows of four registers (the right-hand side fused with the
+//! forward recurrence, 24 %; the back recurrence fused with Newmark's update, 18 %) and 8 %
+//! in refactoring the strips' 1,386 pivots (the contact set changes every step). The
+//! sweeps' count is set by the coupling across, $2\kappa N_y/\Delta y^2$ against the mass
+//! term $4M/\Delta t^2$ (contraction bound 0.133 a sweep, the stopping test's rigorous
+//! bound; observed about 0.08 for Jacobi and its square for red-black); each recurrence
+//! along x is a chain of dependent multiply-adds, so the sweeps are bounded by latency as
+//! much as by instructions.
 //! `tyre-contact rolling --dynamics 2d --duration 1` (13,889 belt steps after 5 settling
 //! runs of one pass, and the force pass on the embedded default; release binary,
-//! `/usr/bin/time`) runs in 4.99 s on the split belt (5.76 s on a second run), against 8.40 s
+//! `/usr/bin/time`) runs in 4.36 s on the split belt (5.76 s on a second run), against 9.34 s
 //! for main's release binary from before this change and 36.2 s with
-//! `--dynamics-solver block` (the same output), measured one after the other at load 1.
+//! `--dynamics-solver block` (the same output), measured one after the other at load 1 to
+//! 1.7 after the table.
 
 pub mod belt;
 pub mod block;

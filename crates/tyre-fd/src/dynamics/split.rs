@@ -39,7 +39,9 @@
 //! ($n_p n_y$ scalar pivots). The sweeps solve the even strips, then the odd ones, each from
 //! its neighbours' latest values (red-black block Gauss-Seidel: a strip's neighbours across
 //! are of the other colour, so each half-sweep is $n_y/2$ independent tridiagonal solves, run
-//! side by side), started from the last step's displacement. With
+//! side by side), started from Newmark's predictor of the new displacement,
+//! $u + \Delta t\ v + (\Delta t^2/2)\ a$ (7 sweeps a step on the bench's case, against 7.7
+//! from the last displacement). With
 //!
 //! $$ \theta = \frac{\max_k \sum_l |Y_{kl}|}{\min_k \bigl(T_{kk} - \sum_{l \ne k} |T_{kl}|\bigr)} $$
 //!
@@ -52,16 +54,26 @@
 //! $\theta/(1-\theta)\ \|x^{k+1} - x^k\|_\infty$, is below [`TOLERANCE`] times
 //! $\|x^{k+1}\|_\infty$: the solve is then exact to round-off (equal to the sparse
 //! Cholesky to 1e-13 over hundreds of steps with a contact set changing every step,
-//! `tests/it/dynamics.rs`), in 7.7 sweeps a step on the bench's case. With one cell across
-//! (the 1-D belt) $Y = 0$, $\theta = 0$ and one sweep is the direct solve.
-//! [`super::BeltSolver::Auto`] takes this path when $\theta \le$ [`AUTO_MAX_CONTRACTION`]
-//! and the block factor otherwise.
+//! `tests/it/dynamics.rs`). With one cell across (the 1-D belt) $Y = 0$, $\theta = 0$ and
+//! one sweep is the direct solve. [`super::BeltSolver::Auto`] takes this path when
+//! $\theta \le$ [`AUTO_MAX_CONTRACTION`] and the block factor otherwise.
 //!
-//! The step runs inside `pulp`'s runtime dispatch, compiled for AVX2 where the CPU has it;
-//! Rust does not fuse or reorder floating-point operations, so the numbers are the same
-//! either way.
+//! ## In vector registers
+//!
+//! The step runs inside `pulp`'s runtime dispatch, compiled for AVX2 where the CPU has it,
+//! and every pass runs over whole registers (`dynamics::lanes`): the belt's rows are held in
+//! `n_y` rounded up to a multiple of four slots (the padding zero), so the exterior's
+//! right-hand side is one pass over the registers of its rows, its forward and back
+//! recurrences along x (with Newmark's update fused into the back one) one pass each, four
+//! modes at a time; the patch solve holds its arrays colour by colour, each row of a colour
+//! padded to a multiple of four with at least one zero slot, so that a strip's neighbours
+//! across are the other colour's block read at two shifts (the padding standing in for a
+//! missing neighbour) and each colour's two recurrences along x are one pass over its block.
+//! Rust does not fuse or reorder floating-point operations, so the numbers are the same with
+//! or without the vector extensions.
 
 use super::belt::{BeltGrid, BeltPhysics};
+use super::lanes::{self, Kernel};
 use super::modal::{cosine_modes, mode_eigenvalues};
 use crate::error::FdError;
 
@@ -90,8 +102,12 @@ pub struct SplitBelt {
     dt: f64,
     /// Mass-proportional damping per x node, (alpha + sigma_i) M.
     damp: Vec<f64>,
-    /// The coefficient of `y = 2 u / dt + v` on the diagonal of the right-hand side per
-    /// node, `(alpha + sigma_i) M` plus the diagonal of `beta K_0` (modal or physical).
+    /// The diagonal of `beta K_0` that multiplies `y = 2 u / dt + v` in the right-hand
+    /// side, per mode on the exterior rows (`sy` slots) and per strip on the patch rows; the
+    /// mass-proportional `damp` is added row by row.
+    bk_modal: Vec<f64>,
+    bk_phys: Vec<f64>,
+    /// Their sums with `damp` on the exterior rows, per node (`sy` slots a row).
     ydiag: Vec<f64>,
     /// `beta c_x`, `beta c_y`.
     bcx: f64,
@@ -101,7 +117,7 @@ pub struct SplitBelt {
     c: f64,
     cyk: f64,
     /// Exterior rows: the inverted pivots of the elimination from the nearer belt end, per
-    /// node `i * ny + m` (zero on the patch rows).
+    /// node `i * sy + m` (zero on the patch rows).
     inv_e: Vec<f64>,
     /// Patch diagonal without the moving stiffness, `(i - p0) * ny + j`, with the diagonals
     /// of `G_L`, `G_R` taken off the end rows.
@@ -115,26 +131,45 @@ pub struct SplitBelt {
     kc_p: Vec<f64>,
     /// The physics (for the consistent acceleration of a new state).
     phys: BeltPhysics,
-    /// The strips' tridiagonal LDL^T: inverted pivots and `c` times them, patch layout.
+    /// The strips' tridiagonal LDL^T: inverted pivots and `c` times them (`slots` layout).
     inv_t: Vec<f64>,
     cinv_t: Vec<f64>,
+    /// The strips' diagonal (`slots` layout, one on the padding slots), and one padded
+    /// red-black row (even then odd colour) of one on the real slots and zero on the
+    /// padding.
+    diag_t: Vec<f64>,
+    real: Vec<f64>,
     /// Contraction bound per sweep.
     theta: f64,
+    /// The state, the right-hand side and the per-node coefficients are held in rows of
+    /// `sy` slots, `ny` rounded up to a multiple of four (whole vector registers), the
+    /// slots past `ny` zero: node `(i, j)` at `i * sy + j`.
+    sy: usize,
     u: Vec<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
     y: Vec<f64>,
     rhs: Vec<f64>,
-    /// Position of strip `j` in a row of the patch solve: the even strips first, then the
-    /// odd ones (red-black order).
-    perm: Vec<usize>,
-    /// Scratch: the patch's right-hand side, the patch solve's right-hand side, iterate and
-    /// forward sweep in red-black order, one row's coupling across, and four rows across.
+    /// The patch rows' displacement, `(i - p0) * ny + j`.
+    up: Vec<f64>,
+    /// Zeros, as long as the longer of a row and a padded patch row (the missing neighbour
+    /// of an end row).
+    zeros: Vec<f64>,
+    /// Slots of one colour's row in the patch solve: `ny / 2 + 1` (at least one zero
+    /// padding slot) rounded up to a multiple of four.
+    lanes: usize,
+    /// Where node `(p0 + r, j)` sits in the patch solve's arrays: colour by colour (the
+    /// even strips' rows, then the odd strips'), each row of a colour in `lanes` slots,
+    /// `r * ny + j`.
+    slots: Vec<usize>,
+    /// One padded red-black row of the iterate (the corners' input).
+    xrow: Vec<f64>,
+    /// Scratch: the patch's right-hand side; the patch solve's right-hand side, iterate and
+    /// forward sweep (`slots` layout); and four rows across.
     g: Vec<f64>,
     pg: Vec<f64>,
     px: Vec<f64>,
     w: Vec<f64>,
-    across: Vec<f64>,
     rows: Vec<f64>,
     refactorizations: usize,
     sweeps: usize,
@@ -180,6 +215,28 @@ fn newmark(u: &mut [f64], v: &mut [f64], a: &mut [f64], x: &[f64], cs: (f64, f64
     finite
 }
 
+/// A row of the exteriors' back recurrences, `x = (o + c x_next) / d`, and Newmark's update
+/// of its displacement, velocity and acceleration (`cs` = 4/dt^2, 4/dt, 2/dt); `x - x`
+/// summed into `nan` (NaN from then on when a displacement is not finite).
+struct BackNewmark<S: pulp::Simd> {
+    c: S::f64s,
+    cs: [S::f64s; 3],
+    nan: S::f64s,
+}
+
+impl<S: pulp::Simd> lanes::Kernel<S, 2, 4> for BackNewmark<S> {
+    #[inline(always)]
+    fn apply(&mut self, s: S, [x, iv]: [S::f64s; 2], [o, u, v, a]: [S::f64s; 4]) -> [S::f64s; 4] {
+        let [c0, c1, c2] = self.cs;
+        let x = s.mul_f64s(s.add_f64s(o, s.mul_f64s(self.c, x)), iv);
+        let du = s.sub_f64s(x, u);
+        let an = s.sub_f64s(s.sub_f64s(s.mul_f64s(c0, du), s.mul_f64s(c1, v)), a);
+        let vn = s.sub_f64s(s.mul_f64s(c2, du), v);
+        self.nan = s.add_f64s(self.nan, s.sub_f64s(x, x));
+        [x, x, vn, an]
+    }
+}
+
 /// One step of the split belt as a [`pulp::WithSimd`] operation, so that the whole step is
 /// inlined into, and compiled for, the vector extensions the CPU has.
 struct StepOp<'a> {
@@ -192,8 +249,8 @@ impl pulp::WithSimd for StepOp<'_> {
     type Output = Result<(), FdError>;
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        self.belt.step_inner(self.f_p, self.kc)
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
+        self.belt.step_inner(simd, self.f_p, self.kc)
     }
 }
 
@@ -261,6 +318,15 @@ fn exterior_pivots(
     Ok(inv_e)
 }
 
+/// `v` (rows of `ny`) in rows of `sy >= ny` slots, the slots past `ny` zero.
+fn strided(v: &[f64], ny: usize, sy: usize) -> Vec<f64> {
+    let mut out = vec![0.0; v.len() / ny * sy];
+    for (o, r) in out.chunks_exact_mut(sy).zip(v.chunks_exact(ny)) {
+        o[..ny].copy_from_slice(r);
+    }
+    out
+}
+
 /// The correction `c^2 Phi^T diag(inv) Phi` of a patch end row's block, in physical
 /// coordinates (`j * ny + l`), from the inverse pivots `inv` of the exterior row beside it.
 fn corner_correction(phi: &[f64], inv: &[f64], c: f64) -> Vec<f64> {
@@ -274,28 +340,6 @@ fn corner_correction(phi: &[f64], inv: &[f64], c: f64) -> Vec<f64> {
         }
     }
     g
-}
-
-/// The diagonal that multiplies `y` in the right-hand side, row by row: the mass-proportional
-/// damping `damp[i]` plus the stiffness-proportional part, `bk_modal[m]` on the exterior rows
-/// (modal coordinates) and `bk_phys[j]` on the patch rows (physical ones).
-fn damping_diagonal(
-    damp: &[f64],
-    (p0, p1): (usize, usize),
-    (bk_modal, bk_phys): (&[f64], &[f64]),
-) -> Vec<f64> {
-    let ny = bk_phys.len();
-    (0..damp.len() * ny)
-        .map(|k| {
-            let (i, j) = (k / ny, k % ny);
-            damp[i]
-                + if (p0..p1).contains(&i) {
-                    bk_phys[j]
-                } else {
-                    bk_modal[j]
-                }
-        })
-        .collect()
 }
 
 /// The contraction bound of a sweep across the strips: the largest coupling across a row
@@ -335,18 +379,18 @@ fn contraction_bound(
     Ok(worst_coupling / least_margin)
 }
 
-/// A corner correction's off-diagonal part in the red-black order `perm` (diagonal zeroed;
-/// an absent corner stays empty).
-fn red_black_off_diagonal(g: &mut Vec<f64>, perm: &[usize]) {
+/// A corner correction's off-diagonal part in the padded red-black order `perm` of rows of
+/// `width` slots (diagonal zeroed, zero on the padding; an absent corner stays empty).
+fn red_black_off_diagonal(g: &mut Vec<f64>, perm: &[usize], width: usize) {
     if g.is_empty() {
         return;
     }
     let ny = perm.len();
-    let mut p = vec![0.0; ny * ny];
+    let mut p = vec![0.0; width * width];
     for j in 0..ny {
         for l in 0..ny {
             if l != j {
-                p[perm[j] * ny + perm[l]] = g[j * ny + l];
+                p[perm[j] * width + perm[l]] = g[j * ny + l];
             }
         }
     }
@@ -410,20 +454,18 @@ impl SplitBelt {
             (ny, c),
             across,
         )?;
-        // The solve reads the corners' off-diagonal parts in red-black order.
+        // The solve works in the padded red-black order (each colour in `lanes` slots, at
+        // least one of them zero) and reads the corners' off-diagonal parts in it.
+        let lanes = (ny.div_ceil(2) + 1).next_multiple_of(4);
+        let width = 2 * lanes;
         let perm: Vec<usize> = (0..ny)
-            .map(|j| {
-                if j % 2 == 0 {
-                    j / 2
-                } else {
-                    ny.div_ceil(2) + j / 2
-                }
-            })
+            .map(|j| if j % 2 == 0 { j / 2 } else { lanes + j / 2 })
             .collect();
         for g in [&mut g_left, &mut g_right] {
-            red_black_off_diagonal(g, &perm);
+            red_black_off_diagonal(g, &perm, width);
         }
-        let n = grid.len();
+        let sy = ny.next_multiple_of(4);
+        let n = nx * sy;
         let bk_modal: Vec<f64> = lambda
             .iter()
             .map(|l| phys.beta * (kw + l + 2.0 * cx))
@@ -431,7 +473,14 @@ impl SplitBelt {
         let bk_phys: Vec<f64> = (0..ny)
             .map(|j| phys.beta * (kw + 2.0 * cx + cy * nbrs(j)))
             .collect();
-        let ydiag = damping_diagonal(&damp, patch, (&bk_modal, &bk_phys));
+        let inv_e = strided(&inv_e, ny, sy);
+        let ydiag: Vec<f64> = (0..nx * sy)
+            .map(|k| {
+                let (i, m) = (k / sy, k % sy);
+                if m < ny { damp[i] + bk_modal[m] } else { 0.0 }
+            })
+            .collect();
+        let bk_modal = strided(&bk_modal, ny, sy);
         let mut belt = Self {
             grid,
             p0,
@@ -440,6 +489,8 @@ impl SplitBelt {
             mass,
             beta: phys.beta,
             dt,
+            bk_modal,
+            bk_phys,
             ydiag,
             damp,
             bcx: phys.beta * cx,
@@ -453,26 +504,39 @@ impl SplitBelt {
             kc_fixed_p: kc_fixed[p0 * ny..p1 * ny].to_vec(),
             kc_p: vec![0.0; np * ny],
             phys: phys.clone(),
-            inv_t: vec![0.0; np * ny],
-            cinv_t: vec![0.0; np * ny],
+            inv_t: vec![0.0; np * width],
+            cinv_t: vec![0.0; np * width],
+            diag_t: vec![1.0; np * width],
+            real: (0..width)
+                .map(|q| if perm.contains(&q) { 1.0 } else { 0.0 })
+                .collect(),
+            slots: (0..np * ny)
+                .map(|k| {
+                    let (r, q) = (k / ny, perm[k % ny]);
+                    (q / lanes) * np * lanes + r * lanes + q % lanes
+                })
+                .collect(),
+            xrow: vec![0.0; width],
             theta,
+            sy,
             u: vec![0.0; n],
             v: vec![0.0; n],
             a: vec![0.0; n],
             y: vec![0.0; n],
             rhs: vec![0.0; n],
-            perm,
+            up: vec![0.0; np * ny],
+            zeros: vec![0.0; sy.max(width)],
+            lanes,
             g: vec![0.0; np * ny],
-            pg: vec![0.0; np * ny],
-            px: vec![0.0; np * ny],
-            w: vec![0.0; np * ny],
-            across: vec![0.0; ny],
-            rows: vec![0.0; 4 * ny],
+            pg: vec![0.0; np * width],
+            px: vec![0.0; np * width],
+            w: vec![0.0; np * width],
+            rows: vec![0.0; 4 * sy],
             refactorizations: 0,
             sweeps: 0,
             arch: pulp::Arch::new(),
         };
-        belt.factor_strips()?;
+        belt.factor_strips(pulp::Scalar::new())?;
         Ok(belt)
     }
 
@@ -502,25 +566,64 @@ impl SplitBelt {
         self.sweeps
     }
 
-    /// The strips' tridiagonal LDL^T under the current moving stiffness.
+    /// The strips' tridiagonal LDL^T under the current moving stiffness, whole registers
+    /// at a time (the padding slots with the pivot one, their inverse then zeroed by
+    /// `real`); the scalar pass below names the strip when a pivot is not positive.
     #[inline(always)]
-    fn factor_strips(&mut self) -> Result<(), FdError> {
-        let ny = self.grid.ny;
+    fn factor_strips<S: pulp::Simd>(&mut self, simd: S) -> Result<(), FdError> {
+        let np = self.p1 - self.p0;
+        for ((&q, &b), &k) in self.slots.iter().zip(&self.base_p).zip(&self.kc_p) {
+            self.diag_t[q] = b + k;
+        }
+        let s = simd;
+        let reg = std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>();
+        let nb = self.lanes / reg;
+        let (c, c2) = (s.splat_f64s(self.c), s.splat_f64s(self.c * self.c));
+        let (zero, inf) = (s.splat_f64s(0.0), s.splat_f64s(f64::INFINITY));
+        let d4 = S::as_simd_f64s(&self.diag_t).0;
+        let real4 = S::as_simd_f64s(&self.real).0;
+        let inv4 = S::as_mut_simd_f64s(&mut self.inv_t).0;
+        let cinv4 = S::as_mut_simd_f64s(&mut self.cinv_t).0;
+        let mut bad = zero;
+        for k in 0..2 * np * nb {
+            // colour block, and register within the colour's row
+            let (col, b) = (k / (np * nb), k % nb);
+            let mut p = d4[k];
+            if k % (np * nb) >= nb {
+                p = s.sub_f64s(p, s.mul_f64s(c2, inv4[k - nb]));
+            }
+            let ok = s.and_m64s(s.greater_than_f64s(p, zero), s.less_than_f64s(p, inf));
+            bad = s.add_f64s(bad, s.select_f64s(ok, zero, inf));
+            let inv = s.mul_f64s(s.div_f64s(s.splat_f64s(1.0), p), real4[col * nb + b]);
+            inv4[k] = inv;
+            cinv4[k] = s.mul_f64s(c, inv);
+        }
+        if s.reduce_sum_f64s(bad) != 0.0 {
+            return self.factor_strips_scalar();
+        }
+        self.refactorizations += 1;
+        Ok(())
+    }
+
+    /// [`Self::factor_strips`] one strip at a time, the first pivot that is not positive
+    /// reported.
+    fn factor_strips_scalar(&mut self) -> Result<(), FdError> {
+        let (ny, lanes) = (self.grid.ny, self.lanes);
         let c2 = self.c * self.c;
         for r in 0..self.p1 - self.p0 {
             let k = r * ny;
             for j in 0..ny {
-                let q = self.perm[j];
+                let q = self.slots[k + j];
                 let mut p = self.base_p[k + j] + self.kc_p[k + j];
                 if r > 0 {
-                    p -= c2 * self.inv_t[k - ny + q];
+                    p -= c2 * self.inv_t[q - lanes];
                 }
                 if !(p.is_finite() && p > 0.0) {
                     return Err(FdError::Solver(format!(
                         "split belt: strip {j} not positive definite at patch row {r}"
                     )));
                 }
-                self.inv_t[k + q] = 1.0 / p;
+                self.inv_t[q] = 1.0 / p;
             }
         }
         for (ci, &i) in self.cinv_t.iter_mut().zip(&self.inv_t) {
@@ -533,14 +636,14 @@ impl SplitBelt {
     /// Takes the moving stiffness `kc` of the patch rows (None = zero) and refactors the
     /// strips if it changed.
     #[inline(always)]
-    fn update_kc(&mut self, kc: Option<&[f64]>) -> Result<(), FdError> {
+    fn update_kc<S: pulp::Simd>(&mut self, simd: S, kc: Option<&[f64]>) -> Result<(), FdError> {
         let changed = super::belt::take_moving_stiffness(
             &mut self.kc_p,
             kc,
             "length does not match the patch rows",
         )?;
         if changed {
-            self.factor_strips()?;
+            self.factor_strips(simd)?;
         }
         Ok(())
     }
@@ -572,7 +675,7 @@ impl SplitBelt {
                 reason: "the split belt carries loads on the patch rows only",
             });
         }
-        self.update_kc(kc)?;
+        self.update_kc(pulp::Scalar::new(), kc)?;
         let (nx, ny, p0) = (self.grid.nx, self.grid.ny, self.p0);
         let mut k0u = vec![0.0; n];
         let mut k0v = vec![0.0; n];
@@ -589,18 +692,21 @@ impl SplitBelt {
             acc[k] =
                 (f[k] - self.damp[i] * v[k] - self.beta * k0v[k] - k0u[k] - kc * u[k]) / self.mass;
         }
+        let sy = self.sy;
         for i in 0..nx {
             let r = i * ny..(i + 1) * ny;
+            let rs = i * sy..i * sy + ny;
             if self.is_exterior(i) {
-                to_modes(&self.phi, &u[r.clone()], &mut self.u[r.clone()]);
-                to_modes(&self.phi, &v[r.clone()], &mut self.v[r.clone()]);
-                to_modes(&self.phi, &acc[r.clone()], &mut self.a[r]);
+                to_modes(&self.phi, &u[r.clone()], &mut self.u[rs.clone()]);
+                to_modes(&self.phi, &v[r.clone()], &mut self.v[rs.clone()]);
+                to_modes(&self.phi, &acc[r], &mut self.a[rs]);
             } else {
-                self.u[r.clone()].copy_from_slice(&u[r.clone()]);
-                self.v[r.clone()].copy_from_slice(&v[r.clone()]);
-                self.a[r.clone()].copy_from_slice(&acc[r]);
+                self.u[rs.clone()].copy_from_slice(&u[r.clone()]);
+                self.v[rs.clone()].copy_from_slice(&v[r.clone()]);
+                self.a[rs].copy_from_slice(&acc[r]);
             }
         }
+        self.up.copy_from_slice(&u[p0 * ny..self.p1 * ny]);
         Ok(())
     }
 
@@ -619,8 +725,13 @@ impl SplitBelt {
     }
 
     #[inline(always)]
-    fn step_inner(&mut self, f_p: &[f64], kc: Option<&[f64]>) -> Result<(), FdError> {
-        let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
+    fn step_inner<S: pulp::Simd>(
+        &mut self,
+        simd: S,
+        f_p: &[f64],
+        kc: Option<&[f64]>,
+    ) -> Result<(), FdError> {
+        let (nx, ny, p0, p1, sy) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.sy);
         if f_p.len() != (p1 - p0) * ny {
             return Err(FdError::InvalidParameter {
                 name: "load",
@@ -628,101 +739,108 @@ impl SplitBelt {
                 reason: "length does not match the patch rows",
             });
         }
-        self.update_kc(kc)?;
+        self.update_kc(simd, kc)?;
         let dt = self.dt;
         let (c0, c1, c2) = (4.0 / (dt * dt), 4.0 / dt, 2.0 / dt);
-        for ((y, &u), &v) in self.y.iter_mut().zip(&self.u).zip(&self.v) {
+        // y = 2 u / dt + v on the patch rows and their neighbours (the exterior's is formed
+        // as it is read)
+        let ys = p0.saturating_sub(1) * sy..(p1 + 1).min(nx) * sy;
+        for ((y, &u), &v) in self.y[ys.clone()]
+            .iter_mut()
+            .zip(&self.u[ys.clone()])
+            .zip(&self.v[ys])
+        {
             *y = c2 * u + v;
         }
         // The rows next to the interfaces in the other side's coordinates: the exterior's
         // neighbours of the patch in physical ones, the patch's end rows in modal ones.
         let mut rows = std::mem::take(&mut self.rows);
-        let (yl_phys, rest) = rows.split_at_mut(ny);
-        let (yr_phys, rest) = rest.split_at_mut(ny);
-        let (yl_modal, yr_modal) = rest.split_at_mut(ny);
+        let (yl_phys, rest) = rows.split_at_mut(sy);
+        let (yr_phys, rest) = rest.split_at_mut(sy);
+        let (yl_modal, yr_modal) = rest.split_at_mut(sy);
+        let row = |i: usize| i * sy..i * sy + ny;
         if p0 > 0 {
-            to_phys(&self.phi, &self.y[(p0 - 1) * ny..p0 * ny], yl_phys);
-            to_modes(&self.phi, &self.y[p0 * ny..(p0 + 1) * ny], yl_modal);
+            to_phys(&self.phi, &self.y[row(p0 - 1)], &mut yl_phys[..ny]);
+            to_modes(&self.phi, &self.y[row(p0)], &mut yl_modal[..ny]);
         }
         if p1 < nx {
-            to_phys(&self.phi, &self.y[p1 * ny..(p1 + 1) * ny], yr_phys);
-            to_modes(&self.phi, &self.y[(p1 - 1) * ny..p1 * ny], yr_modal);
+            to_phys(&self.phi, &self.y[row(p1)], &mut yr_phys[..ny]);
+            to_modes(&self.phi, &self.y[row(p1 - 1)], &mut yr_modal[..ny]);
         }
         let mut rhs = std::mem::take(&mut self.rhs);
         let (mc0, mc1, mass, bcx) = (self.mass * c0, self.mass * c1, self.mass, self.bcx);
-        // Every row as if both its neighbours were in its own coordinates,
+        // The patch rows' right-hand side,
         //   M (c0 u + c1 v + a) + ((alpha + sigma_i) M + beta K_0 diag) y - beta c_x (y_{i-1} + y_{i+1}),
-        // in one pass; the rows at the belt's ends and at the interfaces are redone below.
-        let n = nx * ny;
-        if nx >= 3 {
-            let inner = ny..n - ny;
-            let (u, v, a, y, d) = (
-                &self.u[inner.clone()],
-                &self.v[inner.clone()],
-                &self.a[inner.clone()],
-                &self.y[inner.clone()],
-                &self.ydiag[inner.clone()],
-            );
-            let (yl, yr) = (&self.y[..n - 2 * ny], &self.y[2 * ny..]);
-            for (k, o) in rhs[inner].iter_mut().enumerate() {
-                *o = mc0 * u[k] + mc1 * v[k] + mass * a[k] + d[k] * y[k] - bcx * (yl[k] + yr[k]);
-            }
-        }
-        let zero = vec![0.0; ny];
-        let mut redo = [0, nx - 1, p0.wrapping_sub(1), p0, p1 - 1, p1];
-        redo.sort_unstable();
-        for (r, &i) in redo.iter().enumerate() {
-            if i >= nx || (r > 0 && redo[r - 1] == i) {
-                continue;
-            }
-            // the neighbour row `j` of row `i` in row i's coordinates
-            let neighbour = |j: Option<usize>| -> &[f64] {
-                match j {
-                    Some(j) if j < nx => match (self.is_exterior(i), self.is_exterior(j)) {
-                        (a, b) if a == b => &self.y[j * ny..(j + 1) * ny],
-                        (true, _) if j == p0 => &*yl_modal,
-                        (true, _) => &*yr_modal,
-                        (false, _) if j + 1 == p0 => &*yl_phys,
-                        (false, _) => &*yr_phys,
-                    },
-                    _ => &zero[..],
-                }
+        // the exterior's neighbours in physical coordinates.
+        // an absent neighbour (at the belt's ends) reads as zero
+        let zero_row: &[f64] = &[];
+        for i in p0..p1 {
+            let k = i * sy;
+            let left: &[f64] = if i > p0 {
+                &self.y[k - sy..k - sy + ny]
+            } else if p0 > 0 {
+                &yl_phys[..ny]
+            } else {
+                zero_row
             };
-            let (left, right) = (neighbour(i.checked_sub(1)), neighbour(Some(i + 1)));
-            let k = i * ny;
-            let (u, v, a, y, d) = (
+            let right: &[f64] = if i + 1 < p1 {
+                &self.y[k + sy..k + sy + ny]
+            } else if p1 < nx {
+                &yr_phys[..ny]
+            } else {
+                zero_row
+            };
+            let damp = self.damp[i];
+            let (u, v, a, y) = (
                 &self.u[k..k + ny],
                 &self.v[k..k + ny],
                 &self.a[k..k + ny],
                 &self.y[k..k + ny],
-                &self.ydiag[k..k + ny],
             );
             for (m, o) in rhs[k..k + ny].iter_mut().enumerate() {
-                *o = mc0 * u[m] + mc1 * v[m] + mass * a[m] + d[m] * y[m]
-                    - bcx * (left[m] + right[m]);
+                let l = left.get(m).copied().unwrap_or(0.0);
+                let r = right.get(m).copied().unwrap_or(0.0);
+                let d = damp + self.bk_phys[m];
+                *o = mc0 * u[m] + mc1 * v[m] + mass * a[m] + d * y[m] - bcx * (l + r);
             }
         }
-        self.exterior_forward(&mut rhs);
+        self.exterior_rhs(simd, &mut rhs, (yl_modal, yr_modal), (c0, c1, c2));
         let mut g = std::mem::take(&mut self.g);
         self.patch_loads(&rhs, f_p, &mut g);
         let scratch = [&mut *yl_modal, &mut *yl_phys, &mut *yr_modal, &mut *yr_phys];
         self.swept_loads(&rhs, &mut g, scratch);
         // The patch solve, from the last displacement; the new one into rhs.
-        rhs[p0 * ny..p1 * ny].copy_from_slice(&self.u[p0 * ny..p1 * ny]);
-        let sweeps = self.solve_patch(&g, &mut rhs[p0 * ny..p1 * ny])?;
+        let patch_rows = p0 * sy..p1 * sy;
+        let (h, h2) = (dt, 0.25 * dt * dt);
+        for (((x, &u), &v), &a) in rhs[patch_rows.clone()]
+            .iter_mut()
+            .zip(&self.u[patch_rows.clone()])
+            .zip(&self.v[patch_rows.clone()])
+            .zip(&self.a[patch_rows.clone()])
+        {
+            *x = u + h * v + h2 * a;
+        }
+        let sweeps = self.solve_patch(simd, &g, &mut rhs[patch_rows.clone()])?;
         self.sweeps += sweeps;
         self.g = g;
         // Newmark's update of the patch rows, and the exterior's back recurrences outwards
         // from the patch's end rows, each row updated as soon as it is solved.
         let cs = (c0, c1, c2);
         let mut finite = newmark(
-            &mut self.u[p0 * ny..p1 * ny],
-            &mut self.v[p0 * ny..p1 * ny],
-            &mut self.a[p0 * ny..p1 * ny],
-            &rhs[p0 * ny..p1 * ny],
+            &mut self.u[patch_rows.clone()],
+            &mut self.v[patch_rows.clone()],
+            &mut self.a[patch_rows.clone()],
+            &rhs[patch_rows.clone()],
             cs,
         );
-        finite &= self.exterior_back(&mut rhs, (yl_modal, yr_modal), cs);
+        for (o, x) in self
+            .up
+            .chunks_exact_mut(ny)
+            .zip(rhs[patch_rows].chunks_exact(sy))
+        {
+            o.copy_from_slice(&x[..ny]);
+        }
+        finite &= self.exterior_back(simd, &mut rhs, (yl_modal, yr_modal), cs);
         self.rows = rows;
         self.rhs = rhs;
         if let Some(k) = (!finite)
@@ -731,30 +849,149 @@ impl SplitBelt {
         {
             return Err(FdError::NonFinite {
                 what: "belt displacement",
-                index: k,
+                index: k / sy * ny + k % sy,
             });
         }
         Ok(())
     }
 
-    /// The exteriors' forward recurrences towards the patch, from either end, on the
-    /// right-hand side `rhs` (modal rows).
+    /// The exterior rows' right-hand side (as the patch rows', in modes; `yl`, `yr` the
+    /// patch's end rows' `y` in modes) and at once the forward recurrences towards the
+    /// patch from either belt end, `rhs_i += (c / d_{i-1}) rhs_{i-1}`, register by register.
     #[inline(always)]
-    fn exterior_forward(&self, rhs: &mut [f64]) {
-        let (nx, ny, p0, p1, c) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.c);
-        for i in 1..p0 {
-            let (done, cur) = rhs.split_at_mut(i * ny);
-            let prev = &done[(i - 1) * ny..];
-            let ci = &self.inv_e[(i - 1) * ny..i * ny];
-            for ((o, &p), &m) in cur[..ny].iter_mut().zip(prev).zip(ci) {
-                *o += c * (m * p);
+    fn exterior_rhs<S: pulp::Simd>(
+        &self,
+        simd: S,
+        rhs: &mut [f64],
+        (yl, yr): (&[f64], &[f64]),
+        (c0, c1, c2): (f64, f64, f64),
+    ) {
+        let (nx, p0, p1, s) = (self.grid.nx, self.p0, self.p1, simd);
+        let sr = self.sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let (mc0, mc1, mass, bcx, c2, c) = (
+            s.splat_f64s(self.mass * c0),
+            s.splat_f64s(self.mass * c1),
+            s.splat_f64s(self.mass),
+            s.splat_f64s(self.bcx),
+            s.splat_f64s(c2),
+            s.splat_f64s(self.c),
+        );
+        let r4 = S::as_mut_simd_f64s(rhs).0;
+        let (u4, v4, a4, e4) = (
+            S::as_simd_f64s(&self.u).0,
+            S::as_simd_f64s(&self.v).0,
+            S::as_simd_f64s(&self.a).0,
+            S::as_simd_f64s(&self.inv_e).0,
+        );
+        let bk4 = &S::as_simd_f64s(&self.bk_modal).0[..sr];
+        let d4 = S::as_simd_f64s(&self.ydiag).0;
+        let (yl4, yr4) = (&S::as_simd_f64s(yl).0[..sr], &S::as_simd_f64s(yr).0[..sr]);
+        let zeros = &S::as_simd_f64s(&self.zeros).0[..sr];
+        let row = |i: usize| i * sr..(i + 1) * sr;
+        // The rows between two exterior rows in one pass over their registers.
+        let flats = [(1, p0.saturating_sub(1)), (p1 + 1, nx - 1)];
+        for &(lo, hi) in &flats {
+            if lo >= hi {
+                continue;
+            }
+            let (a, b) = (lo * sr, hi * sr);
+            let own = u4[a..b].iter().zip(&v4[a..b]).zip(&a4[a..b]).zip(&d4[a..b]);
+            let sides = u4[a - sr..b - sr]
+                .iter()
+                .zip(&v4[a - sr..b - sr])
+                .zip(u4[a + sr..b + sr].iter().zip(&v4[a + sr..b + sr]));
+            for (o, ((((&u, &v), &a), &d), ((&lu, &lv), (&ru, &rv)))) in
+                r4[a..b].iter_mut().zip(own.zip(sides))
+            {
+                let y = s.add_f64s(s.mul_f64s(c2, u), v);
+                let left = s.add_f64s(s.mul_f64s(c2, lu), lv);
+                let right = s.add_f64s(s.mul_f64s(c2, ru), rv);
+                let x = s.add_f64s(
+                    s.add_f64s(s.mul_f64s(mc0, u), s.mul_f64s(mc1, v)),
+                    s.mul_f64s(mass, a),
+                );
+                *o = s.sub_f64s(
+                    s.add_f64s(x, s.mul_f64s(d, y)),
+                    s.mul_f64s(bcx, s.add_f64s(left, right)),
+                );
             }
         }
-        for i in (p1..nx.saturating_sub(1)).rev() {
-            let (cur, next) = rhs.split_at_mut((i + 1) * ny);
-            let ci = &self.inv_e[(i + 1) * ny..(i + 2) * ny];
-            for ((o, &p), &m) in cur[i * ny..].iter_mut().zip(&next[..ny]).zip(ci) {
-                *o += c * (m * p);
+        // The rows at the belt's ends and beside the patch one by one.
+        let ends = [0, p0.wrapping_sub(1), p1, nx - 1];
+        for (e, &i) in ends.iter().enumerate() {
+            let exterior = if e < 2 { i < p0 } else { i >= p1 && i < nx };
+            if !exterior || ends[..e].contains(&i) {
+                continue;
+            }
+            let prev = usize::MAX;
+            // a neighbour's y = c2 u + v, read from (u, v) = (0, y) at the patch's end rows
+            // and (0, 0) past the belt's ends
+            let (lu, lv) = if i == 0 {
+                (zeros, zeros)
+            } else if i == p1 {
+                (zeros, yr4)
+            } else {
+                (&u4[row(i - 1)], &v4[row(i - 1)])
+            };
+            let (ru, rv) = if i + 1 == nx {
+                (zeros, zeros)
+            } else if i + 1 == p0 {
+                (zeros, yl4)
+            } else {
+                (&u4[row(i + 1)], &v4[row(i + 1)])
+            };
+            let (cur, pr): (&mut [S::f64s], &[S::f64s]) = if prev == usize::MAX {
+                (&mut r4[row(i)], zeros)
+            } else if prev < i {
+                let (done, cur) = r4.split_at_mut(i * sr);
+                (&mut cur[..sr], &done[row(prev)])
+            } else {
+                let (cur, rest) = r4.split_at_mut(prev * sr);
+                (&mut cur[row(i)], &rest[..sr])
+            };
+            // without a previous row its multiplier is zero
+            let pe = if prev == usize::MAX {
+                zeros
+            } else {
+                &e4[row(prev)]
+            };
+            let damp = s.splat_f64s(self.damp[i]);
+            let (u, v, a) = (&u4[row(i)], &v4[row(i)], &a4[row(i)]);
+            let neighbours = lu.iter().zip(lv).zip(ru).zip(rv);
+            let own = u.iter().zip(v).zip(a).zip(bk4);
+            let recur = pe.iter().zip(pr);
+            for (((o, (((&lu, &lv), &ru), &rv)), (((&u, &v), &a), &bk)), (&pe, &pr)) in
+                cur.iter_mut().zip(neighbours).zip(own).zip(recur)
+            {
+                let y = s.add_f64s(s.mul_f64s(c2, u), v);
+                let left = s.add_f64s(s.mul_f64s(c2, lu), lv);
+                let right = s.add_f64s(s.mul_f64s(c2, ru), rv);
+                let d = s.add_f64s(damp, bk);
+                let mut x = s.add_f64s(
+                    s.add_f64s(s.mul_f64s(mc0, u), s.mul_f64s(mc1, v)),
+                    s.mul_f64s(mass, a),
+                );
+                x = s.sub_f64s(
+                    s.add_f64s(x, s.mul_f64s(d, y)),
+                    s.mul_f64s(bcx, s.add_f64s(left, right)),
+                );
+                *o = s.add_f64s(x, s.mul_f64s(s.mul_f64s(c, pe), pr));
+            }
+        }
+        // The forward recurrences from either belt end towards the patch.
+        // (slices cut to the loops' lengths, so that no index is checked in them)
+        if p0 > 1 {
+            let (r, e) = (&mut r4[..p0 * sr], &e4[..(p0 - 1) * sr]);
+            for k in 0..e.len() {
+                let (p, m) = (r[k], s.mul_f64s(c, e[k]));
+                r[k + sr] = s.add_f64s(r[k + sr], s.mul_f64s(m, p));
+            }
+        }
+        if p1 + 1 < nx {
+            let (r, e) = (&mut r4[p1 * sr..nx * sr], &e4[(p1 + 1) * sr..nx * sr]);
+            for k in (0..e.len()).rev() {
+                let (p, m) = (r[k + sr], s.mul_f64s(c, e[k]));
+                r[k] = s.add_f64s(r[k], s.mul_f64s(m, p));
             }
         }
     }
@@ -765,7 +1002,7 @@ impl SplitBelt {
     fn patch_loads(&self, rhs: &[f64], f_p: &[f64], g: &mut [f64]) {
         let (ny, p0, p1, bcy) = (self.grid.ny, self.p0, self.p1, self.bcy);
         for r in 0..p1 - p0 {
-            let k = (p0 + r) * ny;
+            let k = (p0 + r) * self.sy;
             let y = &self.y[k..k + ny];
             let (out, f, base) = (
                 &mut g[r * ny..(r + 1) * ny],
@@ -792,21 +1029,21 @@ impl SplitBelt {
         let (nx, ny, p0, p1, c) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.c);
         let [yl_modal, yl_phys, yr_modal, yr_phys] = scratch;
         if p0 > 0 {
-            let k = (p0 - 1) * ny;
+            let k = (p0 - 1) * self.sy;
             for m in 0..ny {
                 yl_modal[m] = c * rhs[k + m] * self.inv_e[k + m];
             }
-            to_phys(&self.phi, yl_modal, yl_phys);
+            to_phys(&self.phi, &yl_modal[..ny], &mut yl_phys[..ny]);
             for (o, &s) in g[..ny].iter_mut().zip(&*yl_phys) {
                 *o += s;
             }
         }
         if p1 < nx {
-            let k = p1 * ny;
+            let k = p1 * self.sy;
             for m in 0..ny {
                 yr_modal[m] = c * rhs[k + m] * self.inv_e[k + m];
             }
-            to_phys(&self.phi, yr_modal, yr_phys);
+            to_phys(&self.phi, &yr_modal[..ny], &mut yr_phys[..ny]);
             let last = (p1 - p0 - 1) * ny;
             for (o, &s) in g[last..last + ny].iter_mut().zip(&*yr_phys) {
                 *o += s;
@@ -818,97 +1055,113 @@ impl SplitBelt {
     /// modes in `yl_modal`, `yr_modal`), each row's Newmark update as soon as it is solved;
     /// false when a displacement is not finite.
     #[inline(always)]
-    fn exterior_back(
+    fn exterior_back<S: pulp::Simd>(
         &mut self,
+        simd: S,
         rhs: &mut [f64],
         (yl_modal, yr_modal): (&mut [f64], &mut [f64]),
         cs: (f64, f64, f64),
     ) -> bool {
-        let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
-        let mut finite = true;
+        let (nx, ny, p0, p1, sy) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.sy);
+        let (c0, c1, c2) = cs;
+        let mut kernel = BackNewmark::<S> {
+            c: simd.splat_f64s(self.c),
+            cs: [c0, c1, c2].map(|c| simd.splat_f64s(c)),
+            nan: simd.splat_f64s(0.0),
+        };
         if p0 > 0 {
-            to_modes(&self.phi, &rhs[p0 * ny..(p0 + 1) * ny], yl_modal);
-            for i in (0..p0).rev() {
-                let k = i * ny;
-                let (cur, next) = rhs.split_at_mut(k + ny);
-                let cur = &mut cur[k..];
-                let next = if i + 1 == p0 { &*yl_modal } else { &next[..ny] };
-                finite &= self.back_row(k, cur, next, cs);
+            to_modes(&self.phi, &rhs[p0 * sy..p0 * sy + ny], &mut yl_modal[..ny]);
+        }
+        if p1 < nx {
+            to_modes(
+                &self.phi,
+                &rhs[(p1 - 1) * sy..(p1 - 1) * sy + ny],
+                &mut yr_modal[..ny],
+            );
+        }
+        let sr = sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let x4 = S::as_mut_simd_f64s(rhs).0;
+        let (u4, v4, a4) = (
+            S::as_mut_simd_f64s(&mut self.u).0,
+            S::as_mut_simd_f64s(&mut self.v).0,
+            S::as_mut_simd_f64s(&mut self.a).0,
+        );
+        let iv4 = S::as_simd_f64s(&self.inv_e).0;
+        let (yl4, yr4) = (S::as_simd_f64s(yl_modal).0, S::as_simd_f64s(yr_modal).0);
+        // Each register from its neighbour towards the patch, `sr` registers on; the rows
+        // beside the patch from the patch's end rows in modes.
+        if p0 > 0 {
+            let edge = (p0 - 1) * sr;
+            for (b, &next) in yl4[..sr].iter().enumerate() {
+                let k = edge + b;
+                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
+                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
+            }
+            // (slices cut to the loop's length, so that no index is checked in it)
+            let (x4, iv4) = (&mut x4[..edge + sr], &iv4[..edge]);
+            let (u4, v4, a4) = (&mut u4[..edge], &mut v4[..edge], &mut a4[..edge]);
+            for k in (0..iv4.len()).rev() {
+                let next = x4[k + sr];
+                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
+                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
             }
         }
         if p1 < nx {
-            to_modes(&self.phi, &rhs[(p1 - 1) * ny..p1 * ny], yr_modal);
-            for i in p1..nx {
-                let k = i * ny;
-                let (prev, cur) = rhs.split_at_mut(k);
-                let cur = &mut cur[..ny];
-                let prev = if i == p1 { &*yr_modal } else { &prev[k - ny..] };
-                finite &= self.back_row(k, cur, prev, cs);
+            let edge = p1 * sr;
+            for (b, &next) in yr4[..sr].iter().enumerate() {
+                let k = edge + b;
+                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
+                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
+            }
+            // register `k` here is `edge + sr + k` of the belt, its neighbour `edge + k`
+            let x4 = &mut x4[edge..nx * sr];
+            let iv4 = &iv4[edge + sr..nx * sr];
+            let (u4, v4, a4) = (
+                &mut u4[edge + sr..nx * sr],
+                &mut v4[edge + sr..nx * sr],
+                &mut a4[edge + sr..nx * sr],
+            );
+            for k in 0..iv4.len() {
+                let next = x4[k];
+                let [x, u, v, a] =
+                    kernel.apply(simd, [next, iv4[k]], [x4[k + sr], u4[k], v4[k], a4[k]]);
+                (x4[k + sr], u4[k], v4[k], a4[k]) = (x, u, v, a);
             }
         }
-        finite
+        // NaN anywhere in `nan` makes the sum NaN
+        simd.reduce_sum_f64s(kernel.nan).is_finite()
     }
 
-    /// One exterior row of the back recurrences, the one from sample `k` on: its solution
-    /// `cur = (cur + c neighbour) / e` from the neighbour towards the patch already solved,
-    /// then its Newmark update; false when a displacement is not finite.
+    /// Row `r` of the patch iterate `px` (colour by colour) in the padded red-black order of
+    /// one row, into `out`.
     #[inline(always)]
-    fn back_row(
-        &mut self,
-        k: usize,
-        cur: &mut [f64],
-        neighbour: &[f64],
-        cs: (f64, f64, f64),
-    ) -> bool {
-        let (ny, c) = (self.grid.ny, self.c);
-        for ((o, &x), &iv) in cur.iter_mut().zip(neighbour).zip(&self.inv_e[k..k + ny]) {
-            *o = (*o + c * x) * iv;
-        }
-        newmark(
-            &mut self.u[k..k + ny],
-            &mut self.v[k..k + ny],
-            &mut self.a[k..k + ny],
-            cur,
-            cs,
-        )
+    fn gather_row(&self, px: &[f64], r: usize, out: &mut [f64]) {
+        let (lanes, np) = (self.lanes, self.p1 - self.p0);
+        let (even, odd) = out.split_at_mut(lanes);
+        even.copy_from_slice(&px[r * lanes..(r + 1) * lanes]);
+        odd.copy_from_slice(&px[(np + r) * lanes..(np + r + 1) * lanes]);
     }
 
-    /// The coupling across onto the strips of one colour (`lo == 0` the even strips, else the
-    /// odd ones) of patch row `r` of `np`, from that row's displacement `xr` in red-black order:
-    /// the neighbouring strips of the other colour, and on the patch's end rows the corners'
-    /// off-diagonal parts, into `acr`.
+    /// Adds a corner's off-diagonal part times row `xr` (padded red-black order) onto the
+    /// registers `out` of the colour from slot `lo`: the corner is symmetric, so its column
+    /// `b` on this colour's slots is row `b`'s, and the product is a sum of those columns
+    /// times the row's values, whole registers at a time.
     #[inline(always)]
-    fn coupling_across(&self, xr: &[f64], (r, np): (usize, usize), lo: usize, acr: &mut [f64]) {
-        let ny = self.grid.ny;
-        let (ne, no) = (ny.div_ceil(2), ny / 2);
-        let cyk = self.cyk;
-        if lo == 0 {
-            let xo = &xr[ne..];
-            if no > 0 {
-                acr[0] = cyk * xo[0];
-            } else {
-                acr[0] = 0.0;
-            }
-            for e in 1..no {
-                acr[e] = cyk * (xo[e - 1] + xo[e]);
-            }
-            if ne > no && no > 0 {
-                acr[ne - 1] = cyk * xo[no - 1];
-            }
-        } else {
-            let xe = &xr[..ne];
-            for o in 0..ne - 1 {
-                acr[o] = cyk * (xe[o] + xe[o + 1]);
-            }
-            if no == ne {
-                acr[no - 1] = cyk * xe[no - 1];
-            }
-        }
-        for (corner, on) in [(&self.g_left, r == 0), (&self.g_right, r + 1 == np)] {
-            if on && !corner.is_empty() {
-                for (a, o) in acr.iter_mut().enumerate() {
-                    let row = &corner[(lo + a) * ny..(lo + a + 1) * ny];
-                    *o += row.iter().zip(xr).map(|(p, q)| p * q).sum::<f64>();
+    fn corner_coupling<S: pulp::Simd>(
+        &self,
+        simd: S,
+        corner: &[f64],
+        xr: &[f64],
+        lo: usize,
+        out: &mut [S::f64s],
+    ) {
+        let width = 2 * self.lanes;
+        for (b, &x) in xr.iter().enumerate() {
+            if x != 0.0 {
+                let col = S::as_simd_f64s(&corner[b * width + lo..b * width + lo + self.lanes]).0;
+                let x = simd.splat_f64s(x);
+                for (o, &g) in out.iter_mut().zip(col) {
+                    *o = simd.add_f64s(*o, simd.mul_f64s(g, x));
                 }
             }
         }
@@ -916,87 +1169,122 @@ impl SplitBelt {
 
     /// Solves the patch system `S x = g` by red-black block Gauss-Seidel sweeps over the
     /// strips from the start `x` (module docs); returns the sweeps taken.
+    ///
+    /// The arrays are held colour by colour (`slots`): all rows of the even strips, then
+    /// all rows of the odd ones, each row in `lanes` slots (a multiple of four) with at
+    /// least one zero padding slot at its end. A strip's two neighbours across are then the
+    /// other colour's slots `a - 1`, `a` of the same row for the even strip in slot `a`, and
+    /// `a`, `a + 1` for the odd one, a padding slot (zero) where a neighbour is missing: the
+    /// coupling across is the other colour's block read at two shifts, and each colour's
+    /// recurrences along x are one pass over its block's registers, without branches. The
+    /// padding slots have zero pivots and stay zero.
     #[inline(always)]
-    fn solve_patch(&mut self, g: &[f64], x: &mut [f64]) -> Result<usize, FdError> {
+    fn solve_patch<S: pulp::Simd>(
+        &mut self,
+        simd: S,
+        g: &[f64],
+        x: &mut [f64],
+    ) -> Result<usize, FdError> {
         let ny = self.grid.ny;
         let np = self.p1 - self.p0;
-        let (ne, no) = (ny.div_ceil(2), ny / 2);
+        let lanes = self.lanes;
         let theta = self.theta;
         let bound = if theta > 0.0 {
             theta / (1.0 - theta)
         } else {
             0.0
         };
-        let (mut pg, mut px, mut w, mut across) = (
+        let cyk = simd.splat_f64s(self.cyk);
+        // f64 per register; `lanes` is a multiple of four, so every colour's slots of a
+        // row are whole registers
+        let reg = std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>();
+        let (mut pg, mut px, mut w) = (
             std::mem::take(&mut self.pg),
             std::mem::take(&mut self.px),
             std::mem::take(&mut self.w),
-            std::mem::take(&mut self.across),
         );
+        let sy = self.sy;
         for r in 0..np {
-            let k = r * ny;
-            for (j, &q) in self.perm.iter().enumerate() {
-                pg[k + q] = g[k + j];
-                px[k + q] = x[k + j];
+            let (k, ks) = (r * ny, r * sy);
+            for (j, &q) in self.slots[k..k + ny].iter().enumerate() {
+                pg[q] = g[k + j];
+                px[q] = x[ks + j];
             }
         }
+        let mut xrow = std::mem::take(&mut self.xrow);
+        let colours: &[(usize, usize)] = if ny > 1 {
+            &[(0, lanes - 1), (lanes, 0)]
+        } else {
+            &[(0, lanes - 1)]
+        };
         let mut converged = None;
         for sweep in 1..=MAX_SWEEPS {
-            let (mut change, mut size) = (0.0f64, 0.0f64);
-            for (lo, hi) in [(0, ne), (ne, ny)] {
-                // Forward: w_r = g_r + Y x_r + c inv_{r-1} w_{r-1} on this colour's strips.
-                for r in 0..np {
-                    let k = r * ny;
-                    let acr = &mut across[..hi - lo];
-                    self.coupling_across(&px[k..k + ny], (r, np), lo, acr);
-                    let (done, cur) = w.split_at_mut(k);
-                    let out = &mut cur[lo..hi];
-                    let gr = &pg[k + lo..k + hi];
-                    if r > 0 {
-                        let prev = &done[k - ny + lo..k - ny + hi];
-                        let ci = &self.cinv_t[k - ny + lo..k - ny + hi];
-                        for a in 0..hi - lo {
-                            out[a] = gr[a] + acr[a] + ci[a] * prev[a];
-                        }
-                    } else {
-                        for a in 0..hi - lo {
-                            out[a] = gr[a] + acr[a];
-                        }
+            let mut change = simd.splat_f64s(0.0);
+            let mut size = simd.splat_f64s(0.0);
+            for &(lo, shift) in colours {
+                let col = lo / lanes;
+                let nb = lanes / reg;
+                // this colour's block (elements, registers) and the other colour's
+                let (cb, cr) = (col * np * lanes, col * np * nb);
+                let ob = (1 - col) * np * lanes;
+                let m = np * nb;
+                // Forward: w_r = g_r + Y x_r + c inv_{r-1} w_{r-1} on this colour's strips,
+                // the neighbours across read from the other colour shifted by `shift - lanes`
+                // (-1 for the even strips) and one more; the corners added to the end rows as
+                // soon as they are formed.
+                let g4 = &S::as_simd_f64s(&pg).0[cr..cr + m];
+                let ci4 = &S::as_simd_f64s(&self.cinv_t).0[cr..cr + m];
+                let off = ob + shift + lo - lanes;
+                let l4 = &S::as_simd_f64s(&px[off..]).0[..m];
+                let q4 = &S::as_simd_f64s(&px[off + 1..]).0[..m];
+                {
+                    let w4 = &mut S::as_mut_simd_f64s(&mut w).0[cr..cr + m];
+                    // the first row, then its corner; the rows after it from their previous
+                    let first = w4[..nb]
+                        .iter_mut()
+                        .zip(g4[..nb].iter().zip(l4[..nb].iter().zip(&q4[..nb])));
+                    for (o, (&g, (&l, &q))) in first {
+                        *o = simd.add_f64s(g, simd.mul_f64s(cyk, simd.add_f64s(l, q)));
+                    }
+                    if !self.g_left.is_empty() {
+                        self.gather_row(&px, 0, &mut xrow);
+                        self.corner_coupling(simd, &self.g_left, &xrow, lo, &mut w4[..nb]);
+                    }
+                    let (g, l, q, ci) = (&g4[nb..m], &l4[nb..m], &q4[nb..m], &ci4[..m - nb]);
+                    for k in 0..m - nb {
+                        let x = simd.add_f64s(g[k], simd.mul_f64s(cyk, simd.add_f64s(l[k], q[k])));
+                        w4[k + nb] = simd.add_f64s(x, simd.mul_f64s(ci[k], w4[k]));
                     }
                 }
-                // Back: x_r = inv_r w_r + c inv_r x_{r+1}, and the size of the change.
-                for r in (0..np).rev() {
-                    let k = r * ny;
-                    let (cur, next) = px.split_at_mut(k + ny);
-                    let cur = &mut cur[k + lo..k + hi];
-                    let (inv, cinv, wr) = (
-                        &self.inv_t[k + lo..k + hi],
-                        &self.cinv_t[k + lo..k + hi],
-                        &w[k + lo..k + hi],
+                if !self.g_right.is_empty() {
+                    self.gather_row(&px, np - 1, &mut xrow);
+                    let k = cb + (np - 1) * lanes;
+                    let w4 = S::as_mut_simd_f64s(&mut w[k..k + lanes]).0;
+                    self.corner_coupling(simd, &self.g_right, &xrow, lo, w4);
+                }
+                // Back: x_r = inv_r w_r + c inv_r x_{r+1}, and the size of the change; the
+                // last row first.
+                let inv4 = &S::as_simd_f64s(&self.inv_t).0[cr..cr + m];
+                let w4 = &S::as_simd_f64s(&w).0[cr..cr + m];
+                let x4 = &mut S::as_mut_simd_f64s(&mut px).0[cr..cr + m];
+                for k in (m - nb..m).rev() {
+                    let xn = simd.mul_f64s(inv4[k], w4[k]);
+                    change = simd.max_f64s(simd.abs_f64s(simd.sub_f64s(xn, x4[k])), change);
+                    size = simd.max_f64s(simd.abs_f64s(xn), size);
+                    x4[k] = xn;
+                }
+                let (inv, wr, ci) = (&inv4[..m - nb], &w4[..m - nb], &ci4[..m - nb]);
+                for k in (0..m - nb).rev() {
+                    let xn = simd.add_f64s(
+                        simd.mul_f64s(inv[k], wr[k]),
+                        simd.mul_f64s(ci[k], x4[k + nb]),
                     );
-                    if r + 1 < np {
-                        let next = &next[lo..hi];
-                        for a in 0..hi - lo {
-                            let xn = inv[a] * wr[a] + cinv[a] * next[a];
-                            let d = (xn - cur[a]).abs();
-                            change = if d > change { d } else { change };
-                            size = if xn.abs() > size { xn.abs() } else { size };
-                            cur[a] = xn;
-                        }
-                    } else {
-                        for a in 0..hi - lo {
-                            let xn = inv[a] * wr[a];
-                            let d = (xn - cur[a]).abs();
-                            change = if d > change { d } else { change };
-                            size = if xn.abs() > size { xn.abs() } else { size };
-                            cur[a] = xn;
-                        }
-                    }
-                }
-                if hi == ny || no == 0 {
-                    break;
+                    change = simd.max_f64s(simd.abs_f64s(simd.sub_f64s(xn, x4[k])), change);
+                    size = simd.max_f64s(simd.abs_f64s(xn), size);
+                    x4[k] = xn;
                 }
             }
+            let (change, size) = (lanes::max_lane(simd, change), lanes::max_lane(simd, size));
             if bound * change <= TOLERANCE * size || change == 0.0 {
                 converged = Some(sweep);
                 break;
@@ -1006,12 +1294,12 @@ impl SplitBelt {
             }
         }
         for r in 0..np {
-            let k = r * ny;
-            for (j, &q) in self.perm.iter().enumerate() {
-                x[k + j] = px[k + q];
+            let (k, ks) = (r * ny, r * sy);
+            for (j, &q) in self.slots[k..k + ny].iter().enumerate() {
+                x[ks + j] = px[q];
             }
         }
-        (self.pg, self.px, self.w, self.across) = (pg, px, w, across);
+        (self.pg, self.px, self.w, self.xrow) = (pg, px, w, xrow);
         converged.ok_or_else(|| {
             FdError::Solver(format!(
                 "split belt: the patch solve did not converge in {MAX_SWEEPS} sweeps (contraction bound {theta:e}); use the block solver"
@@ -1021,8 +1309,8 @@ impl SplitBelt {
 
     /// Physical displacement of row `i` into `out` (`ny` values).
     pub fn displacement_row(&self, i: usize, out: &mut [f64]) {
-        let ny = self.grid.ny;
-        let r = i * ny..(i + 1) * ny;
+        let (ny, sy) = (self.grid.ny, self.sy);
+        let r = i * sy..i * sy + ny;
         if self.is_exterior(i) {
             to_phys(&self.phi, &self.u[r], out);
         } else {
@@ -1032,8 +1320,7 @@ impl SplitBelt {
 
     /// Physical displacement of the patch rows, `(i - p0) * ny + j`.
     pub fn patch_displacement(&self) -> &[f64] {
-        let ny = self.grid.ny;
-        &self.u[self.p0 * ny..self.p1 * ny]
+        &self.up
     }
 
     /// Sum of the physical displacement across row `i`.
@@ -1041,9 +1328,9 @@ impl SplitBelt {
         let ny = self.grid.ny;
         if self.is_exterior(i) {
             // only the uniform mode has a non-zero sum
-            self.u[i * ny] * (ny as f64).sqrt()
+            self.u[i * self.sy] * (ny as f64).sqrt()
         } else {
-            self.u[i * ny..(i + 1) * ny].iter().sum()
+            self.u[i * self.sy..i * self.sy + ny].iter().sum()
         }
     }
 

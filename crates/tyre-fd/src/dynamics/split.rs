@@ -923,7 +923,6 @@ impl SplitBelt {
             if !exterior || ends[..e].contains(&i) {
                 continue;
             }
-            let prev = usize::MAX;
             // a neighbour's y = c2 u + v, read from (u, v) = (0, y) at the patch's end rows
             // and (0, 0) past the belt's ends
             let (lu, lv) = if i == 0 {
@@ -940,42 +939,25 @@ impl SplitBelt {
             } else {
                 (&u4[row(i + 1)], &v4[row(i + 1)])
             };
-            let (cur, pr): (&mut [S::f64s], &[S::f64s]) = if prev == usize::MAX {
-                (&mut r4[row(i)], zeros)
-            } else if prev < i {
-                let (done, cur) = r4.split_at_mut(i * sr);
-                (&mut cur[..sr], &done[row(prev)])
-            } else {
-                let (cur, rest) = r4.split_at_mut(prev * sr);
-                (&mut cur[row(i)], &rest[..sr])
-            };
-            // without a previous row its multiplier is zero
-            let pe = if prev == usize::MAX {
-                zeros
-            } else {
-                &e4[row(prev)]
-            };
             let damp = s.splat_f64s(self.damp[i]);
             let (u, v, a) = (&u4[row(i)], &v4[row(i)], &a4[row(i)]);
             let neighbours = lu.iter().zip(lv).zip(ru).zip(rv);
             let own = u.iter().zip(v).zip(a).zip(bk4);
-            let recur = pe.iter().zip(pr);
-            for (((o, (((&lu, &lv), &ru), &rv)), (((&u, &v), &a), &bk)), (&pe, &pr)) in
-                cur.iter_mut().zip(neighbours).zip(own).zip(recur)
+            for ((o, (((&lu, &lv), &ru), &rv)), (((&u, &v), &a), &bk)) in
+                r4[row(i)].iter_mut().zip(neighbours).zip(own)
             {
                 let y = s.add_f64s(s.mul_f64s(c2, u), v);
                 let left = s.add_f64s(s.mul_f64s(c2, lu), lv);
                 let right = s.add_f64s(s.mul_f64s(c2, ru), rv);
                 let d = s.add_f64s(damp, bk);
-                let mut x = s.add_f64s(
+                let x = s.add_f64s(
                     s.add_f64s(s.mul_f64s(mc0, u), s.mul_f64s(mc1, v)),
                     s.mul_f64s(mass, a),
                 );
-                x = s.sub_f64s(
+                *o = s.sub_f64s(
                     s.add_f64s(x, s.mul_f64s(d, y)),
                     s.mul_f64s(bcx, s.add_f64s(left, right)),
                 );
-                *o = s.add_f64s(x, s.mul_f64s(s.mul_f64s(c, pe), pr));
             }
         }
         // The forward recurrences from either belt end towards the patch.

@@ -23,3 +23,26 @@ pub(crate) trait Kernel<S: Simd, const I: usize, const O: usize> {
 pub(crate) fn max_lane<S: Simd>(simd: S, a: S::f64s) -> f64 {
     simd.reduce_max_f64s(a)
 }
+
+/// A register of the back recurrence of a tridiagonal LDL^T solve along x,
+/// `x = (o + c x_next) / d` (from the inverted pivot `iv`), and Newmark's update of its
+/// displacement, velocity and acceleration (`cs` = 4/dt^2, 4/dt, 2/dt); `x - x` summed into
+/// `nan` (NaN from then on when a displacement is not finite).
+pub(crate) struct BackNewmark<S: pulp::Simd> {
+    pub(crate) c: S::f64s,
+    pub(crate) cs: [S::f64s; 3],
+    pub(crate) nan: S::f64s,
+}
+
+impl<S: pulp::Simd> Kernel<S, 2, 4> for BackNewmark<S> {
+    #[inline(always)]
+    fn apply(&mut self, s: S, [x, iv]: [S::f64s; 2], [o, u, v, a]: [S::f64s; 4]) -> [S::f64s; 4] {
+        let [c0, c1, c2] = self.cs;
+        let x = s.mul_f64s(s.add_f64s(o, s.mul_f64s(self.c, x)), iv);
+        let du = s.sub_f64s(x, u);
+        let an = s.sub_f64s(s.sub_f64s(s.mul_f64s(c0, du), s.mul_f64s(c1, v)), a);
+        let vn = s.sub_f64s(s.mul_f64s(c2, du), v);
+        self.nan = s.add_f64s(self.nan, s.sub_f64s(x, x));
+        [x, x, vn, an]
+    }
+}

@@ -22,14 +22,21 @@
 //! ($LDL^T$) and solved by two recurrences. The whole state (displacement, velocity,
 //! acceleration) stays in modal coordinates; a step transforms only the rows that carry
 //! load (the contact patch) into the modes, and the caller transforms back only the rows it
-//! reads. The storage is `w[i * ny + m]`, the layout of the physical field, so each
-//! recurrence runs over x with the modes as the inner (vectorised) loop.
+//! reads. The storage is `w[i * sy + m]`, each x row's modes in `sy` slots ($n_y$ rounded up
+//! to a multiple of four, the padding zero), so that a row is whole vector registers: the
+//! step runs inside `pulp`'s runtime dispatch (AVX2 where the CPU has it), as the split
+//! belt's exterior does ([`super::split`], "In vector registers"): the right-hand side is one
+//! pass over the registers of all rows, the load's rows are taken into the modes as a sum of
+//! the cosine vectors' columns, four modes at a time, and the forward recurrence along x is
+//! one pass, the back recurrence fused with Newmark's update another. Rust does not fuse or
+//! reorder floating-point operations, so the numbers do not depend on the vector extensions.
 //!
 //! It is the same discrete system as the sparse Cholesky path, solved exactly (no iteration):
 //! the two agree to round-off (`tests/it/dynamics.rs`), while a step costs O(n) plus
 //! $2 n_p n_y^2$ for the $n_p$ loaded rows instead of a pair of sparse triangular solves.
 
 use super::belt::{BeltGrid, BeltPhysics};
+use super::lanes::{self, Kernel};
 use crate::error::FdError;
 
 /// The orthonormal cosine (DCT-II) vectors across `ny` cells, `phi[m * ny + j]` (module
@@ -69,6 +76,8 @@ pub struct ModalBelt {
     grid: BeltGrid,
     /// `phi[m * ny + j]`, orthonormal.
     phi: Vec<f64>,
+    /// The same vectors by columns, `phi_t[j * sy + m] = phi_m(j)` (zero for `m >= ny`).
+    phi_t: Vec<f64>,
     /// Eigenvalue of the y operator per mode (N/m^3).
     lambda: Vec<f64>,
     /// Mass-proportional damping coefficient per x node, (alpha + sigma_i) M.
@@ -80,17 +89,69 @@ pub struct ModalBelt {
     kw: f64,
     beta: f64,
     dt: f64,
-    /// LDL^T of each mode's tridiagonal matrix: the sub-diagonal multipliers
-    /// `l[i * ny + m]` (row i >= 1) and the inverted pivots `inv_d[i * ny + m]`.
-    l: Vec<f64>,
+    /// Coupling of neighbouring rows, `c = kappa c_x`, and `beta c_x`.
+    c: f64,
+    bcx: f64,
+    /// Slots of a row: `ny` rounded up to a multiple of four (whole vector registers).
+    sy: usize,
+    /// The diagonal that multiplies `y = 2 u / dt + v` in the right-hand side,
+    /// `(alpha + sigma_i) M + beta (K_w + lambda_m + 2 c_x)`, per node `i * sy + m`.
+    ydiag: Vec<f64>,
+    /// LDL^T of each mode's tridiagonal matrix (off-diagonal `-c`): the inverted pivots
+    /// `inv_d[i * sy + m]` (zero on the padding).
     inv_d: Vec<f64>,
     u: Vec<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
     rhs: Vec<f64>,
-    y: Vec<f64>,
-    /// The loaded rows of the current step in modal coordinates.
+    /// One row of zeros (the missing neighbour of an end row), and one of scratch (a load
+    /// row in modes).
+    zeros: Vec<f64>,
     fh: Vec<f64>,
+    /// The vector extensions the step runs with.
+    arch: pulp::Arch,
+}
+
+/// One step of the modal belt as a [`pulp::WithSimd`] operation, so that the whole step is
+/// inlined into, and compiled for, the vector extensions the CPU has.
+struct StepOp<'a> {
+    belt: &'a mut ModalBelt,
+    f_rows: &'a [f64],
+    first_row: usize,
+}
+
+impl pulp::WithSimd for StepOp<'_> {
+    type Output = Result<(), FdError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
+        self.belt.step_inner(simd, self.f_rows, self.first_row)
+    }
+}
+
+/// The right-hand side of one register of a row,
+/// `M (c0 u + c1 v + a) + d y - beta c_x (y_{i-1} + y_{i+1})` with `y = c2 u + v`
+/// (`k = [M c0, M c1, M, beta c_x, c2]`, `d` the row's `ydiag`), from the row's `u`, `v`,
+/// `a` and its neighbours' `u`, `v`.
+#[inline(always)]
+fn rhs_register<S: pulp::Simd>(
+    s: S,
+    k: [S::f64s; 5],
+    [u, v, a, d]: [S::f64s; 4],
+    [lu, lv, ru, rv]: [S::f64s; 4],
+) -> S::f64s {
+    let [mc0, mc1, mass, bcx, c2] = k;
+    let y = s.add_f64s(s.mul_f64s(c2, u), v);
+    let left = s.add_f64s(s.mul_f64s(c2, lu), lv);
+    let right = s.add_f64s(s.mul_f64s(c2, ru), rv);
+    let x = s.add_f64s(
+        s.add_f64s(s.mul_f64s(mc0, u), s.mul_f64s(mc1, v)),
+        s.mul_f64s(mass, a),
+    );
+    s.sub_f64s(
+        s.add_f64s(x, s.mul_f64s(d, y)),
+        s.mul_f64s(bcx, s.add_f64s(left, right)),
+    )
 }
 
 impl ModalBelt {
@@ -100,28 +161,34 @@ impl ModalBelt {
         super::belt::check_belt(&grid, phys, dt)?;
         super::belt::check_stiffness(kd_x, grid.nx)?;
         let (nx, ny) = (grid.nx, grid.ny);
+        let sy = ny.next_multiple_of(4);
         let phi = cosine_modes(ny);
+        let mut phi_t = vec![0.0; ny * sy];
+        for m in 0..ny {
+            for j in 0..ny {
+                phi_t[j * sy + m] = phi[m * ny + j];
+            }
+        }
         let lambda = mode_eigenvalues(&grid, phys);
         let mass = phys.mass_per_area;
         let damp: Vec<f64> = (0..nx)
             .map(|i| (phys.alpha + phys.sponge.get(i).copied().unwrap_or(0.0)) * mass)
             .collect();
         let cx = phys.tension_x / (grid.dx * grid.dx);
+        let kw = phys.sidewall_stiffness;
         let kscale = 1.0 + 2.0 * phys.beta / dt;
-        let off = -kscale * cx;
-        let mut l = vec![0.0; nx * ny];
-        let mut inv_d = vec![0.0; nx * ny];
+        let c = kscale * cx;
+        let mut inv_d = vec![0.0; nx * sy];
+        let mut ydiag = vec![0.0; nx * sy];
         for i in 0..nx {
             let base = mass * 4.0 / (dt * dt) + 2.0 * damp[i] / dt + kd_x[i];
             for m in 0..ny {
-                let diag = kscale * (2.0 * cx + phys.sidewall_stiffness + lambda[m]) + base;
-                let k = i * ny + m;
+                let diag = kscale * (2.0 * cx + kw + lambda[m]) + base;
+                let k = i * sy + m;
                 let pivot = if i == 0 {
                     diag
                 } else {
-                    let lm = off * inv_d[k - ny];
-                    l[k] = lm;
-                    diag - lm * off
+                    diag - c * c * inv_d[k - sy]
                 };
                 if !(pivot.is_finite() && pivot > 0.0) {
                     return Err(FdError::Solver(format!(
@@ -129,28 +196,34 @@ impl ModalBelt {
                     )));
                 }
                 inv_d[k] = 1.0 / pivot;
+                ydiag[k] = damp[i] + phys.beta * (kw + lambda[m] + 2.0 * cx);
             }
         }
-        let n = grid.len();
+        let n = nx * sy;
         Ok(Self {
             grid,
             phi,
+            phi_t,
             lambda,
             damp,
             kd: kd_x.to_vec(),
             mass,
             cx,
-            kw: phys.sidewall_stiffness,
+            kw,
             beta: phys.beta,
             dt,
-            l,
+            c,
+            bcx: phys.beta * cx,
+            sy,
+            ydiag,
             inv_d,
             u: vec![0.0; n],
             v: vec![0.0; n],
             a: vec![0.0; n],
             rhs: vec![0.0; n],
-            y: vec![0.0; n],
-            fh: Vec::new(),
+            zeros: vec![0.0; sy],
+            fh: vec![0.0; sy],
+            arch: pulp::Arch::new(),
         })
     }
 
@@ -212,19 +285,20 @@ impl ModalBelt {
         let mut k0v = vec![0.0; n];
         self.apply_k0_modal(&uh, &mut k0u);
         self.apply_k0_modal(&vh, &mut k0v);
+        let sy = self.sy;
         for i in 0..self.grid.nx {
             for m in 0..ny {
-                let k = i * ny + m;
-                self.a[k] = (fh[k]
+                let (k, ks) = (i * ny + m, i * sy + m);
+                self.a[ks] = (fh[k]
                     - self.damp[i] * vh[k]
                     - self.beta * k0v[k]
                     - k0u[k]
                     - self.kd[i] * uh[k])
                     / self.mass;
+                self.u[ks] = uh[k];
+                self.v[ks] = vh[k];
             }
         }
-        self.u = uh;
-        self.v = vh;
         Ok(())
     }
 
@@ -240,111 +314,188 @@ impl ModalBelt {
                 reason: "load rows do not fit the belt grid",
             });
         }
+        // compiled for the CPU's vector extensions where it has them (the same operations in
+        // the same order: the results do not depend on it)
+        let arch = self.arch;
+        arch.dispatch(StepOp {
+            belt: self,
+            f_rows,
+            first_row,
+        })
+    }
+
+    #[inline(always)]
+    fn step_inner<S: pulp::Simd>(
+        &mut self,
+        simd: S,
+        f_rows: &[f64],
+        first_row: usize,
+    ) -> Result<(), FdError> {
         let dt = self.dt;
-        let (c0, c1, c2) = (4.0 / (dt * dt), 4.0 / dt, 2.0 / dt);
-        let (mass, beta, cx, kw) = (self.mass, self.beta, self.cx, self.kw);
-        // The load rows in modal coordinates.
-        let mut fh = std::mem::take(&mut self.fh);
-        fh.resize(f_rows.len(), 0.0);
-        for (row, out) in f_rows.chunks_exact(ny).zip(fh.chunks_exact_mut(ny)) {
-            self.row_to_modes(row, out);
-        }
-        let loaded = first_row..first_row + f_rows.len() / ny;
-        // y = c2 u + v, the velocity-like vector the damping acts on.
-        for ((y, &u), &v) in self.y.iter_mut().zip(&self.u).zip(&self.v) {
-            *y = c2 * u + v;
-        }
-        // One sweep up x: the right-hand side of row i,
-        //   M (c0 u + c1 v + a) + (alpha + sigma_i) M y + beta (K_x + lambda) y + f,
-        // and at once the forward recurrence of the LDL^T solve, modes innermost.
+        let cs = (4.0 / (dt * dt), 4.0 / dt, 2.0 / dt);
         let mut rhs = std::mem::take(&mut self.rhs);
-        let zero_row = vec![0.0; ny];
-        for i in 0..nx {
-            let r = i * ny..(i + 1) * ny;
-            let y_left = if i > 0 {
-                &self.y[r.start - ny..r.start]
-            } else {
-                &zero_row[..]
-            };
-            let y_right = if i + 1 < nx {
-                &self.y[r.end..r.end + ny]
-            } else {
-                &zero_row[..]
-            };
-            let damp = self.damp[i];
-            let (done, rest) = rhs.split_at_mut(r.start);
-            let out = &mut rest[..ny];
-            let prev = if i > 0 {
-                &done[r.start - ny..]
-            } else {
-                &zero_row[..]
-            };
-            let l = &self.l[r.clone()];
-            let (u, v, a, y) = (
-                &self.u[r.clone()],
-                &self.v[r.clone()],
-                &self.a[r.clone()],
-                &self.y[r.clone()],
-            );
-            for m in 0..ny {
-                let k0y = (kw + self.lambda[m]) * y[m] + cx * (2.0 * y[m] - y_left[m] - y_right[m]);
-                out[m] = mass * (c0 * u[m] + c1 * v[m] + a[m]) + damp * y[m] + beta * k0y
-                    - l[m] * prev[m];
-            }
-            if loaded.contains(&i) {
-                let f = &fh[(i - first_row) * ny..(i - first_row + 1) * ny];
-                for m in 0..ny {
-                    out[m] += f[m];
-                }
+        self.right_hand_side(simd, &mut rhs, cs);
+        self.add_loads(simd, &mut rhs, f_rows, first_row);
+        // The forward recurrence up x, rhs_i += (c / d_{i-1}) rhs_{i-1}, register by register
+        // (slices cut to the loop's length, so that no index is checked in it).
+        let sr = self.sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let n4 = self.grid.nx * sr;
+        {
+            let c = simd.splat_f64s(self.c);
+            let r4 = &mut S::as_mut_simd_f64s(&mut rhs).0[..n4];
+            let e4 = &S::as_simd_f64s(&self.inv_d).0[..n4.saturating_sub(sr)];
+            for k in 0..e4.len() {
+                let (p, m) = (r4[k], simd.mul_f64s(c, e4[k]));
+                r4[k + sr] = simd.add_f64s(r4[k + sr], simd.mul_f64s(m, p));
             }
         }
-        self.fh = fh;
-        // One sweep down x: the backward recurrence, then the Newmark update of the row.
-        for i in (0..nx).rev() {
-            let r = i * ny..(i + 1) * ny;
-            let (cur, next) = rhs.split_at_mut(r.end);
-            let cur = &mut cur[r.start..];
-            let inv = &self.inv_d[r.clone()];
-            if i + 1 < nx {
-                let l = &self.l[r.end..r.end + ny];
-                let next = &next[..ny];
-                for m in 0..ny {
-                    cur[m] = cur[m] * inv[m] - l[m] * next[m];
-                }
-            } else {
-                for m in 0..ny {
-                    cur[m] *= inv[m];
-                }
-            }
-            let (u, v, a) = (
-                &mut self.u[r.clone()],
-                &mut self.v[r.clone()],
-                &mut self.a[r.clone()],
-            );
-            for m in 0..ny {
-                let un = cur[m];
-                let du = un - u[m];
-                let an = c0 * du - c1 * v[m] - a[m];
-                v[m] = c2 * du - v[m];
-                a[m] = an;
-                u[m] = un;
-            }
-        }
+        let finite = self.back_newmark(simd, &mut rhs, cs);
         self.rhs = rhs;
-        if let Some(k) = self.u.iter().position(|v| !v.is_finite()) {
+        if let Some(k) = (!finite)
+            .then(|| self.u.iter().position(|v| !v.is_finite()))
+            .flatten()
+        {
             return Err(FdError::NonFinite {
                 what: "belt displacement",
-                index: k,
+                index: k / self.sy * self.grid.ny + k % self.sy,
             });
         }
         Ok(())
     }
 
+    /// The right-hand side of every row in modes ([`rhs_register`]), the rows between the
+    /// belt's end rows in one pass over their registers, the end rows with zero beyond them.
+    #[inline(always)]
+    fn right_hand_side<S: pulp::Simd>(&self, s: S, rhs: &mut [f64], (c0, c1, c2): (f64, f64, f64)) {
+        let nx = self.grid.nx;
+        let sr = self.sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let k = [self.mass * c0, self.mass * c1, self.mass, self.bcx, c2].map(|x| s.splat_f64s(x));
+        let r4 = S::as_mut_simd_f64s(rhs).0;
+        let (u4, v4, a4, d4) = (
+            S::as_simd_f64s(&self.u).0,
+            S::as_simd_f64s(&self.v).0,
+            S::as_simd_f64s(&self.a).0,
+            S::as_simd_f64s(&self.ydiag).0,
+        );
+        if nx > 2 {
+            let (a, b) = (sr, (nx - 1) * sr);
+            let own = u4[a..b].iter().zip(&v4[a..b]).zip(&a4[a..b]).zip(&d4[a..b]);
+            let sides = u4[..b - sr]
+                .iter()
+                .zip(&v4[..b - sr])
+                .zip(u4[a + sr..].iter().zip(&v4[a + sr..]));
+            for (o, ((((&u, &v), &a), &d), ((&lu, &lv), (&ru, &rv)))) in
+                r4[a..b].iter_mut().zip(own.zip(sides))
+            {
+                *o = rhs_register(s, k, [u, v, a, d], [lu, lv, ru, rv]);
+            }
+        }
+        let zeros = &S::as_simd_f64s(&self.zeros).0[..sr];
+        let ends: &[usize] = match nx {
+            0 => &[],
+            1 => &[0],
+            _ => &[0, nx - 1],
+        };
+        for &i in ends {
+            let row = |i: usize| i * sr..(i + 1) * sr;
+            let (lu, lv) = if i == 0 {
+                (zeros, zeros)
+            } else {
+                (&u4[row(i - 1)], &v4[row(i - 1)])
+            };
+            let (ru, rv) = if i + 1 == nx {
+                (zeros, zeros)
+            } else {
+                (&u4[row(i + 1)], &v4[row(i + 1)])
+            };
+            for b in 0..sr {
+                let q = i * sr + b;
+                r4[q] = rhs_register(
+                    s,
+                    k,
+                    [u4[q], v4[q], a4[q], d4[q]],
+                    [lu[b], lv[b], ru[b], rv[b]],
+                );
+            }
+        }
+    }
+
+    /// Adds the load rows `f_rows` from x row `first_row` on, taken into the modes, to `rhs`:
+    /// `f_hat = sum_j f_j phi_t[j]`, the columns of the cosine vectors summed in the order
+    /// of `j`, four modes at a time.
+    #[inline(always)]
+    fn add_loads<S: pulp::Simd>(
+        &mut self,
+        s: S,
+        rhs: &mut [f64],
+        f_rows: &[f64],
+        first_row: usize,
+    ) {
+        let (ny, sy) = (self.grid.ny, self.sy);
+        let sr = sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let cols = S::as_simd_f64s(&self.phi_t).0;
+        let fh = &mut S::as_mut_simd_f64s(&mut self.fh).0[..sr];
+        let r4 = S::as_mut_simd_f64s(rhs).0;
+        for (r, f) in f_rows.chunks_exact(ny).enumerate() {
+            fh.fill(s.splat_f64s(0.0));
+            for (j, &fj) in f.iter().enumerate() {
+                let w = s.splat_f64s(fj);
+                for (o, &p) in fh.iter_mut().zip(&cols[j * sr..(j + 1) * sr]) {
+                    *o = s.add_f64s(*o, s.mul_f64s(p, w));
+                }
+            }
+            let row = (first_row + r) * sr;
+            for (o, &x) in r4[row..row + sr].iter_mut().zip(&*fh) {
+                *o = s.add_f64s(*o, x);
+            }
+        }
+    }
+
+    /// The back recurrence down x fused with Newmark's update of each row as it is solved
+    /// ([`lanes::BackNewmark`]); false when a displacement is not finite.
+    #[inline(always)]
+    fn back_newmark<S: pulp::Simd>(&mut self, s: S, rhs: &mut [f64], cs: (f64, f64, f64)) -> bool {
+        let sr = self.sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let n4 = self.grid.nx * sr;
+        if n4 == 0 {
+            return true;
+        }
+        let (c0, c1, c2) = cs;
+        let mut kernel = lanes::BackNewmark::<S> {
+            c: s.splat_f64s(self.c),
+            cs: [c0, c1, c2].map(|c| s.splat_f64s(c)),
+            nan: s.splat_f64s(0.0),
+        };
+        let x4 = &mut S::as_mut_simd_f64s(rhs).0[..n4];
+        let (u4, v4, a4) = (
+            &mut S::as_mut_simd_f64s(&mut self.u).0[..n4],
+            &mut S::as_mut_simd_f64s(&mut self.v).0[..n4],
+            &mut S::as_mut_simd_f64s(&mut self.a).0[..n4],
+        );
+        let iv4 = &S::as_simd_f64s(&self.inv_d).0[..n4];
+        let zeros = &S::as_simd_f64s(&self.zeros).0[..sr];
+        // the last row (nothing beyond it), then each register from the one a row on
+        for (b, &next) in zeros.iter().enumerate() {
+            let k = n4 - sr + b;
+            let [x, u, v, a] = kernel.apply(s, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
+            (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
+        }
+        let m = n4 - sr;
+        let (iv4, u4, v4, a4) = (&iv4[..m], &mut u4[..m], &mut v4[..m], &mut a4[..m]);
+        for k in (0..m).rev() {
+            let next = x4[k + sr];
+            let [x, u, v, a] = kernel.apply(s, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
+            (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
+        }
+        // NaN anywhere in `nan` makes the sum NaN
+        s.reduce_sum_f64s(kernel.nan).is_finite()
+    }
+
     /// Physical displacement of x rows `first_row ..` into `out` (`(i - first_row) * ny + j`).
     pub fn displacement_rows(&self, first_row: usize, out: &mut [f64]) {
-        let ny = self.grid.ny;
+        let (ny, sy) = (self.grid.ny, self.sy);
         for (r, row) in out.chunks_exact_mut(ny).enumerate() {
-            let k = (first_row + r) * ny;
+            let k = (first_row + r) * sy;
             self.modes_to_row(&self.u[k..k + ny], row);
         }
     }
@@ -352,8 +503,7 @@ impl ModalBelt {
     /// Sum of the physical displacement across x row `i`, $\sum_j w_{ij}$: only the uniform
     /// mode has a non-zero sum, so this is $\sqrt{n_y}\ \hat w_{i0}$ (no transform).
     pub fn row_sum(&self, i: usize) -> f64 {
-        let ny = self.grid.ny;
-        self.u[i * ny] * (ny as f64).sqrt()
+        self.u[i * self.sy] * (self.grid.ny as f64).sqrt()
     }
 
     /// The whole physical displacement field, `i * ny + j`.

@@ -215,28 +215,6 @@ fn newmark(u: &mut [f64], v: &mut [f64], a: &mut [f64], x: &[f64], cs: (f64, f64
     finite
 }
 
-/// A row of the exteriors' back recurrences, `x = (o + c x_next) / d`, and Newmark's update
-/// of its displacement, velocity and acceleration (`cs` = 4/dt^2, 4/dt, 2/dt); `x - x`
-/// summed into `nan` (NaN from then on when a displacement is not finite).
-struct BackNewmark<S: pulp::Simd> {
-    c: S::f64s,
-    cs: [S::f64s; 3],
-    nan: S::f64s,
-}
-
-impl<S: pulp::Simd> lanes::Kernel<S, 2, 4> for BackNewmark<S> {
-    #[inline(always)]
-    fn apply(&mut self, s: S, [x, iv]: [S::f64s; 2], [o, u, v, a]: [S::f64s; 4]) -> [S::f64s; 4] {
-        let [c0, c1, c2] = self.cs;
-        let x = s.mul_f64s(s.add_f64s(o, s.mul_f64s(self.c, x)), iv);
-        let du = s.sub_f64s(x, u);
-        let an = s.sub_f64s(s.sub_f64s(s.mul_f64s(c0, du), s.mul_f64s(c1, v)), a);
-        let vn = s.sub_f64s(s.mul_f64s(c2, du), v);
-        self.nan = s.add_f64s(self.nan, s.sub_f64s(x, x));
-        [x, x, vn, an]
-    }
-}
-
 /// One step of the split belt as a [`pulp::WithSimd`] operation, so that the whole step is
 /// inlined into, and compiled for, the vector extensions the CPU has.
 struct StepOp<'a> {
@@ -1046,7 +1024,7 @@ impl SplitBelt {
     ) -> bool {
         let (nx, ny, p0, p1, sy) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.sy);
         let (c0, c1, c2) = cs;
-        let mut kernel = BackNewmark::<S> {
+        let mut kernel = lanes::BackNewmark::<S> {
             c: simd.splat_f64s(self.c),
             cs: [c0, c1, c2].map(|c| simd.splat_f64s(c)),
             nan: simd.splat_f64s(0.0),

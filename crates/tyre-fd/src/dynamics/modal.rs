@@ -76,8 +76,10 @@ pub struct ModalBelt {
     grid: BeltGrid,
     /// `phi[m * ny + j]`, orthonormal.
     phi: Vec<f64>,
-    /// The same vectors by columns, `phi_t[j * sy + m] = phi_m(j)` (zero for `m >= ny`).
-    phi_t: Vec<f64>,
+    /// The same vectors by registers of the step's vector width `w` (four modes with AVX2):
+    /// `phi_r[(b * ny + j) * w + l] = phi_{b w + l}(j)` (zero for modes past `ny`), so that
+    /// register `b` of a row's modes is a sum over `ny` consecutive registers.
+    phi_r: Vec<f64>,
     /// Eigenvalue of the y operator per mode (N/m^3).
     lambda: Vec<f64>,
     /// Mass-proportional damping coefficient per x node, (alpha + sigma_i) M.
@@ -104,12 +106,22 @@ pub struct ModalBelt {
     v: Vec<f64>,
     a: Vec<f64>,
     rhs: Vec<f64>,
-    /// One row of zeros (the missing neighbour of an end row), and one of scratch (a load
-    /// row in modes).
+    /// One row of zeros (the missing neighbour of an end row).
     zeros: Vec<f64>,
-    fh: Vec<f64>,
     /// The vector extensions the step runs with.
     arch: pulp::Arch,
+}
+
+/// The number of `f64` in a vector register of the vector extensions `pulp` dispatches to.
+struct Width;
+
+impl pulp::WithSimd for Width {
+    type Output = usize;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> usize {
+        std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>()
+    }
 }
 
 /// One step of the modal belt as a [`pulp::WithSimd`] operation, so that the whole step is
@@ -163,10 +175,12 @@ impl ModalBelt {
         let (nx, ny) = (grid.nx, grid.ny);
         let sy = ny.next_multiple_of(4);
         let phi = cosine_modes(ny);
-        let mut phi_t = vec![0.0; ny * sy];
+        let arch = pulp::Arch::new();
+        let w = arch.dispatch(Width);
+        let mut phi_r = vec![0.0; ny * sy];
         for m in 0..ny {
             for j in 0..ny {
-                phi_t[j * sy + m] = phi[m * ny + j];
+                phi_r[((m / w) * ny + j) * w + m % w] = phi[m * ny + j];
             }
         }
         let lambda = mode_eigenvalues(&grid, phys);
@@ -203,7 +217,7 @@ impl ModalBelt {
         Ok(Self {
             grid,
             phi,
-            phi_t,
+            phi_r,
             lambda,
             damp,
             kd: kd_x.to_vec(),
@@ -222,8 +236,7 @@ impl ModalBelt {
             a: vec![0.0; n],
             rhs: vec![0.0; n],
             zeros: vec![0.0; sy],
-            fh: vec![0.0; sy],
-            arch: pulp::Arch::new(),
+            arch,
         })
     }
 
@@ -421,32 +434,23 @@ impl ModalBelt {
     }
 
     /// Adds the load rows `f_rows` from x row `first_row` on, taken into the modes, to `rhs`:
-    /// `f_hat = sum_j f_j phi_t[j]`, the columns of the cosine vectors summed in the order
+    /// `f_hat = sum_j f_j phi(j)`, the columns of the cosine vectors summed in the order
     /// of `j`, four modes at a time.
     #[inline(always)]
-    fn add_loads<S: pulp::Simd>(
-        &mut self,
-        s: S,
-        rhs: &mut [f64],
-        f_rows: &[f64],
-        first_row: usize,
-    ) {
+    fn add_loads<S: pulp::Simd>(&self, s: S, rhs: &mut [f64], f_rows: &[f64], first_row: usize) {
         let (ny, sy) = (self.grid.ny, self.sy);
         let sr = sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
-        let cols = S::as_simd_f64s(&self.phi_t).0;
-        let fh = &mut S::as_mut_simd_f64s(&mut self.fh).0[..sr];
+        let cols = S::as_simd_f64s(&self.phi_r).0;
         let r4 = S::as_mut_simd_f64s(rhs).0;
         for (r, f) in f_rows.chunks_exact(ny).enumerate() {
-            fh.fill(s.splat_f64s(0.0));
-            for (j, &fj) in f.iter().enumerate() {
-                let w = s.splat_f64s(fj);
-                for (o, &p) in fh.iter_mut().zip(&cols[j * sr..(j + 1) * sr]) {
-                    *o = s.add_f64s(*o, s.mul_f64s(p, w));
-                }
-            }
             let row = (first_row + r) * sr;
-            for (o, &x) in r4[row..row + sr].iter_mut().zip(&*fh) {
-                *o = s.add_f64s(*o, x);
+            for (o, col) in r4[row..row + sr].iter_mut().zip(cols.chunks_exact(ny)) {
+                // one register of the modes, column by column, held in a register
+                let mut fh = s.splat_f64s(0.0);
+                for (&fj, &p) in f.iter().zip(col) {
+                    fh = s.add_f64s(fh, s.mul_f64s(p, s.splat_f64s(fj)));
+                }
+                *o = s.add_f64s(*o, fh);
             }
         }
     }

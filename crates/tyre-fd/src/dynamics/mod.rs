@@ -218,7 +218,10 @@
 //! `cargo bench -p tyre-fd --bench belt_dynamics` (1 mm grid over 1 m, 14 strips: 14,014
 //! unknowns; 50 km/h, $\Delta t = 72\ \mu$s, 13,889 steps a simulated second; one core,
 //! faer sequential), all rows from one run on the 2-core build machine with nothing else
-//! running (load 1.0 before and after: the bench itself). Wall times on this virtual
+//! running (load 1.0 before and after: the bench itself), except the modal step and the
+//! linear 1 s run, measured after the modal path's rows were padded to whole registers
+//! (`cargo bench -p tyre-fd --bench belt_dynamics -- --warm-up-time 1 --measurement-time 3
+//! 'modal_linear_2d_step$|linear_2d_run_1s'`, load 1.0 before, 1.35 after). Wall times on this virtual
 //! machine vary by up to two times from one run to the next (the rows' own confidence
 //! intervals reach 20 %; an earlier session measured the modal step at 0.060 ms, a later one
 //! at 0.246 ms), so compare rows within the table, not across sessions:
@@ -227,7 +230,7 @@
 //! |---|---|---|
 //! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.543 ms | 1,840 |
 //! | linear 2-D step, sparse Cholesky (constant factor) | 1.02 ms | 980 |
-//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.162 ms | 6,180 |
+//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.109 ms | 9,190 |
 //! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 5.18 ms | 193 |
 //! | moving-stiffness 2-D step, block factor (patch rows refactored) | 1.13 ms | 885 |
 //! | one block solve (two block sweeps, the block path's floor) | 0.577 ms | 1,730 |
@@ -235,15 +238,20 @@
 //! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.168 ms | 5,950 |
 //! | moving-stiffness 1-D step, block factor | 0.127 ms | 7,900 |
 //! | moving-stiffness 1-D step, split belt (the default; one sweep) | 0.037 ms | 27,200 |
-//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 3.84 s | 3,610 |
+//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 1.53 s | 9,090 |
 //! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 1.35 s | 1,030 |
 //! | moving 2-D, 1 s of rolling end to end, split belt (13,889 steps) | 1.99 s | 6,990 |
 //!
 //! The end-to-end figures include the penetration of 14 tracks, the force and probe outputs
 //! and the set-up (static start, factorization). The split belt's moving 2-D step is 6.8
 //! times faster than the block factor's and 31 times faster than the sparse Cholesky's, and
-//! costs about one modal step (1.02; the modal path's rows are not yet padded to whole
-//! registers, and the moving belt's 1 s run is now the faster of the two). Against the split
+//! costs 1.5 modal steps. The modal step runs in the split belt's register layout
+//! ([`modal`]: rows of four-slot registers, the right-hand side one pass, the forward
+//! recurrence one, the back one fused with Newmark's update, inside pulp's dispatch): 3.98
+//! times fewer instructions than before (callgrind on a driver of the bench's grid with 99
+//! loaded rows, the difference of 400 and 200 steps: 1.146 million a step before, 0.288
+//! million now), 0.109 ms against 0.162 ms in the table before, and the linear 1 s run
+//! 1.53 s against 3.84 s. Against the split
 //! belt before its passes were written over vector registers (`split.rs`, "In vector
 //! registers"), the step takes 2.8 times fewer instructions (`valgrind --tool=callgrind` on
 //! a driver of 200 of the bench's steps: 1.58 million a step before, 0.556 million now).

@@ -177,6 +177,8 @@ impl ModalBelt {
         let phi = cosine_modes(ny);
         let arch = pulp::Arch::new();
         let w = arch.dispatch(Width);
+        // (pulp's x86-v3 registers hold at most four f64, so a row is whole registers)
+        debug_assert_eq!(sy % w, 0);
         let mut phi_r = vec![0.0; ny * sy];
         for m in 0..ny {
             for j in 0..ny {

@@ -118,7 +118,7 @@
 //!   discrete system exactly in cosine modes across the belt: $n_y$ tridiagonal systems
 //!   along x, factored once, two recurrences a step, the state kept in modal coordinates
 //!   (only the patch rows' load is transformed each step). It equals the sparse path to
-//!   round-off (2.7e-14 over 400 steps, `tests/it/dynamics.rs`) at a fifth of its cost.
+//!   round-off (3.5e-14 over 400 steps, `tests/it/dynamics.rs`) at about a ninth of its cost.
 //! - Moving stiffness (1-D, 2-D): only the diagonal at the contact nodes changes, and only on
 //!   the rows under the patch. The default ([`BeltSolver::Auto`] = [`BeltSolver::Split`])
 //!   splits the belt at the patch ([`split::SplitBelt`]): outside the patch rows the belt is
@@ -197,7 +197,7 @@
 //!   and displacement equal the static solution of the mean load $(E^\ast /D)\ g(w_s)$
 //!   ($g$ the road's mean penetration at depth $w_s$) to 1.3e-9 and 8e-12.
 //! - Solvers: the modal path, the block factor and the split belt each equal the sparse
-//!   Cholesky to round-off (2.7e-14, 4.2e-14 and 8e-14 over hundreds of steps).
+//!   Cholesky to round-off (3.5e-14, 4.2e-14 and 8e-14 over hundreds of steps).
 //! - Sponge: the energy a pulse from the patch centre sends back into the central 0.5 m
 //!   within 40 ms is 1.3e-5 of the pulse energy with the sponge, 0.24 with rigid ends.
 //!

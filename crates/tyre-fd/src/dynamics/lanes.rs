@@ -1,4 +1,5 @@
-//! Per-register kernels of the split belt's step, in the CPU's vector registers.
+//! Per-register kernels of the split and the modal belt's steps, in the CPU's vector
+//! registers.
 //!
 //! The belt's rows are short (one value per strip or mode, 14 on the default grid): too
 //! short for the compiler's loop vectoriser, which either leaves them scalar or vectorises
@@ -45,4 +46,29 @@ impl<S: pulp::Simd> Kernel<S, 2, 4> for BackNewmark<S> {
         self.nan = s.add_f64s(self.nan, s.sub_f64s(x, x));
         [x, x, vn, an]
     }
+}
+
+/// The right-hand side of one register of a row,
+/// `M (c0 u + c1 v + a) + d y - beta c_x (y_{i-1} + y_{i+1})` with `y = c2 u + v`
+/// (`k = [M c0, M c1, M, beta c_x, c2]`, `d` the row's damping and contact diagonal), from the row's `u`, `v`,
+/// `a` and its neighbours' `u`, `v`.
+#[inline(always)]
+pub(crate) fn rhs_register<S: pulp::Simd>(
+    s: S,
+    k: [S::f64s; 5],
+    [u, v, a, d]: [S::f64s; 4],
+    [lu, lv, ru, rv]: [S::f64s; 4],
+) -> S::f64s {
+    let [mc0, mc1, mass, bcx, c2] = k;
+    let y = s.add_f64s(s.mul_f64s(c2, u), v);
+    let left = s.add_f64s(s.mul_f64s(c2, lu), lv);
+    let right = s.add_f64s(s.mul_f64s(c2, ru), rv);
+    let x = s.add_f64s(
+        s.add_f64s(s.mul_f64s(mc0, u), s.mul_f64s(mc1, v)),
+        s.mul_f64s(mass, a),
+    );
+    s.sub_f64s(
+        s.add_f64s(x, s.mul_f64s(d, y)),
+        s.mul_f64s(bcx, s.add_f64s(left, right)),
+    )
 }

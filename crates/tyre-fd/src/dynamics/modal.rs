@@ -36,7 +36,7 @@
 //! $2 n_p n_y^2$ for the $n_p$ loaded rows instead of a pair of sparse triangular solves.
 
 use super::belt::{BeltGrid, BeltPhysics};
-use super::lanes::{self, Kernel};
+use super::lanes::{self, Kernel, rhs_register};
 use crate::error::FdError;
 
 /// The orthonormal cosine (DCT-II) vectors across `ny` cells, `phi[m * ny + j]` (module
@@ -139,31 +139,6 @@ impl pulp::WithSimd for StepOp<'_> {
     fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
         self.belt.step_inner(simd, self.f_rows, self.first_row)
     }
-}
-
-/// The right-hand side of one register of a row,
-/// `M (c0 u + c1 v + a) + d y - beta c_x (y_{i-1} + y_{i+1})` with `y = c2 u + v`
-/// (`k = [M c0, M c1, M, beta c_x, c2]`, `d` the row's `ydiag`), from the row's `u`, `v`,
-/// `a` and its neighbours' `u`, `v`.
-#[inline(always)]
-fn rhs_register<S: pulp::Simd>(
-    s: S,
-    k: [S::f64s; 5],
-    [u, v, a, d]: [S::f64s; 4],
-    [lu, lv, ru, rv]: [S::f64s; 4],
-) -> S::f64s {
-    let [mc0, mc1, mass, bcx, c2] = k;
-    let y = s.add_f64s(s.mul_f64s(c2, u), v);
-    let left = s.add_f64s(s.mul_f64s(c2, lu), lv);
-    let right = s.add_f64s(s.mul_f64s(c2, ru), rv);
-    let x = s.add_f64s(
-        s.add_f64s(s.mul_f64s(mc0, u), s.mul_f64s(mc1, v)),
-        s.mul_f64s(mass, a),
-    );
-    s.sub_f64s(
-        s.add_f64s(x, s.mul_f64s(d, y)),
-        s.mul_f64s(bcx, s.add_f64s(left, right)),
-    )
 }
 
 impl ModalBelt {
@@ -378,7 +353,7 @@ impl ModalBelt {
         Ok(())
     }
 
-    /// The right-hand side of every row in modes ([`rhs_register`]), the rows between the
+    /// The right-hand side of every row in modes ([`lanes::rhs_register`]), the rows between the
     /// belt's end rows in one pass over their registers, the end rows with zero beyond them.
     #[inline(always)]
     fn right_hand_side<S: pulp::Simd>(&self, s: S, rhs: &mut [f64], (c0, c1, c2): (f64, f64, f64)) {

@@ -73,7 +73,7 @@
 //! or without the vector extensions.
 
 use super::belt::{BeltGrid, BeltPhysics};
-use super::lanes::{self, Kernel};
+use super::lanes::{self, Kernel, rhs_register};
 use super::modal::{cosine_modes, mode_eigenvalues};
 use crate::error::FdError;
 
@@ -846,14 +846,8 @@ impl SplitBelt {
     ) {
         let (nx, p0, p1, s) = (self.grid.nx, self.p0, self.p1, simd);
         let sr = self.sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
-        let (mc0, mc1, mass, bcx, c2, c) = (
-            s.splat_f64s(self.mass * c0),
-            s.splat_f64s(self.mass * c1),
-            s.splat_f64s(self.mass),
-            s.splat_f64s(self.bcx),
-            s.splat_f64s(c2),
-            s.splat_f64s(self.c),
-        );
+        let k = [self.mass * c0, self.mass * c1, self.mass, self.bcx, c2].map(|x| s.splat_f64s(x));
+        let c = s.splat_f64s(self.c);
         let r4 = S::as_mut_simd_f64s(rhs).0;
         let (u4, v4, a4, e4) = (
             S::as_simd_f64s(&self.u).0,
@@ -881,17 +875,7 @@ impl SplitBelt {
             for (o, ((((&u, &v), &a), &d), ((&lu, &lv), (&ru, &rv)))) in
                 r4[a..b].iter_mut().zip(own.zip(sides))
             {
-                let y = s.add_f64s(s.mul_f64s(c2, u), v);
-                let left = s.add_f64s(s.mul_f64s(c2, lu), lv);
-                let right = s.add_f64s(s.mul_f64s(c2, ru), rv);
-                let x = s.add_f64s(
-                    s.add_f64s(s.mul_f64s(mc0, u), s.mul_f64s(mc1, v)),
-                    s.mul_f64s(mass, a),
-                );
-                *o = s.sub_f64s(
-                    s.add_f64s(x, s.mul_f64s(d, y)),
-                    s.mul_f64s(bcx, s.add_f64s(left, right)),
-                );
+                *o = rhs_register(s, k, [u, v, a, d], [lu, lv, ru, rv]);
             }
         }
         // The rows at the belt's ends and beside the patch one by one.
@@ -924,18 +908,8 @@ impl SplitBelt {
             for ((o, (((&lu, &lv), &ru), &rv)), (((&u, &v), &a), &bk)) in
                 r4[row(i)].iter_mut().zip(neighbours).zip(own)
             {
-                let y = s.add_f64s(s.mul_f64s(c2, u), v);
-                let left = s.add_f64s(s.mul_f64s(c2, lu), lv);
-                let right = s.add_f64s(s.mul_f64s(c2, ru), rv);
                 let d = s.add_f64s(damp, bk);
-                let x = s.add_f64s(
-                    s.add_f64s(s.mul_f64s(mc0, u), s.mul_f64s(mc1, v)),
-                    s.mul_f64s(mass, a),
-                );
-                *o = s.sub_f64s(
-                    s.add_f64s(x, s.mul_f64s(d, y)),
-                    s.mul_f64s(bcx, s.add_f64s(left, right)),
-                );
+                *o = rhs_register(s, k, [u, v, a, d], [lu, lv, ru, rv]);
             }
         }
         // The forward recurrences from either belt end towards the patch.

@@ -13,6 +13,33 @@
 
 use pulp::Simd;
 
+use crate::error::FdError;
+
+/// The `f64` lanes of one of `S`'s registers.
+#[inline(always)]
+pub(crate) fn lanes<S: Simd>() -> usize {
+    std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>()
+}
+
+/// `Ok` when the step left every displacement finite (`finite`), else the first that is not,
+/// by its index in the unpadded `ny` cells a row (`u` holds rows of `sy` slots).
+pub(crate) fn finite_displacement(
+    finite: bool,
+    u: &[f64],
+    (sy, ny): (usize, usize),
+) -> Result<(), FdError> {
+    match (!finite)
+        .then(|| u.iter().position(|v| !v.is_finite()))
+        .flatten()
+    {
+        Some(k) => Err(FdError::NonFinite {
+            what: "belt displacement",
+            index: k / sy * ny + k % sy,
+        }),
+        None => Ok(()),
+    }
+}
+
 /// A per-register operation: the new values of `O` outputs from `I` inputs and the
 /// outputs' old values.
 pub(crate) trait Kernel<S: Simd, const I: usize, const O: usize> {

@@ -120,7 +120,7 @@ impl pulp::WithSimd for Width {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> usize {
-        std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>()
+        lanes::lanes::<S>()
     }
 }
 
@@ -328,7 +328,7 @@ impl ModalBelt {
         self.add_loads(simd, &mut rhs, f_rows, first_row);
         // The forward recurrence up x, rhs_i += (c / d_{i-1}) rhs_{i-1}, register by register
         // (slices cut to the loop's length, so that no index is checked in it).
-        let sr = self.sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let sr = self.sy / lanes::lanes::<S>();
         let n4 = self.grid.nx * sr;
         {
             let c = simd.splat_f64s(self.c);
@@ -341,16 +341,7 @@ impl ModalBelt {
         }
         let finite = self.back_newmark(simd, &mut rhs, cs);
         self.rhs = rhs;
-        if let Some(k) = (!finite)
-            .then(|| self.u.iter().position(|v| !v.is_finite()))
-            .flatten()
-        {
-            return Err(FdError::NonFinite {
-                what: "belt displacement",
-                index: k / self.sy * self.grid.ny + k % self.sy,
-            });
-        }
-        Ok(())
+        lanes::finite_displacement(finite, &self.u, (self.sy, self.grid.ny))
     }
 
     /// The right-hand side of every row in modes ([`lanes::rhs_register`]), the rows between the
@@ -358,7 +349,7 @@ impl ModalBelt {
     #[inline(always)]
     fn right_hand_side<S: pulp::Simd>(&self, s: S, rhs: &mut [f64], (c0, c1, c2): (f64, f64, f64)) {
         let nx = self.grid.nx;
-        let sr = self.sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let sr = self.sy / lanes::lanes::<S>();
         let k = [self.mass * c0, self.mass * c1, self.mass, self.bcx, c2].map(|x| s.splat_f64s(x));
         let r4 = S::as_mut_simd_f64s(rhs).0;
         let (u4, v4, a4, d4) = (
@@ -416,7 +407,7 @@ impl ModalBelt {
     #[inline(always)]
     fn add_loads<S: pulp::Simd>(&self, s: S, rhs: &mut [f64], f_rows: &[f64], first_row: usize) {
         let (ny, sy) = (self.grid.ny, self.sy);
-        let sr = sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let sr = sy / lanes::lanes::<S>();
         let cols = S::as_simd_f64s(&self.phi_r).0;
         let r4 = S::as_mut_simd_f64s(rhs).0;
         for (r, f) in f_rows.chunks_exact(ny).enumerate() {
@@ -436,7 +427,7 @@ impl ModalBelt {
     /// ([`lanes::BackNewmark`]); false when a displacement is not finite.
     #[inline(always)]
     fn back_newmark<S: pulp::Simd>(&mut self, s: S, rhs: &mut [f64], cs: (f64, f64, f64)) -> bool {
-        let sr = self.sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let sr = self.sy / lanes::lanes::<S>();
         let n4 = self.grid.nx * sr;
         if n4 == 0 {
             return true;

@@ -554,7 +554,7 @@ impl SplitBelt {
             self.diag_t[q] = b + k;
         }
         let s = simd;
-        let reg = std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>();
+        let reg = lanes::lanes::<S>();
         let nb = self.lanes / reg;
         let (c, c2) = (s.splat_f64s(self.c), s.splat_f64s(self.c * self.c));
         let (zero, inf) = (s.splat_f64s(0.0), s.splat_f64s(f64::INFINITY));
@@ -821,16 +821,7 @@ impl SplitBelt {
         finite &= self.exterior_back(simd, &mut rhs, (yl_modal, yr_modal), cs);
         self.rows = rows;
         self.rhs = rhs;
-        if let Some(k) = (!finite)
-            .then(|| self.u.iter().position(|v| !v.is_finite()))
-            .flatten()
-        {
-            return Err(FdError::NonFinite {
-                what: "belt displacement",
-                index: k / sy * ny + k % sy,
-            });
-        }
-        Ok(())
+        lanes::finite_displacement(finite, &self.u, (sy, ny))
     }
 
     /// The exterior rows' right-hand side (as the patch rows', in modes; `yl`, `yr` the
@@ -845,7 +836,7 @@ impl SplitBelt {
         (c0, c1, c2): (f64, f64, f64),
     ) {
         let (nx, p0, p1, s) = (self.grid.nx, self.p0, self.p1, simd);
-        let sr = self.sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let sr = self.sy / lanes::lanes::<S>();
         let k = [self.mass * c0, self.mass * c1, self.mass, self.bcx, c2].map(|x| s.splat_f64s(x));
         let c = s.splat_f64s(self.c);
         let r4 = S::as_mut_simd_f64s(rhs).0;
@@ -1013,7 +1004,7 @@ impl SplitBelt {
                 &mut yr_modal[..ny],
             );
         }
-        let sr = sy / (std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>());
+        let sr = sy / lanes::lanes::<S>();
         let x4 = S::as_mut_simd_f64s(rhs).0;
         let (u4, v4, a4) = (
             S::as_mut_simd_f64s(&mut self.u).0,
@@ -1131,7 +1122,7 @@ impl SplitBelt {
         let cyk = simd.splat_f64s(self.cyk);
         // f64 per register; `lanes` is a multiple of four, so every colour's slots of a
         // row are whole registers
-        let reg = std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>();
+        let reg = lanes::lanes::<S>();
         let (mut pg, mut px, mut w) = (
             std::mem::take(&mut self.pg),
             std::mem::take(&mut self.px),

@@ -118,7 +118,7 @@ pub use curve::{
     ContactCurve, DEFAULT_OPERATING_PRESSURE, LevelContact, OperatingPoint, contact_curve,
 };
 pub use error::ContactError;
-pub use fit::{EQ15_N, Eq13Fit, Eq15Fit};
+pub use fit::{EQ15_MAX_CONSTANT, EQ15_N, Eq13Fit, Eq15Fit};
 pub use params::{TYRE_RANGES, TyreParams};
 /// Serial or rayon, for the strips and the exact solver (re-exported from profile-core).
 pub use profile_core::Parallelism;

@@ -593,8 +593,11 @@ fn walk_chunk(
     let mut stats = Stats::new();
     let mut sums = vec![0.0f64; big_n.max(1)];
     let mut peaks = vec![0usize; big_n.max(1)];
-    let mut cur: Vec<u32> = vec![0; 2 * block + 2];
-    let mut next: Vec<u32> = vec![0; 2 * block + 2];
+    // A region spans at most two level-0 windows; its lists, and the candidates written past
+    // their ends, fit in a power of two of entries (the registration indexes them masked).
+    let list = (2 * block + 4).next_power_of_two();
+    let mut cur: Vec<u32> = vec![0; list];
+    let mut next: Vec<u32> = vec![0; list];
     // The peak before the chunk, from its window's maxima (its samples counted by the chunk
     // before).
     let mut before = None;

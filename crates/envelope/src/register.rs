@@ -25,7 +25,7 @@ pub(crate) struct Registration<'a> {
 impl Registration<'_> {
     /// Registers level `n` in one region of the profile: `prev` is the previous level's list
     /// there, from a peak kept at every level to the next (or to the profile's end), and the
-    /// region's merged list is written to the front of `out` (at least `prev`'s span plus two
+    /// region's merged list is written to the front of `out` (a power of two of entries, at least `prev`'s span plus four
     /// entries). `sum` carries the level's envelope sum from the regions before, in the
     /// reference's order: the region that holds the profile's start (`head`) starts it with
     /// the flat part before the first peak, the one that holds its end (`tail`) closes it
@@ -149,58 +149,80 @@ impl Registration<'_> {
 
     /// The gaps from the peak `a` to each of `bs` in turn: every gap's candidates that meet
     /// its middle third (and, for the ordered rule, stand on or below its chord) and then its
-    /// end appended to `out` from `len`; returns the new length.
+    /// end appended to `out` (whose length is a power of two) from `len`; returns the new
+    /// length.
+    ///
+    /// With `d = b - a` and `f = floor(2d/3)`, `ceil(d/3) = d - f`, so the middle third is
+    /// `[b - f, a + f]`: one multiplication a gap. It holds `2f - d + 1` samples (none when
+    /// `d = 1`), and `c` lies in it when `c - (b - f)`, wrapping, is below that count.
     #[inline(always)]
     fn gaps<const ORDERED: bool>(
         &self,
         bs: &[u32],
-        mut a: usize,
+        a: usize,
         out: &mut [u32],
         mut len: usize,
     ) -> usize {
         let z = self.z;
         let maxima = &self.maxima;
         let k = self.k;
+        debug_assert!(out.len().is_power_of_two());
+        // `i & mask` is in bounds without a check; the caller sizes `out` for the list
+        let mask = out.len() - 1;
+        let mut a = a as u32;
         for &b in bs {
-            let b = b as usize;
-            // ceil(d/3) and floor(2d/3) in 64 bits, by multiplications by constants
-            let d = (b - a) as u64;
-            let lo = a + d.div_ceil(3) as usize;
-            let hi = a + (2 * d / 3) as usize;
-            let (m0, m1) = (lo >> k, hi >> k);
-            let width = hi.wrapping_sub(lo);
+            let d = b - a;
+            let f = two_thirds(d);
+            let lo = b - f;
+            let hi = a + f;
+            let count = hi.wrapping_add(1).wrapping_sub(lo);
+            let m0 = (lo >> k) as usize;
             // below the chord a-b (the previous envelope) when the rule asks for it
             let candidate = |m: usize| {
                 if ORDERED {
                     let (c, zc) = maxima.get(m);
-                    let (za, zb) = (z[a], z[b]);
+                    let (za, zb) = (z[a as usize], z[b as usize]);
                     let chord = za + (zb - za) * (c as f64 - a as f64) / (b as f64 - a as f64);
-                    (c, zc <= chord)
+                    (c as u32, zc <= chord)
                 } else {
-                    (maxima.position(m), true)
+                    (maxima.position(m) as u32, true)
                 }
             };
-            // The first three windows from `m0` take the same test, without a branch: a window
-            // past `m1` starts past `hi` (and may hold stale entries, hence `m <= m1`).
+            // The first three windows from `m0` take the same test, without a branch. A
+            // window past the last one meeting the middle third starts past it, and so does
+            // its candidate; one that the two level-0 windows held do not cover yet (or no
+            // longer) holds a candidate of two level-0 windows before, at least 2^(k+1)
+            // samples before the middle third's start (windows of `2^k <= 2^(H-1)`
+            // samples), or the initial sample 0, which no middle third holds. So the
+            // middle-third test alone decides.
             for m in m0..m0 + 3 {
                 let (c, below) = candidate(m);
-                out[len] = c as u32;
-                // lo <= c <= hi in one comparison
-                len += ((m <= m1) & (c.wrapping_sub(lo) <= width) & below) as usize;
+                out[len & mask] = c;
+                len += ((c.wrapping_sub(lo) < count) & below) as usize;
             }
+            let m1 = (hi >> k) as usize;
             if m1 > m0 + 2 {
+                // the windows strictly after the first start inside the middle third
                 for m in m0 + 3..=m1 {
                     let (c, below) = candidate(m);
-                    out[len] = c as u32;
+                    out[len & mask] = c;
                     len += ((c <= hi) & below) as usize;
                 }
             }
-            out[len] = b as u32;
+            out[len & mask] = b;
             len += 1;
             a = b;
         }
         len
     }
+}
+
+/// `floor(2d/3)` for every 32-bit `d`: `0xAAAA_AAAB = (2^33 + 1)/3`, so the product over
+/// `2^32` is `2d/3 + d/(3 2^32)`, whose excess is below the gap of at least `1/3` between
+/// `2d/3` and the next integer.
+#[inline(always)]
+pub(crate) fn two_thirds(d: u32) -> u32 {
+    ((u64::from(d) * 0xAAAA_AAAB) >> 32) as u32
 }
 
 /// The highest sample (the first on ties) and its height of every window of `2^k` samples,

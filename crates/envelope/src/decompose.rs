@@ -820,8 +820,9 @@ fn envelope_sum(z: &[f64], peaks: &[u32]) -> f64 {
 /// sample `r` when `rank(r-1) <= j < rank(r)` (with `rank(-1) = 0`), so a histogram of the
 /// pairs `(rank(r-1), rank(r))` gives every threshold's runs and samples above. The rank is
 /// found through a table over the height range: a monotone bucket map sends every threshold
-/// below a sample's bucket below the sample, so only the thresholds in the sample's own bucket
-/// (rarely more than none) are compared.
+/// of a lower bucket below a sample and every one of a higher bucket above it, so a bucket
+/// that holds no threshold gives the rank outright, and only in one that holds some (rarely
+/// one of a sample's) are they compared.
 pub(crate) struct ContactCounter {
     /// Distinct thresholds, ascending.
     sorted: Vec<f64>,
@@ -830,20 +831,34 @@ pub(crate) struct ContactCounter {
     /// Bucket map: `bucket(z) = min(floor((z - origin) scale), buckets - 1)`.
     origin: f64,
     scale: f64,
-    /// For every bucket: the first threshold in it (the count below it) and one past the
-    /// last, side by side so that a sample takes one load.
-    span: Box<[[u8; 2]; BUCKETS]>,
+    /// For every bucket: the number of thresholds in the buckets below, with [`SHARED`] set
+    /// when the bucket holds thresholds itself.
+    rank_at: Box<[u8; BUCKETS]>,
 }
 
 const BUCKETS: usize = 4096;
 
+/// The flag of a bucket that holds thresholds, whose samples compare against them.
+const SHARED: u8 = 0x80;
+
+/// Bits of a rank in the pair histogram: a pair `(a, b)` at `(a << RANK_BITS) | b`. At most
+/// `2^RANK_BITS - 1` distinct thresholds (the decomposition has at most 41 levels).
+const RANK_BITS: u32 = 6;
+
+/// Entries of one pair histogram.
+const SQUARE: usize = 1 << (2 * RANK_BITS);
+
+/// Interleaved pair histograms, so that repeated pairs do not wait on each other.
+const WAYS: usize = 4;
+
 impl ContactCounter {
-    /// A counter for `thresholds` (finite, at most 254) over samples within `[min, max]`
-    /// (samples outside stay correct, only slower).
+    /// A counter for `thresholds` (finite, at most `2^RANK_BITS` distinct ones less one) over
+    /// samples within `[min, max]` (samples outside stay correct, only slower).
     pub(crate) fn new(thresholds: &[f64], min: f64, max: f64) -> Self {
         let mut sorted = thresholds.to_vec();
         sorted.sort_by(f64::total_cmp);
         sorted.dedup_by(|a, b| a == b);
+        debug_assert!(sorted.len() < 1 << RANK_BITS);
         let index_of = thresholds
             .iter()
             .map(|t| sorted.partition_point(|u| u < t))
@@ -859,14 +874,13 @@ impl ContactCounter {
             index_of,
             origin: min,
             scale,
-            span: Box::new([[0; 2]; BUCKETS]),
+            rank_at: Box::new([0; BUCKETS]),
         };
         let buckets: Vec<usize> = c.sorted.iter().map(|&u| c.bucket(u)).collect();
         for i in 0..BUCKETS {
-            c.span[i] = [
-                buckets.partition_point(|&b| b < i) as u8,
-                buckets.partition_point(|&b| b <= i) as u8,
-            ];
+            let below = buckets.partition_point(|&b| b < i);
+            let shared = buckets.partition_point(|&b| b <= i) > below;
+            c.rank_at[i] = below as u8 | if shared { SHARED } else { 0 };
         }
         c
     }
@@ -883,10 +897,21 @@ impl ContactCounter {
     /// The rank of `v`, whose bucket is `i`.
     #[inline(always)]
     fn rank_in(&self, i: usize, v: f64) -> usize {
-        let i = i & (BUCKETS - 1);
-        let [first, end] = self.span[i];
-        let (mut r, e) = (first as usize, end as usize);
-        while r < e && v > self.sorted[r] {
+        let at = self.rank_at[i & (BUCKETS - 1)];
+        if at & SHARED == 0 {
+            return at as usize;
+        }
+        self.rank_shared(at, v)
+    }
+
+    /// The rank of `v` in a bucket that holds thresholds (`at` its [`Self::rank_at`] entry):
+    /// the thresholds of the buckets above are above `v`, so the count stops at the first
+    /// threshold not below it.
+    #[cold]
+    #[inline(never)]
+    fn rank_shared(&self, at: u8, v: f64) -> usize {
+        let mut r = (at & !SHARED) as usize;
+        while r < self.sorted.len() && v > self.sorted[r] {
             r += 1;
         }
         r
@@ -941,41 +966,45 @@ impl ContactCounter {
         self.index_of.iter().map(|&j| distinct[j]).collect()
     }
 
-    /// The histogram of the rank pairs `(rank(r-1), rank(r))` of the samples of `z`, the
-    /// rank before the first being `prev`; pair `(a, b)` at `a k + b`, `k` ranks.
+    /// The histogram of the rank pairs `(rank(r-1), rank(r))` of the samples of `z` (at most
+    /// [`CHUNK_SAMPLES`], so that counts of 32 bits hold them), the rank before the first
+    /// being `prev`; pair `(a, b)` at `a k + b`, `k` ranks.
     #[inline(always)]
     fn pairs(&self, z: &[f64], mut prev: usize) -> Vec<usize> {
+        debug_assert!(z.len() <= CHUNK_SAMPLES);
         let k = self.sorted.len() + 1;
-        // Four interleaved histograms, so that repeated pairs do not wait on each other.
-        const WAYS: usize = 4;
-        let mut hist = vec![0usize; WAYS * k * k];
-        // The buckets of a chunk first (a loop without branches, which vectorises), then the
+        // way `w`'s pair `(a, b)` at `w SQUARE + (a << RANK_BITS | b)`: a fixed offset a
+        // way, an index that needs no bounds check
+        let mut hist: Box<[u32; WAYS * SQUARE]> = Box::new([0; WAYS * SQUARE]);
+        let mut step = |w: usize, v: f64, bucket: u16, hist: &mut [u32; WAYS * SQUARE]| {
+            let r = self.rank_in(bucket as usize, v);
+            hist[w * SQUARE + (((prev << RANK_BITS) | r) & (SQUARE - 1))] += 1;
+            prev = r;
+        };
+        // The buckets of a block first (a loop without branches, which vectorises), then the
         // ranks and the histogram.
-        const CHUNK: usize = 256;
-        let mut buckets = [0u16; CHUNK];
-        for c in z.chunks(CHUNK) {
+        const BLOCK: usize = 256;
+        let mut buckets = [0u16; BLOCK];
+        for c in z.chunks(BLOCK) {
             for (b, &v) in buckets.iter_mut().zip(c) {
                 *b = self.bucket(v) as u16;
             }
-            let ways = c.chunks_exact(WAYS).zip(buckets.chunks_exact(WAYS));
+            let quads = c.chunks_exact(WAYS).zip(buckets.chunks_exact(WAYS));
             let tail = c.len() - c.len() % WAYS;
-            for (vs, bs) in ways {
+            for (vs, bs) in quads {
                 for w in 0..WAYS {
-                    let r = self.rank_in(bs[w] as usize, vs[w]);
-                    hist[w * k * k + prev * k + r] += 1;
-                    prev = r;
+                    step(w, vs[w], bs[w], &mut hist);
                 }
             }
             for (&v, &b) in c[tail..].iter().zip(&buckets[tail..]) {
-                let r = self.rank_in(b as usize, v);
-                hist[prev * k + r] += 1;
-                prev = r;
+                step(0, v, b, &mut hist);
             }
         }
         let mut pairs = vec![0usize; k * k];
-        for w in 0..WAYS {
-            for (p, h) in pairs.iter_mut().zip(&hist[w * k * k..(w + 1) * k * k]) {
-                *p += h;
+        for (a, row) in pairs.chunks_exact_mut(k).enumerate() {
+            for (b, p) in row.iter_mut().enumerate() {
+                let i = (a << RANK_BITS) | b;
+                *p = (0..WAYS).map(|w| hist[w * SQUARE + i] as usize).sum();
             }
         }
         pairs

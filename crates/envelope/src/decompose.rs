@@ -587,7 +587,9 @@ fn walk_chunk(
     let block = 1usize << height;
     let head = windows.start == 0;
     let tail = windows.end == r_len.div_ceil(block);
-    marks.marks.fill(big_n as u8);
+    // Each level's walk counts the entries of its lists (`Registration::region`); the
+    // counts become the registration levels at the end.
+    marks.marks.fill(0);
     let mut maxima = WindowMaxima::new(height);
     let mut level0: Vec<u32> = Vec::with_capacity(windows.len());
     let mut stats = Stats::new();
@@ -618,7 +620,6 @@ fn walk_chunk(
                 return Err(());
             }
             let p = maxima.top(w);
-            marks.marks[p as usize - marks.offset] = 0;
             level0.push(p);
             let region = match before {
                 None => ([p, 0], 1, true, false),
@@ -637,20 +638,22 @@ fn walk_chunk(
                 k: big_n - n,
                 rule,
             };
-            let done = level.region(
-                &cur[..len],
-                &mut next,
-                &mut sums[n],
-                &mut marks,
-                n as u8,
-                head,
-                tail,
-            );
+            let done = level.region(&cur[..len], &mut next, &mut sums[n], &mut marks, head, tail);
             // the region's last entry is the next region's first
             peaks[n] += done - usize::from(!tail);
             std::mem::swap(&mut cur, &mut next);
             len = done;
         }
+    }
+    // A peak registered at level `n >= 1` is in the lists of the levels `n` to `N - 1`, so
+    // `N` less its count is its level; a sample never registered before the last level has
+    // the count 0, and the level-0 peaks (in every list) are set apart.
+    let n = big_n as u8;
+    for m in marks.marks.iter_mut() {
+        *m = n - *m;
+    }
+    for &p in &level0 {
+        marks.marks[p as usize - marks.offset] = 0;
     }
     Ok(ChunkWalk {
         level0,

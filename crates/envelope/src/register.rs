@@ -29,9 +29,11 @@ impl Registration<'_> {
     /// entries). `sum` carries the level's envelope sum from the regions before, in the
     /// reference's order: the region that holds the profile's start (`head`) starts it with
     /// the flat part before the first peak, the one that holds its end (`tail`) closes it
-    /// with the flat part after the last. The new peaks are marked in `marks`, which holds
-    /// the region's samples after its first entry (and that entry too in the `head` region,
-    /// where it may be new). Returns the length of the merged list.
+    /// with the flat part after the last. Every entry of the merged list but the first (and
+    /// that one too in the `head` region, where it may be new) adds one to its count in
+    /// `marks`, which holds the region's samples after its first entry: a peak registered at
+    /// level `n` is in the lists of levels `n` to `N - 1`, so the walk's counts give the
+    /// registration levels ([`crate::decompose`]). Returns the length of the merged list.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub(crate) fn region(
@@ -40,18 +42,17 @@ impl Registration<'_> {
         out: &mut [u32],
         sum: &mut f64,
         marks: &mut Marks<'_>,
-        n: u8,
         head: bool,
         tail: bool,
     ) -> usize {
         match self.rule {
-            PeakRule::MiddleThird => self.walk::<false>(prev, out, sum, marks, n, head, tail),
-            PeakRule::Ordered => self.walk::<true>(prev, out, sum, marks, n, head, tail),
+            PeakRule::MiddleThird => self.walk::<false>(prev, out, sum, marks, head, tail),
+            PeakRule::Ordered => self.walk::<true>(prev, out, sum, marks, head, tail),
         }
     }
 
     /// The region's merged list first (candidates written past its end and kept by advancing
-    /// its length), then its envelope sum and the marks of the new peaks in one walk over the
+    /// its length), then its envelope sum and the counts of its entries in one walk over the
     /// kept entries: a dropped candidate costs no arithmetic, and the sum adds the kept gaps'
     /// terms in the reference's order.
     #[allow(clippy::too_many_arguments)]
@@ -62,7 +63,6 @@ impl Registration<'_> {
         out: &mut [u32],
         sum: &mut f64,
         marks: &mut Marks<'_>,
-        n: u8,
         head: bool,
         tail: bool,
     ) -> usize {
@@ -94,29 +94,19 @@ impl Registration<'_> {
             }
         }
 
-        // A previous level's peak keeps its (lower) level, a new one takes `n`; outside the
-        // head region the first entry is a level-0 peak.
+        // Outside the head region the first entry is a level-0 peak, counted in the region
+        // before (or the chunk before).
         let e0 = out[0] as usize;
         let offset = marks.offset;
         let marks = &mut *marks.marks;
         if head {
-            marks[e0 - offset] = marks[e0 - offset].min(n);
+            marks[e0 - offset] += 1;
         }
-        let mut z_last = z[e0];
-        let mut s = if head { z_last * e0 as f64 } else { *sum };
-        let mut at = e0 as u32;
-        for &c in &out[1..len] {
-            let zc = z[c as usize];
-            // a gap's length in 32 bits converts to a float in one instruction
-            let g = f64::from(c - at);
-            s += g * z_last + (zc - z_last) * (g - 1.0) / 2.0;
-            let slot = &mut marks[c as usize - offset];
-            *slot = (*slot).min(n);
-            at = c;
-            z_last = zc;
-        }
+        let s = if head { z[e0] * e0 as f64 } else { *sum };
+        let s = sum_and_count(z, &out[..len], marks, offset, s);
         *sum = if tail {
-            s + z_last * (r_len - at as usize) as f64
+            let at = out[len - 1] as usize;
+            s + z[at] * (r_len - at) as f64
         } else {
             s
         };
@@ -155,7 +145,7 @@ impl Registration<'_> {
     /// With `d = b - a` and `f = floor(2d/3)`, `ceil(d/3) = d - f`, so the middle third is
     /// `[b - f, a + f]`: one multiplication a gap. It holds `2f - d + 1` samples (none when
     /// `d = 1`), and `c` lies in it when `c - (b - f)`, wrapping, is below that count.
-    #[inline(always)]
+    #[inline(never)]
     fn gaps<const ORDERED: bool>(
         &self,
         bs: &[u32],
@@ -215,6 +205,28 @@ impl Registration<'_> {
         }
         len
     }
+}
+
+/// `s` plus the envelope's sum over the gaps of `list` (sorted, at least one entry), the
+/// gaps' closed-form terms added in order, and one added to the count in `marks` of each of
+/// `list`'s entries after the first (`marks[i]` is sample `offset + i`'s).
+///
+/// A function of its own: inlined into the walk, whose live values outnumber the registers,
+/// its loop reloads its slices' addresses from the stack.
+#[inline(never)]
+fn sum_and_count(z: &[f64], list: &[u32], marks: &mut [u8], offset: usize, mut s: f64) -> f64 {
+    let mut at = list[0];
+    let mut z_last = z[at as usize];
+    for &c in &list[1..] {
+        let zc = z[c as usize];
+        // a gap's length in 32 bits converts to a float in one instruction
+        let g = f64::from(c - at);
+        s += g * z_last + (zc - z_last) * (g - 1.0) / 2.0;
+        marks[c as usize - offset] += 1;
+        at = c;
+        z_last = zc;
+    }
+    s
 }
 
 /// `floor(2d/3)` for every 32-bit `d`: `0xAAAA_AAAB = (2^33 + 1)/3`, so the product over

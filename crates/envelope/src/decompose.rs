@@ -1,7 +1,7 @@
 use profile_core::Profile;
 use serde::{Deserialize, Serialize};
 
-use crate::register::{Registration, WindowMaxima};
+use crate::register::{Registration, Scratch, WindowMaxima};
 use crate::{EnvelopeError, positive_finite};
 
 /// How the number of levels is chosen.
@@ -581,15 +581,12 @@ fn walk_chunk(
     z: &[f64],
     (big_n, height, rule): (usize, usize, PeakRule),
     windows: std::ops::Range<usize>,
-    mut marks: Marks<'_>,
+    marks: Marks<'_>,
 ) -> Result<ChunkWalk, ()> {
     let r_len = z.len();
     let block = 1usize << height;
     let head = windows.start == 0;
     let tail = windows.end == r_len.div_ceil(block);
-    // Each level's walk counts the entries of its lists (`Registration::region`); the
-    // counts become the registration levels at the end.
-    marks.marks.fill(0);
     let mut maxima = WindowMaxima::new(height);
     let mut level0: Vec<u32> = Vec::with_capacity(windows.len());
     let mut stats = Stats::new();
@@ -600,6 +597,9 @@ fn walk_chunk(
     let list = (2 * block + 4).next_power_of_two();
     let mut cur: Vec<u32> = vec![0; list];
     let mut next: Vec<u32> = vec![0; list];
+    // Each level's walk counts the entries of its lists (`Registration::region`), the
+    // counts of a region's samples become their registration levels once it is done.
+    let mut scratch = Scratch::new(list);
     // The peak before the chunk, from its window's maxima (its samples counted by the chunk
     // before).
     let mut before = None;
@@ -638,22 +638,35 @@ fn walk_chunk(
                 k: big_n - n,
                 rule,
             };
-            let done = level.region(&cur[..len], &mut next, &mut sums[n], &mut marks, head, tail);
+            let done = level.region(
+                &cur[..len],
+                &mut next,
+                &mut sums[n],
+                &mut scratch,
+                head,
+                tail,
+            );
             // the region's last entry is the next region's first
             peaks[n] += done - usize::from(!tail);
             std::mem::swap(&mut cur, &mut next);
             len = done;
         }
-    }
-    // A peak registered at level `n >= 1` is in the lists of the levels `n` to `N - 1`, so
-    // `N` less its count is its level; a sample never registered before the last level has
-    // the count 0, and the level-0 peaks (in every list) are set apart.
-    let n = big_n as u8;
-    for m in marks.marks.iter_mut() {
-        *m = n - *m;
-    }
-    for &p in &level0 {
-        marks.marks[p as usize - marks.offset] = 0;
+        // A peak registered at level `n >= 1` is in the lists of the levels `n` to `N - 1`,
+        // so `N` less its count is its level; a sample never registered before the last
+        // level has the count 0, and the region's level-0 peak (in every list) is set apart.
+        // The region's samples: after its first entry (from the profile's start in the head
+        // region) to its last (to the profile's end in the tail region).
+        let from = if head { 0 } else { first[0] as usize + 1 };
+        let to = if tail {
+            r_len
+        } else {
+            cur[len - 1] as usize + 1
+        };
+        let (from, to) = (from - marks.offset, to - marks.offset);
+        scratch.settle(from + marks.offset, &mut marks.marks[from..to], big_n as u8);
+        if !tail {
+            marks.marks[to - 1] = 0;
+        }
     }
     Ok(ChunkWalk {
         level0,

@@ -4,7 +4,7 @@
 //! of its new peaks in one walk over it.
 
 use crate::PeakRule;
-use crate::decompose::{Marks, Stats};
+use crate::decompose::Stats;
 
 /// Registration at the level `n` with windows of `2^k` samples (`k >= 1`) against the
 /// previous level's peaks `prev`. A candidate `c` in the gap `(a, b)` is registered when
@@ -31,9 +31,9 @@ impl Registration<'_> {
     /// the flat part before the first peak, the one that holds its end (`tail`) closes it
     /// with the flat part after the last. Every entry of the merged list but the first (and
     /// that one too in the `head` region, where it may be new) adds one to its count in
-    /// `marks`, which holds the region's samples after its first entry: a peak registered at
-    /// level `n` is in the lists of levels `n` to `N - 1`, so the walk's counts give the
-    /// registration levels ([`crate::decompose`]). Returns the length of the merged list.
+    /// `scratch`: a peak registered at level `n` is in the lists of levels `n` to `N - 1`, so
+    /// the counts give the registration levels ([`crate::decompose`]). Returns the length of
+    /// the merged list.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub(crate) fn region(
@@ -41,13 +41,13 @@ impl Registration<'_> {
         prev: &[u32],
         out: &mut [u32],
         sum: &mut f64,
-        marks: &mut Marks<'_>,
+        scratch: &mut Scratch,
         head: bool,
         tail: bool,
     ) -> usize {
         match self.rule {
-            PeakRule::MiddleThird => self.walk::<false>(prev, out, sum, marks, head, tail),
-            PeakRule::Ordered => self.walk::<true>(prev, out, sum, marks, head, tail),
+            PeakRule::MiddleThird => self.walk::<false>(prev, out, sum, scratch, head, tail),
+            PeakRule::Ordered => self.walk::<true>(prev, out, sum, scratch, head, tail),
         }
     }
 
@@ -62,7 +62,7 @@ impl Registration<'_> {
         prev: &[u32],
         out: &mut [u32],
         sum: &mut f64,
-        marks: &mut Marks<'_>,
+        scratch: &mut Scratch,
         head: bool,
         tail: bool,
     ) -> usize {
@@ -97,13 +97,12 @@ impl Registration<'_> {
         // Outside the head region the first entry is a level-0 peak, counted in the region
         // before (or the chunk before).
         let e0 = out[0] as usize;
-        let offset = marks.offset;
-        let marks = &mut *marks.marks;
         if head {
-            marks[e0 - offset] += 1;
+            let mask = scratch.counts.len() - 1;
+            scratch.counts[e0 & mask] += 1;
         }
         let s = if head { z[e0] * e0 as f64 } else { *sum };
-        let s = sum_and_count(z, &out[..len], marks, offset, s);
+        let s = sum_and_count(z, &out[..len], scratch, s);
         *sum = if tail {
             let at = out[len - 1] as usize;
             s + z[at] * (r_len - at) as f64
@@ -207,24 +206,85 @@ impl Registration<'_> {
     }
 }
 
-/// `s` plus the envelope's sum over the gaps of `list` (sorted, at least one entry), the
-/// gaps' closed-form terms added in order, and one added to the count in `marks` of each of
-/// `list`'s entries after the first (`marks[i]` is sample `offset + i`'s).
+/// The walk's buffers: every sample's count of the lists that hold it, and the heights and
+/// the closed-form terms of a list.
+pub(crate) struct Scratch {
+    /// Sample `c`'s count at `c mod len` (a power of two, at least a region's span).
+    pub(crate) counts: Vec<u8>,
+    heights: Vec<f64>,
+    terms: Vec<f64>,
+}
+
+impl Scratch {
+    /// Buffers for lists of at most `entries` (a power of two).
+    pub(crate) fn new(entries: usize) -> Self {
+        debug_assert!(entries.is_power_of_two());
+        Self {
+            counts: vec![0; entries],
+            heights: vec![0.0; entries],
+            terms: vec![0.0; entries],
+        }
+    }
+
+    /// Moves the counts of the samples `start..start + levels.len()` (a region's) into
+    /// `levels` as registration levels, `n` less the count, and clears them.
+    pub(crate) fn settle(&mut self, start: usize, levels: &mut [u8], n: u8) {
+        let mask = self.counts.len() - 1;
+        let mut i = 0;
+        while i < levels.len() {
+            let at = (start + i) & mask;
+            let run = (self.counts.len() - at).min(levels.len() - i);
+            for (l, c) in levels[i..i + run]
+                .iter_mut()
+                .zip(&mut self.counts[at..at + run])
+            {
+                *l = n - *c;
+                *c = 0;
+            }
+            i += run;
+        }
+    }
+}
+
+/// `s` plus the envelope's sum over the gaps of `list` (sorted, at least one entry, at most
+/// the scratch's length), the gaps' closed-form terms added in order, and one added to the
+/// count of each of `list`'s entries after the first.
 ///
-/// A function of its own: inlined into the walk, whose live values outnumber the registers,
-/// its loop reloads its slices' addresses from the stack.
-#[inline(never)]
-fn sum_and_count(z: &[f64], list: &[u32], marks: &mut [u8], offset: usize, mut s: f64) -> f64 {
-    let mut at = list[0];
-    let mut z_last = z[at as usize];
-    for &c in &list[1..] {
-        let zc = z[c as usize];
+/// The heights are gathered and the entries counted first, then every gap's term is
+/// computed (a loop without dependencies, which vectorises) and then the terms are added one
+/// after the other: the same operations on the same numbers as a single loop.
+#[inline(always)]
+fn sum_and_count(z: &[f64], list: &[u32], scratch: &mut Scratch, mut s: f64) -> f64 {
+    let gaps = list.len() - 1;
+    let mask = scratch.counts.len() - 1;
+    let heights = &mut scratch.heights[..list.len()];
+    let counts = &mut scratch.counts;
+    heights[0] = z[list[0] as usize];
+    for (h, &c) in heights[1..].iter_mut().zip(&list[1..]) {
+        *h = z[c as usize];
+        counts[c as usize & mask] += 1;
+    }
+    let terms = &mut scratch.terms[..gaps];
+    for ((t, (&a, &b)), (&za, &zb)) in terms
+        .iter_mut()
+        .zip(list[..gaps].iter().zip(&list[1..]))
+        .zip(heights[..gaps].iter().zip(&heights[1..]))
+    {
         // a gap's length in 32 bits converts to a float in one instruction
-        let g = f64::from(c - at);
-        s += g * z_last + (zc - z_last) * (g - 1.0) / 2.0;
-        marks[c as usize - offset] += 1;
-        at = c;
-        z_last = zc;
+        let g = f64::from(b - a);
+        *t = g * za + (zb - za) * (g - 1.0) / 2.0;
+    }
+    // four terms a step, still one after the other, so that the loop's own work is shared
+    let quads = terms.chunks_exact(4);
+    let rest = quads.remainder();
+    for q in quads {
+        s += q[0];
+        s += q[1];
+        s += q[2];
+        s += q[3];
+    }
+    for &t in rest {
+        s += t;
     }
     s
 }

@@ -390,15 +390,7 @@ impl WindowMaxima {
             let above_val = &mut val_hi[above - self.off[k + 1]..][..count / 2];
             let below_pos = &pos_lo[below..below + count];
             let below_val = &val_lo[below..below + count];
-            for ((p, v), (bp, bv)) in above_pos
-                .iter_mut()
-                .zip(above_val.iter_mut())
-                .zip(below_pos.chunks_exact(2).zip(below_val.chunks_exact(2)))
-            {
-                let right = bv[1] > bv[0];
-                *p = if right { bp[1] } else { bp[0] };
-                *v = if right { bv[1] } else { bv[0] };
-            }
+            highest_of_pairs(below_pos, below_val, above_pos, above_val);
         }
         true
     }
@@ -420,6 +412,21 @@ impl WindowMaxima {
             pos: &self.pos[a..b],
             val: &self.val[a..b],
         }
+    }
+}
+
+/// The higher of every pair of entries `(2j, 2j + 1)` of `pos`/`val` into entry `j` of
+/// `above_pos`/`above_val`, the right one only when strictly higher. Indexed, so that the
+/// compiler sees the stride-two loads and vectorises them.
+#[inline(always)]
+fn highest_of_pairs(pos: &[u32], val: &[f64], above_pos: &mut [u32], above_val: &mut [f64]) {
+    let half = above_pos.len();
+    let (pos, val, above_val) = (&pos[..2 * half], &val[..2 * half], &mut above_val[..half]);
+    for j in 0..half {
+        let (a, b) = (val[2 * j], val[2 * j + 1]);
+        let right = b > a;
+        above_val[j] = if right { b } else { a };
+        above_pos[j] = if right { pos[2 * j + 1] } else { pos[2 * j] };
     }
 }
 

@@ -451,3 +451,40 @@ impl LevelMaxima<'_> {
         (self.pos[i] as usize, self.val[i & (self.val.len() - 1)])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The one-multiplication `floor(2d/3)` against the division, over the small gaps
+    /// exhaustively and at the top of the 32-bit range, with the middle third it gives.
+    #[test]
+    fn two_thirds_is_the_division() {
+        let tops = (0..1 << 16).map(|i| u32::MAX - i);
+        for d in (0..1u32 << 20).chain(tops).chain([1 << 31, (1 << 31) + 1]) {
+            let f = two_thirds(d);
+            assert_eq!(f, ((2 * u64::from(d)) / 3) as u32, "d = {d}");
+            // d - f is ceil(d/3)
+            assert_eq!(u64::from(d - f), u64::from(d).div_ceil(3), "d = {d}");
+        }
+        // the gap of 7 samples after a = 10: 3(c - a) in [7, 14] for c in 13..=14
+        let (a, b) = (10u32, 17u32);
+        let f = two_thirds(b - a);
+        assert_eq!((b - f, a + f), (13, 14));
+    }
+
+    /// The counts of a region's samples become `n` less the count and are cleared, across
+    /// the end of the ring.
+    #[test]
+    fn settle_wraps_and_clears() {
+        let mut s = Scratch::new(8);
+        for (c, count) in [(6usize, 3u8), (7, 1), (8, 2), (10, 4)] {
+            s.counts[c & 7] = count;
+        }
+        let mut levels = [0u8; 6];
+        s.settle(5, &mut levels, 11);
+        // samples 5..11: counts 0, 3, 1, 2, 0, 4
+        assert_eq!(levels, [11, 8, 10, 9, 11, 7]);
+        assert!(s.counts.iter().all(|&c| c == 0));
+    }
+}

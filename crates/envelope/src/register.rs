@@ -1,7 +1,8 @@
 //! A level's registration (`docs/method.md`, section 2, eq. 5): the candidates of the windows
 //! that meet the middle thirds of the previous level's gaps, tested without data-dependent
-//! branches into the merged peak list, then the list's closed-form envelope sum and the marks
-//! of its new peaks in one walk over it.
+//! branches into the merged peak list, then the list's closed-form envelope sum and the count
+//! of every entry (a peak registered at level `n` is in the lists of the levels `n` to
+//! `N - 1`, so the counts give the registration levels).
 
 use crate::PeakRule;
 use crate::decompose::Stats;

@@ -42,20 +42,27 @@
 //!   cache. That is exact: a level-0 peak stays registered at every level, and a window that
 //!   holds a registered peak has it as its candidate (the first highest sample of a window
 //!   that contains it), so what a level registers between two level-0 peaks depends only on
-//!   the samples between them. A region's level walks its gaps; three windows a gap meeting
-//!   the middle third are tested without a branch (more only when the gap is long), each
-//!   candidate written past the end of the merged list and kept by advancing its length; one
-//!   walk over the kept list then adds every gap's closed-form term to the level's envelope
-//!   sum, carried from region to region in the reference's order, and marks the new peaks
-//!   (a peak keeps the lowest level that registered it), so a dropped candidate costs no
-//!   arithmetic;
+//!   the samples between them. A region's level walks its gaps; a gap's middle third takes
+//!   one multiplication (`f = floor(2d/3)`, the third `[b - f, a + f]`), three windows a gap
+//!   meeting it are tested without a branch (more only when the gap is long), each candidate
+//!   written past the end of the merged list and kept by advancing its length. Then the kept
+//!   list's heights are gathered and its entries counted, every gap's closed-form term is
+//!   computed in a loop that vectorises, and the terms are added to the level's envelope sum
+//!   one after the other, carried from region to region in the reference's order (the same
+//!   operations on the same numbers as one loop), so a dropped candidate costs no
+//!   arithmetic. A peak registered at level `n` is in the lists of the levels `n` to `N - 1`,
+//!   so once a region's levels are done its samples' counts become their registration
+//!   levels, `N` less the count (the level-0 peak, in every list, 0);
 //! - a second pass counts the contact runs and bearing samples of every level at once. It
-//!   cannot join the first: its thresholds are the mean envelopes of the whole profile.
+//!   cannot join the first: its thresholds are the mean envelopes of the whole profile. A
+//!   sample's rank among the thresholds comes from a table over the height range, one load
+//!   (a flag sends the rare bucket that holds a threshold to the comparisons), and one
+//!   increment of a pair histogram.
 //!
 //! Both passes run in parallel (rayon) on a profile of more than 2^20 samples. The first
 //! cuts it at the level-0 peaks of every 2^20-th sample's window, since what a level
 //! registers between two level-0 peaks depends only on the samples between them: each chunk
-//! is walked on its own, owning the registration marks between its first peak and its last,
+//! is walked on its own, owning the registration levels between its first peak and its last,
 //! and the chunks' envelope sums are added in chunk order (the reference adds its terms in
 //! the same chunks, so the two stay equal bit for bit and the result does not depend on the
 //! number of threads; a profile of one chunk is summed term after term). The
@@ -73,41 +80,56 @@
 //! [`reference`](mod@reference) takes about a dozen passes a level. All three give the same
 //! numbers bit for bit (`tests/it/same_as_reference.rs`).
 //!
-//! Measured with criterion on the quiet 2-core machine (load average 1.1 to 1.2; 12 levels:
-//! 0.2 m coarsest search at 0.1 mm):
+//! Measured with criterion on the 2-core machine shared with other sessions (load average
+//! 1.1 to 2.8; 12 levels: 0.2 m coarsest search at 0.1 mm), this walk's bench binary and the
+//! previous one's run alternately, twice each:
 //! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3 'envelope_search/(decompose|decompose_owned|vector_max|vector_max_parallel|copy)/10000000$'`
-//! gives, on 10^7 samples, `decompose_owned` 121 ms, `decompose` 202 ms, `vector_max` (the
-//! maximum with eight accumulators on one core, the floor of any pass over the samples)
-//! 12.9 ms, `vector_max_parallel` (the same maximum over chunks of 2^20 samples on every
-//! core) 7.8 ms and `copy` (the samples into fresh memory) 98 ms: the decomposition of 10^7
-//! samples takes the wall time of 9.4 one-core vectorised passes, and of 15 two-core ones
-//! (one core does not saturate the memory, so the two-core maximum is 1.7 times faster).
-//! The level-by-level [`reference`](mod@reference) (the bench's `reference`) took 1.12 s on
+//! gives, on 10^7 samples, `decompose_owned` 122 and 125 ms (the previous walk 134 ms in the
+//! same session, after a first run disturbed by a build; 103 to 121 ms when it was measured
+//! on a quiet machine), `vector_max` (the maximum with eight accumulators on one core, the
+//! floor of any pass over the samples) 13.8 to 14.9 ms and `vector_max_parallel` (the same
+//! maximum over chunks of 2^20 samples on every core) 7.8 ms; in an earlier run of the same
+//! session `decompose` 185 ms and `copy` (the samples into fresh memory) 114 ms. So the
+//! decomposition of 10^7 samples takes the wall time of about 9 one-core vectorised passes
+//! and 16 two-core ones (one core does not saturate the memory, so the two-core maximum is
+//! 1.8 times faster): the goal of 10 passes is not reached. On 10^6 samples (one chunk, one
+//! core) `decompose_owned` takes 21.7 and 22.2 ms (the previous walk 23.1 and 25.4 ms). The
+//! level-by-level [`reference`](mod@reference) (the bench's `reference`) took 1.12 s on
 //! 10^7 samples and 15.9 ms on 10^5.
 //!
 //! In CPU time (every thread's, rayon's waiting included) and wall time,
 //! `cargo run --profile bench -p envelope --example cpu_time -- 10000000 10` (and
-//! `1000000 100`), two runs each on the same quiet machine:
+//! `1000000 100`), two runs each in the same session (a second wall time of 10^7 samples,
+//! taken while another process held a core, left out):
 //!
 //! | samples | time | `decompose` | `decompose_owned` | copy into fresh memory | `vector_max` | `vector_max_parallel` | `decompose_owned` / `vector_max` | `decompose_owned` / `vector_max_parallel` |
 //! |---|---|---|---|---|---|---|---|---|
-//! | 10^6 (one chunk) | CPU | 25.4 ms | 23.5 ms | 2.3 ms | 0.91 ms | 0.72 ms | 26 | 33 |
-//! | 10^7 | CPU | 288 to 342 ms | 197 to 217 ms | 104 to 107 ms | 13.5 to 14.0 ms | 13.8 to 14.8 ms | 15 to 16 | 14 to 15 |
-//! | 10^7 | wall | 158 to 188 ms | 103 to 116 ms | 105 to 110 ms | 13.6 to 14.0 ms | 7.4 to 7.8 ms | 7.6 to 8.3 | 14 to 15 |
+//! | 10^6 (one chunk) | CPU | 23.3 ms | 21.6 to 23.3 ms | 1.5 to 2.0 ms | 0.80 to 0.86 ms | 0.56 to 0.61 ms | 27 | 35 to 42 |
+//! | 10^7 | CPU | 330 to 338 ms | 218 to 234 ms | 109 to 112 ms | 14.0 to 14.6 ms | 14.3 to 14.8 ms | 16 | 15 to 16 |
+//! | 10^7 | wall | 191 ms | 131 ms | 112 ms | 14.8 ms | 9.7 ms | 8.9 | 13.5 |
 //!
 //! The borrowing [`decompose`] costs more than `decompose_owned`: the copy that its result
 //! holds is 8 passes alone (fresh memory is mapped a page at a time, and a page fault costs
 //! some 5 us on this virtual machine; the copy is made in parallel chunks too), so
 //! `decompose_owned` is the bench's headline case and both stay in the bench.
 //!
-//! Where the time goes (10^7 samples, 12 levels; `perf record` and `valgrind
-//! --tool=callgrind` of the example, about 78 instructions a sample): the registrations
-//! about 58 instructions a sample and 7 passes (the fine levels have a gap every six
-//! samples; each kept entry's closed-form term joins its level's sum in the reference's
-//! order), the contact counter about 18 instructions and 4 passes (a rank through a bucket
-//! table and a pair histogram, a sample at a time; it reads the profile from memory again,
-//! since its thresholds are the mean envelopes of the whole profile), the first pass's pair
-//! maxima, extremes and lane sum about 2.6 passes, the page faults of `registered_at` about 1.
+//! Where the time goes (10^7 samples, 12 levels; `valgrind --tool=callgrind` of the
+//! example, 59 instructions a sample, against 78 for the previous walk, and `perf record`):
+//! - the gaps' loop 17.7 instructions a sample (0.31 gaps a sample over the levels, half of
+//!   them at the finest level, whose gaps are 6 samples long; about 50 instructions a gap);
+//! - the kept lists' heights, counts, terms and in-order sums about 7 (0.65 entries a sample
+//!   over the levels), the window maxima's pairwise reduction about 4, the first pass's pair
+//!   maxima, extremes and lane sum about 7, the regions' own bookkeeping about 4;
+//! - the contact counter 13.3 (a bucket computed four samples at a time, then a table load
+//!   and a histogram increment a sample; it reads the profile from memory again).
+//!
+//! A quarter fewer instructions bought less than a tenth of the time: the walk is bound less
+//! by its instructions than by waiting on memory. `perf` (this virtual machine has no
+//! hardware counters, so by time only) puts a third of the walk's time on the loads that
+//! gather a kept list's heights (a region's samples, its windows' maxima and its lists
+//! together exceed the first-level cache), and the terms' additions in the reference's order
+//! wait on each other (four cycles an entry). Carrying the heights in the lists instead of
+//! gathering them was tried and measured no faster, with more instructions.
 
 mod decompose;
 mod long_wave;

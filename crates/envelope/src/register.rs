@@ -180,11 +180,14 @@ impl Registration<'_> {
             };
             // The first three windows from `m0` take the same test, without a branch. A
             // window past the last one meeting the middle third starts past it, and so does
-            // its candidate; one that the two level-0 windows held do not cover yet (or no
-            // longer) holds a candidate of two level-0 windows before, at least 2^(k+1)
-            // samples before the middle third's start (windows of `2^k <= 2^(H-1)`
-            // samples), or the initial sample 0, which no middle third holds. So the
-            // middle-third test alone decides.
+            // its candidate (a window past the profile's end names its last sample, past
+            // every middle third); one that the two level-0 windows held do not cover yet
+            // (or no longer) holds a candidate of two level-0 windows before, at least
+            // 2^(k+1) samples before the middle third's start (windows of `2^k <= 2^(H-1)`
+            // samples), or the initial sample 0, which no middle third holds. When the
+            // windows are as long as the profile (`k >= H`, one window), the others repeat
+            // its candidate, a level-0 peak and so an end of every gap, or hold sample 0.
+            // So the middle-third test alone decides.
             for m in m0..m0 + 3 {
                 let (c, below) = candidate(m);
                 out[len & mask] = c;

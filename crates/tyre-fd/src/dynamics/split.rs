@@ -72,20 +72,12 @@
 //! Rust does not fuse or reorder floating-point operations, so the numbers are the same with
 //! or without the vector extensions.
 
+use pulp::Simd;
+
 use super::belt::{BeltGrid, BeltPhysics};
-use super::lanes::{self, Kernel, rhs_register};
+use super::lanes;
 use super::modal::{cosine_modes, mode_eigenvalues};
 use crate::error::FdError;
-
-/// Relative bound on the patch solve's remaining error (max norm) at which the sweeps stop.
-pub const TOLERANCE: f64 = 1e-15;
-
-/// The largest contraction bound per sweep with which [`super::BeltSolver::Auto`] takes the
-/// split path (at most about 25 sweeps a step to [`TOLERANCE`]).
-pub const AUTO_MAX_CONTRACTION: f64 = 0.25;
-
-/// Most sweeps of a patch solve before it is reported as not converging.
-const MAX_SWEEPS: usize = 200;
 
 /// The belt split at the patch (see the module docs). Same physics, time step and Newmark
 /// scheme as [`super::belt::Belt`], with the contact stiffness confined to the patch rows.
@@ -102,13 +94,13 @@ pub struct SplitBelt {
     dt: f64,
     /// Mass-proportional damping per x node, (alpha + sigma_i) M.
     damp: Vec<f64>,
-    /// The diagonal of `beta K_0` that multiplies `y = 2 u / dt + v` in the right-hand
-    /// side, per mode on the exterior rows (`sy` slots) and per strip on the patch rows; the
-    /// mass-proportional `damp` is added row by row.
-    bk_modal: Vec<f64>,
+    /// The diagonal of `beta K_0` per strip on the patch rows.
     bk_phys: Vec<f64>,
-    /// Their sums with `damp` on the exterior rows, per node (`sy` slots a row).
+    /// The diagonal `D` of the damping matrix (mass-proportional plus `beta K_0`'s diagonal)
+    /// on the exterior rows, per mode and node (`sy` slots a row), and the coefficient
+    /// `4 M c_0 + 2 c_2 D` of the new displacement in the update of `q`.
     ydiag: Vec<f64>,
+    alpha_e: Vec<f64>,
     /// `beta c_x`, `beta c_y`.
     bcx: f64,
     bcy: f64,
@@ -120,55 +112,64 @@ pub struct SplitBelt {
     /// node `i * sy + m` (zero on the patch rows).
     inv_e: Vec<f64>,
     /// Patch diagonal without the moving stiffness, `(i - p0) * ny + j`, with the diagonals
-    /// of `G_L`, `G_R` taken off the end rows.
+    /// of `G_L`, `G_R` taken off the end rows; the same in the patch solve's `slots`
+    /// layout (one on the padding slots).
     base_p: Vec<f64>,
+    base_t: Vec<f64>,
     /// The off-diagonal parts of `G_L`, `G_R` (`ny * ny`, zero diagonal; empty without that
     /// exterior).
     g_left: Vec<f64>,
     g_right: Vec<f64>,
-    /// Fixed and moving stiffness on the patch rows.
+    /// Fixed and moving stiffness on the patch rows; the moving one in `slots` layout.
     kc_fixed_p: Vec<f64>,
     kc_p: Vec<f64>,
+    kc_t: Vec<f64>,
     /// The physics (for the consistent acceleration of a new state).
     phys: BeltPhysics,
     /// The strips' tridiagonal LDL^T: inverted pivots and `c` times them (`slots` layout).
     inv_t: Vec<f64>,
     cinv_t: Vec<f64>,
-    /// The strips' diagonal (`slots` layout, one on the padding slots), and one padded
-    /// red-black row (even then odd colour) of one on the real slots and zero on the
-    /// padding.
-    diag_t: Vec<f64>,
+    /// One padded red-black row (even then odd colour) of one on the real slots and zero on
+    /// the padding.
     real: Vec<f64>,
+    /// The patch rows' damping diagonal `D` and update coefficient `4 M c_0 + 2 c_2 D`
+    /// (`slots` layout, zero on the padding).
+    pd: Vec<f64>,
+    palpha: Vec<f64>,
     /// Contraction bound per sweep.
     theta: f64,
-    /// The state, the right-hand side and the per-node coefficients are held in rows of
-    /// `sy` slots, `ny` rounded up to a multiple of four (whole vector registers), the
-    /// slots past `ny` zero: node `(i, j)` at `i * sy + j`.
+    /// The exterior's state, per mode, in rows of `sy` slots (`ny` rounded up to a multiple
+    /// of four, whole vector registers; the slots past `ny` zero): node `(i, m)` at
+    /// `i * sy + m`. `u` the displacement (the right-hand side and the forward recurrence
+    /// during a step), `q = M (c_0 u + c_1 v + a) + D y` and `y = c_2 u + v` (module docs).
+    /// Their patch rows are scratch: the rows `p0` and `p1 - 1` hold the patch's end rows in
+    /// modes while a step reads them.
     sy: usize,
     u: Vec<f64>,
-    v: Vec<f64>,
-    a: Vec<f64>,
+    q: Vec<f64>,
     y: Vec<f64>,
-    rhs: Vec<f64>,
+    /// The patch rows' state in `slots` layout: the displacement `px` (the iterate of the
+    /// patch solve), `pq` and `py`; `py` with one more row before and after each colour's
+    /// block, the exterior's neighbours of the patch in physical coordinates (zero past a belt
+    /// end).
+    px: Vec<f64>,
+    pq: Vec<f64>,
+    py: Vec<f64>,
     /// The patch rows' displacement, `(i - p0) * ny + j`.
     up: Vec<f64>,
-    /// Zeros, as long as the longer of a row and a padded patch row (the missing neighbour
-    /// of an end row).
+    /// Zeros, a row of registers (the missing neighbour of a belt end row).
     zeros: Vec<f64>,
     /// Slots of one colour's row in the patch solve: `ny / 2 + 1` (at least one zero
-    /// padding slot) rounded up to a multiple of four.
+    /// padding slot) rounded up to a multiple of four. The patch solve's arrays (`slots`
+    /// layout) hold colour by colour (the even strips' rows, then the odd strips'), each row
+    /// of a colour in `lanes` slots: strip `j` of patch row `r` at
+    /// `(j % 2) np lanes + r lanes + j / 2`.
     lanes: usize,
-    /// Where node `(p0 + r, j)` sits in the patch solve's arrays: colour by colour (the
-    /// even strips' rows, then the odd strips'), each row of a colour in `lanes` slots,
-    /// `r * ny + j`.
-    slots: Vec<usize>,
     /// One padded red-black row of the iterate (the corners' input).
     xrow: Vec<f64>,
-    /// Scratch: the patch's right-hand side; the patch solve's right-hand side, iterate and
-    /// forward sweep (`slots` layout); and four rows across.
-    g: Vec<f64>,
+    /// Scratch: the patch solve's right-hand side and forward sweep (`slots` layout), and
+    /// two rows (modal, physical).
     pg: Vec<f64>,
-    px: Vec<f64>,
     w: Vec<f64>,
     rows: Vec<f64>,
     refactorizations: usize,
@@ -176,6 +177,16 @@ pub struct SplitBelt {
     /// The vector extensions the step runs with.
     arch: pulp::Arch,
 }
+
+/// Relative bound on the patch solve's remaining error (max norm) at which the sweeps stop.
+pub const TOLERANCE: f64 = 1e-15;
+
+/// The largest contraction bound per sweep with which [`super::BeltSolver::Auto`] takes the
+/// split path (at most about 25 sweeps a step to [`TOLERANCE`]).
+pub const AUTO_MAX_CONTRACTION: f64 = 0.25;
+
+/// Most sweeps of a patch solve before it is reported as not converging.
+const MAX_SWEEPS: usize = 200;
 
 /// `out[m] = sum_j phi[m][j] w[j]`.
 #[inline(always)]
@@ -198,21 +209,55 @@ fn to_phys(phi: &[f64], w_hat: &[f64], out: &mut [f64]) {
     }
 }
 
-/// Newmark's update of displacement `u`, velocity `v` and acceleration `a` to the new
-/// displacement `x` (`cs` = 4/dt^2, 4/dt, 2/dt); whether `x` is finite.
+/// Physical row `src` into one patch row's slots: the even strips into `even`, the odd ones
+/// into `odd`.
 #[inline(always)]
-fn newmark(u: &mut [f64], v: &mut [f64], a: &mut [f64], x: &[f64], cs: (f64, f64, f64)) -> bool {
-    let (c0, c1, c2) = cs;
-    let mut finite = true;
-    for (((u, v), a), &un) in u.iter_mut().zip(v.iter_mut()).zip(a.iter_mut()).zip(x) {
-        let du = un - *u;
-        let an = c0 * du - c1 * *v - *a;
-        *v = c2 * du - *v;
-        *a = an;
-        *u = un;
-        finite &= un.is_finite();
+fn row_to_slots(src: &[f64], even: &mut [f64], odd: &mut [f64]) {
+    let pairs = src.chunks_exact(2);
+    if let &[last] = pairs.remainder() {
+        even[src.len() / 2] = last;
     }
-    finite
+    for ((e, o), p) in even.iter_mut().zip(odd.iter_mut()).zip(pairs) {
+        (*e, *o) = (p[0], p[1]);
+    }
+}
+
+/// One patch row's slots (`even`, `odd`) into the physical row `dst`.
+#[inline(always)]
+fn row_from_slots(even: &[f64], odd: &[f64], dst: &mut [f64]) {
+    let n = dst.len();
+    let mut pairs = dst.chunks_exact_mut(2);
+    for ((&e, &o), p) in even.iter().zip(odd).zip(&mut pairs) {
+        (p[0], p[1]) = (e, o);
+    }
+    if let [last] = pairs.into_remainder() {
+        *last = even[n / 2];
+    }
+}
+
+/// Rows of `ny` physical values into a `slots` layout array of the two colours' blocks
+/// (rows of `lanes` slots); the padding slots are left alone.
+fn to_slots(src: &[f64], dst: &mut [f64], ny: usize, lanes: usize) {
+    let (even, odd) = dst.split_at_mut(dst.len() / 2);
+    let rows = src.chunks_exact(ny);
+    for ((s, e), o) in rows
+        .zip(even.chunks_exact_mut(lanes))
+        .zip(odd.chunks_exact_mut(lanes))
+    {
+        row_to_slots(s, e, o);
+    }
+}
+
+/// [`to_slots`] backwards.
+fn from_slots(src: &[f64], dst: &mut [f64], ny: usize, lanes: usize) {
+    let (even, odd) = src.split_at(src.len() / 2);
+    let rows = dst.chunks_exact_mut(ny);
+    for ((d, e), o) in rows
+        .zip(even.chunks_exact(lanes))
+        .zip(odd.chunks_exact(lanes))
+    {
+        row_from_slots(e, o, d);
+    }
 }
 
 /// One step of the split belt as a [`pulp::WithSimd`] operation, so that the whole step is
@@ -229,6 +274,72 @@ impl pulp::WithSimd for StepOp<'_> {
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
         self.belt.step_inner(simd, self.f_p, self.kc)
+    }
+}
+
+/// The exterior's right-hand side fused with the forward recurrence of its elimination, one
+/// exterior row after the other from the belt end towards the patch:
+/// `r_i = q_i - beta c_x (y_{i-1} + y_{i+1}) + (c / d_{i-1}) r_{i-1}`. `r`, `q`, `inv` the
+/// exterior's rows in that order, `y` one more (the patch's end row in modes last); the row
+/// before the first reads as zero.
+#[inline(always)]
+fn forward_rows<'a, S: Simd>(
+    s: S,
+    [bcx, c]: [S::f64s; 2],
+    zeros: &'a [S::f64s],
+    r: impl Iterator<Item = &'a mut [S::f64s]>,
+    (q, inv): (
+        impl Iterator<Item = &'a [S::f64s]>,
+        impl Iterator<Item = &'a [S::f64s]>,
+    ),
+    y: impl Iterator<Item = &'a [S::f64s]> + Clone,
+) {
+    let (mut prev_r, mut prev_inv, mut prev_y) = (zeros, zeros, zeros);
+    let rows = r.zip(q).zip(inv).zip(y.clone().skip(1).zip(y));
+    for (((r, qr), inv), (next_y, y)) in rows {
+        let ins = prev_r.iter().zip(prev_inv).zip(prev_y.iter().zip(next_y));
+        for ((o, &q), ((&pr, &pi), (&yl, &yr))) in r.iter_mut().zip(qr).zip(ins) {
+            let along = s.mul_f64s(bcx, s.add_f64s(yl, yr));
+            let swept = s.mul_f64s(s.mul_f64s(c, pi), pr);
+            *o = s.add_f64s(s.sub_f64s(q, along), swept);
+        }
+        (prev_r, prev_inv, prev_y) = (r, inv, y);
+    }
+}
+
+/// The exterior's back recurrence from the patch outwards, `x_i = (r_i + c x_{i+1}) / d_i`
+/// (`x` and `r` in `u`, its first row the patch's end row in modes), and each row's update
+/// `q = alpha x - q - M c_1 y`, `y = 2 c_2 x - y` as soon as it is solved
+/// (`k = [c, M c_1, 2 c_2]`); `x - x` summed into `nan` (NaN from then on when a
+/// displacement is not finite).
+#[inline(always)]
+fn back_rows<'a, S: Simd>(
+    s: S,
+    [c, mc1, c2x2]: [S::f64s; 3],
+    mut u: impl Iterator<Item = &'a mut [S::f64s]>,
+    (q, y): (
+        impl Iterator<Item = &'a mut [S::f64s]>,
+        impl Iterator<Item = &'a mut [S::f64s]>,
+    ),
+    (alpha, inv): (
+        impl Iterator<Item = &'a [S::f64s]>,
+        impl Iterator<Item = &'a [S::f64s]>,
+    ),
+    nan: &mut S::f64s,
+) {
+    let Some(mut next): Option<&[S::f64s]> = u.next().map(|r| &*r) else {
+        return;
+    };
+    for ((((xr, qr), yr), alpha), inv) in u.zip(q).zip(y).zip(alpha).zip(inv) {
+        let ins = next.iter().zip(alpha).zip(inv);
+        for (((x, q), y), ((&xn, &al), &iv)) in xr.iter_mut().zip(qr).zip(yr).zip(ins) {
+            let xv = s.mul_f64s(s.add_f64s(*x, s.mul_f64s(c, xn)), iv);
+            *q = s.sub_f64s(s.sub_f64s(s.mul_f64s(al, xv), *q), s.mul_f64s(mc1, *y));
+            *y = s.sub_f64s(s.mul_f64s(c2x2, xv), *y);
+            *nan = s.add_f64s(*nan, s.sub_f64s(xv, xv));
+            *x = xv;
+        }
+        next = xr;
     }
 }
 
@@ -375,6 +486,11 @@ fn red_black_off_diagonal(g: &mut Vec<f64>, perm: &[usize], width: usize) {
     *g = p;
 }
 
+/// `c_0 = 4/dt^2`, `c_1 = 4/dt`, `c_2 = 2/dt` of Newmark's average-acceleration scheme.
+fn newmark_coefficients(dt: f64) -> (f64, f64, f64) {
+    (4.0 / (dt * dt), 4.0 / dt, 2.0 / dt)
+}
+
 impl SplitBelt {
     /// Builds the split belt of `grid` and `phys` at time step `dt` with the patch rows
     /// `patch.0 .. patch.1` and the fixed contact stiffness `kc_fixed` (per node, N/m^3,
@@ -444,6 +560,8 @@ impl SplitBelt {
         }
         let sy = ny.next_multiple_of(4);
         let n = nx * sy;
+        let (c0, _, c2) = newmark_coefficients(dt);
+        let alpha_of = |d: f64| 4.0 * mass * c0 + 2.0 * c2 * d;
         let bk_modal: Vec<f64> = lambda
             .iter()
             .map(|l| phys.beta * (kw + l + 2.0 * cx))
@@ -452,13 +570,24 @@ impl SplitBelt {
             .map(|j| phys.beta * (kw + 2.0 * cx + cy * nbrs(j)))
             .collect();
         let inv_e = strided(&inv_e, ny, sy);
-        let ydiag: Vec<f64> = (0..nx * sy)
+        let ydiag: Vec<f64> = (0..n)
             .map(|k| {
                 let (i, m) = (k / sy, k % sy);
                 if m < ny { damp[i] + bk_modal[m] } else { 0.0 }
             })
             .collect();
-        let bk_modal = strided(&bk_modal, ny, sy);
+        let alpha_e = ydiag.iter().map(|&d| alpha_of(d)).collect();
+        // the patch's damping diagonal and update coefficient, and its base diagonal, in
+        // the solve's layout
+        let d_patch: Vec<f64> = (0..np * ny)
+            .map(|k| damp[p0 + k / ny] + bk_phys[k % ny])
+            .collect();
+        let a_patch: Vec<f64> = d_patch.iter().map(|&d| alpha_of(d)).collect();
+        let slots_of = |v: &[f64], pad: f64| {
+            let mut out = vec![pad; np * width];
+            to_slots(v, &mut out, ny, lanes);
+            out
+        };
         let mut belt = Self {
             grid,
             p0,
@@ -467,49 +596,45 @@ impl SplitBelt {
             mass,
             beta: phys.beta,
             dt,
-            bk_modal,
             bk_phys,
             ydiag,
+            alpha_e,
             damp,
             bcx: phys.beta * cx,
             bcy: phys.beta * cy,
             c,
             cyk: kscale * cy,
             inv_e,
+            base_t: slots_of(&base_p, 1.0),
             base_p,
             g_left,
             g_right,
             kc_fixed_p: kc_fixed[p0 * ny..p1 * ny].to_vec(),
             kc_p: vec![0.0; np * ny],
+            kc_t: vec![0.0; np * width],
             phys: phys.clone(),
             inv_t: vec![0.0; np * width],
             cinv_t: vec![0.0; np * width],
-            diag_t: vec![1.0; np * width],
             real: (0..width)
                 .map(|q| if perm.contains(&q) { 1.0 } else { 0.0 })
                 .collect(),
-            slots: (0..np * ny)
-                .map(|k| {
-                    let (r, q) = (k / ny, perm[k % ny]);
-                    (q / lanes) * np * lanes + r * lanes + q % lanes
-                })
-                .collect(),
+            pd: slots_of(&d_patch, 0.0),
+            palpha: slots_of(&a_patch, 0.0),
             xrow: vec![0.0; width],
             theta,
             sy,
             u: vec![0.0; n],
-            v: vec![0.0; n],
-            a: vec![0.0; n],
+            q: vec![0.0; n],
             y: vec![0.0; n],
-            rhs: vec![0.0; n],
+            px: vec![0.0; np * width],
+            pq: vec![0.0; np * width],
+            py: vec![0.0; (np + 2) * width],
             up: vec![0.0; np * ny],
             zeros: vec![0.0; sy.max(width)],
             lanes,
-            g: vec![0.0; np * ny],
             pg: vec![0.0; np * width],
-            px: vec![0.0; np * width],
             w: vec![0.0; np * width],
-            rows: vec![0.0; 4 * sy],
+            rows: vec![0.0; 2 * sy],
             refactorizations: 0,
             sweeps: 0,
             arch: pulp::Arch::new(),
@@ -545,36 +670,52 @@ impl SplitBelt {
     }
 
     /// The strips' tridiagonal LDL^T under the current moving stiffness, whole registers
-    /// at a time (the padding slots with the pivot one, their inverse then zeroed by
-    /// `real`); the scalar pass below names the strip when a pivot is not positive.
+    /// at a time, row after row of each colour (the padding slots with the pivot one, their
+    /// inverse then zeroed by `real`); the scalar pass below names the strip when a pivot
+    /// is not positive.
     #[inline(always)]
-    fn factor_strips<S: pulp::Simd>(&mut self, simd: S) -> Result<(), FdError> {
+    fn factor_strips<S: pulp::Simd>(&mut self, s: S) -> Result<(), FdError> {
         let np = self.p1 - self.p0;
-        for ((&q, &b), &k) in self.slots.iter().zip(&self.base_p).zip(&self.kc_p) {
-            self.diag_t[q] = b + k;
-        }
-        let s = simd;
-        let reg = lanes::lanes::<S>();
-        let nb = self.lanes / reg;
+        let nb = self.lanes / lanes::lanes::<S>();
+        let m = np * nb;
         let (c, c2) = (s.splat_f64s(self.c), s.splat_f64s(self.c * self.c));
-        let (zero, inf) = (s.splat_f64s(0.0), s.splat_f64s(f64::INFINITY));
-        let d4 = S::as_simd_f64s(&self.diag_t).0;
+        let (zero, one, inf) = (
+            s.splat_f64s(0.0),
+            s.splat_f64s(1.0),
+            s.splat_f64s(f64::INFINITY),
+        );
+        let (base4, kc4) = (
+            S::as_simd_f64s(&self.base_t).0,
+            S::as_simd_f64s(&self.kc_t).0,
+        );
         let real4 = S::as_simd_f64s(&self.real).0;
+        let zeros = &S::as_simd_f64s(&self.zeros).0[..nb];
         let inv4 = S::as_mut_simd_f64s(&mut self.inv_t).0;
         let cinv4 = S::as_mut_simd_f64s(&mut self.cinv_t).0;
         let mut bad = zero;
-        for k in 0..2 * np * nb {
-            // colour block, and register within the colour's row
-            let (col, b) = (k / (np * nb), k % nb);
-            let mut p = d4[k];
-            if k % (np * nb) >= nb {
-                p = s.sub_f64s(p, s.mul_f64s(c2, inv4[k - nb]));
+        for col in 0..2 {
+            let blk = col * m..(col + 1) * m;
+            let real = &real4[col * nb..(col + 1) * nb];
+            let rows = inv4[blk.clone()]
+                .chunks_exact_mut(nb)
+                .zip(cinv4[blk.clone()].chunks_exact_mut(nb))
+                .zip(
+                    base4[blk.clone()]
+                        .chunks_exact(nb)
+                        .zip(kc4[blk].chunks_exact(nb)),
+                );
+            let mut prev: &[S::f64s] = zeros;
+            for ((inv, cinv), (base, kc)) in rows {
+                let ins = base.iter().zip(kc).zip(prev.iter().zip(real));
+                for ((i, ci), ((&b, &k), (&pv, &re))) in inv.iter_mut().zip(cinv).zip(ins) {
+                    let p = s.sub_f64s(s.add_f64s(b, k), s.mul_f64s(c2, pv));
+                    let ok = s.and_m64s(s.greater_than_f64s(p, zero), s.less_than_f64s(p, inf));
+                    bad = s.add_f64s(bad, s.select_f64s(ok, zero, inf));
+                    *i = s.mul_f64s(s.div_f64s(one, p), re);
+                    *ci = s.mul_f64s(c, *i);
+                }
+                prev = inv;
             }
-            let ok = s.and_m64s(s.greater_than_f64s(p, zero), s.less_than_f64s(p, inf));
-            bad = s.add_f64s(bad, s.select_f64s(ok, zero, inf));
-            let inv = s.mul_f64s(s.div_f64s(s.splat_f64s(1.0), p), real4[col * nb + b]);
-            inv4[k] = inv;
-            cinv4[k] = s.mul_f64s(c, inv);
         }
         if s.reduce_sum_f64s(bad) != 0.0 {
             return self.factor_strips_scalar();
@@ -586,12 +727,12 @@ impl SplitBelt {
     /// [`Self::factor_strips`] one strip at a time, the first pivot that is not positive
     /// reported.
     fn factor_strips_scalar(&mut self) -> Result<(), FdError> {
-        let (ny, lanes) = (self.grid.ny, self.lanes);
+        let (ny, lanes, np) = (self.grid.ny, self.lanes, self.p1 - self.p0);
         let c2 = self.c * self.c;
-        for r in 0..self.p1 - self.p0 {
+        for r in 0..np {
             let k = r * ny;
             for j in 0..ny {
-                let q = self.slots[k + j];
+                let q = (j % 2) * np * lanes + r * lanes + j / 2;
                 let mut p = self.base_p[k + j] + self.kc_p[k + j];
                 if r > 0 {
                     p -= c2 * self.inv_t[q - lanes];
@@ -621,6 +762,7 @@ impl SplitBelt {
             "length does not match the patch rows",
         )?;
         if changed {
+            to_slots(&self.kc_p, &mut self.kc_t, self.grid.ny, self.lanes);
             self.factor_strips(simd)?;
         }
         Ok(())
@@ -654,7 +796,7 @@ impl SplitBelt {
             });
         }
         self.update_kc(pulp::Scalar::new(), kc)?;
-        let (nx, ny, p0) = (self.grid.nx, self.grid.ny, self.p0);
+        let (nx, ny, p0, p1) = (self.grid.nx, self.grid.ny, self.p0, self.p1);
         let mut k0u = vec![0.0; n];
         let mut k0v = vec![0.0; n];
         super::belt::apply_k0(&self.grid, &self.phys, u, &mut k0u);
@@ -670,21 +812,48 @@ impl SplitBelt {
             acc[k] =
                 (f[k] - self.damp[i] * v[k] - self.beta * k0v[k] - k0u[k] - kc * u[k]) / self.mass;
         }
+        let (c0, c1, c2) = newmark_coefficients(self.dt);
+        let mass = self.mass;
+        let state = |u: f64, v: f64, a: f64, d: f64| {
+            let y = c2 * u + v;
+            (mass * (c0 * u + c1 * v + a) + d * y, y)
+        };
         let sy = self.sy;
+        let (mut uh, mut vh, mut ah) = (vec![0.0; ny], vec![0.0; ny], vec![0.0; ny]);
+        let (mut qp, mut yp) = (vec![0.0; (p1 - p0) * ny], vec![0.0; (p1 - p0) * ny]);
         for i in 0..nx {
             let r = i * ny..(i + 1) * ny;
             let rs = i * sy..i * sy + ny;
+            self.u[rs.clone()].fill(0.0);
             if self.is_exterior(i) {
-                to_modes(&self.phi, &u[r.clone()], &mut self.u[rs.clone()]);
-                to_modes(&self.phi, &v[r.clone()], &mut self.v[rs.clone()]);
-                to_modes(&self.phi, &acc[r], &mut self.a[rs]);
+                to_modes(&self.phi, &u[r.clone()], &mut uh);
+                to_modes(&self.phi, &v[r.clone()], &mut vh);
+                to_modes(&self.phi, &acc[r], &mut ah);
+                for (m, k) in rs.enumerate() {
+                    (self.q[k], self.y[k]) = state(uh[m], vh[m], ah[m], self.ydiag[k]);
+                    self.u[k] = uh[m];
+                }
             } else {
-                self.u[rs.clone()].copy_from_slice(&u[r.clone()]);
-                self.v[rs.clone()].copy_from_slice(&v[r.clone()]);
-                self.a[rs].copy_from_slice(&acc[r]);
+                for j in 0..ny {
+                    let (k, kp) = (i * ny + j, (i - p0) * ny + j);
+                    let d = self.damp[i] + self.bk_phys[j];
+                    (qp[kp], yp[kp]) = state(u[k], v[k], acc[k], d);
+                }
             }
         }
-        self.up.copy_from_slice(&u[p0 * ny..self.p1 * ny]);
+        let (lanes, width) = (self.lanes, 2 * self.lanes);
+        self.up.copy_from_slice(&u[p0 * ny..p1 * ny]);
+        to_slots(&self.up, &mut self.px, ny, lanes);
+        to_slots(&qp, &mut self.pq, ny, lanes);
+        // py's rows after its first (the halo row before the patch)
+        let h = (p1 - p0 + 2) * lanes;
+        let (even, odd) = self.py.split_at_mut(h);
+        let rows = yp.chunks_exact(ny);
+        let halves = even[lanes..].chunks_exact_mut(lanes);
+        for ((s, e), o) in rows.zip(halves).zip(odd[lanes..].chunks_exact_mut(lanes)) {
+            row_to_slots(s, e, o);
+        }
+        debug_assert_eq!(self.py.len(), (p1 - p0 + 2) * width);
         Ok(())
     }
 
@@ -709,8 +878,7 @@ impl SplitBelt {
         f_p: &[f64],
         kc: Option<&[f64]>,
     ) -> Result<(), FdError> {
-        let (nx, ny, p0, p1, sy) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.sy);
-        if f_p.len() != (p1 - p0) * ny {
+        if f_p.len() != (self.p1 - self.p0) * self.grid.ny {
             return Err(FdError::InvalidParameter {
                 name: "load",
                 value: f_p.len() as f64,
@@ -718,345 +886,274 @@ impl SplitBelt {
             });
         }
         self.update_kc(simd, kc)?;
-        let dt = self.dt;
-        let (c0, c1, c2) = (4.0 / (dt * dt), 4.0 / dt, 2.0 / dt);
-        // y = 2 u / dt + v on the patch rows and their neighbours (the exterior's is formed
-        // as it is read)
-        let ys = p0.saturating_sub(1) * sy..(p1 + 1).min(nx) * sy;
-        for ((y, &u), &v) in self.y[ys.clone()]
-            .iter_mut()
-            .zip(&self.u[ys.clone()])
-            .zip(&self.v[ys])
-        {
-            *y = c2 * u + v;
-        }
-        // The rows next to the interfaces in the other side's coordinates: the exterior's
-        // neighbours of the patch in physical ones, the patch's end rows in modal ones.
-        let mut rows = std::mem::take(&mut self.rows);
-        let (yl_phys, rest) = rows.split_at_mut(sy);
-        let (yr_phys, rest) = rest.split_at_mut(sy);
-        let (yl_modal, yr_modal) = rest.split_at_mut(sy);
-        let row = |i: usize| i * sy..i * sy + ny;
-        if p0 > 0 {
-            to_phys(&self.phi, &self.y[row(p0 - 1)], &mut yl_phys[..ny]);
-            to_modes(&self.phi, &self.y[row(p0)], &mut yl_modal[..ny]);
-        }
-        if p1 < nx {
-            to_phys(&self.phi, &self.y[row(p1)], &mut yr_phys[..ny]);
-            to_modes(&self.phi, &self.y[row(p1 - 1)], &mut yr_modal[..ny]);
-        }
-        let mut rhs = std::mem::take(&mut self.rhs);
-        let (mc0, mc1, mass, bcx) = (self.mass * c0, self.mass * c1, self.mass, self.bcx);
-        // The patch rows' right-hand side,
-        //   M (c0 u + c1 v + a) + ((alpha + sigma_i) M + beta K_0 diag) y - beta c_x (y_{i-1} + y_{i+1}),
-        // the exterior's neighbours in physical coordinates.
-        // an absent neighbour (at the belt's ends) reads as zero
-        let zero_row: &[f64] = &[];
-        for i in p0..p1 {
-            let k = i * sy;
-            let left: &[f64] = if i > p0 {
-                &self.y[k - sy..k - sy + ny]
-            } else if p0 > 0 {
-                &yl_phys[..ny]
-            } else {
-                zero_row
-            };
-            let right: &[f64] = if i + 1 < p1 {
-                &self.y[k + sy..k + sy + ny]
-            } else if p1 < nx {
-                &yr_phys[..ny]
-            } else {
-                zero_row
-            };
-            let damp = self.damp[i];
-            let (u, v, a, y) = (
-                &self.u[k..k + ny],
-                &self.v[k..k + ny],
-                &self.a[k..k + ny],
-                &self.y[k..k + ny],
-            );
-            for (m, o) in rhs[k..k + ny].iter_mut().enumerate() {
-                let l = left.get(m).copied().unwrap_or(0.0);
-                let r = right.get(m).copied().unwrap_or(0.0);
-                let d = damp + self.bk_phys[m];
-                *o = mc0 * u[m] + mc1 * v[m] + mass * a[m] + d * y[m] - bcx * (l + r);
-            }
-        }
-        self.exterior_rhs(simd, &mut rhs, (yl_modal, yr_modal), (c0, c1, c2));
-        let mut g = std::mem::take(&mut self.g);
-        self.patch_loads(&rhs, f_p, &mut g);
-        let scratch = [&mut *yl_modal, &mut *yl_phys, &mut *yr_modal, &mut *yr_phys];
-        self.swept_loads(&rhs, &mut g, scratch);
-        // The patch solve, from the last displacement; the new one into rhs.
-        let patch_rows = p0 * sy..p1 * sy;
-        let (h, h2) = (dt, 0.25 * dt * dt);
-        for (((x, &u), &v), &a) in rhs[patch_rows.clone()]
-            .iter_mut()
-            .zip(&self.u[patch_rows.clone()])
-            .zip(&self.v[patch_rows.clone()])
-            .zip(&self.a[patch_rows.clone()])
-        {
-            *x = u + h * v + h2 * a;
-        }
-        let sweeps = self.solve_patch(simd, &g, &mut rhs[patch_rows.clone()])?;
-        self.sweeps += sweeps;
-        self.g = g;
-        // Newmark's update of the patch rows, and the exterior's back recurrences outwards
-        // from the patch's end rows, each row updated as soon as it is solved.
-        let cs = (c0, c1, c2);
-        let mut finite = newmark(
-            &mut self.u[patch_rows.clone()],
-            &mut self.v[patch_rows.clone()],
-            &mut self.a[patch_rows.clone()],
-            &rhs[patch_rows.clone()],
-            cs,
-        );
-        for (o, x) in self
-            .up
-            .chunks_exact_mut(ny)
-            .zip(rhs[patch_rows].chunks_exact(sy))
-        {
-            o.copy_from_slice(&x[..ny]);
-        }
-        finite &= self.exterior_back(simd, &mut rhs, (yl_modal, yr_modal), cs);
-        self.rows = rows;
-        self.rhs = rhs;
-        lanes::finite_displacement(finite, &self.u, (sy, ny))
+        self.interfaces_in();
+        self.exterior_forward(simd);
+        self.patch_rhs(simd, f_p);
+        self.swept_loads();
+        self.predict(simd);
+        self.sweeps += self.solve_patch(simd)?;
+        let mut finite = self.patch_update(simd);
+        from_slots(&self.px, &mut self.up, self.grid.ny, self.lanes);
+        self.interfaces_out();
+        finite &= self.exterior_back(simd);
+        self.check_finite(finite)
     }
 
-    /// The exterior rows' right-hand side (as the patch rows', in modes; `yl`, `yr` the
-    /// patch's end rows' `y` in modes) and at once the forward recurrences towards the
-    /// patch from either belt end, `rhs_i += (c / d_{i-1}) rhs_{i-1}`, register by register.
+    /// `Ok` when the step left every displacement finite, else the first that is not (the
+    /// patch rows' first, by node; then the exterior's, by mode).
+    fn check_finite(&self, finite: bool) -> Result<(), FdError> {
+        if finite {
+            return Ok(());
+        }
+        if let Some(k) = self.up.iter().position(|v| !v.is_finite()) {
+            return Err(FdError::NonFinite {
+                what: "belt displacement",
+                index: self.p0 * self.grid.ny + k,
+            });
+        }
+        lanes::finite_displacement(false, &self.u, (self.sy, self.grid.ny))
+    }
+
+    /// The rows on either side of the patch's interfaces in the other side's coordinates,
+    /// for the right-hand sides: the patch's end rows' `y` in modes (into the rows `p0`,
+    /// `p1 - 1` of the exterior's `y`), the exterior's neighbours of the patch in physical
+    /// coordinates (into `py`'s rows before and after the patch).
+    fn interfaces_in(&mut self) {
+        let (nx, ny, p0, p1, sy, lanes) = (
+            self.grid.nx,
+            self.grid.ny,
+            self.p0,
+            self.p1,
+            self.sy,
+            self.lanes,
+        );
+        let h = (p1 - p0 + 2) * lanes;
+        let phys = &mut self.rows[..ny];
+        // (patch row, exterior row) on either side, and the patch row's and the exterior
+        // neighbour's rows in `py` (counted from the row before the patch)
+        let sides = [
+            (p0 > 0, p0, p0.wrapping_sub(1), 1, 0),
+            (p1 < nx, p1 - 1, p1, p1 - p0, p1 - p0 + 1),
+        ];
+        for (present, own, ext, own_py, ext_py) in sides {
+            if !present {
+                continue;
+            }
+            let (ko, ke) = (own_py * lanes, ext_py * lanes);
+            row_from_slots(
+                &self.py[ko..ko + lanes],
+                &self.py[h + ko..h + ko + lanes],
+                phys,
+            );
+            to_modes(&self.phi, phys, &mut self.y[own * sy..own * sy + ny]);
+            to_phys(&self.phi, &self.y[ext * sy..ext * sy + ny], phys);
+            let (even, odd) = self.py.split_at_mut(h);
+            row_to_slots(phys, &mut even[ke..ke + lanes], &mut odd[ke..ke + lanes]);
+        }
+    }
+
+    /// The patch's end rows' new displacement in modes, into the rows `p0`, `p1 - 1` of the
+    /// exterior's `u` (where the back recurrences start).
+    fn interfaces_out(&mut self) {
+        let (nx, ny, p0, p1, sy, lanes) = (
+            self.grid.nx,
+            self.grid.ny,
+            self.p0,
+            self.p1,
+            self.sy,
+            self.lanes,
+        );
+        let np = p1 - p0;
+        let phys = &mut self.rows[..ny];
+        for (present, own, r) in [(p0 > 0, p0, 0), (p1 < nx, p1 - 1, np - 1)] {
+            if present {
+                let k = r * lanes;
+                let odd = np * lanes + k;
+                row_from_slots(&self.px[k..k + lanes], &self.px[odd..odd + lanes], phys);
+                to_modes(&self.phi, phys, &mut self.u[own * sy..own * sy + ny]);
+            }
+        }
+    }
+
+    /// The exterior rows' right-hand side fused with the forward recurrences of their
+    /// elimination from either belt end towards the patch ([`forward_rows`]), into `u`.
     #[inline(always)]
-    fn exterior_rhs<S: pulp::Simd>(
-        &self,
-        simd: S,
-        rhs: &mut [f64],
-        (yl, yr): (&[f64], &[f64]),
-        (c0, c1, c2): (f64, f64, f64),
-    ) {
-        let (nx, p0, p1, s) = (self.grid.nx, self.p0, self.p1, simd);
+    fn exterior_forward<S: pulp::Simd>(&mut self, s: S) {
+        let (nx, p0, p1) = (self.grid.nx, self.p0, self.p1);
         let sr = self.sy / lanes::lanes::<S>();
-        let k = [self.mass * c0, self.mass * c1, self.mass, self.bcx, c2].map(|x| s.splat_f64s(x));
-        let c = s.splat_f64s(self.c);
-        let r4 = S::as_mut_simd_f64s(rhs).0;
-        let (u4, v4, a4, e4) = (
-            S::as_simd_f64s(&self.u).0,
-            S::as_simd_f64s(&self.v).0,
-            S::as_simd_f64s(&self.a).0,
+        let k = [s.splat_f64s(self.bcx), s.splat_f64s(self.c)];
+        let zeros = &S::as_simd_f64s(&self.zeros).0[..sr];
+        let u4 = S::as_mut_simd_f64s(&mut self.u).0;
+        let (q4, y4, e4) = (
+            S::as_simd_f64s(&self.q).0,
+            S::as_simd_f64s(&self.y).0,
             S::as_simd_f64s(&self.inv_e).0,
         );
-        let bk4 = &S::as_simd_f64s(&self.bk_modal).0[..sr];
-        let d4 = S::as_simd_f64s(&self.ydiag).0;
-        let (yl4, yr4) = (&S::as_simd_f64s(yl).0[..sr], &S::as_simd_f64s(yr).0[..sr]);
-        let zeros = &S::as_simd_f64s(&self.zeros).0[..sr];
-        let row = |i: usize| i * sr..(i + 1) * sr;
-        // The rows between two exterior rows in one pass over their registers.
-        let flats = [(1, p0.saturating_sub(1)), (p1 + 1, nx - 1)];
-        for &(lo, hi) in &flats {
-            if lo >= hi {
-                continue;
-            }
-            let (a, b) = (lo * sr, hi * sr);
-            let own = u4[a..b].iter().zip(&v4[a..b]).zip(&a4[a..b]).zip(&d4[a..b]);
-            let sides = u4[a - sr..b - sr]
-                .iter()
-                .zip(&v4[a - sr..b - sr])
-                .zip(u4[a + sr..b + sr].iter().zip(&v4[a + sr..b + sr]));
-            for (o, ((((&u, &v), &a), &d), ((&lu, &lv), (&ru, &rv)))) in
-                r4[a..b].iter_mut().zip(own.zip(sides))
-            {
-                *o = rhs_register(s, k, [u, v, a, d], [lu, lv, ru, rv]);
-            }
-        }
-        // The rows at the belt's ends and beside the patch one by one.
-        let ends = [0, p0.wrapping_sub(1), p1, nx - 1];
-        for (e, &i) in ends.iter().enumerate() {
-            let exterior = if e < 2 { i < p0 } else { i >= p1 && i < nx };
-            if !exterior || ends[..e].contains(&i) {
-                continue;
-            }
-            // a neighbour's y = c2 u + v, read from (u, v) = (0, y) at the patch's end rows
-            // and (0, 0) past the belt's ends
-            let (lu, lv) = if i == 0 {
-                (zeros, zeros)
-            } else if i == p1 {
-                (zeros, yr4)
-            } else {
-                (&u4[row(i - 1)], &v4[row(i - 1)])
-            };
-            let (ru, rv) = if i + 1 == nx {
-                (zeros, zeros)
-            } else if i + 1 == p0 {
-                (zeros, yl4)
-            } else {
-                (&u4[row(i + 1)], &v4[row(i + 1)])
-            };
-            let damp = s.splat_f64s(self.damp[i]);
-            let (u, v, a) = (&u4[row(i)], &v4[row(i)], &a4[row(i)]);
-            let neighbours = lu.iter().zip(lv).zip(ru).zip(rv);
-            let own = u.iter().zip(v).zip(a).zip(bk4);
-            for ((o, (((&lu, &lv), &ru), &rv)), (((&u, &v), &a), &bk)) in
-                r4[row(i)].iter_mut().zip(neighbours).zip(own)
-            {
-                let d = s.add_f64s(damp, bk);
-                *o = rhs_register(s, k, [u, v, a, d], [lu, lv, ru, rv]);
-            }
-        }
-        // The forward recurrences from either belt end towards the patch.
-        // (slices cut to the loops' lengths, so that no index is checked in them)
-        if p0 > 1 {
-            let (r, e) = (&mut r4[..p0 * sr], &e4[..(p0 - 1) * sr]);
-            for k in 0..e.len() {
-                let (p, m) = (r[k], s.mul_f64s(c, e[k]));
-                r[k + sr] = s.add_f64s(r[k + sr], s.mul_f64s(m, p));
-            }
-        }
-        if p1 + 1 < nx {
-            let (r, e) = (&mut r4[p1 * sr..nx * sr], &e4[(p1 + 1) * sr..nx * sr]);
-            for k in (0..e.len()).rev() {
-                let (p, m) = (r[k + sr], s.mul_f64s(c, e[k]));
-                r[k] = s.add_f64s(r[k], s.mul_f64s(m, p));
-            }
-        }
-    }
-
-    /// The patch rows' right-hand side `g`: the rows of `rhs`, the load `f_p` and the coupling
-    /// across, physical.
-    #[inline(always)]
-    fn patch_loads(&self, rhs: &[f64], f_p: &[f64], g: &mut [f64]) {
-        let (ny, p0, p1, bcy) = (self.grid.ny, self.p0, self.p1, self.bcy);
-        for r in 0..p1 - p0 {
-            let k = (p0 + r) * self.sy;
-            let y = &self.y[k..k + ny];
-            let (out, f, base) = (
-                &mut g[r * ny..(r + 1) * ny],
-                &f_p[r * ny..(r + 1) * ny],
-                &rhs[k..k + ny],
-            );
-            for j in 0..ny {
-                let mut across = 0.0;
-                if j > 0 {
-                    across += y[j - 1];
-                }
-                if j + 1 < ny {
-                    across += y[j + 1];
-                }
-                out[j] = base[j] + f[j] - bcy * across;
-            }
-        }
-    }
-
-    /// The exteriors' swept loads onto the patch's end rows, added to `g` (through the scratch
-    /// rows: left modal, left physical, right modal, right physical).
-    #[inline(always)]
-    fn swept_loads(&self, rhs: &[f64], g: &mut [f64], scratch: [&mut [f64]; 4]) {
-        let (nx, ny, p0, p1, c) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.c);
-        let [yl_modal, yl_phys, yr_modal, yr_phys] = scratch;
         if p0 > 0 {
-            let k = (p0 - 1) * self.sy;
-            for m in 0..ny {
-                yl_modal[m] = c * rhs[k + m] * self.inv_e[k + m];
-            }
-            to_phys(&self.phi, &yl_modal[..ny], &mut yl_phys[..ny]);
-            for (o, &s) in g[..ny].iter_mut().zip(&*yl_phys) {
-                *o += s;
-            }
+            let (r, own) = (&mut u4[..p0 * sr], ..p0 * sr);
+            let ins = (q4[own.clone()].chunks_exact(sr), e4[own].chunks_exact(sr));
+            let y = y4[..(p0 + 1) * sr].chunks_exact(sr);
+            forward_rows(s, k, zeros, r.chunks_exact_mut(sr), ins, y);
         }
         if p1 < nx {
-            let k = p1 * self.sy;
-            for m in 0..ny {
-                yr_modal[m] = c * rhs[k + m] * self.inv_e[k + m];
-            }
-            to_phys(&self.phi, &yr_modal[..ny], &mut yr_phys[..ny]);
-            let last = (p1 - p0 - 1) * ny;
-            for (o, &s) in g[last..last + ny].iter_mut().zip(&*yr_phys) {
-                *o += s;
+            let (r, own) = (&mut u4[p1 * sr..nx * sr], p1 * sr..nx * sr);
+            let ins = (q4[own.clone()].rchunks_exact(sr), e4[own].rchunks_exact(sr));
+            let y = y4[(p1 - 1) * sr..nx * sr].rchunks_exact(sr);
+            forward_rows(s, k, zeros, r.rchunks_exact_mut(sr), ins, y);
+        }
+    }
+
+    /// The patch rows' right-hand side in the solve's layout, into `pg`: the load, `q` and
+    /// the couplings of `y` along x (`py`'s rows before and after) and across (the other
+    /// colour's block at two shifts, as in [`Self::solve_patch`]).
+    #[inline(always)]
+    fn patch_rhs<S: pulp::Simd>(&mut self, s: S, f_p: &[f64]) {
+        let (np, lanes) = (self.p1 - self.p0, self.lanes);
+        to_slots(f_p, &mut self.pg, self.grid.ny, lanes);
+        let nb = lanes / lanes::lanes::<S>();
+        let m = np * nb;
+        let (bcx, bcy) = (s.splat_f64s(self.bcx), s.splat_f64s(self.bcy));
+        let h = (np + 2) * lanes;
+        for col in 0..2 {
+            let g4 = &mut S::as_mut_simd_f64s(&mut self.pg).0[col * m..(col + 1) * m];
+            let q4 = &S::as_simd_f64s(&self.pq).0[col * m..(col + 1) * m];
+            let own = S::as_simd_f64s(&self.py[col * h..]).0;
+            let along = own[..m].iter().zip(&own[2 * nb..2 * nb + m]);
+            // the other colour's first patch row, less one slot for the even strips
+            let off = (1 - col) * h + lanes - (1 - col);
+            let l4 = &S::as_simd_f64s(&self.py[off..]).0[..m];
+            let r4 = &S::as_simd_f64s(&self.py[off + 1..]).0[..m];
+            for ((g, &q), ((&yp, &yn), (&l, &r))) in
+                g4.iter_mut().zip(q4).zip(along.zip(l4.iter().zip(r4)))
+            {
+                let x = s.sub_f64s(s.add_f64s(*g, q), s.mul_f64s(bcx, s.add_f64s(yp, yn)));
+                *g = s.sub_f64s(x, s.mul_f64s(bcy, s.add_f64s(l, r)));
             }
         }
     }
 
-    /// The exteriors' back recurrences outwards from the patch's solved end rows (taken into
-    /// modes in `yl_modal`, `yr_modal`), each row's Newmark update as soon as it is solved;
+    /// The exteriors' swept loads onto the patch's end rows, added to `pg`:
+    /// `c Phi^T (r_i / d_i)` of the exterior row `i` beside the patch.
+    fn swept_loads(&mut self) {
+        let (nx, ny, p0, p1, sy, lanes) = (
+            self.grid.nx,
+            self.grid.ny,
+            self.p0,
+            self.p1,
+            self.sy,
+            self.lanes,
+        );
+        let np = p1 - p0;
+        let (modal, phys) = self.rows.split_at_mut(sy);
+        let phys = &mut phys[..ny];
+        for (present, ext, r) in [(p0 > 0, p0.wrapping_sub(1), 0), (p1 < nx, p1, np - 1)] {
+            if !present {
+                continue;
+            }
+            let k = ext * sy;
+            for m in 0..ny {
+                modal[m] = self.c * self.u[k + m] * self.inv_e[k + m];
+            }
+            to_phys(&self.phi, &modal[..ny], phys);
+            let (even, odd) = self.pg.split_at_mut(np * lanes);
+            let (even, odd) = (&mut even[r * lanes..], &mut odd[r * lanes..]);
+            for (j, &v) in phys.iter().enumerate() {
+                let slot = if j % 2 == 0 {
+                    &mut even[j / 2]
+                } else {
+                    &mut odd[j / 2]
+                };
+                *slot += v;
+            }
+        }
+    }
+
+    /// The start of the patch solve, Newmark's predictor of the new displacement
+    /// `u + dt v + (dt^2/4) a = (q - D y) / (M c_0)`, into `px`.
+    #[inline(always)]
+    fn predict<S: pulp::Simd>(&mut self, s: S) {
+        let (np, lanes) = (self.p1 - self.p0, self.lanes);
+        let nb = lanes / lanes::lanes::<S>();
+        let m = np * nb;
+        let (c0, _, _) = newmark_coefficients(self.dt);
+        let inv = s.splat_f64s(1.0 / (self.mass * c0));
+        let h = (np + 2) * nb;
+        let (q4, d4) = (S::as_simd_f64s(&self.pq).0, S::as_simd_f64s(&self.pd).0);
+        let y4 = S::as_simd_f64s(&self.py).0;
+        let x4 = S::as_mut_simd_f64s(&mut self.px).0;
+        for col in 0..2 {
+            let blk = col * m..(col + 1) * m;
+            let y = &y4[col * h + nb..col * h + nb + m];
+            let ins = q4[blk.clone()].iter().zip(&d4[blk.clone()]).zip(y);
+            for (x, ((&q, &d), &y)) in x4[blk].iter_mut().zip(ins) {
+                *x = s.mul_f64s(s.sub_f64s(q, s.mul_f64s(d, y)), inv);
+            }
+        }
+    }
+
+    /// Newmark's update of the patch rows' `q` and `y` to the solved displacement `px`;
     /// false when a displacement is not finite.
     #[inline(always)]
-    fn exterior_back<S: pulp::Simd>(
-        &mut self,
-        simd: S,
-        rhs: &mut [f64],
-        (yl_modal, yr_modal): (&mut [f64], &mut [f64]),
-        cs: (f64, f64, f64),
-    ) -> bool {
-        let (nx, ny, p0, p1, sy) = (self.grid.nx, self.grid.ny, self.p0, self.p1, self.sy);
-        let (c0, c1, c2) = cs;
-        let mut kernel = lanes::BackNewmark::<S> {
-            c: simd.splat_f64s(self.c),
-            cs: [c0, c1, c2].map(|c| simd.splat_f64s(c)),
-            nan: simd.splat_f64s(0.0),
-        };
-        if p0 > 0 {
-            to_modes(&self.phi, &rhs[p0 * sy..p0 * sy + ny], &mut yl_modal[..ny]);
-        }
-        if p1 < nx {
-            to_modes(
-                &self.phi,
-                &rhs[(p1 - 1) * sy..(p1 - 1) * sy + ny],
-                &mut yr_modal[..ny],
-            );
-        }
-        let sr = sy / lanes::lanes::<S>();
-        let x4 = S::as_mut_simd_f64s(rhs).0;
-        let (u4, v4, a4) = (
-            S::as_mut_simd_f64s(&mut self.u).0,
-            S::as_mut_simd_f64s(&mut self.v).0,
-            S::as_mut_simd_f64s(&mut self.a).0,
-        );
-        let iv4 = S::as_simd_f64s(&self.inv_e).0;
-        let (yl4, yr4) = (S::as_simd_f64s(yl_modal).0, S::as_simd_f64s(yr_modal).0);
-        // Each register from its neighbour towards the patch, `sr` registers on; the rows
-        // beside the patch from the patch's end rows in modes.
-        if p0 > 0 {
-            let edge = (p0 - 1) * sr;
-            for (b, &next) in yl4[..sr].iter().enumerate() {
-                let k = edge + b;
-                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
-                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
-            }
-            // (slices cut to the loop's length, so that no index is checked in it)
-            let (x4, iv4) = (&mut x4[..edge + sr], &iv4[..edge]);
-            let (u4, v4, a4) = (&mut u4[..edge], &mut v4[..edge], &mut a4[..edge]);
-            for k in (0..iv4.len()).rev() {
-                let next = x4[k + sr];
-                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
-                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
+    fn patch_update<S: pulp::Simd>(&mut self, s: S) -> bool {
+        let (np, lanes) = (self.p1 - self.p0, self.lanes);
+        let nb = lanes / lanes::lanes::<S>();
+        let m = np * nb;
+        let (_, c1, c2) = newmark_coefficients(self.dt);
+        let (mc1, c2x2) = (s.splat_f64s(self.mass * c1), s.splat_f64s(2.0 * c2));
+        let h = (np + 2) * nb;
+        let (x4, a4) = (S::as_simd_f64s(&self.px).0, S::as_simd_f64s(&self.palpha).0);
+        let q4 = S::as_mut_simd_f64s(&mut self.pq).0;
+        let y4 = S::as_mut_simd_f64s(&mut self.py).0;
+        let mut nan = s.splat_f64s(0.0);
+        for col in 0..2 {
+            let blk = col * m..(col + 1) * m;
+            let y = &mut y4[col * h + nb..col * h + nb + m];
+            let ins = x4[blk.clone()].iter().zip(&a4[blk.clone()]);
+            for ((q, y), (&x, &al)) in q4[blk].iter_mut().zip(y).zip(ins) {
+                *q = s.sub_f64s(s.sub_f64s(s.mul_f64s(al, x), *q), s.mul_f64s(mc1, *y));
+                *y = s.sub_f64s(s.mul_f64s(c2x2, x), *y);
+                nan = s.add_f64s(nan, s.sub_f64s(x, x));
             }
         }
-        if p1 < nx {
-            let edge = p1 * sr;
-            for (b, &next) in yr4[..sr].iter().enumerate() {
-                let k = edge + b;
-                let [x, u, v, a] = kernel.apply(simd, [next, iv4[k]], [x4[k], u4[k], v4[k], a4[k]]);
-                (x4[k], u4[k], v4[k], a4[k]) = (x, u, v, a);
-            }
-            // register `k` here is `edge + sr + k` of the belt, its neighbour `edge + k`
-            let x4 = &mut x4[edge..nx * sr];
-            let iv4 = &iv4[edge + sr..nx * sr];
-            let (u4, v4, a4) = (
-                &mut u4[edge + sr..nx * sr],
-                &mut v4[edge + sr..nx * sr],
-                &mut a4[edge + sr..nx * sr],
-            );
-            for k in 0..iv4.len() {
-                let next = x4[k];
-                let [x, u, v, a] =
-                    kernel.apply(simd, [next, iv4[k]], [x4[k + sr], u4[k], v4[k], a4[k]]);
-                (x4[k + sr], u4[k], v4[k], a4[k]) = (x, u, v, a);
-            }
-        }
-        // NaN anywhere in `nan` makes the sum NaN
-        simd.reduce_sum_f64s(kernel.nan).is_finite()
+        s.reduce_sum_f64s(nan).is_finite()
     }
 
+    /// The exteriors' back recurrences outwards from the patch's solved end rows
+    /// ([`back_rows`]), each row's update as soon as it is solved; false when a
+    /// displacement is not finite.
+    #[inline(always)]
+    fn exterior_back<S: pulp::Simd>(&mut self, s: S) -> bool {
+        let (nx, p0, p1) = (self.grid.nx, self.p0, self.p1);
+        let sr = self.sy / lanes::lanes::<S>();
+        let (_, c1, c2) = newmark_coefficients(self.dt);
+        let k = [self.c, self.mass * c1, 2.0 * c2].map(|x| s.splat_f64s(x));
+        let u4 = S::as_mut_simd_f64s(&mut self.u).0;
+        let q4 = S::as_mut_simd_f64s(&mut self.q).0;
+        let y4 = S::as_mut_simd_f64s(&mut self.y).0;
+        let (a4, e4) = (
+            S::as_simd_f64s(&self.alpha_e).0,
+            S::as_simd_f64s(&self.inv_e).0,
+        );
+        let mut nan = s.splat_f64s(0.0);
+        if p0 > 0 {
+            let own = ..p0 * sr;
+            let x = u4[..(p0 + 1) * sr].rchunks_exact_mut(sr);
+            let qy = (q4[own].rchunks_exact_mut(sr), y4[own].rchunks_exact_mut(sr));
+            let ae = (a4[own].rchunks_exact(sr), e4[own].rchunks_exact(sr));
+            back_rows(s, k, x, qy, ae, &mut nan);
+        }
+        if p1 < nx {
+            let own = p1 * sr..nx * sr;
+            let x = u4[(p1 - 1) * sr..nx * sr].chunks_exact_mut(sr);
+            let qy = (
+                q4[own.clone()].chunks_exact_mut(sr),
+                y4[own.clone()].chunks_exact_mut(sr),
+            );
+            let ae = (a4[own.clone()].chunks_exact(sr), e4[own].chunks_exact(sr));
+            back_rows(s, k, x, qy, ae, &mut nan);
+        }
+        s.reduce_sum_f64s(nan).is_finite()
+    }
     /// Row `r` of the patch iterate `px` (colour by colour) in the padded red-black order of
     /// one row, into `out`.
     #[inline(always)]
@@ -1093,7 +1190,7 @@ impl SplitBelt {
     }
 
     /// Solves the patch system `S x = g` by red-black block Gauss-Seidel sweeps over the
-    /// strips from the start `x` (module docs); returns the sweeps taken.
+    /// strips, `g` in `pg`, from the start in `px` (module docs); returns the sweeps taken.
     ///
     /// The arrays are held colour by colour (`slots`): all rows of the even strips, then
     /// all rows of the odd ones, each row in `lanes` slots (a multiple of four) with at
@@ -1104,12 +1201,7 @@ impl SplitBelt {
     /// recurrences along x are one pass over its block's registers, without branches. The
     /// padding slots have zero pivots and stay zero.
     #[inline(always)]
-    fn solve_patch<S: pulp::Simd>(
-        &mut self,
-        simd: S,
-        g: &[f64],
-        x: &mut [f64],
-    ) -> Result<usize, FdError> {
+    fn solve_patch<S: pulp::Simd>(&mut self, simd: S) -> Result<usize, FdError> {
         let ny = self.grid.ny;
         let np = self.p1 - self.p0;
         let lanes = self.lanes;
@@ -1123,19 +1215,11 @@ impl SplitBelt {
         // f64 per register; `lanes` is a multiple of four, so every colour's slots of a
         // row are whole registers
         let reg = lanes::lanes::<S>();
-        let (mut pg, mut px, mut w) = (
+        let (pg, mut px, mut w) = (
             std::mem::take(&mut self.pg),
             std::mem::take(&mut self.px),
             std::mem::take(&mut self.w),
         );
-        let sy = self.sy;
-        for r in 0..np {
-            let (k, ks) = (r * ny, r * sy);
-            for (j, &q) in self.slots[k..k + ny].iter().enumerate() {
-                pg[q] = g[k + j];
-                px[q] = x[ks + j];
-            }
-        }
         let mut xrow = std::mem::take(&mut self.xrow);
         let colours: &[(usize, usize)] = if ny > 1 {
             &[(0, lanes - 1), (lanes, 0)]
@@ -1218,12 +1302,6 @@ impl SplitBelt {
                 break;
             }
         }
-        for r in 0..np {
-            let (k, ks) = (r * ny, r * sy);
-            for (j, &q) in self.slots[k..k + ny].iter().enumerate() {
-                x[ks + j] = px[q];
-            }
-        }
         (self.pg, self.px, self.w, self.xrow) = (pg, px, w, xrow);
         converged.ok_or_else(|| {
             FdError::Solver(format!(
@@ -1235,11 +1313,11 @@ impl SplitBelt {
     /// Physical displacement of row `i` into `out` (`ny` values).
     pub fn displacement_row(&self, i: usize, out: &mut [f64]) {
         let (ny, sy) = (self.grid.ny, self.sy);
-        let r = i * sy..i * sy + ny;
         if self.is_exterior(i) {
-            to_phys(&self.phi, &self.u[r], out);
+            to_phys(&self.phi, &self.u[i * sy..i * sy + ny], out);
         } else {
-            out.copy_from_slice(&self.u[r]);
+            let r = (i - self.p0) * ny;
+            out.copy_from_slice(&self.up[r..r + ny]);
         }
     }
 
@@ -1255,7 +1333,8 @@ impl SplitBelt {
             // only the uniform mode has a non-zero sum
             self.u[i * self.sy] * (ny as f64).sqrt()
         } else {
-            self.u[i * self.sy..i * self.sy + ny].iter().sum()
+            let r = (i - self.p0) * ny;
+            self.up[r..r + ny].iter().sum()
         }
     }
 

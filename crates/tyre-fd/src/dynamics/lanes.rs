@@ -99,3 +99,46 @@ pub(crate) fn rhs_register<S: pulp::Simd>(
         s.mul_f64s(bcx, s.add_f64s(left, right)),
     )
 }
+
+/// How a step's arrays are cut into rows of registers: rows whose length is known at compile
+/// time ([`Fixed`]: the loops over a row are unrolled, no index is checked) or only at run
+/// time ([`Dyn`]).
+pub(crate) trait Rows<T: 'static>: Copy {
+    type Row: ?Sized + AsRef<[T]> + AsMut<[T]> + 'static;
+    /// `v` cut into whole rows.
+    fn rows(self, v: &[T]) -> impl DoubleEndedIterator<Item = &Self::Row> + Clone;
+    /// `v` cut into whole rows, mutable.
+    fn rows_mut(self, v: &mut [T]) -> impl DoubleEndedIterator<Item = &mut Self::Row>;
+}
+
+/// Rows of `N` registers.
+#[derive(Clone, Copy)]
+pub(crate) struct Fixed<const N: usize>;
+
+impl<T: 'static, const N: usize> Rows<T> for Fixed<N> {
+    type Row = [T; N];
+    #[inline(always)]
+    fn rows(self, v: &[T]) -> impl DoubleEndedIterator<Item = &[T; N]> + Clone {
+        v.as_chunks::<N>().0.iter()
+    }
+    #[inline(always)]
+    fn rows_mut(self, v: &mut [T]) -> impl DoubleEndedIterator<Item = &mut [T; N]> {
+        v.as_chunks_mut::<N>().0.iter_mut()
+    }
+}
+
+/// Rows of a length known at run time.
+#[derive(Clone, Copy)]
+pub(crate) struct Dyn(pub(crate) usize);
+
+impl<T: 'static> Rows<T> for Dyn {
+    type Row = [T];
+    #[inline(always)]
+    fn rows(self, v: &[T]) -> impl DoubleEndedIterator<Item = &[T]> + Clone {
+        v.chunks_exact(self.0)
+    }
+    #[inline(always)]
+    fn rows_mut(self, v: &mut [T]) -> impl DoubleEndedIterator<Item = &mut [T]> {
+        v.chunks_exact_mut(self.0)
+    }
+}

@@ -75,7 +75,7 @@
 use pulp::Simd;
 
 use super::belt::{BeltGrid, BeltPhysics};
-use super::lanes;
+use super::lanes::{self, Dyn, Fixed, Rows};
 use super::modal::{cosine_modes, mode_eigenvalues};
 use crate::error::FdError;
 
@@ -283,22 +283,20 @@ impl pulp::WithSimd for StepOp<'_> {
 /// exterior's rows in that order, `y` one more (the patch's end row in modes last); the row
 /// before the first reads as zero.
 #[inline(always)]
-fn forward_rows<'a, S: Simd>(
+fn forward_rows<'a, S: Simd, R: ?Sized + AsRef<[S::f64s]> + AsMut<[S::f64s]>>(
     s: S,
     [bcx, c]: [S::f64s; 2],
-    zeros: &'a [S::f64s],
-    r: impl Iterator<Item = &'a mut [S::f64s]>,
-    (q, inv): (
-        impl Iterator<Item = &'a [S::f64s]>,
-        impl Iterator<Item = &'a [S::f64s]>,
-    ),
-    y: impl Iterator<Item = &'a [S::f64s]> + Clone,
+    zeros: &'a R,
+    r: impl Iterator<Item = &'a mut R>,
+    (q, inv): (impl Iterator<Item = &'a R>, impl Iterator<Item = &'a R>),
+    y: impl Iterator<Item = &'a R> + Clone,
 ) {
     let (mut prev_r, mut prev_inv, mut prev_y) = (zeros, zeros, zeros);
     let rows = r.zip(q).zip(inv).zip(y.clone().skip(1).zip(y));
     for (((r, qr), inv), (next_y, y)) in rows {
-        let ins = prev_r.iter().zip(prev_inv).zip(prev_y.iter().zip(next_y));
-        for ((o, &q), ((&pr, &pi), (&yl, &yr))) in r.iter_mut().zip(qr).zip(ins) {
+        let ins = prev_r.as_ref().iter().zip(prev_inv.as_ref());
+        let ins = ins.zip(prev_y.as_ref().iter().zip(next_y.as_ref()));
+        for ((o, &q), ((&pr, &pi), (&yl, &yr))) in r.as_mut().iter_mut().zip(qr.as_ref()).zip(ins) {
             let along = s.mul_f64s(bcx, s.add_f64s(yl, yr));
             let swept = s.mul_f64s(s.mul_f64s(c, pi), pr);
             *o = s.add_f64s(s.sub_f64s(q, along), swept);
@@ -313,31 +311,81 @@ fn forward_rows<'a, S: Simd>(
 /// (`k = [c, M c_1, 2 c_2]`); `x - x` summed into `nan` (NaN from then on when a
 /// displacement is not finite).
 #[inline(always)]
-fn back_rows<'a, S: Simd>(
+fn back_rows<'a, S: Simd, R: ?Sized + AsRef<[S::f64s]> + AsMut<[S::f64s]> + 'a>(
     s: S,
     [c, mc1, c2x2]: [S::f64s; 3],
-    mut u: impl Iterator<Item = &'a mut [S::f64s]>,
+    mut u: impl Iterator<Item = &'a mut R>,
     (q, y): (
-        impl Iterator<Item = &'a mut [S::f64s]>,
-        impl Iterator<Item = &'a mut [S::f64s]>,
+        impl Iterator<Item = &'a mut R>,
+        impl Iterator<Item = &'a mut R>,
     ),
-    (alpha, inv): (
-        impl Iterator<Item = &'a [S::f64s]>,
-        impl Iterator<Item = &'a [S::f64s]>,
-    ),
+    (alpha, inv): (impl Iterator<Item = &'a R>, impl Iterator<Item = &'a R>),
     nan: &mut S::f64s,
 ) {
-    let Some(mut next): Option<&[S::f64s]> = u.next().map(|r| &*r) else {
+    let Some(mut next): Option<&R> = u.next().map(|r| &*r) else {
         return;
     };
     for ((((xr, qr), yr), alpha), inv) in u.zip(q).zip(y).zip(alpha).zip(inv) {
-        let ins = next.iter().zip(alpha).zip(inv);
-        for (((x, q), y), ((&xn, &al), &iv)) in xr.iter_mut().zip(qr).zip(yr).zip(ins) {
+        let ins = next.as_ref().iter().zip(alpha.as_ref()).zip(inv.as_ref());
+        let own = xr.as_mut().iter_mut().zip(qr.as_mut()).zip(yr.as_mut());
+        for (((x, q), y), ((&xn, &al), &iv)) in own.zip(ins) {
             let xv = s.mul_f64s(s.add_f64s(*x, s.mul_f64s(c, xn)), iv);
             *q = s.sub_f64s(s.sub_f64s(s.mul_f64s(al, xv), *q), s.mul_f64s(mc1, *y));
             *y = s.sub_f64s(s.mul_f64s(c2x2, xv), *y);
             *nan = s.add_f64s(*nan, s.sub_f64s(xv, xv));
             *x = xv;
+        }
+        next = xr;
+    }
+}
+
+/// The forward elimination of one colour's strips in a patch sweep,
+/// `w_r = g_r + c_y kappa (l_r + q_r) + (c / t_{r-1}) w_{r-1}` (`l`, `q` the neighbours across,
+/// `ci` the previous rows' `c / t`), from the row after `prev`.
+#[inline(always)]
+fn sweep_forward<'a, S: Simd, R: ?Sized + AsRef<[S::f64s]> + AsMut<[S::f64s]> + 'a>(
+    s: S,
+    cyk: S::f64s,
+    mut prev: &'a R,
+    w: impl Iterator<Item = &'a mut R>,
+    ((g, l), (q, ci)): (
+        (impl Iterator<Item = &'a R>, impl Iterator<Item = &'a R>),
+        (impl Iterator<Item = &'a R>, impl Iterator<Item = &'a R>),
+    ),
+) {
+    for (o, ((g, l), (q, ci))) in w.zip(g.zip(l).zip(q.zip(ci))) {
+        let ins = g.as_ref().iter().zip(l.as_ref());
+        let ins = ins.zip(q.as_ref().iter().zip(ci.as_ref()));
+        for ((o, &p), ((&g, &l), (&q, &ci))) in o.as_mut().iter_mut().zip(prev.as_ref()).zip(ins) {
+            let x = s.add_f64s(g, s.mul_f64s(cyk, s.add_f64s(l, q)));
+            *o = s.add_f64s(x, s.mul_f64s(ci, p));
+        }
+        prev = o;
+    }
+}
+
+/// The back substitution of one colour's strips in a patch sweep,
+/// `x_r = w_r / t_r + (c / t_r) x_{r+1}` from the last row (`next` the row after it, zero),
+/// and the largest change and value into `change`, `size`.
+#[inline(always)]
+fn sweep_back<'a, S: Simd, R: ?Sized + AsRef<[S::f64s]> + AsMut<[S::f64s]> + 'a>(
+    s: S,
+    mut next: &'a R,
+    x: impl Iterator<Item = &'a mut R>,
+    (inv, w, ci): (
+        impl Iterator<Item = &'a R>,
+        impl Iterator<Item = &'a R>,
+        impl Iterator<Item = &'a R>,
+    ),
+    (change, size): (&mut S::f64s, &mut S::f64s),
+) {
+    for (xr, (inv, (w, ci))) in x.zip(inv.zip(w.zip(ci))) {
+        let ins = inv.as_ref().iter().zip(w.as_ref().iter().zip(ci.as_ref()));
+        for ((x, &xn), (&iv, (&w, &ci))) in xr.as_mut().iter_mut().zip(next.as_ref()).zip(ins) {
+            let v = s.add_f64s(s.mul_f64s(iv, w), s.mul_f64s(ci, xn));
+            *change = s.max_f64s(s.abs_f64s(s.sub_f64s(v, *x)), *change);
+            *size = s.max_f64s(s.abs_f64s(v), *size);
+            *x = v;
         }
         next = xr;
     }
@@ -979,10 +1027,23 @@ impl SplitBelt {
     /// elimination from either belt end towards the patch ([`forward_rows`]), into `u`.
     #[inline(always)]
     fn exterior_forward<S: pulp::Simd>(&mut self, s: S) {
+        match self.sy / lanes::lanes::<S>() {
+            4 => self.exterior_forward_in(s, Fixed::<4>),
+            2 => self.exterior_forward_in(s, Fixed::<2>),
+            1 => self.exterior_forward_in(s, Fixed::<1>),
+            n => self.exterior_forward_in(s, Dyn(n)),
+        }
+    }
+
+    /// [`Self::exterior_forward`] over rows cut by `rows`.
+    #[inline(always)]
+    fn exterior_forward_in<S: pulp::Simd, R: Rows<S::f64s>>(&mut self, s: S, rows: R) {
         let (nx, p0, p1) = (self.grid.nx, self.p0, self.p1);
         let sr = self.sy / lanes::lanes::<S>();
         let k = [s.splat_f64s(self.bcx), s.splat_f64s(self.c)];
-        let zeros = &S::as_simd_f64s(&self.zeros).0[..sr];
+        let Some(zeros) = rows.rows(S::as_simd_f64s(&self.zeros).0).next() else {
+            return;
+        };
         let u4 = S::as_mut_simd_f64s(&mut self.u).0;
         let (q4, y4, e4) = (
             S::as_simd_f64s(&self.q).0,
@@ -991,15 +1052,15 @@ impl SplitBelt {
         );
         if p0 > 0 {
             let (r, own) = (&mut u4[..p0 * sr], ..p0 * sr);
-            let ins = (q4[own.clone()].chunks_exact(sr), e4[own].chunks_exact(sr));
-            let y = y4[..(p0 + 1) * sr].chunks_exact(sr);
-            forward_rows(s, k, zeros, r.chunks_exact_mut(sr), ins, y);
+            let ins = (rows.rows(&q4[own]), rows.rows(&e4[own]));
+            let y = rows.rows(&y4[..(p0 + 1) * sr]);
+            forward_rows(s, k, zeros, rows.rows_mut(r), ins, y);
         }
         if p1 < nx {
             let (r, own) = (&mut u4[p1 * sr..nx * sr], p1 * sr..nx * sr);
-            let ins = (q4[own.clone()].rchunks_exact(sr), e4[own].rchunks_exact(sr));
-            let y = y4[(p1 - 1) * sr..nx * sr].rchunks_exact(sr);
-            forward_rows(s, k, zeros, r.rchunks_exact_mut(sr), ins, y);
+            let ins = (rows.rows(&q4[own.clone()]).rev(), rows.rows(&e4[own]).rev());
+            let y = rows.rows(&y4[(p1 - 1) * sr..nx * sr]).rev();
+            forward_rows(s, k, zeros, rows.rows_mut(r).rev(), ins, y);
         }
     }
 
@@ -1123,6 +1184,17 @@ impl SplitBelt {
     /// displacement is not finite.
     #[inline(always)]
     fn exterior_back<S: pulp::Simd>(&mut self, s: S) -> bool {
+        match self.sy / lanes::lanes::<S>() {
+            4 => self.exterior_back_in(s, Fixed::<4>),
+            2 => self.exterior_back_in(s, Fixed::<2>),
+            1 => self.exterior_back_in(s, Fixed::<1>),
+            n => self.exterior_back_in(s, Dyn(n)),
+        }
+    }
+
+    /// [`Self::exterior_back`] over rows cut by `rows`.
+    #[inline(always)]
+    fn exterior_back_in<S: pulp::Simd, R: Rows<S::f64s>>(&mut self, s: S, rows: R) -> bool {
         let (nx, p0, p1) = (self.grid.nx, self.p0, self.p1);
         let sr = self.sy / lanes::lanes::<S>();
         let (_, c1, c2) = newmark_coefficients(self.dt);
@@ -1137,23 +1209,27 @@ impl SplitBelt {
         let mut nan = s.splat_f64s(0.0);
         if p0 > 0 {
             let own = ..p0 * sr;
-            let x = u4[..(p0 + 1) * sr].rchunks_exact_mut(sr);
-            let qy = (q4[own].rchunks_exact_mut(sr), y4[own].rchunks_exact_mut(sr));
-            let ae = (a4[own].rchunks_exact(sr), e4[own].rchunks_exact(sr));
+            let x = rows.rows_mut(&mut u4[..(p0 + 1) * sr]).rev();
+            let qy = (
+                rows.rows_mut(&mut q4[own]).rev(),
+                rows.rows_mut(&mut y4[own]).rev(),
+            );
+            let ae = (rows.rows(&a4[own]).rev(), rows.rows(&e4[own]).rev());
             back_rows(s, k, x, qy, ae, &mut nan);
         }
         if p1 < nx {
             let own = p1 * sr..nx * sr;
-            let x = u4[(p1 - 1) * sr..nx * sr].chunks_exact_mut(sr);
+            let x = rows.rows_mut(&mut u4[(p1 - 1) * sr..nx * sr]);
             let qy = (
-                q4[own.clone()].chunks_exact_mut(sr),
-                y4[own.clone()].chunks_exact_mut(sr),
+                rows.rows_mut(&mut q4[own.clone()]),
+                rows.rows_mut(&mut y4[own.clone()]),
             );
-            let ae = (a4[own.clone()].chunks_exact(sr), e4[own].chunks_exact(sr));
+            let ae = (rows.rows(&a4[own.clone()]), rows.rows(&e4[own]));
             back_rows(s, k, x, qy, ae, &mut nan);
         }
         s.reduce_sum_f64s(nan).is_finite()
     }
+
     /// Row `r` of the patch iterate `px` (colour by colour) in the padded red-black order of
     /// one row, into `out`.
     #[inline(always)]
@@ -1202,6 +1278,21 @@ impl SplitBelt {
     /// padding slots have zero pivots and stay zero.
     #[inline(always)]
     fn solve_patch<S: pulp::Simd>(&mut self, simd: S) -> Result<usize, FdError> {
+        match self.lanes / lanes::lanes::<S>() {
+            2 => self.solve_patch_in(simd, Fixed::<2>),
+            1 => self.solve_patch_in(simd, Fixed::<1>),
+            4 => self.solve_patch_in(simd, Fixed::<4>),
+            n => self.solve_patch_in(simd, Dyn(n)),
+        }
+    }
+
+    /// [`Self::solve_patch`] over rows cut by `rows` (one colour's row of a patch row).
+    #[inline(always)]
+    fn solve_patch_in<S: pulp::Simd, R: Rows<S::f64s>>(
+        &mut self,
+        simd: S,
+        rows: R,
+    ) -> Result<usize, FdError> {
         let ny = self.grid.ny;
         let np = self.p1 - self.p0;
         let lanes = self.lanes;
@@ -1212,9 +1303,9 @@ impl SplitBelt {
             0.0
         };
         let cyk = simd.splat_f64s(self.cyk);
-        // f64 per register; `lanes` is a multiple of four, so every colour's slots of a
-        // row are whole registers
-        let reg = lanes::lanes::<S>();
+        // registers of one colour's row (`lanes` is a multiple of four: whole registers)
+        let nb = lanes / lanes::lanes::<S>();
+        let m = np * nb;
         let (pg, mut px, mut w) = (
             std::mem::take(&mut self.pg),
             std::mem::take(&mut self.px),
@@ -1226,17 +1317,16 @@ impl SplitBelt {
         } else {
             &[(0, lanes - 1)]
         };
+        let zeros = &S::as_simd_f64s(&self.zeros).0[..nb];
         let mut converged = None;
         for sweep in 1..=MAX_SWEEPS {
             let mut change = simd.splat_f64s(0.0);
             let mut size = simd.splat_f64s(0.0);
             for &(lo, shift) in colours {
                 let col = lo / lanes;
-                let nb = lanes / reg;
                 // this colour's block (elements, registers) and the other colour's
                 let (cb, cr) = (col * np * lanes, col * np * nb);
                 let ob = (1 - col) * np * lanes;
-                let m = np * nb;
                 // Forward: w_r = g_r + Y x_r + c inv_{r-1} w_{r-1} on this colour's strips,
                 // the neighbours across read from the other colour shifted by `shift - lanes`
                 // (-1 for the even strips) and one more; the corners added to the end rows as
@@ -1248,22 +1338,22 @@ impl SplitBelt {
                 let q4 = &S::as_simd_f64s(&px[off + 1..]).0[..m];
                 {
                     let w4 = &mut S::as_mut_simd_f64s(&mut w).0[cr..cr + m];
+                    let mut w_rows = rows.rows_mut(w4);
+                    let Some(first) = w_rows.next() else {
+                        break;
+                    };
                     // the first row, then its corner; the rows after it from their previous
-                    let first = w4[..nb]
-                        .iter_mut()
-                        .zip(g4[..nb].iter().zip(l4[..nb].iter().zip(&q4[..nb])));
-                    for (o, (&g, (&l, &q))) in first {
+                    let ins = g4.iter().zip(l4.iter().zip(q4));
+                    for (o, (&g, (&l, &q))) in first.as_mut().iter_mut().zip(ins) {
                         *o = simd.add_f64s(g, simd.mul_f64s(cyk, simd.add_f64s(l, q)));
                     }
                     if !self.g_left.is_empty() {
                         self.gather_row(&px, 0, &mut xrow);
-                        self.corner_coupling(simd, &self.g_left, &xrow, lo, &mut w4[..nb]);
+                        self.corner_coupling(simd, &self.g_left, &xrow, lo, first.as_mut());
                     }
-                    let (g, l, q, ci) = (&g4[nb..m], &l4[nb..m], &q4[nb..m], &ci4[..m - nb]);
-                    for k in 0..m - nb {
-                        let x = simd.add_f64s(g[k], simd.mul_f64s(cyk, simd.add_f64s(l[k], q[k])));
-                        w4[k + nb] = simd.add_f64s(x, simd.mul_f64s(ci[k], w4[k]));
-                    }
+                    let gl = (rows.rows(g4).skip(1), rows.rows(l4).skip(1));
+                    let qc = (rows.rows(q4).skip(1), rows.rows(ci4));
+                    sweep_forward(simd, cyk, &*first, w_rows, (gl, qc));
                 }
                 if !self.g_right.is_empty() {
                     self.gather_row(&px, np - 1, &mut xrow);
@@ -1276,22 +1366,16 @@ impl SplitBelt {
                 let inv4 = &S::as_simd_f64s(&self.inv_t).0[cr..cr + m];
                 let w4 = &S::as_simd_f64s(&w).0[cr..cr + m];
                 let x4 = &mut S::as_mut_simd_f64s(&mut px).0[cr..cr + m];
-                for k in (m - nb..m).rev() {
-                    let xn = simd.mul_f64s(inv4[k], w4[k]);
-                    change = simd.max_f64s(simd.abs_f64s(simd.sub_f64s(xn, x4[k])), change);
-                    size = simd.max_f64s(simd.abs_f64s(xn), size);
-                    x4[k] = xn;
-                }
-                let (inv, wr, ci) = (&inv4[..m - nb], &w4[..m - nb], &ci4[..m - nb]);
-                for k in (0..m - nb).rev() {
-                    let xn = simd.add_f64s(
-                        simd.mul_f64s(inv[k], wr[k]),
-                        simd.mul_f64s(ci[k], x4[k + nb]),
-                    );
-                    change = simd.max_f64s(simd.abs_f64s(simd.sub_f64s(xn, x4[k])), change);
-                    size = simd.max_f64s(simd.abs_f64s(xn), size);
-                    x4[k] = xn;
-                }
+                let Some(zeros) = rows.rows(zeros).next() else {
+                    break;
+                };
+                let ins = (
+                    rows.rows(inv4).rev(),
+                    rows.rows(w4).rev(),
+                    rows.rows(ci4).rev(),
+                );
+                let x = rows.rows_mut(x4).rev();
+                sweep_back(simd, zeros, x, ins, (&mut change, &mut size));
             }
             let (change, size) = (lanes::max_lane(simd, change), lanes::max_lane(simd, size));
             if bound * change <= TOLERANCE * size || change == 0.0 {

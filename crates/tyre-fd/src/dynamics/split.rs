@@ -165,8 +165,6 @@ pub struct SplitBelt {
     /// of a colour in `lanes` slots: strip `j` of patch row `r` at
     /// `(j % 2) np lanes + r lanes + j / 2`.
     lanes: usize,
-    /// One padded red-black row of the iterate (the corners' input).
-    xrow: Vec<f64>,
     /// Scratch: the patch solve's right-hand side and forward sweep (`slots` layout), and
     /// two rows (modal, physical).
     pg: Vec<f64>,
@@ -668,7 +666,6 @@ impl SplitBelt {
                 .collect(),
             pd: slots_of(&d_patch, 0.0),
             palpha: slots_of(&a_patch, 0.0),
-            xrow: vec![0.0; width],
             theta,
             sy,
             u: vec![0.0; n],
@@ -1230,31 +1227,25 @@ impl SplitBelt {
         s.reduce_sum_f64s(nan).is_finite()
     }
 
-    /// Row `r` of the patch iterate `px` (colour by colour) in the padded red-black order of
-    /// one row, into `out`.
-    #[inline(always)]
-    fn gather_row(&self, px: &[f64], r: usize, out: &mut [f64]) {
-        let (lanes, np) = (self.lanes, self.p1 - self.p0);
-        let (even, odd) = out.split_at_mut(lanes);
-        even.copy_from_slice(&px[r * lanes..(r + 1) * lanes]);
-        odd.copy_from_slice(&px[(np + r) * lanes..(np + r + 1) * lanes]);
-    }
-
-    /// Adds a corner's off-diagonal part times row `xr` (padded red-black order) onto the
-    /// registers `out` of the colour from slot `lo`: the corner is symmetric, so its column
-    /// `b` on this colour's slots is row `b`'s, and the product is a sum of those columns
-    /// times the row's values, whole registers at a time.
+    /// Adds a corner's off-diagonal part times row `r` of the iterate `px` (read in the
+    /// padded red-black order of one row: its even strips' slots, then its odd strips') onto
+    /// the registers `out` of the colour from slot `lo`: the corner is symmetric, so its
+    /// column `b` on this colour's slots is row `b`'s, and the product is a sum of those
+    /// columns times the row's values, whole registers at a time.
     #[inline(always)]
     fn corner_coupling<S: pulp::Simd>(
         &self,
         simd: S,
         corner: &[f64],
-        xr: &[f64],
+        (px, r): (&[f64], usize),
         lo: usize,
         out: &mut [S::f64s],
     ) {
-        let width = 2 * self.lanes;
-        for (b, &x) in xr.iter().enumerate() {
+        let (lanes, np) = (self.lanes, self.p1 - self.p0);
+        let width = 2 * lanes;
+        let (even, odd) = (r * lanes, (np + r) * lanes);
+        let xr = px[even..even + lanes].iter().chain(&px[odd..odd + lanes]);
+        for (b, &x) in xr.enumerate() {
             if x != 0.0 {
                 let col = S::as_simd_f64s(&corner[b * width + lo..b * width + lo + self.lanes]).0;
                 let x = simd.splat_f64s(x);
@@ -1311,7 +1302,6 @@ impl SplitBelt {
             std::mem::take(&mut self.px),
             std::mem::take(&mut self.w),
         );
-        let mut xrow = std::mem::take(&mut self.xrow);
         let colours: &[(usize, usize)] = if ny > 1 {
             &[(0, lanes - 1), (lanes, 0)]
         } else {
@@ -1348,18 +1338,17 @@ impl SplitBelt {
                         *o = simd.add_f64s(g, simd.mul_f64s(cyk, simd.add_f64s(l, q)));
                     }
                     if !self.g_left.is_empty() {
-                        self.gather_row(&px, 0, &mut xrow);
-                        self.corner_coupling(simd, &self.g_left, &xrow, lo, first.as_mut());
+                        let g = &self.g_left;
+                        self.corner_coupling(simd, g, (&px, 0), lo, first.as_mut());
                     }
                     let gl = (rows.rows(g4).skip(1), rows.rows(l4).skip(1));
                     let qc = (rows.rows(q4).skip(1), rows.rows(ci4));
                     sweep_forward(simd, cyk, &*first, w_rows, (gl, qc));
                 }
                 if !self.g_right.is_empty() {
-                    self.gather_row(&px, np - 1, &mut xrow);
                     let k = cb + (np - 1) * lanes;
                     let w4 = S::as_mut_simd_f64s(&mut w[k..k + lanes]).0;
-                    self.corner_coupling(simd, &self.g_right, &xrow, lo, w4);
+                    self.corner_coupling(simd, &self.g_right, (&px, np - 1), lo, w4);
                 }
                 // Back: x_r = inv_r w_r + c inv_r x_{r+1}, and the size of the change; the
                 // last row first.
@@ -1386,7 +1375,7 @@ impl SplitBelt {
                 break;
             }
         }
-        (self.pg, self.px, self.w, self.xrow) = (pg, px, w, xrow);
+        (self.pg, self.px, self.w) = (pg, px, w);
         converged.ok_or_else(|| {
             FdError::Solver(format!(
                 "split belt: the patch solve did not converge in {MAX_SWEEPS} sweeps (contraction bound {theta:e}); use the block solver"

@@ -1,5 +1,6 @@
-//! Per-register kernels of the split and the modal belt's steps, in the CPU's vector
-//! registers.
+//! The split and the modal belt's steps in the CPU's vector registers: per-register
+//! kernels of the modal belt, and the cutting of both belts' arrays into rows of registers
+//! ([`Rows`]).
 //!
 //! The belt's rows are short (one value per strip or mode, 14 on the default grid): too
 //! short for the compiler's loop vectoriser, which either leaves them scalar or vectorises

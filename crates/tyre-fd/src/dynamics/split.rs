@@ -40,7 +40,7 @@
 //! its neighbours' latest values (red-black block Gauss-Seidel: a strip's neighbours across
 //! are of the other colour, so each half-sweep is $n_y/2$ independent tridiagonal solves, run
 //! side by side), started from Newmark's predictor of the new displacement,
-//! $u + \Delta t\ v + (\Delta t^2/2)\ a$ (7 sweeps a step on the bench's case, against 7.7
+//! $u + \Delta t\ v + (\Delta t^2/4)\ a$ (7 sweeps a step on the bench's case, against 7.7
 //! from the last displacement). With
 //!
 //! $$ \theta = \frac{\max_k \sum_l |Y_{kl}|}{\min_k \bigl(T_{kk} - \sum_{l \ne k} |T_{kl}|\bigr)} $$
@@ -58,19 +58,42 @@
 //! one sweep is the direct solve. [`super::BeltSolver::Auto`] takes this path when
 //! $\theta \le$ [`AUTO_MAX_CONTRACTION`] and the block factor otherwise.
 //!
+//! ## The state kept
+//!
+//! Newmark's average-acceleration step solves $A u_{n+1} = f_{n+1} + M p_n + C y_n$ with
+//! $p = c_0 u + c_1 v + a$, $y = c_2 u + v$ ($c_0 = 4/\Delta t^2$, $c_1 = 4/\Delta t$,
+//! $c_2 = 2/\Delta t$) and the damping $C = (\alpha + \sigma_i) M + \beta K_0$. Its update,
+//! $a_{n+1} = c_0 (u_{n+1} - u_n) - c_1 v_n - a_n$ and $v_{n+1} = c_2 (u_{n+1} - u_n) - v_n$,
+//! gives with $c_1 c_2 = 2 c_0$
+//!
+//! $$ y_{n+1} = 2 c_2 u_{n+1} - y_n, \qquad p_{n+1} = 4 c_0 u_{n+1} - p_n - c_1 y_n, $$
+//!
+//! so the step needs neither the velocity nor the acceleration: the belt keeps $u$, $y$ and
+//! $q = M p + D y$, $D$ the diagonal of $C$ (per mode on the exterior rows, per node on the
+//! patch rows), updated as $q_{n+1} = (4 M c_0 + 2 c_2 D) u_{n+1} - q_n - M c_1 y_n$. A row's
+//! right-hand side is then $q_i - \beta c_x (y_{i-1} + y_{i+1})$ (less $\beta c_y$ times the
+//! neighbouring strips' $y$ on the patch rows, plus the load), and the predictor above is
+//! $p/c_0 = (q - D y)/(M c_0)$. It is the $(u, v, a)$ form rearranged: the same numbers to
+//! round-off (the tests compare with the sparse Cholesky of [`super::belt::Belt`], which
+//! keeps $u, v, a$).
+//!
 //! ## In vector registers
 //!
 //! The step runs inside `pulp`'s runtime dispatch, compiled for AVX2 where the CPU has it,
-//! and every pass runs over whole registers (`dynamics::lanes`): the belt's rows are held in
-//! `n_y` rounded up to a multiple of four slots (the padding zero), so the exterior's
-//! right-hand side is one pass over the registers of its rows, its forward and back
-//! recurrences along x (with Newmark's update fused into the back one) one pass each, four
-//! modes at a time; the patch solve holds its arrays colour by colour, each row of a colour
-//! padded to a multiple of four with at least one zero slot, so that a strip's neighbours
-//! across are the other colour's block read at two shifts (the padding standing in for a
-//! missing neighbour) and each colour's two recurrences along x are one pass over its block.
-//! Rust does not fuse or reorder floating-point operations, so the numbers are the same with
-//! or without the vector extensions.
+//! and every pass runs over whole registers (`dynamics::lanes`): the exterior's rows are held
+//! in `n_y` rounded up to a multiple of four slots (the padding zero), so its right-hand side
+//! fused with the forward recurrence along x is one pass over the registers of its rows
+//! from either belt end, and the back recurrence fused with the update of $q$, $y$ one pass
+//! back, four modes at a time. The patch rows' state is held in the patch solve's layout,
+//! colour by colour, each row of a colour padded to a multiple of four with at least one zero
+//! slot, so that a strip's neighbours across are the other colour's block read at two shifts
+//! (the padding standing in for a missing neighbour): the patch's right-hand side, the
+//! predictor and the update are one pass over the blocks and each colour's two recurrences
+//! along x in a sweep one pass each. The recurrences run over rows of a register count fixed
+//! at compile time where it is one, two or four (`lanes::Rows`), so that the loop over a
+//! row's registers is unrolled and no index is checked. Rust does not fuse or reorder
+//! floating-point operations, so the numbers are the same with or without the vector
+//! extensions.
 
 use pulp::Simd;
 

@@ -927,7 +927,9 @@ fn block_factor_is_the_sparse_factor() {
 /// damping and a sponge, 300 steps from a random state; 2-D with the contacts on every cell
 /// across and with free margin cells either side, 1-D, and a patch that starts at the belt's
 /// first row (no left exterior), one that ends at the last (no right exterior) and a patch
-/// of one row; an odd number of strips too (the red-black colours of unequal size). The belt here couples its strips more strongly (N_y = 2e4
+/// of one row; an odd number of strips too (the red-black colours of unequal size), and 14
+/// and 24 strips (with AVX2: exterior rows of four registers, and patch rows of four
+/// registers a colour, cut into rows of a compile-time length; other widths at run time). The belt here couples its strips more strongly (N_y = 2e4
 /// N/m on a 2 mm grid: contraction bound 0.05 a sweep) than the default tyre does.
 #[test]
 fn split_belt_is_the_sparse_belt() {
@@ -935,6 +937,8 @@ fn split_belt_is_the_sparse_belt() {
         (6usize, 0usize, (80usize, 121usize)),
         (8, 2, (80, 121)),
         (7, 1, (80, 121)),
+        (14, 0, (80, 121)),
+        (24, 1, (80, 121)),
         (1, 0, (80, 121)),
         (6, 0, (0, 41)),
         (6, 0, (160, 201)),

@@ -13,6 +13,7 @@
 //! the results do not depend on the vector width.
 
 use pulp::Simd;
+use pulp::bytemuck::Pod;
 
 use crate::error::FdError;
 
@@ -116,15 +117,21 @@ pub(crate) trait Rows<T: 'static>: Copy {
 #[derive(Clone, Copy)]
 pub(crate) struct Fixed<const N: usize>;
 
-impl<T: 'static, const N: usize> Rows<T> for Fixed<N> {
+impl<T: Pod, const N: usize> Rows<T> for Fixed<N>
+where
+    [T; N]: Pod,
+{
     type Row = [T; N];
     #[inline(always)]
     fn rows(self, v: &[T]) -> impl DoubleEndedIterator<Item = &[T; N]> + Clone {
-        v.as_chunks::<N>().0.iter()
+        // (the arrays' lengths are whole rows: the cast does not fail)
+        pulp::bytemuck::try_cast_slice(v).unwrap_or(&[]).iter()
     }
     #[inline(always)]
     fn rows_mut(self, v: &mut [T]) -> impl DoubleEndedIterator<Item = &mut [T; N]> {
-        v.as_chunks_mut::<N>().0.iter_mut()
+        pulp::bytemuck::try_cast_slice_mut(v)
+            .unwrap_or(&mut [])
+            .iter_mut()
     }
 }
 

@@ -217,65 +217,69 @@
 //!
 //! `cargo bench -p tyre-fd --bench belt_dynamics` (1 mm grid over 1 m, 14 strips: 14,014
 //! unknowns; 50 km/h, $\Delta t = 72\ \mu$s, 13,889 steps a simulated second; one core,
-//! faer sequential), all rows from one run on the 2-core build machine with nothing else
-//! running (load 1.0 before and after: the bench itself), except the modal step and the
-//! linear 1 s run, measured after the modal path's rows were padded to whole registers
-//! (`cargo bench -p tyre-fd --bench belt_dynamics -- --warm-up-time 1 --measurement-time 3
-//! 'modal_linear_2d_step$|linear_2d_run_1s'`, load 1.0 before, 1.35 after). Wall times on this virtual
-//! machine vary by up to two times from one run to the next (the rows' own confidence
-//! intervals reach 20 %; an earlier session measured the modal step at 0.060 ms, a later one
-//! at 0.246 ms), so compare rows within the table, not across sessions:
+//! faer sequential), all rows from one run on the 2-core build machine (load 1.0 before:
+//! another session's single-threaded bench on the other core throughout; 2.2 after). Wall
+//! times on this virtual machine vary by up to two times from one run to the next (the rows'
+//! own confidence intervals reach 20 %; the sparse floor below measured 0.543 ms in the
+//! previous session's quiet run, 1.08 ms in this one), so compare rows within the table, not
+//! across sessions, and instruction counts (callgrind) across versions:
 //!
 //! | step | time per step | steps/s |
 //! |---|---|---|
-//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.543 ms | 1,840 |
-//! | linear 2-D step, sparse Cholesky (constant factor) | 1.02 ms | 980 |
-//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.109 ms | 9,190 |
-//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 5.18 ms | 193 |
-//! | moving-stiffness 2-D step, block factor (patch rows refactored) | 1.13 ms | 885 |
-//! | one block solve (two block sweeps, the block path's floor) | 0.577 ms | 1,730 |
-//! | moving-stiffness 2-D step, split belt (the default; 7 sweeps a step) | 0.166 ms | 6,030 |
-//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.168 ms | 5,950 |
-//! | moving-stiffness 1-D step, block factor | 0.127 ms | 7,900 |
-//! | moving-stiffness 1-D step, split belt (the default; one sweep) | 0.037 ms | 27,200 |
-//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 1.53 s | 9,090 |
-//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 1.35 s | 1,030 |
-//! | moving 2-D, 1 s of rolling end to end, split belt (13,889 steps) | 1.99 s | 6,990 |
+//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 1.08 ms | 924 |
+//! | linear 2-D step, sparse Cholesky (constant factor) | 1.29 ms | 777 |
+//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.111 ms | 8,990 |
+//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 5.15 ms | 194 |
+//! | moving-stiffness 2-D step, block factor (patch rows refactored) | 1.62 ms | 616 |
+//! | one block solve (two block sweeps, the block path's floor) | 0.522 ms | 1,920 |
+//! | moving-stiffness 2-D step, split belt (the default; 7 sweeps a step) | 0.0903 ms | 11,080 |
+//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.114 ms | 8,780 |
+//! | moving-stiffness 1-D step, block factor | 0.0937 ms | 10,670 |
+//! | moving-stiffness 1-D step, split belt (the default; one sweep) | 0.0184 ms | 54,200 |
+//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 1.12 s | 12,410 |
+//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 2.14 s | 649 |
+//! | moving 2-D, 1 s of rolling end to end, split belt (13,889 steps) | 2.24 s | 6,210 |
 //!
 //! The end-to-end figures include the penetration of 14 tracks, the force and probe outputs
-//! and the set-up (static start, factorization). The split belt's moving 2-D step is 6.8
-//! times faster than the block factor's and 31 times faster than the sparse Cholesky's, and
-//! costs 1.5 modal steps. The modal step runs in the split belt's register layout
-//! ([`modal`]: rows of four-slot registers, the right-hand side one pass, the forward
-//! recurrence one, the back one fused with Newmark's update, inside pulp's dispatch): 3.98
-//! times fewer instructions than before (callgrind on a driver of the bench's grid with 99
-//! loaded rows, the difference of 400 and 200 steps: 1.146 million a step before, 0.288
-//! million now), 0.109 ms against 0.162 ms in the table before, and the linear 1 s run
-//! 1.53 s against 3.84 s. Against the split
-//! belt before its passes were written over vector registers (`split.rs`, "In vector
-//! registers"), the step takes 2.8 times fewer instructions (`valgrind --tool=callgrind` on
-//! a driver of 200 of the bench's steps: 1.58 million a step before, 0.556 million now).
+//! and the set-up (static start, factorization). The split belt's moving 2-D step is 18
+//! times faster than the block factor's and 57 times faster than the sparse Cholesky's, and
+//! costs 0.81 modal steps. Instruction counts of the split belt's step (`valgrind
+//! --tool=callgrind --toggle-collect='*SplitBelt*step*'` on a driver of 200 of the bench's
+//! steps, the bench's loads and contact sets; release build): 1.58 million a step before its
+//! passes were written over vector registers, 0.556 million before this version, 0.264
+//! million now (2.1 times fewer: Newmark's state held as the two combinations the right-hand
+//! side needs, the exterior's right-hand side fused with its forward recurrence, the patch
+//! rows' state kept in the patch solve's layout instead of gathered into it and scattered
+//! back every step, and the recurrences over rows of a compile-time register count, unrolled
+//! without index checks; [`split`], "The state kept" and "In vector registers"). The modal
+//! step runs in the same register layout ([`modal`]: 0.288 million instructions a step).
 //!
-//! Real time for the moving 2-D belt (13,889 steps/s, 72 $\mu$s a step) is not reached: the
-//! best is 6,030 steps/s for the step on this run (6,990 in the 1 s run), 2.3 times short.
-//! Where the time goes now (callgrind instruction counts of the step, 0.556 million, each
-//! part measured by taking it out): 51 % in the patch sweeps (7 red-black sweeps of 40,600
-//! instructions: per colour one pass of the forward and one of the back recurrence along x
-//! over 99 rows of two registers, the coupling across and the corners), 42 % in the O(n)
-//! passes over the exterior's 902 rows of four registers (the right-hand side fused with the
-//! forward recurrence, 24 %; the back recurrence fused with Newmark's update, 18 %) and 8 %
-//! in refactoring the strips' 1,386 pivots (the contact set changes every step). The
-//! sweeps' count is set by the coupling across, $2\kappa N_y/\Delta y^2$ against the mass
-//! term $4M/\Delta t^2$ (contraction bound 0.133 a sweep, the stopping test's rigorous
-//! bound; observed about 0.08 for Jacobi and its square for red-black); each recurrence
-//! along x is a chain of dependent multiply-adds, so the sweeps are bounded by latency as
-//! much as by instructions.
+//! Real time for the moving 2-D belt (13,889 steps/s, 72 $\mu$s a step) is not reached in
+//! this run: the best is 11,080 steps/s for the step (90 $\mu$s), 1.25 times short, at about
+//! 1.5 instructions a cycle on this 2.0 GHz machine (real time at this count needs 1.8).
+//! Where the time goes now (the step's 0.264 million instructions, by the loops of the
+//! compiled step): about 34 % in the patch sweeps (7 red-black sweeps a step, per colour one
+//! pass of the forward and one of the back recurrence along x over 99 rows of two registers,
+//! the coupling across and the corners), 36 % in the two O(n) passes over the exterior's 902
+//! rows of four registers (the right-hand side fused with the forward recurrence, 15 %; the
+//! back recurrence fused with the update of $q$ and $y$, 21 %), and the rest in the patch's
+//! right-hand side, predictor and update (about 7 %), the load's and the moving stiffness's
+//! copies into the solve's layout and the displacement's back (8 %), refactoring the strips'
+//! 1,386 pivots (3 %; the contact set changes every step) and the interfaces' modal
+//! transforms. The sweeps' count is set by the coupling across, $2\kappa N_y/\Delta y^2$
+//! against the mass term $4M/\Delta t^2$ (contraction bound 0.133 a sweep, the stopping
+//! test's rigorous bound; observed about 0.08 for Jacobi and its square for red-black); each
+//! recurrence along x is a chain of dependent multiply-adds through the row before, so the
+//! sweeps (two registers a row) are bounded by latency more than by instructions.
 //! `tyre-contact rolling --dynamics 2d --duration 1` (13,889 belt steps after 5 settling
 //! runs of one pass, and the force pass on the embedded default; release binary,
-//! `/usr/bin/time`) runs in 4.36 s on the split belt (5.76 s on a second run), against 9.34 s
-//! for main's release binary from before this change and 36.2 s with
-//! `--dynamics-solver block` (the same output), measured one after the other at load 1 to
-//! 1.7 after the table.
+//! `/usr/bin/time`, main's binary from before this version and this one alternately, twice
+//! each, at load 2 with the other session's bench running) takes 5.26 s and 5.80 s, against
+//! 6.35 s and 6.11 s before (user time 4.85 s and 4.97 s against 6.85 s and 5.57 s); of a
+//! 0.05 s run's instructions the belt steps are 25 %, the static start and the force pass
+//! most of the rest. The output is main's to round-off (`--duration 0.05 --json`: the force
+//! series within 1.5e-15 of its largest value, the one-third-octave levels within 1.8e-12
+//! dB).
 
 pub mod belt;
 pub mod block;

@@ -560,6 +560,29 @@ fn newmark_coefficients(dt: f64) -> (f64, f64, f64) {
     (4.0 / (dt * dt), 4.0 / dt, 2.0 / dt)
 }
 
+/// The patch rows' diagonal without the moving stiffness, `(i - p0) * ny + j`: `node(i, j)`
+/// less the corners' diagonals on the end rows (an absent corner is empty).
+fn patch_diagonal(
+    (p0, p1, ny): (usize, usize, usize),
+    (g_left, g_right): (&[f64], &[f64]),
+    node: impl Fn(usize, usize) -> f64,
+) -> Vec<f64> {
+    let mut base = vec![0.0; (p1 - p0) * ny];
+    for i in p0..p1 {
+        for j in 0..ny {
+            let k = (i - p0) * ny + j;
+            base[k] = node(i, j);
+            if i == p0 && !g_left.is_empty() {
+                base[k] -= g_left[j * ny + j];
+            }
+            if i + 1 == p1 && !g_right.is_empty() {
+                base[k] -= g_right[j * ny + j];
+            }
+        }
+    }
+    base
+}
+
 impl SplitBelt {
     /// Builds the split belt of `grid` and `phys` at time step `dt` with the patch rows
     /// `patch.0 .. patch.1` and the fixed contact stiffness `kc_fixed` (per node, N/m^3,
@@ -596,20 +619,10 @@ impl SplitBelt {
         let mut g_left = if p0 > 0 { corner(p0 - 1) } else { Vec::new() };
         let mut g_right = if p1 < nx { corner(p1) } else { Vec::new() };
         let np = p1 - p0;
-        let mut base_p = vec![0.0; np * ny];
-        for i in p0..p1 {
-            for j in 0..ny {
-                let k = (i - p0) * ny + j;
-                base_p[k] =
-                    kscale * (2.0 * cx + cy * nbrs(j) + kw) + row_mass(i) + kc_fixed[i * ny + j];
-                if i == p0 && !g_left.is_empty() {
-                    base_p[k] -= g_left[j * ny + j];
-                }
-                if i + 1 == p1 && !g_right.is_empty() {
-                    base_p[k] -= g_right[j * ny + j];
-                }
-            }
-        }
+        let node = |i: usize, j: usize| {
+            kscale * (2.0 * cx + cy * nbrs(j) + kw) + row_mass(i) + kc_fixed[i * ny + j]
+        };
+        let base_p = patch_diagonal((p0, p1, ny), (&g_left, &g_right), node);
         let across = |j: usize| kscale * cy * nbrs(j);
         let theta = contraction_bound(
             &base_p,
@@ -639,12 +652,13 @@ impl SplitBelt {
             .map(|j| phys.beta * (kw + 2.0 * cx + cy * nbrs(j)))
             .collect();
         let inv_e = strided(&inv_e, ny, sy);
-        let ydiag: Vec<f64> = (0..n)
-            .map(|k| {
-                let (i, m) = (k / sy, k % sy);
-                if m < ny { damp[i] + bk_modal[m] } else { 0.0 }
-            })
-            .collect();
+        let ydiag = strided(
+            &(0..nx * ny)
+                .map(|k| damp[k / ny] + bk_modal[k % ny])
+                .collect::<Vec<f64>>(),
+            ny,
+            sy,
+        );
         let alpha_e = ydiag.iter().map(|&d| alpha_of(d)).collect();
         // the patch's damping diagonal and update coefficient, and its base diagonal, in
         // the solve's layout

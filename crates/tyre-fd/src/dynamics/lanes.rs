@@ -1,5 +1,6 @@
-//! Per-register kernels of the split and the modal belt's steps, in the CPU's vector
-//! registers.
+//! The split and the modal belt's steps in the CPU's vector registers: per-register
+//! kernels of the modal belt, and the cutting of both belts' arrays into rows of registers
+//! ([`Rows`]).
 //!
 //! The belt's rows are short (one value per strip or mode, 14 on the default grid): too
 //! short for the compiler's loop vectoriser, which either leaves them scalar or vectorises
@@ -12,6 +13,7 @@
 //! the results do not depend on the vector width.
 
 use pulp::Simd;
+use pulp::bytemuck::Pod;
 
 use crate::error::FdError;
 
@@ -98,4 +100,53 @@ pub(crate) fn rhs_register<S: pulp::Simd>(
         s.add_f64s(x, s.mul_f64s(d, y)),
         s.mul_f64s(bcx, s.add_f64s(left, right)),
     )
+}
+
+/// How a step's arrays are cut into rows of registers: rows whose length is known at compile
+/// time ([`Fixed`]: the loops over a row are unrolled, no index is checked) or only at run
+/// time ([`Dyn`]).
+pub(crate) trait Rows<T: 'static>: Copy {
+    type Row: ?Sized + AsRef<[T]> + AsMut<[T]> + 'static;
+    /// `v` cut into whole rows.
+    fn rows(self, v: &[T]) -> impl DoubleEndedIterator<Item = &Self::Row> + Clone;
+    /// `v` cut into whole rows, mutable.
+    fn rows_mut(self, v: &mut [T]) -> impl DoubleEndedIterator<Item = &mut Self::Row>;
+}
+
+/// Rows of `N` registers.
+#[derive(Clone, Copy)]
+pub(crate) struct Fixed<const N: usize>;
+
+impl<T: Pod, const N: usize> Rows<T> for Fixed<N>
+where
+    [T; N]: Pod,
+{
+    type Row = [T; N];
+    #[inline(always)]
+    fn rows(self, v: &[T]) -> impl DoubleEndedIterator<Item = &[T; N]> + Clone {
+        // (the arrays' lengths are whole rows: the cast does not fail)
+        pulp::bytemuck::try_cast_slice(v).unwrap_or(&[]).iter()
+    }
+    #[inline(always)]
+    fn rows_mut(self, v: &mut [T]) -> impl DoubleEndedIterator<Item = &mut [T; N]> {
+        pulp::bytemuck::try_cast_slice_mut(v)
+            .unwrap_or(&mut [])
+            .iter_mut()
+    }
+}
+
+/// Rows of a length known at run time.
+#[derive(Clone, Copy)]
+pub(crate) struct Dyn(pub(crate) usize);
+
+impl<T: 'static> Rows<T> for Dyn {
+    type Row = [T];
+    #[inline(always)]
+    fn rows(self, v: &[T]) -> impl DoubleEndedIterator<Item = &[T]> + Clone {
+        v.chunks_exact(self.0)
+    }
+    #[inline(always)]
+    fn rows_mut(self, v: &mut [T]) -> impl DoubleEndedIterator<Item = &mut [T]> {
+        v.chunks_exact_mut(self.0)
+    }
 }

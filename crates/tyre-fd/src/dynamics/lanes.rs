@@ -105,12 +105,24 @@ pub(crate) fn rhs_register<S: pulp::Simd>(
 /// How a step's arrays are cut into rows of registers: rows whose length is known at compile
 /// time ([`Fixed`]: the loops over a row are unrolled, no index is checked) or only at run
 /// time ([`Dyn`]).
-pub(crate) trait Rows<T: 'static>: Copy {
+pub(crate) trait Rows<T: 'static>: Copy + 'static {
     type Row: ?Sized + AsRef<[T]> + AsMut<[T]> + 'static;
+    /// A row's values as a recurrence carries them to the next row: a copy where the row's
+    /// length is known at compile time (held in registers, so that the next row does not
+    /// wait on its store being forwarded to the load), else the row itself.
+    type Carry<'a>: AsRef<[T]> + Copy;
+    /// The carry of `row`.
+    fn carry(self, row: &Self::Row) -> Self::Carry<'_>;
     /// `v` cut into whole rows.
-    fn rows(self, v: &[T]) -> impl DoubleEndedIterator<Item = &Self::Row> + Clone;
+    fn rows(
+        self,
+        v: &[T],
+    ) -> impl DoubleEndedIterator<Item = &Self::Row> + ExactSizeIterator + Clone;
     /// `v` cut into whole rows, mutable.
-    fn rows_mut(self, v: &mut [T]) -> impl DoubleEndedIterator<Item = &mut Self::Row>;
+    fn rows_mut(
+        self,
+        v: &mut [T],
+    ) -> impl DoubleEndedIterator<Item = &mut Self::Row> + ExactSizeIterator;
 }
 
 /// Rows of `N` registers.
@@ -122,13 +134,21 @@ where
     [T; N]: Pod,
 {
     type Row = [T; N];
+    type Carry<'a> = [T; N];
     #[inline(always)]
-    fn rows(self, v: &[T]) -> impl DoubleEndedIterator<Item = &[T; N]> + Clone {
+    fn carry(self, row: &[T; N]) -> [T; N] {
+        *row
+    }
+    #[inline(always)]
+    fn rows(self, v: &[T]) -> impl DoubleEndedIterator<Item = &[T; N]> + ExactSizeIterator + Clone {
         // (the arrays' lengths are whole rows: the cast does not fail)
         pulp::bytemuck::try_cast_slice(v).unwrap_or(&[]).iter()
     }
     #[inline(always)]
-    fn rows_mut(self, v: &mut [T]) -> impl DoubleEndedIterator<Item = &mut [T; N]> {
+    fn rows_mut(
+        self,
+        v: &mut [T],
+    ) -> impl DoubleEndedIterator<Item = &mut [T; N]> + ExactSizeIterator {
         pulp::bytemuck::try_cast_slice_mut(v)
             .unwrap_or(&mut [])
             .iter_mut()
@@ -141,12 +161,20 @@ pub(crate) struct Dyn(pub(crate) usize);
 
 impl<T: 'static> Rows<T> for Dyn {
     type Row = [T];
+    type Carry<'a> = &'a [T];
     #[inline(always)]
-    fn rows(self, v: &[T]) -> impl DoubleEndedIterator<Item = &[T]> + Clone {
+    fn carry(self, row: &[T]) -> &[T] {
+        row
+    }
+    #[inline(always)]
+    fn rows(self, v: &[T]) -> impl DoubleEndedIterator<Item = &[T]> + ExactSizeIterator + Clone {
         v.chunks_exact(self.0)
     }
     #[inline(always)]
-    fn rows_mut(self, v: &mut [T]) -> impl DoubleEndedIterator<Item = &mut [T]> {
+    fn rows_mut(
+        self,
+        v: &mut [T],
+    ) -> impl DoubleEndedIterator<Item = &mut [T]> + ExactSizeIterator {
         v.chunks_exact_mut(self.0)
     }
 }

@@ -91,7 +91,12 @@
 //! predictor and the update are one pass over the blocks and each colour's two recurrences
 //! along x in a sweep one pass each. The recurrences run over rows of a register count fixed
 //! at compile time where it is one, two or four (`lanes::Rows`), so that the loop over a
-//! row's registers is unrolled and no index is checked. Rust does not fuse or reorder
+//! row's registers is unrolled and no index is checked. A recurrence is a chain of dependent
+//! operations from row to row, so it carries the row it has just solved to the next in
+//! registers (`Rows::Carry`) rather than through the row's store and a load of it (which
+//! would add the store's forwarding to the load to every link of the chain), and the two
+//! exterior sides, independent of each other, run row for row side by side, two chains at
+//! once. Rust does not fuse or reorder
 //! floating-point operations, so the numbers are the same with or without the vector
 //! extensions.
 
@@ -298,90 +303,187 @@ impl pulp::WithSimd for StepOp<'_> {
     }
 }
 
-/// The exterior's right-hand side fused with the forward recurrence of its elimination, one
-/// exterior row after the other from the belt end towards the patch:
-/// `r_i = q_i - beta c_x (y_{i-1} + y_{i+1}) + (c / d_{i-1}) r_{i-1}`. `r`, `q`, `inv` the
-/// exterior's rows in that order, `y` one more (the patch's end row in modes last); the row
-/// before the first reads as zero.
+/// One exterior row of the forward recurrence [`forward_rows`]: `r` from the row's `q`, the
+/// previous row's `r` and inverted pivot (`pr`, `pi`) and the `y` of the rows on either side.
 #[inline(always)]
-fn forward_rows<'a, S: Simd, R: ?Sized + AsRef<[S::f64s]> + AsMut<[S::f64s]>>(
+fn forward_row<S: Simd>(
     s: S,
     [bcx, c]: [S::f64s; 2],
-    zeros: &'a R,
-    r: impl Iterator<Item = &'a mut R>,
-    (q, inv): (impl Iterator<Item = &'a R>, impl Iterator<Item = &'a R>),
-    y: impl Iterator<Item = &'a R> + Clone,
+    (r, q): (&mut [S::f64s], &[S::f64s]),
+    (pr, pi): (&[S::f64s], &[S::f64s]),
+    (yl, yr): (&[S::f64s], &[S::f64s]),
 ) {
-    let (mut prev_r, mut prev_inv, mut prev_y) = (zeros, zeros, zeros);
-    let rows = r.zip(q).zip(inv).zip(y.clone().skip(1).zip(y));
-    for (((r, qr), inv), (next_y, y)) in rows {
-        let ins = prev_r.as_ref().iter().zip(prev_inv.as_ref());
-        let ins = ins.zip(prev_y.as_ref().iter().zip(next_y.as_ref()));
-        for ((o, &q), ((&pr, &pi), (&yl, &yr))) in r.as_mut().iter_mut().zip(qr.as_ref()).zip(ins) {
-            let along = s.mul_f64s(bcx, s.add_f64s(yl, yr));
-            let swept = s.mul_f64s(s.mul_f64s(c, pi), pr);
-            *o = s.add_f64s(s.sub_f64s(q, along), swept);
-        }
-        (prev_r, prev_inv, prev_y) = (r, inv, y);
+    let ins = pr.iter().zip(pi).zip(yl.iter().zip(yr));
+    for ((o, &q), ((&pr, &pi), (&yl, &yr))) in r.iter_mut().zip(q).zip(ins) {
+        let along = s.mul_f64s(bcx, s.add_f64s(yl, yr));
+        let swept = s.mul_f64s(s.mul_f64s(c, pi), pr);
+        *o = s.add_f64s(s.sub_f64s(q, along), swept);
     }
 }
 
-/// The exterior's back recurrence from the patch outwards, `x_i = (r_i + c x_{i+1}) / d_i`
-/// (`x` and `r` in `u`, its first row the patch's end row in modes), and each row's update
-/// `q = alpha x - q - M c_1 y`, `y = 2 c_2 x - y` as soon as it is solved
-/// (`k = [c, M c_1, 2 c_2]`); `x - x` summed into `nan` (NaN from then on when a
-/// displacement is not finite).
+/// A row of one exterior side in [`forward_rows`]: its `r` (written), `q` and inverted
+/// pivots, and the `y` of the row and of the next one towards the patch.
+type ForwardRow<'a, R> = (&'a mut R, (&'a R, &'a R), (&'a R, &'a R));
+
+/// One exterior side's recurrence in [`forward_rows`] as it goes: the previous row's `r`
+/// (carried), inverted pivots and `y`.
+type ForwardState<'a, S, W> = (
+    <W as Rows<<S as Simd>::f64s>>::Carry<'a>,
+    &'a <W as Rows<<S as Simd>::f64s>>::Row,
+    &'a <W as Rows<<S as Simd>::f64s>>::Row,
+);
+
+/// Advances one side of [`forward_rows`] by the row `row`.
 #[inline(always)]
-fn back_rows<'a, S: Simd, R: ?Sized + AsRef<[S::f64s]> + AsMut<[S::f64s]> + 'a>(
+fn forward_step<'a, S: Simd, W: Rows<S::f64s>>(
     s: S,
-    [c, mc1, c2x2]: [S::f64s; 3],
-    mut u: impl Iterator<Item = &'a mut R>,
-    (q, y): (
-        impl Iterator<Item = &'a mut R>,
-        impl Iterator<Item = &'a mut R>,
-    ),
-    (alpha, inv): (impl Iterator<Item = &'a R>, impl Iterator<Item = &'a R>),
+    (k, w): ([S::f64s; 2], W),
+    state: &mut ForwardState<'a, S, W>,
+    (r, (q, inv), (y, next_y)): ForwardRow<'a, W::Row>,
+) {
+    let (pr, pi, py) = *state;
+    let ins = (pr.as_ref(), pi.as_ref());
+    forward_row(
+        s,
+        k,
+        (r.as_mut(), q.as_ref()),
+        ins,
+        (py.as_ref(), next_y.as_ref()),
+    );
+    let r: &'a W::Row = r;
+    *state = (w.carry(r), inv, y);
+}
+
+/// The exterior's right-hand side fused with the forward recurrence of its elimination, one
+/// exterior row after the other from either belt end towards the patch, the two ends' rows
+/// side by side (two independent chains):
+/// `r_i = q_i - beta c_x (y_{i-1} + y_{i+1}) + (c / d_{i-1}) r_{i-1}`. `left`, `right` the
+/// two sides' rows in that order ([`ForwardRow`], the last one's next `y` the patch's end
+/// row in modes); the row before the first reads as zero.
+#[inline(always)]
+fn forward_rows<'a, S: Simd, W: Rows<S::f64s>>(
+    s: S,
+    (k, w): ([S::f64s; 2], W),
+    zeros: &'a W::Row,
+    mut left: impl ExactSizeIterator<Item = ForwardRow<'a, W::Row>>,
+    mut right: impl ExactSizeIterator<Item = ForwardRow<'a, W::Row>>,
+) {
+    let start: ForwardState<'a, S, W> = (w.carry(zeros), zeros, zeros);
+    let (mut a, mut b) = (start, start);
+    let both = left.len().min(right.len());
+    for (l, r) in left.by_ref().take(both).zip(right.by_ref().take(both)) {
+        forward_step(s, (k, w), &mut a, l);
+        forward_step(s, (k, w), &mut b, r);
+    }
+    for l in left {
+        forward_step(s, (k, w), &mut a, l);
+    }
+    for r in right {
+        forward_step(s, (k, w), &mut b, r);
+    }
+}
+
+/// A row of one exterior side in [`back_rows`]: its `x` (the right-hand side `r` in, the
+/// displacement out), `q`, `y`, the update coefficient `alpha` and the inverted pivots.
+type BackRow<'a, R> = ((&'a mut R, &'a mut R, &'a mut R), (&'a R, &'a R));
+
+/// Advances one side of [`back_rows`] by the row `row` from the carried displacement of the
+/// row before it, `next`.
+#[inline(always)]
+fn back_step<'a, S: Simd, W: Rows<S::f64s>>(
+    s: S,
+    ([c, mc1, c2x2], w): ([S::f64s; 3], W),
+    (next, nan): (&mut W::Carry<'a>, &mut S::f64s),
+    ((xr, qr, yr), (alpha, inv)): BackRow<'a, W::Row>,
+) {
+    let ins = next.as_ref().iter().zip(alpha.as_ref()).zip(inv.as_ref());
+    let own = xr.as_mut().iter_mut().zip(qr.as_mut()).zip(yr.as_mut());
+    // the row's own sum first, so that the sum carried from row to row waits on one addition
+    // a row
+    let mut row_nan = s.splat_f64s(0.0);
+    for (((x, q), y), ((&xn, &al), &iv)) in own.zip(ins) {
+        let xv = s.mul_f64s(s.add_f64s(*x, s.mul_f64s(c, xn)), iv);
+        *q = s.sub_f64s(s.sub_f64s(s.mul_f64s(al, xv), *q), s.mul_f64s(mc1, *y));
+        *y = s.sub_f64s(s.mul_f64s(c2x2, xv), *y);
+        row_nan = s.add_f64s(row_nan, s.sub_f64s(xv, xv));
+        *x = xv;
+    }
+    *nan = s.add_f64s(*nan, row_nan);
+    let xr: &'a W::Row = xr;
+    *next = w.carry(xr);
+}
+
+/// The exterior's back recurrence from the patch outwards, `x_i = (r_i + c x_{i+1}) / d_i`,
+/// and each row's update `q = alpha x - q - M c_1 y`, `y = 2 c_2 x - y` as soon as it is
+/// solved (`k = [c, M c_1, 2 c_2]`), the two sides' rows side by side: `left`, `right` their
+/// rows from the patch outwards ([`BackRow`]), `ends` the patch's end rows in modes beside
+/// them; `x - x` summed into `nan` (NaN from then on when a displacement is not finite).
+#[inline(always)]
+fn back_rows<'a, S: Simd, W: Rows<S::f64s>>(
+    s: S,
+    (k, w): ([S::f64s; 3], W),
+    ends: (&'a W::Row, &'a W::Row),
+    mut left: impl ExactSizeIterator<Item = BackRow<'a, W::Row>>,
+    mut right: impl ExactSizeIterator<Item = BackRow<'a, W::Row>>,
     nan: &mut S::f64s,
 ) {
-    let Some(mut next): Option<&R> = u.next().map(|r| &*r) else {
-        return;
-    };
-    for ((((xr, qr), yr), alpha), inv) in u.zip(q).zip(y).zip(alpha).zip(inv) {
-        let ins = next.as_ref().iter().zip(alpha.as_ref()).zip(inv.as_ref());
-        let own = xr.as_mut().iter_mut().zip(qr.as_mut()).zip(yr.as_mut());
-        for (((x, q), y), ((&xn, &al), &iv)) in own.zip(ins) {
-            let xv = s.mul_f64s(s.add_f64s(*x, s.mul_f64s(c, xn)), iv);
-            *q = s.sub_f64s(s.sub_f64s(s.mul_f64s(al, xv), *q), s.mul_f64s(mc1, *y));
-            *y = s.sub_f64s(s.mul_f64s(c2x2, xv), *y);
-            *nan = s.add_f64s(*nan, s.sub_f64s(xv, xv));
-            *x = xv;
-        }
-        next = xr;
+    let (mut a, mut b) = (w.carry(ends.0), w.carry(ends.1));
+    let (mut na, mut nb) = (*nan, *nan);
+    let both = left.len().min(right.len());
+    for (l, r) in left.by_ref().take(both).zip(right.by_ref().take(both)) {
+        back_step(s, (k, w), (&mut a, &mut na), l);
+        back_step(s, (k, w), (&mut b, &mut nb), r);
     }
+    for l in left {
+        back_step(s, (k, w), (&mut a, &mut na), l);
+    }
+    for r in right {
+        back_step(s, (k, w), (&mut b, &mut nb), r);
+    }
+    *nan = s.add_f64s(na, nb);
+}
+
+/// `v`'s first `left` values, the `patch` after them and the rest up to `end`: the left
+/// exterior, the patch rows and the right exterior.
+fn exterior_sides<T>(
+    v: &mut [T],
+    (left, patch, end): (usize, usize, usize),
+) -> (&mut [T], &mut [T], &mut [T]) {
+    let (l, rest) = v[..end].split_at_mut(left);
+    let (p, r) = rest.split_at_mut(patch);
+    (l, p, r)
 }
 
 /// The forward elimination of one colour's strips in a patch sweep,
 /// `w_r = g_r + c_y kappa (l_r + q_r) + (c / t_{r-1}) w_{r-1}` (`l`, `q` the neighbours across,
-/// `ci` the previous rows' `c / t`), from the row after `prev`.
+/// `ci` the previous rows' `c / t`), from the row after `prev` (carried).
 #[inline(always)]
-fn sweep_forward<'a, S: Simd, R: ?Sized + AsRef<[S::f64s]> + AsMut<[S::f64s]> + 'a>(
-    s: S,
+fn sweep_forward<'a, S: Simd, W: Rows<S::f64s>>(
+    (s, w): (S, W),
     cyk: S::f64s,
-    mut prev: &'a R,
-    w: impl Iterator<Item = &'a mut R>,
+    mut prev: W::Carry<'a>,
+    rows: impl Iterator<Item = &'a mut W::Row>,
     ((g, l), (q, ci)): (
-        (impl Iterator<Item = &'a R>, impl Iterator<Item = &'a R>),
-        (impl Iterator<Item = &'a R>, impl Iterator<Item = &'a R>),
+        (
+            impl Iterator<Item = &'a W::Row>,
+            impl Iterator<Item = &'a W::Row>,
+        ),
+        (
+            impl Iterator<Item = &'a W::Row>,
+            impl Iterator<Item = &'a W::Row>,
+        ),
     ),
 ) {
-    for (o, ((g, l), (q, ci))) in w.zip(g.zip(l).zip(q.zip(ci))) {
+    for (o, ((g, l), (q, ci))) in rows.zip(g.zip(l).zip(q.zip(ci))) {
         let ins = g.as_ref().iter().zip(l.as_ref());
         let ins = ins.zip(q.as_ref().iter().zip(ci.as_ref()));
-        for ((o, &p), ((&g, &l), (&q, &ci))) in o.as_mut().iter_mut().zip(prev.as_ref()).zip(ins) {
+        let own = o.as_mut().iter_mut().zip(prev.as_ref());
+        for ((o, &p), ((&g, &l), (&q, &ci))) in own.zip(ins) {
             let x = s.add_f64s(g, s.mul_f64s(cyk, s.add_f64s(l, q)));
             *o = s.add_f64s(x, s.mul_f64s(ci, p));
         }
-        prev = o;
+        let o: &'a W::Row = o;
+        prev = w.carry(o);
     }
 }
 
@@ -389,26 +491,29 @@ fn sweep_forward<'a, S: Simd, R: ?Sized + AsRef<[S::f64s]> + AsMut<[S::f64s]> + 
 /// `x_r = w_r / t_r + (c / t_r) x_{r+1}` from the last row (`next` the row after it, zero),
 /// and the largest change and value into `change`, `size`.
 #[inline(always)]
-fn sweep_back<'a, S: Simd, R: ?Sized + AsRef<[S::f64s]> + AsMut<[S::f64s]> + 'a>(
-    s: S,
-    mut next: &'a R,
-    x: impl Iterator<Item = &'a mut R>,
-    (inv, w, ci): (
-        impl Iterator<Item = &'a R>,
-        impl Iterator<Item = &'a R>,
-        impl Iterator<Item = &'a R>,
+fn sweep_back<'a, S: Simd, W: Rows<S::f64s>>(
+    (s, w): (S, W),
+    next: &'a W::Row,
+    x: impl Iterator<Item = &'a mut W::Row>,
+    (inv, wr, ci): (
+        impl Iterator<Item = &'a W::Row>,
+        impl Iterator<Item = &'a W::Row>,
+        impl Iterator<Item = &'a W::Row>,
     ),
     (change, size): (&mut S::f64s, &mut S::f64s),
 ) {
-    for (xr, (inv, (w, ci))) in x.zip(inv.zip(w.zip(ci))) {
-        let ins = inv.as_ref().iter().zip(w.as_ref().iter().zip(ci.as_ref()));
-        for ((x, &xn), (&iv, (&w, &ci))) in xr.as_mut().iter_mut().zip(next.as_ref()).zip(ins) {
-            let v = s.add_f64s(s.mul_f64s(iv, w), s.mul_f64s(ci, xn));
+    let mut next = w.carry(next);
+    for (xr, (inv, (wv, ci))) in x.zip(inv.zip(wr.zip(ci))) {
+        let ins = inv.as_ref().iter().zip(wv.as_ref().iter().zip(ci.as_ref()));
+        let own = xr.as_mut().iter_mut().zip(next.as_ref());
+        for ((x, &xn), (&iv, (&wv, &ci))) in own.zip(ins) {
+            let v = s.add_f64s(s.mul_f64s(iv, wv), s.mul_f64s(ci, xn));
             *change = s.max_f64s(s.abs_f64s(s.sub_f64s(v, *x)), *change);
             *size = s.max_f64s(s.abs_f64s(v), *size);
             *x = v;
         }
-        next = xr;
+        let xr: &'a W::Row = xr;
+        next = w.carry(xr);
     }
 }
 
@@ -1078,24 +1183,26 @@ impl SplitBelt {
         let Some(zeros) = rows.rows(S::as_simd_f64s(&self.zeros).0).next() else {
             return;
         };
-        let u4 = S::as_mut_simd_f64s(&mut self.u).0;
+        let u4 = &mut S::as_mut_simd_f64s(&mut self.u).0[..nx * sr];
         let (q4, y4, e4) = (
             S::as_simd_f64s(&self.q).0,
             S::as_simd_f64s(&self.y).0,
             S::as_simd_f64s(&self.inv_e).0,
         );
-        if p0 > 0 {
-            let (r, own) = (&mut u4[..p0 * sr], ..p0 * sr);
-            let ins = (rows.rows(&q4[own]), rows.rows(&e4[own]));
-            let y = rows.rows(&y4[..(p0 + 1) * sr]);
-            forward_rows(s, k, zeros, rows.rows_mut(r), ins, y);
-        }
-        if p1 < nx {
-            let (r, own) = (&mut u4[p1 * sr..nx * sr], p1 * sr..nx * sr);
-            let ins = (rows.rows(&q4[own.clone()]).rev(), rows.rows(&e4[own]).rev());
-            let y = rows.rows(&y4[(p1 - 1) * sr..nx * sr]).rev();
-            forward_rows(s, k, zeros, rows.rows_mut(r).rev(), ins, y);
-        }
+        let (left_r, rest) = u4.split_at_mut(p0 * sr);
+        let right_r = &mut rest[(p1 - p0) * sr..];
+        // from the left end: rows 0 .. p0, their `y` and the next row's up to the patch's first
+        let (own, y) = (..p0 * sr, &y4[..(p0 + 1) * sr]);
+        let ins = rows.rows(&q4[own]).zip(rows.rows(&e4[own]));
+        let ys = rows.rows(y).zip(rows.rows(y).skip(1));
+        let left = rows.rows_mut(left_r).zip(ins).zip(ys);
+        // from the right end: rows nx - 1 down to p1, and the patch's last row's `y`
+        let (own, y) = (p1 * sr..nx * sr, &y4[(p1 - 1) * sr..nx * sr]);
+        let ins = rows.rows(&q4[own.clone()]).zip(rows.rows(&e4[own])).rev();
+        let ys = rows.rows(y).skip(1).rev().zip(rows.rows(y).rev().skip(1));
+        let right = rows.rows_mut(right_r).rev().zip(ins).zip(ys);
+        let flat = |((r, qi), yn)| (r, qi, yn);
+        forward_rows(s, (k, rows), zeros, left.map(flat), right.map(flat));
     }
 
     /// The patch rows' right-hand side in the solve's layout, into `pg`: the load, `q` and
@@ -1233,34 +1340,45 @@ impl SplitBelt {
         let sr = self.sy / lanes::lanes::<S>();
         let (_, c1, c2) = newmark_coefficients(self.dt);
         let k = [self.c, self.mass * c1, 2.0 * c2].map(|x| s.splat_f64s(x));
-        let u4 = S::as_mut_simd_f64s(&mut self.u).0;
-        let q4 = S::as_mut_simd_f64s(&mut self.q).0;
-        let y4 = S::as_mut_simd_f64s(&mut self.y).0;
+        let cut = (p0 * sr, (p1 - p0) * sr, nx * sr);
+        let (ul, patch, ur) = exterior_sides(S::as_mut_simd_f64s(&mut self.u).0, cut);
+        let (ql, _, qr) = exterior_sides(S::as_mut_simd_f64s(&mut self.q).0, cut);
+        let (yl, _, yr) = exterior_sides(S::as_mut_simd_f64s(&mut self.y).0, cut);
         let (a4, e4) = (
             S::as_simd_f64s(&self.alpha_e).0,
             S::as_simd_f64s(&self.inv_e).0,
         );
+        let patch: &[S::f64s] = patch;
+        let (Some(first), Some(last)) = (rows.rows(patch).next(), rows.rows(patch).next_back())
+        else {
+            return true;
+        };
+        // to the left end: rows p0 - 1 down to 0
+        let own = ..p0 * sr;
+        let xqy = rows
+            .rows_mut(ul)
+            .zip(rows.rows_mut(ql))
+            .zip(rows.rows_mut(yl));
+        let ae = rows.rows(&a4[own]).zip(rows.rows(&e4[own]));
+        let left = xqy.zip(ae).rev();
+        // to the right end: rows p1 up to nx - 1
+        let own = p1 * sr..nx * sr;
+        let xqy = rows
+            .rows_mut(ur)
+            .zip(rows.rows_mut(qr))
+            .zip(rows.rows_mut(yr));
+        let ae = rows.rows(&a4[own.clone()]).zip(rows.rows(&e4[own]));
+        let right = xqy.zip(ae);
+        let flat = |(((x, q), y), ae)| ((x, q, y), ae);
         let mut nan = s.splat_f64s(0.0);
-        if p0 > 0 {
-            let own = ..p0 * sr;
-            let x = rows.rows_mut(&mut u4[..(p0 + 1) * sr]).rev();
-            let qy = (
-                rows.rows_mut(&mut q4[own]).rev(),
-                rows.rows_mut(&mut y4[own]).rev(),
-            );
-            let ae = (rows.rows(&a4[own]).rev(), rows.rows(&e4[own]).rev());
-            back_rows(s, k, x, qy, ae, &mut nan);
-        }
-        if p1 < nx {
-            let own = p1 * sr..nx * sr;
-            let x = rows.rows_mut(&mut u4[(p1 - 1) * sr..nx * sr]);
-            let qy = (
-                rows.rows_mut(&mut q4[own.clone()]),
-                rows.rows_mut(&mut y4[own.clone()]),
-            );
-            let ae = (rows.rows(&a4[own.clone()]), rows.rows(&e4[own]));
-            back_rows(s, k, x, qy, ae, &mut nan);
-        }
+        back_rows(
+            s,
+            (k, rows),
+            (first, last),
+            left.map(flat),
+            right.map(flat),
+            &mut nan,
+        );
         s.reduce_sum_f64s(nan).is_finite()
     }
 
@@ -1380,7 +1498,8 @@ impl SplitBelt {
                     }
                     let gl = (rows.rows(g4).skip(1), rows.rows(l4).skip(1));
                     let qc = (rows.rows(q4).skip(1), rows.rows(ci4));
-                    sweep_forward(simd, cyk, &*first, w_rows, (gl, qc));
+                    let first: &R::Row = first;
+                    sweep_forward((simd, rows), cyk, rows.carry(first), w_rows, (gl, qc));
                 }
                 if !self.g_right.is_empty() {
                     let k = cb + (np - 1) * lanes;
@@ -1401,7 +1520,7 @@ impl SplitBelt {
                     rows.rows(ci4).rev(),
                 );
                 let x = rows.rows_mut(x4).rev();
-                sweep_back(simd, zeros, x, ins, (&mut change, &mut size));
+                sweep_back((simd, rows), zeros, x, ins, (&mut change, &mut size));
             }
             let (change, size) = (lanes::max_lane(simd, change), lanes::max_lane(simd, size));
             if bound * change <= TOLERANCE * size || change == 0.0 {
@@ -1456,5 +1575,66 @@ impl SplitBelt {
             self.displacement_row(i, row);
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::DynamicsParams;
+    use contact_mech::TyreParams;
+
+    /// The step gives the same numbers, bit for bit, in the CPU's vector registers and
+    /// without them (`pulp`'s scalar path: every row cut at run time, each recurrence
+    /// carrying a reference to the row before instead of its values): the default tyre with
+    /// its sponges on a 1 mm grid, a contact set and load changing every step, for belts whose
+    /// rows are one, two, four and six registers wide with AVX2, and patches at either belt
+    /// end and of one row. On a CPU without AVX2 both runs are scalar.
+    #[test]
+    fn vector_and_scalar_steps_are_the_same_numbers() {
+        let tyre = TyreParams::default();
+        let params = DynamicsParams::default();
+        for (ny, (p0, p1)) in [
+            (14usize, (200usize, 260usize)),
+            (5, (200, 260)),
+            (24, (200, 260)),
+            (2, (0, 40)),
+            (14, (420, 481)),
+            (9, (230, 231)),
+        ] {
+            let nx = 481;
+            let x: Vec<f64> = (0..nx).map(|i| (i as f64 - 240.0) * 1e-3).collect();
+            let phys = BeltPhysics::of(&tyre, &params, &x);
+            let grid = BeltGrid {
+                nx,
+                ny,
+                dx: 1e-3,
+                dy: tyre.strip_width,
+            };
+            let np = (p1 - p0) * ny;
+            let kd = vec![0.0; grid.len()];
+            let dt = 1e-3 / 13.9;
+            let mut vector = SplitBelt::new(grid, &phys, dt, &kd, (p0, p1)).unwrap();
+            let mut scalar = vector.clone();
+            scalar.arch = pulp::Arch::Scalar;
+            // a load and contact set that change every step (a fixed hash of cell and step)
+            let mut f = vec![0.0; np];
+            let mut k = vec![0.0; np];
+            for step in 0..40usize {
+                for (cell, (f, k)) in f.iter_mut().zip(&mut k).enumerate() {
+                    let h = (cell * 2_654_435_761 + step * 40_503) % 1000;
+                    let on = h < 400;
+                    *f = if on { 1e3 * h as f64 } else { 0.0 };
+                    *k = if on { 3e9 } else { 0.0 };
+                }
+                vector.step(&f, Some(&k)).unwrap();
+                scalar.step(&f, Some(&k)).unwrap();
+                let (a, b) = (vector.displacement(), scalar.displacement());
+                assert!(a.iter().any(|&v| v != 0.0));
+                let same = a.iter().zip(&b).all(|(a, b)| a.to_bits() == b.to_bits());
+                assert!(same, "ny = {ny}, patch {p0}..{p1}, step {step}");
+            }
+            assert_eq!(vector.sweeps(), scalar.sweeps());
+        }
     }
 }

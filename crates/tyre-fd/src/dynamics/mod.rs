@@ -210,76 +210,84 @@
 //! stable, but Newmark's period error is then about 6 % to 13 %. A smaller
 //! [`DynamicsParams::time_step`] (road resampled; `--dynamics-dt` on the command line)
 //! resolves it better: a quarter of the default step brings $\omega\Delta t$ to 0.2-0.35 and
-//! the period error to 0.4-1 %, and on the modal path costs about 3.6 s per second of rolling
-//! (four times the steps of the table below).
+//! the period error to 0.4-1 %, for four times the steps (on the modal path about four times
+//! the 0.46 s a second of rolling of the table below).
 //!
 //! ## Performance (measured)
 //!
 //! `cargo bench -p tyre-fd --bench belt_dynamics` (1 mm grid over 1 m, 14 strips: 14,014
 //! unknowns; 50 km/h, $\Delta t = 72\ \mu$s, 13,889 steps a simulated second; one core,
-//! faer sequential), all rows from one run on the 2-core build machine (load 1.0 before:
-//! another session's single-threaded bench on the other core throughout; 2.2 after). Wall
-//! times on this virtual machine vary by up to two times from one run to the next (the rows'
-//! own confidence intervals reach 20 %; the sparse floor below measured 0.543 ms in the
-//! previous session's quiet run, 1.08 ms in this one), so compare rows within the table, not
-//! across sessions, and instruction counts (callgrind) across versions:
+//! faer sequential), all rows from one run on a quiet 2-core build machine (AMD EPYC at
+//! 2.45 GHz, AVX2, 512 KB of second-level cache a core; load average 1.0 before, from the
+//! build). Machines of the same kind differ: the previous build machine (a 2.0 GHz Xeon)
+//! took 2.2 to 3 times as long on every row (the split belt's step 0.090 ms there, before
+//! this version), and wall times on these virtual machines vary by up to two times from one
+//! run to the next, so compare rows within the table, and instruction counts (callgrind)
+//! across versions:
 //!
 //! | step | time per step | steps/s |
 //! |---|---|---|
-//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 1.08 ms | 924 |
-//! | linear 2-D step, sparse Cholesky (constant factor) | 1.29 ms | 777 |
-//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.111 ms | 8,990 |
-//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 5.15 ms | 194 |
-//! | moving-stiffness 2-D step, block factor (patch rows refactored) | 1.62 ms | 616 |
-//! | one block solve (two block sweeps, the block path's floor) | 0.522 ms | 1,920 |
-//! | moving-stiffness 2-D step, split belt (the default; 7 sweeps a step) | 0.0903 ms | 11,080 |
-//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.114 ms | 8,780 |
-//! | moving-stiffness 1-D step, block factor | 0.0937 ms | 10,670 |
-//! | moving-stiffness 1-D step, split belt (the default; one sweep) | 0.0184 ms | 54,200 |
-//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 1.12 s | 12,410 |
-//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 2.14 s | 649 |
-//! | moving 2-D, 1 s of rolling end to end, split belt (13,889 steps) | 2.24 s | 6,210 |
+//! | floor of the sparse path: one pair of sparse triangular solves with the factor | 0.269 ms | 3,720 |
+//! | linear 2-D step, sparse Cholesky (constant factor) | 0.378 ms | 2,645 |
+//! | linear 2-D step, modal path (14 tridiagonal systems) | 0.0296 ms | 33,780 |
+//! | moving-stiffness 2-D step, sparse Cholesky (numeric refactorization) | 2.01 ms | 497 |
+//! | moving-stiffness 2-D step, block factor (patch rows refactored) | 0.499 ms | 2,002 |
+//! | one block solve (two block sweeps, the block path's floor) | 0.213 ms | 4,690 |
+//! | moving-stiffness 2-D step, split belt (the default; 7 sweeps a step) | 0.0316 ms | 31,680 |
+//! | moving-stiffness 1-D step (1001 nodes), sparse Cholesky | 0.0763 ms | 13,110 |
+//! | moving-stiffness 1-D step, block factor | 0.0366 ms | 27,300 |
+//! | moving-stiffness 1-D step, split belt (the default; one sweep) | 0.0120 ms | 83,000 |
+//! | linear 2-D, 1 s of rolling end to end (`run_dynamics`, 13,889 steps) | 0.458 s | 30,330 |
+//! | linear 2-D, 0.1 s end to end, sparse path (1,388 steps) | 0.547 s | 2,538 |
+//! | moving 2-D, 1 s of rolling end to end, split belt (13,889 steps) | 0.542 s | 25,640 |
 //!
 //! The end-to-end figures include the penetration of 14 tracks, the force and probe outputs
-//! and the set-up (static start, factorization). The split belt's moving 2-D step is 18
-//! times faster than the block factor's and 57 times faster than the sparse Cholesky's, and
-//! costs 0.81 modal steps. Instruction counts of the split belt's step (`valgrind
-//! --tool=callgrind --toggle-collect='*SplitBelt*step*'` on a driver of 200 of the bench's
-//! steps, the bench's loads and contact sets; release build): 1.58 million a step before its
-//! passes were written over vector registers, 0.556 million before this version, 0.264
-//! million now (2.1 times fewer: Newmark's state held as the two combinations the right-hand
-//! side needs, the exterior's right-hand side fused with its forward recurrence, the patch
-//! rows' state kept in the patch solve's layout instead of gathered into it and scattered
-//! back every step, and the recurrences over rows of a compile-time register count, unrolled
-//! without index checks; [`split`], "The state kept" and "In vector registers"). The modal
-//! step runs in the same register layout ([`modal`]: 0.288 million instructions a step).
+//! and the set-up (static start, factorization). The split belt's moving 2-D step is 16
+//! times faster than the block factor's and 64 times faster than the sparse Cholesky's, and
+//! costs 1.07 modal steps. It runs 2.3 times faster than real time (13,889 steps/s, 72
+//! $\mu$s a step) on this machine, and 1 s of rolling on the moving 2-D belt takes 0.54 s end
+//! to end. On the previous build machine the step took 90 $\mu$s (11,080 steps/s, 1.25 times
+//! short of real time) before this version; the same bench binary of that version on this
+//! machine, run alternately with this one's, took 41 to 47 $\mu$s against 37 to 42 $\mu$s.
+//! Instruction counts of the split belt's step (`valgrind --tool=callgrind
+//! --toggle-collect='*SplitBelt*step*'` on the bench binary, `--bench split_moving_2d_step
+//! --profile-time 3`, divided by the steps it reports): 1.58 million a step before its passes
+//! were written over vector registers, 0.556 million before Newmark's state was held as the
+//! two combinations the right-hand side needs (the exterior's right-hand side fused with its
+//! forward recurrence, the patch rows' state kept in the patch solve's layout, the
+//! recurrences over rows of a compile-time register count, unrolled without index checks;
+//! [`split`], "The state kept" and "In vector registers"), 0.264 million in the previous
+//! version and 0.274 million now: the recurrences now carry the row just solved to the next
+//! in registers instead of through its store and a load of it (the forwarding of a store to
+//! a load adds some cycles to every link of a chain of dependent operations), and the
+//! exterior's two sides run row for row side by side, two independent chains, for a few more
+//! instructions of loop control and fewer cycles. The modal step runs in the same register
+//! layout ([`modal`]: 0.288 million instructions a step).
 //!
-//! Real time for the moving 2-D belt (13,889 steps/s, 72 $\mu$s a step) is not reached in
-//! this run: the best is 11,080 steps/s for the step (90 $\mu$s), 1.25 times short, at about
-//! 1.5 instructions a cycle on this 2.0 GHz machine (real time at this count needs 1.8).
-//! Where the time goes now (the step's 0.264 million instructions, by the loops of the
-//! compiled step): about 34 % in the patch sweeps (7 red-black sweeps a step, per colour one
-//! pass of the forward and one of the back recurrence along x over 99 rows of two registers,
-//! the coupling across and the corners), 36 % in the two O(n) passes over the exterior's 902
-//! rows of four registers (the right-hand side fused with the forward recurrence, 15 %; the
-//! back recurrence fused with the update of $q$ and $y$, 21 %), and the rest in the patch's
-//! right-hand side, predictor and update (about 7 %), the load's and the moving stiffness's
-//! copies into the solve's layout and the displacement's back (8 %), refactoring the strips'
-//! 1,386 pivots (3 %; the contact set changes every step) and the interfaces' modal
-//! transforms. The sweeps' count is set by the coupling across, $2\kappa N_y/\Delta y^2$
-//! against the mass term $4M/\Delta t^2$ (contraction bound 0.133 a sweep, the stopping
-//! test's rigorous bound; observed about 0.08 for Jacobi and its square for red-black); each
-//! recurrence along x is a chain of dependent multiply-adds through the row before, so the
-//! sweeps (two registers a row) are bounded by latency more than by instructions.
-//! `tyre-contact rolling --dynamics 2d --duration 1` (13,889 belt steps after 5 settling
-//! runs of one pass, and the force pass on the embedded default; release binary,
-//! `/usr/bin/time`, main's binary from before this version and this one alternately, twice
-//! each, at load 2 with the other session's bench running) takes 5.26 s and 5.80 s, against
-//! 6.35 s and 6.11 s before (user time 4.85 s and 4.97 s against 6.85 s and 5.57 s); of a
-//! 0.05 s run's instructions the belt steps are 25 %, the static start and the force pass
-//! most of the rest. The output is main's to round-off (`--duration 0.05 --json`: the force
-//! series within 1.5e-15 of its largest value, the one-third-octave levels within 1.8e-12
-//! dB).
+//! Where the time went in the previous version (its 0.264 million instructions a step, by
+//! the loops of the compiled step): about 34 % in the patch sweeps (7 red-black sweeps a
+//! step, per colour one pass of the forward and one of the back recurrence along x over 99
+//! rows of two registers, the coupling across and the corners), 36 % in the two O(n) passes
+//! over the exterior's 902 rows of four registers (the right-hand side fused with the
+//! forward recurrence, 15 %; the back recurrence fused with the update of $q$ and $y$,
+//! 21 %), and the rest in the patch's right-hand side, predictor and update (about 7 %), the
+//! load's and the moving stiffness's copies into the solve's layout and the displacement's
+//! back (8 %), refactoring the strips' 1,386 pivots (3 %; the contact set changes every
+//! step) and the interfaces' modal transforms. The sweeps' count is set by the coupling
+//! across, $2\kappa N_y/\Delta y^2$ against the mass term $4M/\Delta t^2$ (contraction
+//! bound 0.133 a sweep, the stopping test's rigorous bound; observed about 0.08 for Jacobi
+//! and its square for red-black); each recurrence along x is a chain of dependent
+//! multiply-adds through the row before, so the sweeps (two registers a row) are bounded by
+//! latency more than by instructions, which is what carrying the row in registers shortens.
+//! The exterior's state and constants (five arrays of 1001 rows of 16 values, 640 KB) exceed
+//! the second-level cache, so its two passes also wait on the third-level cache.
+//!
+//! `tyre-contact rolling --dynamics 2d --duration 1 --json` (13,889 belt steps after 5
+//! settling runs of one pass, and the force pass, on the embedded default; release binary,
+//! `/usr/bin/time`, twice) takes 1.8 and 2.2 s on this machine (user time 2.3 and 2.9 s:
+//! the static start and the force pass use both cores). Its output is the previous
+//! version's byte for byte (`--duration 0.05 --json`: the same md5): the recurrences carry
+//! the same numbers, only where they are held changed.
 
 pub mod belt;
 pub mod block;

@@ -80,9 +80,19 @@
 //! [`reference`](mod@reference) takes about a dozen passes a level. All three give the same
 //! numbers bit for bit (`tests/it/same_as_reference.rs`).
 //!
-//! Measured with criterion on the 2-core machine shared with other sessions (load average
-//! 1.1 to 2.8; 12 levels: 0.2 m coarsest search at 0.1 mm), this walk's bench binary and the
-//! previous one's run alternately, twice each:
+//! Measured on a quiet 2-core build machine (AMD EPYC at 2.45 GHz, AVX2), the same command
+//! as below run twice: `decompose_owned` 54.5 and 65.8 ms on 10^7 samples against
+//! `vector_max` 6.6 and 7.4 ms (8.3 and 8.9 one-core vectorised passes; a third run 64.9
+//! against 6.6 ms, 9.8 passes), `vector_max_parallel` 3.6 to 3.9 ms, `decompose` 99 to
+//! 120 ms, `copy` 71 to 78 ms, the level-by-level `reference` 0.78 to 0.80 s; the
+//! `cpu_time` example below (10^7 samples, 10 calls): `decompose_owned` 43.8 ms wall and
+//! 77 ms CPU a call, 7.1 one-core passes. So on this machine the decomposition of 10^7
+//! samples takes about 60 ms, the wall time of 7 to 10 one-core vectorised passes, and 14
+//! to 17 two-core ones.
+//!
+//! Measured with criterion on the previous build machine, a 2.0 GHz Xeon shared with other
+//! sessions (load average 1.1 to 2.8; 12 levels: 0.2 m coarsest search at 0.1 mm), this
+//! walk's bench binary and the previous one's run alternately, twice each:
 //! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3 'envelope_search/(decompose|decompose_owned|vector_max|vector_max_parallel|copy)/10000000$'`
 //! gives, on 10^7 samples, `decompose_owned` 122 and 125 ms (the previous walk 134 ms in the
 //! same session, after a first run disturbed by a build; 103 to 121 ms when it was measured

@@ -261,8 +261,14 @@
 //! in registers instead of through its store and a load of it (the forwarding of a store to
 //! a load adds some cycles to every link of a chain of dependent operations), and the
 //! exterior's two sides run row for row side by side, two independent chains, for a few more
-//! instructions of loop control and fewer cycles. The modal step runs in the same register
-//! layout ([`modal`]: 0.288 million instructions a step).
+//! instructions of loop control and fewer cycles. After the table's run the exterior's update
+//! coefficient $4Mc_0 + 2c_2D$ was formed on the fly from the row's damping and the modes'
+//! $\beta K_0$ diagonal instead of read from an array as long as the exterior (the same
+//! numbers bit for bit): one stream of 128 KB fewer from the third-level cache a step, for
+//! 0.287 million instructions a step; six alternate runs of each bench binary on this
+//! machine, in a noisy phase, gave 35.9 to 51.6 $\mu$s against 34.7 to 54.5 $\mu$s before,
+//! the same within the noise. The modal step runs in the same register layout ([`modal`]:
+//! 0.288 million instructions a step).
 //!
 //! Where the time went in the previous version (its 0.264 million instructions a step, by
 //! the loops of the compiled step): about 34 % in the patch sweeps (7 red-black sweeps a
@@ -279,8 +285,11 @@
 //! and its square for red-black); each recurrence along x is a chain of dependent
 //! multiply-adds through the row before, so the sweeps (two registers a row) are bounded by
 //! latency more than by instructions, which is what carrying the row in registers shortens.
-//! The exterior's state and constants (five arrays of 1001 rows of 16 values, 640 KB) exceed
-//! the second-level cache, so its two passes also wait on the third-level cache.
+//! The exterior's state and pivots (four arrays of 1001 rows of 16 values, 512 KB, five
+//! before the update coefficient was formed on the fly) and the patch's arrays (about 190
+//! KB) exceed the second-level cache, so the exterior's two passes also wait on the
+//! third-level cache, which the machine's other tenants share: the step's time varies with
+//! their load (31.6 to 52 $\mu$s for one binary in this session).
 //!
 //! `tyre-contact rolling --dynamics 2d --duration 1 --json` (13,889 belt steps after 5
 //! settling runs of one pass, and the force pass, on the embedded default; release binary,

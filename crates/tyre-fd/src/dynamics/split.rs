@@ -125,10 +125,12 @@ pub struct SplitBelt {
     /// The diagonal of `beta K_0` per strip on the patch rows.
     bk_phys: Vec<f64>,
     /// The diagonal `D` of the damping matrix (mass-proportional plus `beta K_0`'s diagonal)
-    /// on the exterior rows, per mode and node (`sy` slots a row), and the coefficient
-    /// `4 M c_0 + 2 c_2 D` of the new displacement in the update of `q`.
+    /// on the exterior rows, per mode and node (`sy` slots a row), for a new state.
     ydiag: Vec<f64>,
-    alpha_e: Vec<f64>,
+    /// The modal diagonal of `beta K_0`, `beta (K_w + lambda_m + 2 c_x)`, in a row of `sy`
+    /// slots (zero past `ny`): with `damp` it gives the update coefficient of `q` on the
+    /// exterior rows.
+    bk_e: Vec<f64>,
     /// `beta c_x`, `beta c_y`.
     bcx: f64,
     bcy: f64,
@@ -384,24 +386,34 @@ fn forward_rows<'a, S: Simd, W: Rows<S::f64s>>(
 }
 
 /// A row of one exterior side in [`back_rows`]: its `x` (the right-hand side `r` in, the
-/// displacement out), `q`, `y`, the update coefficient `alpha` and the inverted pivots.
-type BackRow<'a, R> = ((&'a mut R, &'a mut R, &'a mut R), (&'a R, &'a R));
+/// displacement out), `q`, `y`, its mass-proportional damping and its inverted pivots.
+type BackRow<'a, R> = ((&'a mut R, &'a mut R, &'a mut R), (&'a f64, &'a R));
 
 /// Advances one side of [`back_rows`] by the row `row` from the carried displacement of the
 /// row before it, `next`.
 #[inline(always)]
 fn back_step<'a, S: Simd, W: Rows<S::f64s>>(
     s: S,
-    ([c, mc1, c2x2], w): ([S::f64s; 3], W),
+    (k, bk, w): (BackConstants<S>, &W::Row, W),
     (next, nan): (&mut W::Carry<'a>, &mut S::f64s),
-    ((xr, qr, yr), (alpha, inv)): BackRow<'a, W::Row>,
+    ((xr, qr, yr), (&damp, inv)): BackRow<'a, W::Row>,
 ) {
-    let ins = next.as_ref().iter().zip(alpha.as_ref()).zip(inv.as_ref());
+    let BackConstants {
+        c,
+        mc1,
+        c2x2,
+        alpha_mass,
+        c2x2_damp,
+    } = k;
+    let damp = s.splat_f64s(damp);
+    let ins = next.as_ref().iter().zip(bk.as_ref()).zip(inv.as_ref());
     let own = xr.as_mut().iter_mut().zip(qr.as_mut()).zip(yr.as_mut());
     // the row's own sum first, so that the sum carried from row to row waits on one addition
     // a row
     let mut row_nan = s.splat_f64s(0.0);
-    for (((x, q), y), ((&xn, &al), &iv)) in own.zip(ins) {
+    for (((x, q), y), ((&xn, &bk), &iv)) in own.zip(ins) {
+        // the update's coefficient 4 M c_0 + 2 c_2 D of this row and mode, D = damp + bk
+        let al = s.add_f64s(alpha_mass, s.mul_f64s(c2x2_damp, s.add_f64s(damp, bk)));
         let xv = s.mul_f64s(s.add_f64s(*x, s.mul_f64s(c, xn)), iv);
         *q = s.sub_f64s(s.sub_f64s(s.mul_f64s(al, xv), *q), s.mul_f64s(mc1, *y));
         *y = s.sub_f64s(s.mul_f64s(c2x2, xv), *y);
@@ -413,15 +425,28 @@ fn back_step<'a, S: Simd, W: Rows<S::f64s>>(
     *next = w.carry(xr);
 }
 
+/// The constants of [`back_rows`], each in every lane: the coupling `c` along x, `M c_1`,
+/// `2 c_2`, and the update coefficient's parts `4 M c_0` and `2 c_2`.
+#[derive(Clone, Copy)]
+struct BackConstants<S: Simd> {
+    c: S::f64s,
+    mc1: S::f64s,
+    c2x2: S::f64s,
+    alpha_mass: S::f64s,
+    c2x2_damp: S::f64s,
+}
+
 /// The exterior's back recurrence from the patch outwards, `x_i = (r_i + c x_{i+1}) / d_i`,
 /// and each row's update `q = alpha x - q - M c_1 y`, `y = 2 c_2 x - y` as soon as it is
-/// solved (`k = [c, M c_1, 2 c_2]`), the two sides' rows side by side: `left`, `right` their
-/// rows from the patch outwards ([`BackRow`]), `ends` the patch's end rows in modes beside
-/// them; `x - x` summed into `nan` (NaN from then on when a displacement is not finite).
+/// solved, the two sides' rows side by side: `left`, `right` their rows from the patch
+/// outwards ([`BackRow`]), `ends` the patch's end rows in modes beside them. The update's
+/// coefficient `alpha = 4 M c_0 + 2 c_2 (damp_i + bk_m)` is formed from the row's damping and
+/// the row `bk` of `beta K_0`'s modal diagonal rather than read from an array as long as the
+/// exterior. `x - x` summed into `nan` (NaN from then on when a displacement is not finite).
 #[inline(always)]
 fn back_rows<'a, S: Simd, W: Rows<S::f64s>>(
     s: S,
-    (k, w): ([S::f64s; 3], W),
+    (k, bk, w): (BackConstants<S>, &W::Row, W),
     ends: (&'a W::Row, &'a W::Row),
     mut left: impl ExactSizeIterator<Item = BackRow<'a, W::Row>>,
     mut right: impl ExactSizeIterator<Item = BackRow<'a, W::Row>>,
@@ -431,14 +456,14 @@ fn back_rows<'a, S: Simd, W: Rows<S::f64s>>(
     let (mut na, mut nb) = (*nan, *nan);
     let both = left.len().min(right.len());
     for (l, r) in left.by_ref().take(both).zip(right.by_ref().take(both)) {
-        back_step(s, (k, w), (&mut a, &mut na), l);
-        back_step(s, (k, w), (&mut b, &mut nb), r);
+        back_step(s, (k, bk, w), (&mut a, &mut na), l);
+        back_step(s, (k, bk, w), (&mut b, &mut nb), r);
     }
     for l in left {
-        back_step(s, (k, w), (&mut a, &mut na), l);
+        back_step(s, (k, bk, w), (&mut a, &mut na), l);
     }
     for r in right {
-        back_step(s, (k, w), (&mut b, &mut nb), r);
+        back_step(s, (k, bk, w), (&mut b, &mut nb), r);
     }
     *nan = s.add_f64s(na, nb);
 }
@@ -764,7 +789,7 @@ impl SplitBelt {
             ny,
             sy,
         );
-        let alpha_e = ydiag.iter().map(|&d| alpha_of(d)).collect();
+        let bk_e = strided(&bk_modal, ny, sy);
         // the patch's damping diagonal and update coefficient, and its base diagonal, in
         // the solve's layout
         let d_patch: Vec<f64> = (0..np * ny)
@@ -786,7 +811,7 @@ impl SplitBelt {
             dt,
             bk_phys,
             ydiag,
-            alpha_e,
+            bk_e,
             damp,
             bcx: phys.beta * cx,
             bcy: phys.beta * cy,
@@ -1338,16 +1363,22 @@ impl SplitBelt {
     fn exterior_back_in<S: pulp::Simd, R: Rows<S::f64s>>(&mut self, s: S, rows: R) -> bool {
         let (nx, p0, p1) = (self.grid.nx, self.p0, self.p1);
         let sr = self.sy / lanes::lanes::<S>();
-        let (_, c1, c2) = newmark_coefficients(self.dt);
-        let k = [self.c, self.mass * c1, 2.0 * c2].map(|x| s.splat_f64s(x));
+        let (c0, c1, c2) = newmark_coefficients(self.dt);
+        let k = BackConstants::<S> {
+            c: s.splat_f64s(self.c),
+            mc1: s.splat_f64s(self.mass * c1),
+            c2x2: s.splat_f64s(2.0 * c2),
+            alpha_mass: s.splat_f64s(4.0 * self.mass * c0),
+            c2x2_damp: s.splat_f64s(2.0 * c2),
+        };
+        let Some(bk) = rows.rows(S::as_simd_f64s(&self.bk_e).0).next() else {
+            return true;
+        };
         let cut = (p0 * sr, (p1 - p0) * sr, nx * sr);
         let (ul, patch, ur) = exterior_sides(S::as_mut_simd_f64s(&mut self.u).0, cut);
         let (ql, _, qr) = exterior_sides(S::as_mut_simd_f64s(&mut self.q).0, cut);
         let (yl, _, yr) = exterior_sides(S::as_mut_simd_f64s(&mut self.y).0, cut);
-        let (a4, e4) = (
-            S::as_simd_f64s(&self.alpha_e).0,
-            S::as_simd_f64s(&self.inv_e).0,
-        );
+        let e4 = S::as_simd_f64s(&self.inv_e).0;
         let patch: &[S::f64s] = patch;
         let (Some(first), Some(last)) = (rows.rows(patch).next(), rows.rows(patch).next_back())
         else {
@@ -1359,21 +1390,21 @@ impl SplitBelt {
             .rows_mut(ul)
             .zip(rows.rows_mut(ql))
             .zip(rows.rows_mut(yl));
-        let ae = rows.rows(&a4[own]).zip(rows.rows(&e4[own]));
-        let left = xqy.zip(ae).rev();
+        let de = self.damp[..p0].iter().zip(rows.rows(&e4[own]));
+        let left = xqy.zip(de).rev();
         // to the right end: rows p1 up to nx - 1
         let own = p1 * sr..nx * sr;
         let xqy = rows
             .rows_mut(ur)
             .zip(rows.rows_mut(qr))
             .zip(rows.rows_mut(yr));
-        let ae = rows.rows(&a4[own.clone()]).zip(rows.rows(&e4[own]));
-        let right = xqy.zip(ae);
+        let de = self.damp[p1..nx].iter().zip(rows.rows(&e4[own]));
+        let right = xqy.zip(de);
         let flat = |(((x, q), y), ae)| ((x, q, y), ae);
         let mut nan = s.splat_f64s(0.0);
         back_rows(
             s,
-            (k, rows),
+            (k, bk, rows),
             (first, last),
             left.map(flat),
             right.map(flat),

@@ -468,6 +468,15 @@ fn back_rows<'a, S: Simd, W: Rows<S::f64s>>(
     *nan = s.add_f64s(na, nb);
 }
 
+/// An interface of the patch with an exterior: the patch's end row there (belt row `own`,
+/// patch row `r`) and the exterior row `ext` beside it.
+#[derive(Clone, Copy)]
+struct Interface {
+    own: usize,
+    ext: usize,
+    r: usize,
+}
+
 /// `v`'s first `left` values, the `patch` after them and the rest up to `end`: the left
 /// exterior, the patch rows and the right exterior.
 fn exterior_sides<T>(
@@ -1126,31 +1135,38 @@ impl SplitBelt {
         lanes::finite_displacement(false, &self.u, (self.sy, self.grid.ny))
     }
 
+    /// The patch's interfaces with an exterior: on the left unless the patch starts at the
+    /// belt's first row, on the right unless it ends at the last.
+    fn interfaces(&self) -> [Option<Interface>; 2] {
+        let (nx, p0, p1) = (self.grid.nx, self.p0, self.p1);
+        [
+            (p0 > 0).then(|| Interface {
+                own: p0,
+                ext: p0 - 1,
+                r: 0,
+            }),
+            (p1 < nx).then(|| Interface {
+                own: p1 - 1,
+                ext: p1,
+                r: p1 - p0 - 1,
+            }),
+        ]
+    }
+
     /// The rows on either side of the patch's interfaces in the other side's coordinates,
     /// for the right-hand sides: the patch's end rows' `y` in modes (into the rows `p0`,
     /// `p1 - 1` of the exterior's `y`), the exterior's neighbours of the patch in physical
     /// coordinates (into `py`'s rows before and after the patch).
     fn interfaces_in(&mut self) {
-        let (nx, ny, p0, p1, sy, lanes) = (
-            self.grid.nx,
-            self.grid.ny,
-            self.p0,
-            self.p1,
-            self.sy,
-            self.lanes,
-        );
-        let h = (p1 - p0 + 2) * lanes;
+        let (ny, sy, lanes) = (self.grid.ny, self.sy, self.lanes);
+        let h = (self.p1 - self.p0 + 2) * lanes;
+        let sides = self.interfaces();
         let phys = &mut self.rows[..ny];
-        // (patch row, exterior row) on either side, and the patch row's and the exterior
-        // neighbour's rows in `py` (counted from the row before the patch)
-        let sides = [
-            (p0 > 0, p0, p0.wrapping_sub(1), 1, 0),
-            (p1 < nx, p1 - 1, p1, p1 - p0, p1 - p0 + 1),
-        ];
-        for (present, own, ext, own_py, ext_py) in sides {
-            if !present {
-                continue;
-            }
+        for Interface { own, ext, r } in sides.into_iter().flatten() {
+            // `py`'s rows count from the one before the patch: the patch row's is `r + 1`,
+            // the exterior neighbour's the one before it or after it
+            let own_py = r + 1;
+            let ext_py = if ext < own { r } else { r + 2 };
             let (ko, ke) = (own_py * lanes, ext_py * lanes);
             row_from_slots(
                 &self.py[ko..ko + lanes],
@@ -1167,23 +1183,15 @@ impl SplitBelt {
     /// The patch's end rows' new displacement in modes, into the rows `p0`, `p1 - 1` of the
     /// exterior's `u` (where the back recurrences start).
     fn interfaces_out(&mut self) {
-        let (nx, ny, p0, p1, sy, lanes) = (
-            self.grid.nx,
-            self.grid.ny,
-            self.p0,
-            self.p1,
-            self.sy,
-            self.lanes,
-        );
-        let np = p1 - p0;
+        let (ny, sy, lanes) = (self.grid.ny, self.sy, self.lanes);
+        let np = self.p1 - self.p0;
+        let sides = self.interfaces();
         let phys = &mut self.rows[..ny];
-        for (present, own, r) in [(p0 > 0, p0, 0), (p1 < nx, p1 - 1, np - 1)] {
-            if present {
-                let k = r * lanes;
-                let odd = np * lanes + k;
-                row_from_slots(&self.px[k..k + lanes], &self.px[odd..odd + lanes], phys);
-                to_modes(&self.phi, phys, &mut self.u[own * sy..own * sy + ny]);
-            }
+        for Interface { own, r, .. } in sides.into_iter().flatten() {
+            let k = r * lanes;
+            let odd = np * lanes + k;
+            row_from_slots(&self.px[k..k + lanes], &self.px[odd..odd + lanes], phys);
+            to_modes(&self.phi, phys, &mut self.u[own * sy..own * sy + ny]);
         }
     }
 
@@ -1208,14 +1216,13 @@ impl SplitBelt {
         let Some(zeros) = rows.rows(S::as_simd_f64s(&self.zeros).0).next() else {
             return;
         };
-        let u4 = &mut S::as_mut_simd_f64s(&mut self.u).0[..nx * sr];
+        let u4 = S::as_mut_simd_f64s(&mut self.u).0;
         let (q4, y4, e4) = (
             S::as_simd_f64s(&self.q).0,
             S::as_simd_f64s(&self.y).0,
             S::as_simd_f64s(&self.inv_e).0,
         );
-        let (left_r, rest) = u4.split_at_mut(p0 * sr);
-        let right_r = &mut rest[(p1 - p0) * sr..];
+        let (left_r, _, right_r) = exterior_sides(u4, (p0 * sr, (p1 - p0) * sr, nx * sr));
         // from the left end: rows 0 .. p0, their `y` and the next row's up to the patch's first
         let (own, y) = (..p0 * sr, &y4[..(p0 + 1) * sr]);
         let ins = rows.rows(&q4[own]).zip(rows.rows(&e4[own]));
@@ -1262,21 +1269,12 @@ impl SplitBelt {
     /// The exteriors' swept loads onto the patch's end rows, added to `pg`:
     /// `c Phi^T (r_i / d_i)` of the exterior row `i` beside the patch.
     fn swept_loads(&mut self) {
-        let (nx, ny, p0, p1, sy, lanes) = (
-            self.grid.nx,
-            self.grid.ny,
-            self.p0,
-            self.p1,
-            self.sy,
-            self.lanes,
-        );
-        let np = p1 - p0;
+        let (ny, sy, lanes) = (self.grid.ny, self.sy, self.lanes);
+        let np = self.p1 - self.p0;
+        let sides = self.interfaces();
         let (modal, phys) = self.rows.split_at_mut(sy);
         let phys = &mut phys[..ny];
-        for (present, ext, r) in [(p0 > 0, p0.wrapping_sub(1), 0), (p1 < nx, p1, np - 1)] {
-            if !present {
-                continue;
-            }
+        for Interface { ext, r, .. } in sides.into_iter().flatten() {
             let k = ext * sy;
             for m in 0..ny {
                 modal[m] = self.c * self.u[k + m] * self.inv_e[k + m];

@@ -91,25 +91,25 @@
 //! to 17 two-core ones.
 //!
 //! Measured with criterion on the previous build machine, a 2.0 GHz Xeon shared with other
-//! sessions (load average 1.1 to 2.8; 12 levels: 0.2 m coarsest search at 0.1 mm), this
+//! work (load average 1.1 to 2.8; 12 levels: 0.2 m coarsest search at 0.1 mm), this
 //! walk's bench binary and the previous one's run alternately, twice each:
 //! `cargo bench -p envelope --bench envelope_search -- --warm-up-time 1 --measurement-time 3 'envelope_search/(decompose|decompose_owned|vector_max|vector_max_parallel|copy)/10000000$'`
 //! gives, on 10^7 samples, `decompose_owned` 122 and 125 ms (the previous walk 134 ms in the
-//! same session, after a first run disturbed by a build; 103 to 121 ms when it was measured
+//! same alternation, after a first run disturbed by a build; 103 to 121 ms when it was measured
 //! on a quiet machine), `vector_max` (the maximum with eight accumulators on one core, the
 //! floor of any pass over the samples) 13.8 to 14.9 ms and `vector_max_parallel` (the same
-//! maximum over chunks of 2^20 samples on every core) 7.8 ms; in an earlier run of the same
-//! session `decompose` 185 ms and `copy` (the samples into fresh memory) 114 ms. So the
+//! maximum over chunks of 2^20 samples on every core) 7.8 ms; in an earlier run on the same
+//! machine `decompose` 185 ms and `copy` (the samples into fresh memory) 114 ms. So the
 //! decomposition of 10^7 samples takes the wall time of about 9 one-core vectorised passes
 //! and 16 two-core ones (one core does not saturate the memory, so the two-core maximum is
-//! 1.8 times faster): the goal of 10 passes is not reached. On 10^6 samples (one chunk, one
+//! 1.8 times faster): within 10 one-core passes, not within 10 two-core ones. On 10^6 samples (one chunk, one
 //! core) `decompose_owned` takes 21.7 and 22.2 ms (the previous walk 23.1 and 25.4 ms). The
 //! level-by-level [`reference`](mod@reference) (the bench's `reference`) took 1.12 s on
 //! 10^7 samples and 15.9 ms on 10^5.
 //!
 //! In CPU time (every thread's, rayon's waiting included) and wall time,
 //! `cargo run --profile bench -p envelope --example cpu_time -- 10000000 10` (and
-//! `1000000 100`), two runs each in the same session (a second wall time of 10^7 samples,
+//! `1000000 100`), two runs each, one after the other (a second wall time of 10^7 samples,
 //! taken while another process held a core, left out):
 //!
 //! | samples | time | `decompose` | `decompose_owned` | copy into fresh memory | `vector_max` | `vector_max_parallel` | `decompose_owned` / `vector_max` | `decompose_owned` / `vector_max_parallel` |

@@ -26,9 +26,9 @@ pub(crate) struct Registration<'a> {
 impl Registration<'_> {
     /// Registers level `n` in one region of the profile: `prev` is the previous level's list
     /// there, from a peak kept at every level to the next (or to the profile's end), and the
-    /// region's merged list is written to the front of `out` (a power of two of entries, at least `prev`'s span plus four
-    /// entries). `sum` carries the level's envelope sum from the regions before, in the
-    /// reference's order: the region that holds the profile's start (`head`) starts it with
+    /// region's merged list is written to the front of `out` (a power of two of entries, at
+    /// least `prev`'s span plus four). `sum` carries the level's envelope sum from the
+    /// regions before, in the reference's order: the region that holds the profile's start (`head`) starts it with
     /// the flat part before the first peak, the one that holds its end (`tail`) closes it
     /// with the flat part after the last. Every entry of the merged list but the first (and
     /// that one too in the `head` region, where it may be new) adds one to its count in

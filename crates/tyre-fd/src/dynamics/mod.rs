@@ -289,7 +289,7 @@
 //! before the update coefficient was formed on the fly) and the patch's arrays (about 190
 //! KB) exceed the second-level cache, so the exterior's two passes also wait on the
 //! third-level cache, which the machine's other tenants share: the step's time varies with
-//! their load (31.6 to 52 $\mu$s for one binary in this session).
+//! their load (31.6 to 52 $\mu$s for one bench binary, run at different times).
 //!
 //! `tyre-contact rolling --dynamics 2d --duration 1 --json` (13,889 belt steps after 5
 //! settling runs of one pass, and the force pass, on the embedded default; release binary,

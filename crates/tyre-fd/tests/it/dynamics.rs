@@ -929,8 +929,9 @@ fn block_factor_is_the_sparse_factor() {
 /// first row (no left exterior), one that ends at the last (no right exterior) and a patch
 /// of one row; an odd number of strips too (the red-black colours of unequal size), and 14
 /// and 24 strips (with AVX2: exterior rows of four registers, and patch rows of four
-/// registers a colour, cut into rows of a compile-time length; other widths at run time). The belt here couples its strips more strongly (N_y = 2e4
-/// N/m on a 2 mm grid: contraction bound 0.05 a sweep) than the default tyre does.
+/// registers a colour, cut into rows of a compile-time length; other widths at run time).
+/// The belt here couples its strips more strongly (N_y = 2e4 N/m on a 2 mm grid:
+/// contraction bound 0.05 a sweep) than the default tyre does.
 #[test]
 fn split_belt_is_the_sparse_belt() {
     for (ny, margin, (r0, r1)) in [
